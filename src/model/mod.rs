@@ -1,0 +1,1 @@
+//! The deterministic wheel–rail model (SPEC.md sections 1–10).

@@ -1,0 +1,1 @@
+//! Signal processing: amplitude spectra and peaks (SPEC.md section 13).
