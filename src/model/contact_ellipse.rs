@@ -1,0 +1,113 @@
+//! The Hertzian contact ellipse: semi-axes from the normal force and the
+//! curvatures (SPEC.md section 6, Eq. 3.20–3.25, Table 3.2).
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// Semi-axes of the contact ellipse: a longitudinal, b lateral (m).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Ellipse {
+    pub a: f64,
+    pub b: f64,
+}
+
+/// Table 3.2, fitted closed forms of Hertz's m and n. The printed table
+/// labels its second column with m; it is n (SPEC §6).
+const A_M: f64 = -1.086419051477;
+const B_M: f64 = -0.106496432832;
+const C_M: f64 = 1.35;
+const D_M: f64 = 1.057885958251;
+const A_N: f64 = -0.7734444080706;
+const B_N: f64 = 0.256695354565;
+const C_N: f64 = 0.2;
+const D_N: f64 = -0.280958376499;
+
+/// Hertz coefficients (m, n) at the curvature angle θ (rad), Eq. 3.24.
+pub fn hertz_coefficients(theta: f64) -> (f64, f64) {
+    let t = (theta - FRAC_PI_2).tan();
+    let m = A_M * t + B_M / theta.powf(C_M) + D_M;
+    let n = 1.0 / (A_N * t + 1.0) + B_N * theta.powf(C_N) + D_N * theta.sin();
+    (m, n)
+}
+
+/// The curvature angle θ = acos(K4/K3) of Eq. 3.25 for a conical wheel on
+/// a straight rail, yawed by ψ.
+pub fn curvature_angle(r_w: f64, r_r: f64, psi: f64) -> f64 {
+    let (kw, kr) = (1.0 / r_w, 1.0 / r_r);
+    let k3 = 0.5 * (kw + kr);
+    let k4 = 0.5 * (kw * kw + kr * kr - 2.0 * kw * kr * (2.0 * psi).cos()).max(0.0).sqrt();
+    // K4 ≤ K3 always; the clamp only guards rounding before acos.
+    (k4 / k3).clamp(-1.0, 1.0).acos()
+}
+
+/// Semi-axes for the normal force `f_n`, with `compliance` = K1 + K2 of
+/// Eq. 3.21. No contact (F_n = 0) gives a = b = 0.
+///
+/// **Decision (which is a, which is b)**, SPEC §6: the paper's rule of its
+/// Figure 3.7, not its later shortcut "L1 is always a": when R_r ≥ R_w the
+/// lateral axis is the longer one.
+pub fn contact_ellipse(f_n: f64, r_w: f64, r_r: f64, psi: f64, compliance: f64) -> Ellipse {
+    if f_n <= 0.0 {
+        return Ellipse::default();
+    }
+    let k3 = 0.5 * (1.0 / r_w + 1.0 / r_r);
+    let (m, n) = hertz_coefficients(curvature_angle(r_w, r_r, psi));
+    let scale = (3.0 * PI * f_n * compliance / (4.0 * k3)).cbrt();
+    let (l1, l2) = (m * scale, n * scale);
+    let (short, long) = (l1.min(l2), l1.max(l2));
+    if r_r >= r_w {
+        Ellipse { a: short, b: long }
+    } else {
+        Ellipse { a: long, b: short }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn steel_compliance() -> f64 {
+        2.0 * (1.0 - 0.3 * 0.3) / (PI * 2.1e11)
+    }
+
+    #[test]
+    fn static_ellipse_matches_the_paper() {
+        // Hand calculation: θ = acos((1/0.46 − 1/7.259)/(1/0.46 + 1/7.259)) = 0.4925 rad,
+        // m ≈ 2.81, n ≈ 0.499, (3π F (K1+K2)/(4 K3))^{1/3} ≈ 3.534 mm.
+        let e = contact_ellipse(800.0 * 9.81, 0.46, 7.259, 0.0, steel_compliance());
+        assert!((e.b - 9.93e-3).abs() < 0.05e-3, "b = {}", e.b);
+        assert!((e.a - 1.76e-3).abs() < 0.05e-3, "a = {}", e.a);
+    }
+
+    #[test]
+    fn curvature_angle_by_hand() {
+        let (kw, kr): (f64, f64) = (1.0 / 0.46, 1.0 / 7.259);
+        let expected = ((kw - kr) / (kw + kr)).acos();
+        assert!((curvature_angle(0.46, 7.259, 0.0) - expected).abs() < 1e-12);
+        assert!((expected - 0.4925).abs() < 1e-3);
+    }
+
+    #[test]
+    fn m_and_n_of_a_circle_like_contact_are_close() {
+        // θ → π/2 means equal curvatures: the ellipse becomes a circle, m ≈ n ≈ 1.
+        let (m, n) = hertz_coefficients(FRAC_PI_2);
+        assert!((m - 1.0).abs() < 0.02 && (n - 1.0).abs() < 0.02, "m = {m}, n = {n}");
+    }
+
+    #[test]
+    fn axes_swap_when_the_rail_is_more_curved() {
+        let c = steel_compliance();
+        let flat_rail = contact_ellipse(7848.0, 0.46, 7.259, 0.0, c);
+        let sharp_rail = contact_ellipse(7848.0, 7.259, 0.46, 0.0, c);
+        assert!(flat_rail.b > flat_rail.a);
+        assert!(sharp_rail.a > sharp_rail.b);
+        assert_eq!(contact_ellipse(0.0, 0.46, 7.259, 0.0, c), Ellipse::default());
+    }
+
+    #[test]
+    fn axes_grow_as_the_cube_root_of_the_load() {
+        let c = steel_compliance();
+        let e1 = contact_ellipse(1000.0, 0.46, 7.259, 0.0, c);
+        let e8 = contact_ellipse(8000.0, 0.46, 7.259, 0.0, c);
+        assert!((e8.a / e1.a - 2.0).abs() < 1e-12 && (e8.b / e1.b - 2.0).abs() < 1e-12);
+    }
+}

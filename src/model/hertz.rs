@@ -1,0 +1,87 @@
+//! Normal contact: the nonlinear Hertzian stiffness and the normal force
+//! (SPEC.md section 5, Eq. 3.26–3.30, Table 3.3).
+
+/// Table 3.3: |cos θ| against Γ/2 (the two halves of the printed table are
+/// mirror images, so one column of |cos θ| serves both).
+const GAMMA_HALF: [(f64, f64); 21] = [
+    (0.0, 1.0), (0.1711, 0.9934), (0.3329, 0.9741), (0.4781, 0.9436), (0.6022, 0.9036),
+    (0.7036, 0.8566), (0.7836, 0.8048), (0.8446, 0.7503), (0.8900, 0.6949), (0.9231, 0.6398),
+    (0.9467, 0.5861), (0.9634, 0.5346), (0.9750, 0.4859), (0.9831, 0.4401), (0.9886, 0.3974),
+    (0.9923, 0.3580), (0.9949, 0.3217), (0.9966, 0.2885), (0.9977, 0.2582), (0.9985, 0.2307),
+    (0.9990, 0.2058),
+];
+
+/// Γ/2 by linear interpolation in |cos θ|, clamped outside the table
+/// (SPEC §5).
+pub fn gamma_half(cos_theta: f64) -> f64 {
+    let x = cos_theta.abs();
+    let (first, last) = (GAMMA_HALF[0], GAMMA_HALF[GAMMA_HALF.len() - 1]);
+    if x <= first.0 {
+        return first.1;
+    }
+    if x >= last.0 {
+        return last.1;
+    }
+    let i = GAMMA_HALF.partition_point(|&(c, _)| c <= x);
+    let ((x0, y0), (x1, y1)) = (GAMMA_HALF[i - 1], GAMMA_HALF[i]);
+    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+}
+
+/// Effective radius R_o: 1/R_o = ½(1/R_w + 1/R_r).
+pub fn effective_radius(r_w: f64, r_r: f64) -> f64 {
+    2.0 / (1.0 / r_w + 1.0 / r_r)
+}
+
+/// K_H = (2E'√R_o / 3)·(Γ/2)^(−1/2), with cos θ = −(R_o/2)(1/R_w − 1/R_r).
+///
+/// **Decision (K_H exponent)**, SPEC §5: the printed formula lost the
+/// exponent of Γ/2; −1/2 reproduces the paper's 1.54484e11 N/m within 0.5 %.
+pub fn hertz_stiffness(e_prime: f64, r_w: f64, r_r: f64) -> f64 {
+    let r_o = effective_radius(r_w, r_r);
+    let cos_theta = -0.5 * r_o * (1.0 / r_w - 1.0 / r_r);
+    2.0 * e_prime * r_o.sqrt() / 3.0 / gamma_half(cos_theta).sqrt()
+}
+
+/// Hertz's force law F_n = K_H·h_o^{3/2}; zero once contact is lost (h_o ≤ 0).
+pub fn normal_force(k_h: f64, h_o: f64) -> f64 {
+    if h_o > 0.0 {
+        k_h * h_o * h_o.sqrt()
+    } else {
+        0.0
+    }
+}
+
+/// The approach that carries a static load: h_o = (F/K_H)^{2/3}.
+pub fn static_approach(k_h: f64, load: f64) -> f64 {
+    (load / k_h).powf(2.0 / 3.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_stiffness_matches_the_paper() {
+        // R_w = 0.46 m, R_r = 7.259 m, E' = 2.1e11 Pa: the paper reports 1.54484e11 N/m.
+        let k = hertz_stiffness(2.1e11, 0.46, 1.0 / (2.0 * 0.068877));
+        assert!((k - 1.550e11).abs() / 1.550e11 < 2e-3, "K_H = {k:e}");
+        assert!((k - 1.54484e11).abs() / 1.54484e11 < 5e-3);
+    }
+
+    #[test]
+    fn gamma_half_interpolates_and_clamps() {
+        assert_eq!(gamma_half(0.0), 1.0);
+        assert_eq!(gamma_half(-0.4781), 0.9436);
+        assert!((gamma_half(0.5 * (0.8446 + 0.8900)) - 0.5 * (0.7503 + 0.6949)).abs() < 1e-12);
+        assert_eq!(gamma_half(1.0), 0.2058);
+    }
+
+    #[test]
+    fn force_law_and_static_approach_are_inverse() {
+        let k = 1.55e11;
+        let h = static_approach(k, 800.0 * 9.81);
+        assert!((normal_force(k, h) - 7848.0).abs() < 1e-8);
+        assert_eq!(normal_force(k, -1e-6), 0.0);
+        assert_eq!(normal_force(k, 0.0), 0.0);
+    }
+}

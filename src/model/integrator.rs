@@ -1,0 +1,362 @@
+//! Adaptive Dormand–Prince 5(4) with dense output (SPEC.md section 10; what
+//! the paper's ode45 is).
+//!
+//! Written by hand rather than taken from a crate: the run must sample at
+//! fixed times through the continuous extension without allocating, count
+//! steps, rejections and right-hand-side evaluations exactly, keep going
+//! on a stability-limited problem (the rail on its Hertz spring bounds the
+//! step near 0.3 ms by design, which solvers with stiffness detection treat
+//! as a failure), and fail with a clear reason when a solution blows up.
+//! The coefficients and the step-size control (with Lund's PI
+//! stabilisation) follow Hairer, Nørsett & Wanner's DOPRI5.
+
+use serde::Serialize;
+
+/// Relative and absolute error tolerances per step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerances {
+    pub rtol: f64,
+    pub atol: f64,
+}
+
+/// What a run cost.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct SolverStats {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps.
+    pub rejected: u64,
+    pub rhs_evals: u64,
+}
+
+/// Why integration stopped early.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Failure {
+    /// The step size fell below what the arithmetic can resolve at `t`.
+    StepTooSmall { t: f64 },
+    /// More than the step budget; the solution is likely exploding.
+    TooManySteps { t: f64 },
+    /// The observer refused the solution (e.g. it left the physical range).
+    Rejected { t: f64 },
+}
+
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// Step-size controller constants (Hairer's defaults for DOPRI5).
+const SAFETY: f64 = 0.9;
+const FAC_MIN: f64 = 0.2;
+const FAC_MAX: f64 = 10.0;
+const BETA: f64 = 0.04;
+const MAX_STEPS: u64 = 20_000_000;
+
+/// Integrates ẏ = f(t, y) from `t0` to the last of `samples` (sorted,
+/// starting at or after `t0`), calling `observe(k, samples[k], y)` once per
+/// sample in order. `observe` returns false to stop with
+/// [`Failure::Rejected`].
+pub fn integrate<const N: usize>(
+    mut f: impl FnMut(f64, &[f64; N], &mut [f64; N]),
+    t0: f64,
+    y0: [f64; N],
+    samples: &[f64],
+    tol: Tolerances,
+    mut observe: impl FnMut(usize, f64, &[f64; N]) -> bool,
+) -> Result<SolverStats, Failure> {
+    let mut stats = SolverStats::default();
+    let Some(&t_end) = samples.last() else { return Ok(stats) };
+    let mut next = 0;
+    while next < samples.len() && samples[next] <= t0 {
+        if !observe(next, samples[next], &y0) {
+            return Err(Failure::Rejected { t: t0 });
+        }
+        next += 1;
+    }
+    let (mut t, mut y) = (t0, y0);
+    let mut k1 = [0.0; N];
+    f(t, &y, &mut k1);
+    stats.rhs_evals += 1;
+    let mut h = initial_step(&mut f, t, &y, &k1, t_end, tol, &mut stats);
+    let mut stages = Stages::new();
+    let mut fac_old: f64 = 1e-4;
+    let mut last_rejected = false;
+    while next < samples.len() {
+        if stats.steps + stats.rejected >= MAX_STEPS {
+            return Err(Failure::TooManySteps { t });
+        }
+        h = h.min(t_end - t);
+        if h <= 1e-14 * t.abs().max(1.0) {
+            return Err(Failure::StepTooSmall { t });
+        }
+        let err = stages.step(&mut f, t, &y, &k1, h, tol);
+        stats.rhs_evals += 6;
+        // err^(1/5 − 0.75β) with the previous error's β-weight (PI control).
+        let fac11 = err.powf(0.2 - BETA * 0.75);
+        if err <= 1.0 {
+            stats.steps += 1;
+            let t_new = if h >= t_end - t { t_end } else { t + h };
+            let dense = stages.dense(&y, &k1, h);
+            while next < samples.len() && samples[next] <= t_new {
+                let theta = ((samples[next] - t) / h).clamp(0.0, 1.0);
+                if !observe(next, samples[next], &dense.at(theta)) {
+                    return Err(Failure::Rejected { t: samples[next] });
+                }
+                next += 1;
+            }
+            t = t_new;
+            y = stages.y_new;
+            k1 = stages.k7;
+            let fac = (fac11 / fac_old.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+            let mut h_new = h / fac;
+            if last_rejected {
+                h_new = h_new.min(h);
+            }
+            fac_old = err.max(1e-4);
+            last_rejected = false;
+            h = h_new;
+        } else {
+            stats.rejected += 1;
+            // A non-finite error (the trial state overflowed) shrinks hard.
+            let shrink = if err.is_finite() { (fac11 / SAFETY).min(1.0 / FAC_MIN) } else { 10.0 };
+            h /= shrink;
+            last_rejected = true;
+        }
+    }
+    Ok(stats)
+}
+
+/// Hairer's starting-step heuristic: a step whose explicit Euler error is
+/// at the tolerance, checked with one extra evaluation.
+fn initial_step<const N: usize>(
+    f: &mut impl FnMut(f64, &[f64; N], &mut [f64; N]),
+    t: f64,
+    y: &[f64; N],
+    k1: &[f64; N],
+    t_end: f64,
+    tol: Tolerances,
+    stats: &mut SolverStats,
+) -> f64 {
+    let scale = |i: usize| tol.atol + tol.rtol * y[i].abs();
+    let norm = |v: &[f64; N]| (v.iter().enumerate().map(|(i, x)| (x / scale(i)).powi(2)).sum::<f64>() / N as f64).sqrt();
+    let (dnf, dny) = (norm(k1), norm(y));
+    let span = t_end - t;
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 { 1e-6 } else { 0.01 * dny / dnf };
+    h = h.min(span);
+    let mut y1 = [0.0; N];
+    for i in 0..N {
+        y1[i] = y[i] + h * k1[i];
+    }
+    let mut k2 = [0.0; N];
+    f(t + h, &y1, &mut k2);
+    stats.rhs_evals += 1;
+    let mut diff = [0.0; N];
+    for i in 0..N {
+        diff[i] = k2[i] - k1[i];
+    }
+    let der2 = norm(&diff) / h;
+    let der = dnf.max(der2);
+    let h1 = if der <= 1e-15 { (h * 1e-3).max(1e-6) } else { (0.01 / der).powf(0.2) };
+    (100.0 * h).min(h1).min(span)
+}
+
+/// The stage buffers of one step, reused from step to step.
+struct Stages<const N: usize> {
+    k2: [f64; N],
+    k3: [f64; N],
+    k4: [f64; N],
+    k5: [f64; N],
+    k6: [f64; N],
+    k7: [f64; N],
+    y_new: [f64; N],
+}
+
+/// The continuous extension over one accepted step.
+struct Dense<const N: usize> {
+    r: [[f64; N]; 5],
+}
+
+impl<const N: usize> Dense<N> {
+    fn at(&self, theta: f64) -> [f64; N] {
+        let theta1 = 1.0 - theta;
+        let r = &self.r;
+        std::array::from_fn(|i| r[0][i] + theta * (r[1][i] + theta1 * (r[2][i] + theta * (r[3][i] + theta1 * r[4][i]))))
+    }
+}
+
+impl<const N: usize> Stages<N> {
+    fn new() -> Self {
+        Stages { k2: [0.0; N], k3: [0.0; N], k4: [0.0; N], k5: [0.0; N], k6: [0.0; N], k7: [0.0; N], y_new: [0.0; N] }
+    }
+
+    /// One trial step of size h; returns the scaled error norm (≤ 1 accepts).
+    fn step(
+        &mut self,
+        f: &mut impl FnMut(f64, &[f64; N], &mut [f64; N]),
+        t: f64,
+        y: &[f64; N],
+        k1: &[f64; N],
+        h: f64,
+        tol: Tolerances,
+    ) -> f64 {
+        let mut s = [0.0; N];
+        for i in 0..N {
+            s[i] = y[i] + h * A21 * k1[i];
+        }
+        f(t + C2 * h, &s, &mut self.k2);
+        for i in 0..N {
+            s[i] = y[i] + h * (A31 * k1[i] + A32 * self.k2[i]);
+        }
+        f(t + C3 * h, &s, &mut self.k3);
+        for i in 0..N {
+            s[i] = y[i] + h * (A41 * k1[i] + A42 * self.k2[i] + A43 * self.k3[i]);
+        }
+        f(t + C4 * h, &s, &mut self.k4);
+        for i in 0..N {
+            s[i] = y[i] + h * (A51 * k1[i] + A52 * self.k2[i] + A53 * self.k3[i] + A54 * self.k4[i]);
+        }
+        f(t + C5 * h, &s, &mut self.k5);
+        for i in 0..N {
+            s[i] = y[i]
+                + h * (A61 * k1[i] + A62 * self.k2[i] + A63 * self.k3[i] + A64 * self.k4[i] + A65 * self.k5[i]);
+        }
+        f(t + h, &s, &mut self.k6);
+        for i in 0..N {
+            self.y_new[i] = y[i]
+                + h * (A71 * k1[i] + A73 * self.k3[i] + A74 * self.k4[i] + A75 * self.k5[i] + A76 * self.k6[i]);
+        }
+        f(t + h, &self.y_new, &mut self.k7);
+        let mut sum = 0.0;
+        for i in 0..N {
+            let e = h
+                * (E1 * k1[i] + E3 * self.k3[i] + E4 * self.k4[i] + E5 * self.k5[i] + E6 * self.k6[i]
+                    + E7 * self.k7[i]);
+            let sc = tol.atol + tol.rtol * y[i].abs().max(self.y_new[i].abs());
+            sum += (e / sc).powi(2);
+        }
+        let err = (sum / N as f64).sqrt();
+        // NaN (an overflowed trial) must count as a failed step.
+        if err.is_nan() { f64::INFINITY } else { err }
+    }
+
+    fn dense(&self, y: &[f64; N], k1: &[f64; N], h: f64) -> Dense<N> {
+        let mut r = [[0.0; N]; 5];
+        for i in 0..N {
+            let diff = self.y_new[i] - y[i];
+            let bspl = h * k1[i] - diff;
+            r[0][i] = y[i];
+            r[1][i] = diff;
+            r[2][i] = bspl;
+            r[3][i] = diff - h * self.k7[i] - bspl;
+            r[4][i] = h
+                * (D1 * k1[i] + D3 * self.k3[i] + D4 * self.k4[i] + D5 * self.k5[i] + D6 * self.k6[i]
+                    + D7 * self.k7[i]);
+        }
+        Dense { r }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TIGHT: Tolerances = Tolerances { rtol: 1e-10, atol: 1e-12 };
+
+    #[test]
+    fn exponential_decay_is_exact_to_the_tolerance() {
+        let samples: Vec<f64> = (0..=20).map(|k| k as f64 * 0.1).collect();
+        let mut worst: f64 = 0.0;
+        let stats = integrate(|_, y: &[f64; 1], dy| dy[0] = -y[0], 0.0, [1.0], &samples, TIGHT, |_, t, y| {
+            worst = worst.max((y[0] - (-t).exp()).abs());
+            true
+        })
+        .unwrap();
+        assert!(worst < 1e-9, "max error {worst:e}");
+        assert_eq!(stats.rhs_evals, 2 + 6 * (stats.steps + stats.rejected));
+    }
+
+    #[test]
+    fn dense_output_of_an_oscillator_between_steps() {
+        // y'' = −ω²y with big steps: the samples fall inside steps.
+        let w = 3.0;
+        let samples: Vec<f64> = (0..=1000).map(|k| k as f64 * 0.01).collect();
+        let mut worst: f64 = 0.0;
+        let tol = Tolerances { rtol: 1e-8, atol: 1e-10 };
+        let stats = integrate(
+            |_, y: &[f64; 2], dy| {
+                dy[0] = y[1];
+                dy[1] = -w * w * y[0];
+            },
+            0.0,
+            [1.0, 0.0],
+            &samples,
+            tol,
+            |_, t, y| {
+                worst = worst.max((y[0] - (w * t).cos()).abs());
+                true
+            },
+        )
+        .unwrap();
+        assert!(stats.steps < 1000, "steps should be larger than the sample spacing");
+        assert!(worst < 1e-6, "max error {worst:e}");
+    }
+
+    #[test]
+    fn fifth_order_convergence() {
+        // Halving the tolerance by 32 should cut the error by roughly the same order.
+        let run = |rtol: f64| {
+            let mut end = 0.0;
+            integrate(|t, y: &[f64; 1], dy| dy[0] = y[0] * t.cos(), 0.0, [1.0], &[0.0, 5.0],
+                Tolerances { rtol, atol: rtol * 1e-2 }, |_, _, y| { end = y[0]; true }).unwrap();
+            (end - 5f64.sin().exp()).abs()
+        };
+        let (coarse, fine) = (run(1e-5), run(1e-8));
+        assert!(fine < coarse / 50.0, "coarse {coarse:e}, fine {fine:e}");
+    }
+
+    #[test]
+    fn a_blow_up_fails_instead_of_returning_garbage() {
+        // y' = y² from y = 1 explodes at t = 1.
+        let r = integrate(|_, y: &[f64; 1], dy| dy[0] = y[0] * y[0], 0.0, [1.0], &[0.0, 2.0], TIGHT, |_, _, _| true);
+        assert!(matches!(r, Err(Failure::StepTooSmall { t }) if (t - 1.0).abs() < 1e-3), "{r:?}");
+    }
+
+    #[test]
+    fn observer_can_stop_the_run() {
+        let samples = [0.0, 0.5, 1.0];
+        let r = integrate(|_, _: &[f64; 1], dy| dy[0] = 1.0, 0.0, [0.0], &samples, TIGHT, |_, _, y| y[0] < 0.7);
+        assert!(matches!(r, Err(Failure::Rejected { t }) if t == 1.0));
+    }
+}

@@ -1,0 +1,175 @@
+//! A deterministic run: integrate, sample, record every output
+//! (SPEC.md section 10).
+
+use super::contact::{evaluate, Normal};
+use super::equations::derivatives;
+use super::friction::{coefficient_of_friction, CofInputs};
+use super::integrator::{integrate, Failure, SolverStats, Tolerances};
+use super::outputs::{Output, Sample};
+use super::state::State;
+use super::system::Model;
+use crate::error::{Error, Result};
+
+/// Solver settings of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverOptions {
+    pub rtol: f64,
+    pub atol: f64,
+}
+
+impl SolverOptions {
+    /// Chosen by measurement (see `tests/convergence.rs`): halving both
+    /// changes μ_total by less than 1e-3 at every sample of the default run
+    /// and of the paper's presets pushed to ±50 %.
+    pub const DEFAULT: SolverOptions = SolverOptions { rtol: 1e-6, atol: 1e-9 };
+
+    pub fn validate(&self) -> Result<()> {
+        let check = |id: &str, v: f64| {
+            if v.is_finite() && (1e-14..=1e-1).contains(&v) {
+                Ok(())
+            } else {
+                Err(Error::new(id, format!("{v} is outside the allowed range [1e-14, 0.1]")))
+            }
+        };
+        check("rtol", self.rtol)?;
+        check("atol", self.atol)
+    }
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+/// Every output at every sample time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    pub t: Vec<f64>,
+    /// `series[o as usize][k]` is output `o` at `t[k]`.
+    pub series: Vec<Vec<f64>>,
+    pub stats: SolverStats,
+}
+
+impl Trajectory {
+    pub fn get(&self, output: Output) -> &[f64] {
+        &self.series[output as usize]
+    }
+
+    /// All series back to back in `Output::ALL` order, then steps, rejected
+    /// and rhs_evals: one buffer a web worker can transfer.
+    pub fn to_flat(&self) -> Vec<f64> {
+        let mut flat: Vec<f64> = self.series.iter().flatten().copied().collect();
+        flat.extend([self.stats.steps as f64, self.stats.rejected as f64, self.stats.rhs_evals as f64]);
+        flat
+    }
+
+    /// The inverse of [`to_flat`](Self::to_flat) for sample times `t`.
+    pub fn from_flat(t: Vec<f64>, flat: &[f64]) -> Result<Trajectory> {
+        let n = t.len();
+        let expected = n * Output::ALL.len() + 3;
+        if flat.len() != expected {
+            return Err(Error::new("trajectory", format!("{} values, expected {expected} for {n} samples", flat.len())));
+        }
+        let series = flat[..n * Output::ALL.len()].chunks(n).map(<[f64]>::to_vec).collect();
+        let s = &flat[n * Output::ALL.len()..];
+        let stats = SolverStats { steps: s[0] as u64, rejected: s[1] as u64, rhs_evals: s[2] as u64 };
+        Ok(Trajectory { t, series, stats })
+    }
+}
+
+/// Sample times 0, 1/f_s, …, up to T_end (2101 for the default 4 s at 525 Hz).
+pub fn sample_times(t_end: f64, sample_rate: f64) -> Vec<f64> {
+    let intervals = (t_end * sample_rate + 1e-9).floor() as usize;
+    (0..=intervals).map(|k| k as f64 / sample_rate).collect()
+}
+
+/// Beyond these the model has left its physical meaning (the wheel would
+/// be a metre off the rail): stop with an error rather than record garbage.
+const MAX_DISPLACEMENT: f64 = 1.0;
+const MAX_YAW: f64 = 1.0;
+
+/// Runs the model over [0, T_end].
+pub fn simulate(model: &Model, options: &SolverOptions) -> Result<Trajectory> {
+    options.validate()?;
+    let p = &model.params;
+    let t = sample_times(p.t_end, p.sample_rate);
+    let mut series = vec![vec![0.0; t.len()]; Output::ALL.len()];
+    let tol = Tolerances { rtol: options.rtol, atol: options.atol };
+    let mut bad_output = None;
+    let outcome = integrate(
+        |time, x, dx| derivatives(model, time, &State(*x), dx),
+        0.0,
+        p.initial_state(),
+        &t,
+        tol,
+        |k, time, x| {
+            let state = State(*x);
+            if !physical(&state) {
+                return false;
+            }
+            let normal = if k == 0 { Normal::Static } else { Normal::Dynamic };
+            match record(model, time, &state, normal, &mut series, k) {
+                Ok(()) => true,
+                Err(output) => {
+                    bad_output = Some(output);
+                    false
+                }
+            }
+        },
+    );
+    match outcome {
+        Ok(stats) => Ok(Trajectory { t, series, stats }),
+        Err(failure) => Err(diverged(failure, bad_output)),
+    }
+}
+
+fn physical(x: &State) -> bool {
+    let s = &x.0;
+    s.iter().all(|v| v.is_finite())
+        && [x.z_b(), x.z_w(), x.z_r(), x.y()].iter().all(|v| v.abs() <= MAX_DISPLACEMENT)
+        && x.psi().abs() <= MAX_YAW
+}
+
+/// Records every output of sample `k`; returns the first non-finite one.
+fn record(model: &Model, t: f64, x: &State, normal: Normal, series: &mut [Vec<f64>], k: usize) -> std::result::Result<(), Output> {
+    let contact = evaluate(model, t, x, normal);
+    let friction = coefficient_of_friction(
+        &model.derived.cof,
+        &CofInputs {
+            young: model.params.young,
+            poisson: model.params.poisson,
+            speed: model.params.train_speed,
+            a: contact.ellipse.a,
+            b: contact.ellipse.b,
+            a_over_b: if contact.ellipse.b > 0.0 { contact.ellipse.a / contact.ellipse.b * model.factors.a_over_b } else { 0.0 },
+            c11: contact.kalker.c11,
+            c22: contact.kalker.c22,
+            v_tan: contact.creepage.v_tan(),
+            f_n: contact.f_n,
+            h_o: contact.h_o,
+            sigma_tan: model.derived.sigma_tan,
+        },
+    );
+    let sample = Sample { x, contact: &contact, friction: &friction };
+    for &o in Output::ALL {
+        let v = o.read(&sample);
+        if !v.is_finite() {
+            return Err(o);
+        }
+        series[o as usize][k] = v;
+    }
+    Ok(())
+}
+
+fn diverged(failure: Failure, bad_output: Option<Output>) -> Error {
+    let why = match (failure, bad_output) {
+        (Failure::Rejected { t }, Some(o)) => format!("the output {} became non-finite at t = {t:.4} s", o.id()),
+        (Failure::Rejected { t }, None) => {
+            format!("the solution left the physical range at t = {t:.4} s (a displacement beyond 1 m or a yaw beyond 1 rad)")
+        }
+        (Failure::StepTooSmall { t }, _) => format!("the step size collapsed at t = {t:.4} s (the solution is blowing up)"),
+        (Failure::TooManySteps { t }, _) => format!("the step budget ran out at t = {t:.4} s (the solution is blowing up)"),
+    };
+    Error::new("simulation", format!("{why}; these parameters make the model unstable"))
+}
