@@ -23,20 +23,33 @@ const D_N: f64 = -0.280958376499;
 
 /// Hertz coefficients (m, n) at the curvature angle θ (rad), Eq. 3.24.
 pub fn hertz_coefficients(theta: f64) -> (f64, f64) {
-    let t = (theta - FRAC_PI_2).tan();
-    let m = A_M * t + B_M / theta.powf(C_M) + D_M;
-    let n = 1.0 / (A_N * t + 1.0) + B_N * theta.powf(C_N) + D_N * theta.sin();
+    coefficients_at(theta, theta.cos())
+}
+
+/// Eq. 3.24 from θ and cos θ. This runs in every right-hand side, so the
+/// trigonometry is shared: tan(θ − π/2) = −cos θ / sin θ, and both powers
+/// of θ come from one logarithm.
+fn coefficients_at(theta: f64, cos_theta: f64) -> (f64, f64) {
+    let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+    let t = -cos_theta / sin_theta;
+    let ln_theta = theta.ln();
+    let m = A_M * t + B_M * (-C_M * ln_theta).exp() + D_M;
+    let n = 1.0 / (A_N * t + 1.0) + B_N * (C_N * ln_theta).exp() + D_N * sin_theta;
     (m, n)
 }
 
-/// The curvature angle θ = acos(K4/K3) of Eq. 3.25 for a conical wheel on
-/// a straight rail, yawed by ψ.
-pub fn curvature_angle(r_w: f64, r_r: f64, psi: f64) -> f64 {
+/// cos θ = K4/K3 of Eq. 3.25 for a conical wheel on a straight rail,
+/// yawed by ψ; clamped to [0, 1] against rounding (K4 ≤ K3 always).
+fn curvature_cosine(r_w: f64, r_r: f64, psi: f64) -> f64 {
     let (kw, kr) = (1.0 / r_w, 1.0 / r_r);
     let k3 = 0.5 * (kw + kr);
     let k4 = 0.5 * (kw * kw + kr * kr - 2.0 * kw * kr * (2.0 * psi).cos()).max(0.0).sqrt();
-    // K4 ≤ K3 always; the clamp only guards rounding before acos.
-    (k4 / k3).clamp(-1.0, 1.0).acos()
+    (k4 / k3).clamp(0.0, 1.0)
+}
+
+/// The curvature angle θ = acos(K4/K3) of Eq. 3.25.
+pub fn curvature_angle(r_w: f64, r_r: f64, psi: f64) -> f64 {
+    curvature_cosine(r_w, r_r, psi).acos()
 }
 
 /// Semi-axes for the normal force `f_n`, with `compliance` = K1 + K2 of
@@ -50,7 +63,8 @@ pub fn contact_ellipse(f_n: f64, r_w: f64, r_r: f64, psi: f64, compliance: f64) 
         return Ellipse::default();
     }
     let k3 = 0.5 * (1.0 / r_w + 1.0 / r_r);
-    let (m, n) = hertz_coefficients(curvature_angle(r_w, r_r, psi));
+    let cos_theta = curvature_cosine(r_w, r_r, psi);
+    let (m, n) = coefficients_at(cos_theta.acos(), cos_theta);
     let scale = (3.0 * PI * f_n * compliance / (4.0 * k3)).cbrt();
     let (l1, l2) = (m * scale, n * scale);
     let (short, long) = (l1.min(l2), l1.max(l2));
