@@ -18,10 +18,14 @@ pub struct SolverOptions {
 }
 
 impl SolverOptions {
-    /// Chosen by measurement (see `tests/convergence.rs`): halving both
-    /// changes μ_total by less than 1e-3 at every sample of the default run
-    /// and of the paper's presets pushed to ±50 %.
-    pub const DEFAULT: SolverOptions = SolverOptions { rtol: 1e-6, atol: 1e-9 };
+    /// Chosen by measurement (`tests/model_paper.rs` checks it): halving
+    /// both changes μ_total by at most 1.0e-4 at any sample of the default
+    /// run and of every paper quantity pushed to ±50 %, ten times inside
+    /// the 1e-3 asked for. Looser settings save few steps (3e-4 takes
+    /// 14 400 steps against 17 400 here; 1e-3 sits on the explicit
+    /// stability floor near 11 700) and have less margin (5e-4 already
+    /// misses 1e-3 with the sleeper distance halved).
+    pub const DEFAULT: SolverOptions = SolverOptions { rtol: 1e-4, atol: 1e-7 };
 
     pub fn validate(&self) -> Result<()> {
         let check = |id: &str, v: f64| {
