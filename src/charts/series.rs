@@ -1,0 +1,166 @@
+//! One output over time: the deterministic run, and the stochastic mean with
+//! a ± one standard deviation band when a study has run.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::style::{
+    check_finite, check_len, draw_message, err, extent, linear_chart, padded, split_legend,
+    style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style, DETERMINISTIC,
+    STOCHASTIC,
+};
+
+/// The data of the time-series chart.
+#[derive(Debug, Clone, Copy)]
+pub struct SeriesChart<'a> {
+    /// Sample times in s, ascending.
+    pub t: &'a [f64],
+    /// The deterministic run's output at each time.
+    pub deterministic: &'a [f64],
+    /// Stochastic mean at each time.
+    pub mean: Option<&'a [f64]>,
+    /// Standard deviation at each time: a band of ± std around the mean (or
+    /// around the deterministic curve when no mean is given).
+    pub std: Option<&'a [f64]>,
+    /// The output's name, e.g. `z_r`.
+    pub label: &'a str,
+    /// Its unit, e.g. `m`.
+    pub unit: &'a str,
+    pub style: Style,
+}
+
+const BAND_OPACITY: f64 = 0.22;
+
+/// Draws the time series on `area`. Lengths that differ from `t`, non-finite
+/// values or a negative std are refused; no samples draw a message.
+pub fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &SeriesChart,
+) -> Result<(), String> {
+    let style = &chart.style;
+    let n = chart.t.len();
+    check_finite("t", chart.t)?;
+    check_len("deterministic", chart.deterministic.len(), n)?;
+    check_finite("deterministic", chart.deterministic)?;
+    for (field, s) in [("mean", chart.mean), ("std", chart.std)] {
+        if let Some(s) = s {
+            check_len(field, s.len(), n)?;
+            check_finite(field, s)?;
+        }
+    }
+    if chart.std.is_some_and(|s| s.iter().any(|&v| v < 0.0)) {
+        return Err("std: a standard deviation cannot be negative".into());
+    }
+    if chart.t.windows(2).any(|w| w[1] < w[0]) {
+        return Err("t: sample times must not decrease".into());
+    }
+    if n == 0 {
+        return draw_message(area, "No time series to show", style);
+    }
+    area.fill(&WHITE).map_err(err)?;
+    let (width, height) = area.dim_in_pixel();
+
+    let centre = chart.mean.unwrap_or(chart.deterministic);
+    let band: Option<(Vec<f64>, Vec<f64>)> = chart.std.map(|s| {
+        let lo = centre.iter().zip(s).map(|(m, s)| m - s).collect();
+        let hi = centre.iter().zip(s).map(|(m, s)| m + s).collect();
+        (lo, hi)
+    });
+    let all = chart
+        .deterministic
+        .iter()
+        .chain(chart.mean.into_iter().flatten())
+        .chain(band.iter().flat_map(|(lo, hi)| lo.iter().chain(hi)));
+    let (v_lo, v_hi) = extent(all).unwrap_or((0.0, 0.0));
+    let y_range = padded(v_lo, v_hi, 0.05);
+    let x_range = padded(chart.t[0], chart.t[n - 1], 0.0);
+    let x_ticks = tick_count(width, style, 90.0);
+    let y_ticks = tick_count(height, style, 45.0);
+    let x_fmt = AxisFormat::linear(x_range.0, x_range.1, x_ticks);
+    let y_fmt = AxisFormat::linear(y_range.0, y_range.1, y_ticks);
+    let y_area = y_area_for(area, style, &y_fmt, y_range, y_ticks)?;
+
+    let mut legend = vec![LegendEntry {
+        mark: Mark::Line {
+            color: DETERMINISTIC,
+            width: 2.0,
+            dashed: false,
+        },
+        text: "deterministic".into(),
+    }];
+    if chart.mean.is_some() {
+        legend.push(LegendEntry {
+            mark: Mark::Line {
+                color: STOCHASTIC,
+                width: 2.0,
+                dashed: true,
+            },
+            text: "stochastic mean".into(),
+        });
+    }
+    if chart.std.is_some() {
+        let around = if chart.mean.is_some() {
+            "mean"
+        } else {
+            "deterministic"
+        };
+        legend.push(LegendEntry {
+            mark: Mark::Band {
+                color: STOCHASTIC,
+                opacity: BAND_OPACITY * 1.5,
+            },
+            text: format!("{around} ± 1 std"),
+        });
+    }
+    let body = split_legend(area, &legend, style, y_area as i32, width as i32)?;
+    let mut ctx = linear_chart(&body, style, y_area, x_range, y_range)?;
+    let x_label = |v: &f64| x_fmt.label(*v);
+    let y_label = |v: &f64| y_fmt.label(*v);
+    let mut mesh = ctx.configure_mesh();
+    style_mesh(&mut mesh, style, true);
+    mesh.x_labels(x_ticks)
+        .y_labels(y_ticks)
+        .x_label_formatter(&x_label)
+        .y_label_formatter(&y_label)
+        .x_desc(x_fmt.describe("time", "s"))
+        .y_desc(y_fmt.describe(chart.label, chart.unit))
+        .draw()
+        .map_err(err)?;
+
+    let plot = ctx.plotting_area();
+    let t = chart.t;
+    if let Some((lo, hi)) = &band {
+        let outline: Vec<(f64, f64)> = t
+            .iter()
+            .zip(hi)
+            .map(|(&t, &v)| (t, v))
+            .chain(t.iter().zip(lo).rev().map(|(&t, &v)| (t, v)))
+            .collect();
+        plot.draw(&Polygon::new(
+            outline,
+            STOCHASTIC.mix(BAND_OPACITY).filled(),
+        ))
+        .map_err(err)?;
+    }
+    let line = |values: &[f64]| {
+        t.iter()
+            .copied()
+            .zip(values.iter().copied())
+            .collect::<Vec<_>>()
+    };
+    plot.draw(&PathElement::new(
+        line(chart.deterministic),
+        ShapeStyle::from(&DETERMINISTIC).stroke_width(style.stroke(1.5)),
+    ))
+    .map_err(err)?;
+    if let Some(m) = chart.mean {
+        let dashed = plotters::element::DashedPathElement::new(
+            line(m),
+            style.px(6.0),
+            style.px(3.0),
+            ShapeStyle::from(&STOCHASTIC).stroke_width(style.stroke(1.5)),
+        );
+        plot.draw(&dashed).map_err(err)?;
+    }
+    Ok(())
+}
