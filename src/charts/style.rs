@@ -555,7 +555,8 @@ mod tests {
         assert_eq!(f.describe("frequency", "Hz"), "frequency [Hz]");
         assert_eq!(f.label(50.0), "50");
         let f = AxisFormat::linear(-0.1, 0.35, 8);
-        assert_eq!(f.label(-0.0), "0.00");
+        assert_eq!(f.label(-0.0), "0.0");
+        assert_eq!(f.label(-0.1), "-0.1");
         assert_eq!(f.label(0.05), "0.05");
         assert_eq!(f.label(0.025), "0.025");
     }
