@@ -5,9 +5,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::style::{
-    check_finite, check_len, draw_message, err, extent, linear_chart, padded, split_legend,
-    style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style, DETERMINISTIC,
-    STOCHASTIC,
+    check_finite, check_len, draw_dashed, draw_message, err, extent, linear_chart, padded,
+    split_legend, style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style,
+    DETERMINISTIC, STOCHASTIC,
 };
 
 /// The data of the time-series chart.
@@ -154,13 +154,12 @@ pub fn draw<DB: DrawingBackend>(
     ))
     .map_err(err)?;
     if let Some(m) = chart.mean {
-        let dashed = plotters::element::DashedPathElement::new(
-            line(m),
-            style.px(6.0),
-            style.px(3.0),
+        draw_dashed(
+            plot,
+            &line(m),
             ShapeStyle::from(&STOCHASTIC).stroke_width(style.stroke(1.5)),
-        );
-        plot.draw(&dashed).map_err(err)?;
+            style,
+        )?;
     }
     Ok(())
 }

@@ -5,8 +5,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::style::{
-    check_finite, check_len, clip_y, draw_message, err, linear_chart, padded, split_legend,
-    style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style, CATEGORICAL, INK,
+    check_finite, check_len, clip_y, draw_dashed, draw_message, err, linear_chart, padded,
+    split_legend, style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style,
+    CATEGORICAL, INK,
 };
 
 /// The data of the Sobol chart: one row per uncertain parameter.
@@ -114,9 +115,7 @@ pub fn draw<DB: DrawingBackend>(
     for (i, row) in chart.total.iter().enumerate() {
         let s = ShapeStyle::from(&color(i).mix(0.85)).stroke_width(style.stroke(1.5));
         for piece in clip_y(&line(row), 0.0, 1.0) {
-            let dashed =
-                plotters::element::DashedPathElement::new(piece, style.px(6.0), style.px(4.0), s);
-            plot.draw(&dashed).map_err(err)?;
+            draw_dashed(plot, &piece, s, style)?;
         }
     }
     for (i, row) in chart.first.iter().enumerate() {

@@ -6,8 +6,9 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::style::{
-    check_finite, check_len, draw_message, err, linear_chart, split_legend, style_mesh, tick_count,
-    y_area_for, AxisFormat, LegendEntry, Mark, Style, DETERMINISTIC, INK, STOCHASTIC,
+    check_finite, check_len, draw_dashed, draw_message, err, linear_chart, split_legend,
+    style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style, DETERMINISTIC, INK,
+    STOCHASTIC,
 };
 
 /// The data of the spectrum chart.
@@ -170,13 +171,12 @@ pub fn draw<DB: DrawingBackend>(
     ))
     .map_err(err)?;
     if let Some(m) = mean {
-        let dashed = plotters::element::DashedPathElement::new(
-            line(m),
-            style.px(6.0),
-            style.px(3.0),
+        draw_dashed(
+            plot,
+            &line(m),
             ShapeStyle::from(&STOCHASTIC).stroke_width(style.stroke(1.5)),
-        );
-        plot.draw(&dashed).map_err(err)?;
+            style,
+        )?;
     }
     draw_peak_labels(&ctx, chart, (f_lo, f_hi), y_range.1)
 }

@@ -479,6 +479,41 @@ pub(crate) fn y_area_for<DB: DrawingBackend>(
     ))
 }
 
+/// Draws a dashed polyline through data `points` on `plot`. Points closer
+/// than 3 px to the last kept one are dropped first: plotters measures dashes
+/// along integer pixel steps, so thousands of sub-pixel segments give ragged,
+/// uneven dashes.
+pub(crate) fn draw_dashed<DB, CT>(
+    plot: &DrawingArea<DB, CT>,
+    points: &[(f64, f64)],
+    line: ShapeStyle,
+    style: &Style,
+) -> Result<(), String>
+where
+    DB: DrawingBackend,
+    CT: plotters::coord::CoordTranslate<From = (f64, f64)>,
+{
+    let min_step = style.px(3.0).max(2) as i64;
+    let mut kept: Vec<(f64, f64)> = Vec::with_capacity(points.len().min(4096));
+    let mut last: Option<(i32, i32)> = None;
+    for (i, &p) in points.iter().enumerate() {
+        let px = plot.map_coordinate(&p);
+        let far = match last {
+            None => true,
+            Some(q) => {
+                let (dx, dy) = ((px.0 - q.0) as i64, (px.1 - q.1) as i64);
+                dx * dx + dy * dy >= min_step * min_step
+            }
+        };
+        if far || i + 1 == points.len() {
+            kept.push(p);
+            last = Some(px);
+        }
+    }
+    let dash = plotters::element::DashedPathElement::new(kept, style.px(6.0), style.px(4.0), line);
+    plot.draw(&dash).map_err(err)
+}
+
 /// Fills `area` white and writes `message` in its middle: what a chart shows
 /// when there is nothing to plot.
 pub(crate) fn draw_message<DB: DrawingBackend>(
