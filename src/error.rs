@@ -1,24 +1,22 @@
-//! The crate-wide error: every refusal names the offending field (a parameter
-//! id or a config field such as `points`, `t0`, `window`) so a user knows
-//! what to change.
+//! The one error type of the crate: every refusal names the field at fault.
+//!
+//! Users type parameter ids and option names; an error that names them is
+//! one they can act on. The CLI prints it on one line, the wasm boundary
+//! turns it into a JS `Error` with the same text.
 
 use std::fmt;
 
-/// A refusal of user input or of a computation that cannot go on.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// A refused input or a failed run, naming the field (parameter id or
+/// option name) and saying what was wrong and what is allowed.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Error {
-    /// The parameter id or config field at fault.
     pub field: String,
-    /// What is wrong with it: its value and what is allowed.
     pub message: String,
 }
 
 impl Error {
     pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
-        Error {
-            field: field.into(),
-            message: message.into(),
-        }
+        Error { field: field.into(), message: message.into() }
     }
 }
 
