@@ -6,6 +6,7 @@
 //! is the thin boundary for the web page. See ARCHITECTURE.md.
 
 pub mod charts;
+pub mod error;
 pub mod model;
 pub mod signal;
 pub mod study;
