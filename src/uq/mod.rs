@@ -4,3 +4,6 @@
 //! knows nothing of the wheel–rail model.
 
 pub mod jacobi;
+pub mod multi_index;
+pub mod basis;
+pub mod design;
