@@ -7,3 +7,5 @@ pub mod jacobi;
 pub mod multi_index;
 pub mod basis;
 pub mod design;
+pub mod fit;
+pub mod statistics;
