@@ -9,3 +9,5 @@ pub mod basis;
 pub mod design;
 pub mod fit;
 pub mod statistics;
+pub mod pdf;
+pub mod compare;

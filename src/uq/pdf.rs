@@ -1,0 +1,679 @@
+//! The PDF of an output over time (the paper's μ–t heatmaps, SPEC §12): the
+//! surrogate sampled at N seeded input points at every sample time,
+//! histogrammed per time, plus per-time quantiles.
+//!
+//! Memory stays bounded whatever N and T are: the N × S basis matrix is
+//! evaluated once, and the N × T sample values are only ever materialised a
+//! chunk of times at a time (≈ 2 MB), each chunk one matrix product. The
+//! default value range (pooled 0.5–99.5 % quantiles over all times) is exact:
+//! a first pass keeps only the two tails, a second pass histograms.
+
+use super::basis::{BasisEvaluator, PceBasis};
+use super::design::random_zeta;
+use crate::error::{Error, Result};
+use nalgebra::{DMatrix, DMatrixViewMut};
+use rand::SeedableRng;
+use rand_pcg::Pcg64;
+use serde::{Deserialize, Serialize};
+
+pub const MAX_BINS: usize = 1000;
+pub const MIN_SAMPLES: usize = 10;
+pub const MAX_SAMPLES: usize = 1_000_000;
+/// Pooled quantiles that bound the default range: robust to the instants
+/// where μ spikes to c4 = 7 while its bulk lies below 1.
+pub const RANGE_QUANTILES: (f64, f64) = (0.005, 0.995);
+
+/// Sample values per time chunk (2 MB of doubles).
+const CHUNK_VALUES: usize = 1 << 18;
+/// Basis matrices up to this many entries (8 MB) are kept; larger N·S are
+/// re-evaluated per chunk from the stored ζ, in blocks.
+const PHI_CACHE_ENTRIES: usize = 1 << 20;
+const SAMPLE_BLOCK: usize = 1024;
+/// At most this many pooled values decide the default range; beyond it only
+/// the first ⌊POOL_VALUES / T⌋ samples (i.i.d., so an unbiased subset) count,
+/// which keeps the tail buffers around 1 MB.
+const POOL_VALUES: usize = 1 << 24;
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PdfOptions {
+    /// Histogram bins, 1..=1000 (the paper uses 10).
+    pub bins: usize,
+    /// Surrogate samples N per time, 10..=1 000 000 (ignored by [`empirical_pdf`]).
+    pub samples: usize,
+    /// Value range (lo < hi, finite); `None` = pooled 0.5–99.5 % quantiles.
+    pub range: Option<(f64, f64)>,
+    /// Seed of the input samples (ignored by [`empirical_pdf`]).
+    pub seed: u64,
+}
+
+impl Default for PdfOptions {
+    fn default() -> Self {
+        PdfOptions {
+            bins: 10,
+            samples: 5000,
+            range: None,
+            seed: 1,
+        }
+    }
+}
+
+/// Histograms and quantiles per sample time.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PdfOverTime {
+    /// bins + 1 bin edges, ascending; the range is [edges[0], edges[bins]].
+    pub edges: Vec<f64>,
+    /// `[t][bin]`: the share of time t's in-range samples in each bin. A
+    /// column sums to 1, except a column whose samples all lie outside the
+    /// range: it is all 0 (nothing to show, and no division by zero).
+    pub density: Vec<Vec<f64>>,
+    /// Samples outside the range, over all times (the chart reports it).
+    pub clipped: usize,
+    /// Per-time 5 %, 50 %, 95 % quantiles of all samples, clipped or not
+    /// (linear interpolation between order statistics, as numpy's default).
+    pub p05: Vec<f64>,
+    pub p50: Vec<f64>,
+    pub p95: Vec<f64>,
+    /// N × T, the number of values histogrammed.
+    pub samples_total: usize,
+}
+
+/// The surrogate's PDF over time from its coefficients (S × T).
+///
+/// The N input points are those of
+/// `collocation_points(Scheme::Random, basis.dims(), N, _, seed)`, so a Monte
+/// Carlo check can run the model at exactly the same points.
+pub fn surrogate_pdf(basis: &PceBasis, coef: &DMatrix<f64>, opts: &PdfOptions) -> Result<PdfOverTime> {
+    check_bins_and_range(opts)?;
+    if !(MIN_SAMPLES..=MAX_SAMPLES).contains(&opts.samples) {
+        return Err(Error::new(
+            "samples",
+            format!("{} is outside the allowed range {MIN_SAMPLES}..={MAX_SAMPLES}", opts.samples),
+        ));
+    }
+    if coef.nrows() != basis.size() || coef.ncols() == 0 {
+        return Err(Error::new(
+            "coefficients",
+            format!(
+                "coefficients are {}×{} but the basis has {} terms (and at least one time is needed)",
+                coef.nrows(),
+                coef.ncols(),
+                basis.size()
+            ),
+        ));
+    }
+    if coef.iter().any(|c| !c.is_finite()) {
+        return Err(Error::new("coefficients", "a coefficient is not finite"));
+    }
+    let mut src = Surrogate::new(basis, coef, opts.samples, opts.seed);
+    histogram_over_time(&mut src, opts)
+}
+
+/// The same picture from given samples (N × T, row i = one run over time),
+/// e.g. Monte Carlo runs. `opts.samples` and `opts.seed` are not used.
+pub fn empirical_pdf(samples: &DMatrix<f64>, opts: &PdfOptions) -> Result<PdfOverTime> {
+    check_bins_and_range(opts)?;
+    if samples.nrows() == 0 || samples.ncols() == 0 {
+        return Err(Error::new(
+            "samples",
+            format!("the sample matrix is {}×{}; need at least one run and one time", samples.nrows(), samples.ncols()),
+        ));
+    }
+    if let Some(pos) = samples.iter().position(|v| !v.is_finite()) {
+        let (i, t) = (pos % samples.nrows(), pos / samples.nrows());
+        return Err(Error::new("samples", format!("value of run {i} at time index {t} is not finite")));
+    }
+    histogram_over_time(&mut Empirical { samples }, opts)
+}
+
+fn check_bins_and_range(opts: &PdfOptions) -> Result<()> {
+    if !(1..=MAX_BINS).contains(&opts.bins) {
+        return Err(Error::new("bins", format!("{} is outside the allowed range 1..={MAX_BINS}", opts.bins)));
+    }
+    if let Some((lo, hi)) = opts.range {
+        let width = hi - lo;
+        if !(lo.is_finite() && hi.is_finite() && lo < hi && width.is_finite() && (opts.bins as f64 / width).is_finite()) {
+            return Err(Error::new("range", format!("[{lo}, {hi}] must be finite with lo < hi")));
+        }
+    }
+    Ok(())
+}
+
+/// Where sample values come from, a chunk of times at a time.
+trait ColumnSource {
+    fn n_samples(&self) -> usize;
+    fn n_times(&self) -> usize;
+    /// Values of the first `rows` samples at times t0..t0+tc into `out`,
+    /// column-major rows × tc (one contiguous column per time).
+    fn fill(&mut self, t0: usize, tc: usize, rows: usize, out: &mut [f64]);
+    /// Values per chunk buffer.
+    fn chunk_values(&self) -> usize {
+        CHUNK_VALUES
+    }
+}
+
+struct Surrogate<'a> {
+    coef: &'a DMatrix<f64>,
+    n: usize,
+    /// ζ of all samples, sample-major (N × n_dims).
+    zeta: Vec<f64>,
+    /// Ψ(ζ_i) as rows (N × S), when small enough to keep.
+    phi: Option<DMatrix<f64>>,
+    /// Otherwise: one block of rows, refilled per chunk.
+    block: DMatrix<f64>,
+    evaluator: BasisEvaluator<'a>,
+    row: Vec<f64>,
+}
+
+impl<'a> Surrogate<'a> {
+    fn new(basis: &'a PceBasis, coef: &'a DMatrix<f64>, n: usize, seed: u64) -> Self {
+        let (d, s) = (basis.n_dims(), basis.size());
+        let mut rng = Pcg64::seed_from_u64(seed);
+        let mut zeta = vec![0.0; n * d];
+        for z in zeta.chunks_exact_mut(d) {
+            random_zeta(&mut rng, basis.dims(), z);
+        }
+        let mut src = Surrogate {
+            coef,
+            n,
+            zeta,
+            phi: None,
+            block: DMatrix::zeros(0, 0),
+            evaluator: basis.evaluator(),
+            row: vec![0.0; s],
+        };
+        if n * s <= PHI_CACHE_ENTRIES {
+            let mut phi = DMatrix::zeros(n, s);
+            src.fill_basis_rows(0, n, &mut phi);
+            src.phi = Some(phi);
+        } else {
+            src.block = DMatrix::zeros(SAMPLE_BLOCK, s);
+        }
+        src
+    }
+
+    /// Basis rows first..first+count into rows 0..count of m.
+    fn fill_basis_rows(&mut self, first: usize, count: usize, m: &mut DMatrix<f64>) {
+        let d = self.zeta.len() / self.n;
+        for r in 0..count {
+            let i = first + r;
+            self.evaluator.eval(&self.zeta[i * d..(i + 1) * d], &mut self.row);
+            for (j, v) in self.row.iter().enumerate() {
+                m[(r, j)] = *v;
+            }
+        }
+    }
+}
+
+impl ColumnSource for Surrogate<'_> {
+    fn n_samples(&self) -> usize {
+        self.n
+    }
+
+    fn n_times(&self) -> usize {
+        self.coef.ncols()
+    }
+
+    fn chunk_values(&self) -> usize {
+        // Without the cached basis every chunk re-evaluates it; larger
+        // chunks (16 MB) amortise that over more times.
+        if self.phi.is_some() {
+            CHUNK_VALUES
+        } else {
+            CHUNK_VALUES * 8
+        }
+    }
+
+    fn fill(&mut self, t0: usize, tc: usize, rows: usize, out: &mut [f64]) {
+        let c = self.coef.columns(t0, tc);
+        let mut out = DMatrixViewMut::from_slice(out, rows, tc);
+        if let Some(phi) = &self.phi {
+            out.gemm(1.0, &phi.rows(0, rows), &c, 0.0);
+            return;
+        }
+        let mut block = std::mem::take(&mut self.block);
+        for first in (0..rows).step_by(SAMPLE_BLOCK) {
+            let nb = SAMPLE_BLOCK.min(rows - first);
+            self.fill_basis_rows(first, nb, &mut block);
+            out.rows_mut(first, nb).gemm(1.0, &block.rows(0, nb), &c, 0.0);
+        }
+        self.block = block;
+    }
+}
+
+struct Empirical<'a> {
+    samples: &'a DMatrix<f64>,
+}
+
+impl ColumnSource for Empirical<'_> {
+    fn n_samples(&self) -> usize {
+        self.samples.nrows()
+    }
+
+    fn n_times(&self) -> usize {
+        self.samples.ncols()
+    }
+
+    fn fill(&mut self, t0: usize, tc: usize, rows: usize, out: &mut [f64]) {
+        let n = self.samples.nrows();
+        let all = self.samples.as_slice(); // column-major
+        for (k, col) in out.chunks_exact_mut(rows).take(tc).enumerate() {
+            let t = t0 + k;
+            col.copy_from_slice(&all[t * n..t * n + rows]);
+        }
+    }
+}
+
+fn histogram_over_time(src: &mut impl ColumnSource, opts: &PdfOptions) -> Result<PdfOverTime> {
+    let (n, t_len) = (src.n_samples(), src.n_times());
+    let tc_max = (src.chunk_values() / n).clamp(1, t_len);
+    let mut buf = vec![0.0; n * tc_max];
+    let (lo, hi) = match opts.range {
+        Some(r) => r,
+        None => pooled_range(src, &mut buf, tc_max)?,
+    };
+    let bins = opts.bins;
+    let scale = bins as f64 / (hi - lo);
+    let edges: Vec<f64> = (0..=bins)
+        .map(|b| if b == bins { hi } else { lo + (hi - lo) * b as f64 / bins as f64 })
+        .collect();
+    let plan = QuantilePlan::new(n, [0.05, 0.5, 0.95]);
+    let mut out = PdfOverTime {
+        edges,
+        density: Vec::with_capacity(t_len),
+        clipped: 0,
+        p05: Vec::with_capacity(t_len),
+        p50: Vec::with_capacity(t_len),
+        p95: Vec::with_capacity(t_len),
+        samples_total: n * t_len,
+    };
+    let mut counts = vec![0usize; bins];
+    let mut stats = vec![0.0; plan.ranks.len()];
+    for t0 in (0..t_len).step_by(tc_max) {
+        let tc = tc_max.min(t_len - t0);
+        let chunk = &mut buf[..n * tc];
+        src.fill(t0, tc, n, chunk);
+        for col in chunk.chunks_exact_mut(n) {
+            counts.fill(0);
+            let (mut outside, mut bad) = (0usize, false);
+            for &x in col.iter() {
+                if x >= lo && x <= hi {
+                    // x = hi lands in the last bin.
+                    let b = ((x - lo) * scale) as usize;
+                    counts[b.min(bins - 1)] += 1;
+                } else {
+                    outside += 1;
+                    bad |= !x.is_finite();
+                }
+            }
+            if bad {
+                return Err(non_finite_samples());
+            }
+            out.clipped += outside;
+            let inside = n - outside;
+            out.density.push(if inside == 0 {
+                vec![0.0; bins]
+            } else {
+                // A division per bin (not a multiply by 1/inside) keeps
+                // shares like 3/10 exactly the doubles one expects.
+                counts.iter().map(|&c| c as f64 / inside as f64).collect()
+            });
+            let [q05, q50, q95] = plan.eval(col, &mut stats);
+            out.p05.push(q05);
+            out.p50.push(q50);
+            out.p95.push(q95);
+        }
+    }
+    Ok(out)
+}
+
+fn non_finite_samples() -> Error {
+    Error::new("coefficients", "the surrogate overflowed: a sampled value is not finite")
+}
+
+/// The pooled RANGE_QUANTILES over all times, widened if degenerate.
+fn pooled_range(src: &mut impl ColumnSource, buf: &mut [f64], tc_max: usize) -> Result<(f64, f64)> {
+    let (n, t_len) = (src.n_samples(), src.n_times());
+    let rows = n.min((POOL_VALUES / t_len).max(1));
+    let m = rows * t_len;
+    let pos = |q: f64| {
+        let h = (m - 1) as f64 * q;
+        let i = (h.floor() as usize).min(m - 1);
+        (i, h - i as f64)
+    };
+    let (i_lo, f_lo) = pos(RANGE_QUANTILES.0);
+    let (i_hi, f_hi) = pos(RANGE_QUANTILES.1);
+    // Order statistics i_lo, i_lo+1 from the bottom; i_hi, i_hi+1 from the top.
+    let mut low = Smallest::new((i_lo + 2).min(m));
+    let mut high = Smallest::new(m - i_hi);
+    let tc_rows = (tc_max * n / rows).clamp(1, t_len);
+    for t0 in (0..t_len).step_by(tc_rows) {
+        let tc = tc_rows.min(t_len - t0);
+        let chunk = &mut buf[..rows * tc];
+        src.fill(t0, tc, rows, chunk);
+        let mut bad = false;
+        for &x in chunk.iter() {
+            bad |= !x.is_finite();
+            low.push(x);
+            high.push(-x);
+        }
+        if bad {
+            return Err(non_finite_samples());
+        }
+    }
+    let low = low.finish();
+    let high = high.finish();
+    let order_stat = |i: usize| {
+        if i < low.len() {
+            low[i]
+        } else {
+            -high[m - 1 - i]
+        }
+    };
+    let interp = |i: usize, f: f64| {
+        let a = order_stat(i);
+        if i + 1 < m && f > 0.0 {
+            a + f * (order_stat(i + 1) - a)
+        } else {
+            a
+        }
+    };
+    let (lo, hi) = (interp(i_lo, f_lo), interp(i_hi, f_hi));
+    Ok(widen_if_degenerate(lo, hi))
+}
+
+/// A constant output (lo = hi up to round-off) still needs an interval to
+/// draw: ±0.1 % of its value, or ±1e-9 around 0.
+fn widen_if_degenerate(lo: f64, hi: f64) -> (f64, f64) {
+    if hi - lo > 1e-12 * lo.abs().max(hi.abs()) {
+        return (lo, hi);
+    }
+    let c = 0.5 * (lo + hi);
+    let half = (1e-3 * c.abs()).max(1e-9);
+    (c - half, c + half)
+}
+
+/// Keeps the k smallest values pushed, in amortised O(1) per value: a buffer
+/// of up to 2k + slack candidates, cut back to the k smallest by selection
+/// whenever full; afterwards only values below the current k-th are taken.
+struct Smallest {
+    k: usize,
+    buf: Vec<f64>,
+    cutoff: f64,
+}
+
+impl Smallest {
+    fn new(k: usize) -> Self {
+        Smallest {
+            k,
+            buf: Vec::with_capacity(2 * k + 1024),
+            cutoff: f64::INFINITY,
+        }
+    }
+
+    #[inline]
+    fn push(&mut self, x: f64) {
+        if x < self.cutoff {
+            self.buf.push(x);
+            if self.buf.len() >= 2 * self.k + 1024 {
+                self.compact();
+            }
+        }
+    }
+
+    fn compact(&mut self) {
+        if self.k > 0 && self.buf.len() > self.k {
+            self.buf.select_nth_unstable_by(self.k - 1, f64::total_cmp);
+            self.buf.truncate(self.k);
+            self.cutoff = self.buf[self.k - 1];
+        }
+    }
+
+    /// The kept values, ascending.
+    fn finish(mut self) -> Vec<f64> {
+        self.compact();
+        self.buf.sort_unstable_by(f64::total_cmp);
+        self.buf
+    }
+}
+
+/// Which order statistics three quantiles of N values need, found by nested
+/// selection instead of a full sort (O(N) per time instead of O(N log N)).
+struct QuantilePlan {
+    /// Distinct ranks, ascending.
+    ranks: Vec<usize>,
+    /// Per quantile: index into `ranks` of the lower order statistic, of the
+    /// upper one, and the interpolation fraction.
+    picks: [(usize, usize, f64); 3],
+}
+
+impl QuantilePlan {
+    fn new(n: usize, qs: [f64; 3]) -> Self {
+        let pos = qs.map(|q| {
+            let h = (n - 1) as f64 * q;
+            let i = (h.floor() as usize).min(n - 1);
+            (i, (i + 1).min(n - 1), h - i as f64)
+        });
+        let mut ranks: Vec<usize> = pos.iter().flat_map(|&(a, b, _)| [a, b]).collect();
+        ranks.sort_unstable();
+        ranks.dedup();
+        let at = |r: usize| ranks.iter().position(|&x| x == r).unwrap_or(0);
+        let picks = pos.map(|(a, b, f)| (at(a), at(b), f));
+        QuantilePlan { ranks, picks }
+    }
+
+    /// Reorders `col`; `stats` is scratch of length ranks.len().
+    fn eval(&self, col: &mut [f64], stats: &mut [f64]) -> [f64; 3] {
+        select_order_statistics(col, 0, &self.ranks, stats);
+        self.picks.map(|(a, b, f)| {
+            let (x, y) = (stats[a], stats[b]);
+            if f > 0.0 {
+                x + f * (y - x)
+            } else {
+                x
+            }
+        })
+    }
+}
+
+/// The order statistics at `ranks` (ascending, relative to the full slice
+/// that starts `offset` before `v`) into `out`, partitioning recursively.
+fn select_order_statistics(v: &mut [f64], offset: usize, ranks: &[usize], out: &mut [f64]) {
+    if ranks.is_empty() {
+        return;
+    }
+    let mid = ranks.len() / 2;
+    let r = ranks[mid] - offset;
+    let (left, nth, right) = v.select_nth_unstable_by(r, f64::total_cmp);
+    out[mid] = *nth;
+    let (out_left, out_right) = out.split_at_mut(mid);
+    select_order_statistics(left, offset, &ranks[..mid], out_left);
+    select_order_statistics(right, ranks[mid] + 1, &ranks[mid + 1..], &mut out_right[1..]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::uq::compare::wasserstein1;
+    use crate::uq::design::{collocation_points, Scheme};
+    use crate::uq::fit::Collocation;
+    use crate::uq::jacobi::Jacobi;
+
+    /// numpy-style quantile by full sort, the reference.
+    fn quantile_sorted(v: &[f64], q: f64) -> f64 {
+        let mut s = v.to_vec();
+        s.sort_by(f64::total_cmp);
+        let h = (s.len() - 1) as f64 * q;
+        let i = h.floor() as usize;
+        if i + 1 < s.len() {
+            s[i] + (h - i as f64) * (s[i + 1] - s[i])
+        } else {
+            s[i]
+        }
+    }
+
+    fn lcg_values(n: usize, seed: u64) -> Vec<f64> {
+        let mut x = seed;
+        (0..n)
+            .map(|_| {
+                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.3).powi(3)
+            })
+            .collect()
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn quantiles_by_selection_match_a_full_sort() {
+        for n in [1usize, 2, 3, 10, 11, 101, 5000] {
+            let v = lcg_values(n, n as u64);
+            let plan = QuantilePlan::new(n, [0.05, 0.5, 0.95]);
+            let mut col = v.clone();
+            let mut stats = vec![0.0; plan.ranks.len()];
+            let got = plan.eval(&mut col, &mut stats);
+            for (g, q) in got.iter().zip([0.05, 0.5, 0.95]) {
+                assert_eq!(*g, quantile_sorted(&v, q), "n={n} q={q}");
+            }
+        }
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn empirical_histogram_by_hand() {
+        // 10 runs, 2 times; range [0, 1] in 4 bins.
+        let s = DMatrix::from_fn(10, 2, |i, t| if t == 0 { i as f64 / 9.0 } else { 5.0 + i as f64 });
+        let opts = PdfOptions {
+            bins: 4,
+            range: Some((0.0, 1.0)),
+            ..PdfOptions::default()
+        };
+        let p = empirical_pdf(&s, &opts).unwrap();
+        assert_eq!(p.edges, vec![0.0, 0.25, 0.5, 0.75, 1.0]);
+        // 0, 1/9, 2/9 | 3/9, 4/9 | 5/9, 6/9 | 7/9, 8/9, 1
+        assert_eq!(p.density[0], vec![0.3, 0.2, 0.2, 0.3]);
+        // Time 1 entirely outside: all zero, 10 clipped.
+        assert_eq!(p.density[1], vec![0.0; 4]);
+        assert_eq!(p.clipped, 10);
+        assert_eq!(p.samples_total, 20);
+        assert!((p.p50[0] - 0.5).abs() < 1e-15);
+        assert!((p.p50[1] - 9.5).abs() < 1e-15);
+        assert!((p.p05[1] - 5.45).abs() < 1e-12);
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn default_range_is_the_pooled_quantiles() {
+        // 400 runs × 900 times (more than one chunk), spiky like μ.
+        let (n, t) = (400, 900);
+        let v = lcg_values(n * t, 5);
+        let s = DMatrix::from_fn(n, t, |i, k| v[k * n + i] + if (i + k) % 300 == 0 { 7.0 } else { 0.0 });
+        let p = empirical_pdf(&s, &PdfOptions::default()).unwrap();
+        let all: Vec<f64> = s.iter().copied().collect();
+        assert_eq!(p.edges[0], quantile_sorted(&all, 0.005));
+        assert_eq!(p.edges[10], quantile_sorted(&all, 0.995));
+        assert!(p.edges[10] < 1.0, "the spikes must not set the range");
+        let outside = all.iter().filter(|&&x| x < p.edges[0] || x > p.edges[10]).count();
+        assert_eq!(p.clipped, outside);
+        for col in &p.density {
+            let sum: f64 = col.iter().sum();
+            assert!((sum - 1.0).abs() < 1e-12);
+        }
+        // Constant output: a small interval around it, everything inside.
+        let c = DMatrix::from_element(20, 3, 0.25);
+        let p = empirical_pdf(&c, &PdfOptions::default()).unwrap();
+        assert!(p.edges[0] < 0.25 && p.edges[10] > 0.25 && p.clipped == 0);
+        assert!((p.edges[0] + p.edges[10] - 0.5).abs() < 1e-15);
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn refusals_name_the_field() {
+        let s = DMatrix::from_element(20, 3, 1.0);
+        let bad = |o: PdfOptions| empirical_pdf(&s, &o).unwrap_err().field;
+        let d = PdfOptions::default();
+        assert_eq!(bad(PdfOptions { bins: 0, ..d }), "bins");
+        assert_eq!(bad(PdfOptions { bins: 1001, ..d }), "bins");
+        assert_eq!(bad(PdfOptions { range: Some((1.0, 1.0)), ..d }), "range");
+        assert_eq!(bad(PdfOptions { range: Some((0.0, f64::INFINITY)), ..d }), "range");
+        assert_eq!(bad(PdfOptions { range: Some((f64::NAN, 1.0)), ..d }), "range");
+        assert_eq!(bad(PdfOptions { range: Some((-f64::MAX, f64::MAX)), ..d }), "range");
+        let mut s2 = s.clone();
+        s2[(3, 1)] = f64::NAN;
+        assert_eq!(empirical_pdf(&s2, &d).unwrap_err().field, "samples");
+        let basis = PceBasis::new(vec![Jacobi::uniform()], 2).unwrap();
+        let c = DMatrix::from_element(3, 4, 0.1);
+        let e = |o: PdfOptions| surrogate_pdf(&basis, &c, &o).unwrap_err().field;
+        assert_eq!(e(PdfOptions { samples: 9, ..d }), "samples");
+        assert_eq!(e(PdfOptions { samples: 1_000_001, ..d }), "samples");
+        assert_eq!(surrogate_pdf(&basis, &DMatrix::zeros(2, 4), &d).unwrap_err().field, "coefficients");
+    }
+
+    /// A cheap analytic model: the surrogate's PDF against a direct Monte
+    /// Carlo histogram at independent points.
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn surrogate_pdf_agrees_with_direct_monte_carlo() {
+        let dims = vec![Jacobi::new(1.0, 1.0).unwrap(), Jacobi::new(2.0, 0.5).unwrap()];
+        let model = |z: &[f64], t: usize| {
+            let s = t as f64 / 20.0;
+            (0.4 * z[0] * (1.0 + s)).exp() + s * z[1] * z[1] - 0.3 * z[0] * z[1]
+        };
+        let t_len = 21;
+        let basis = PceBasis::new(dims.clone(), 5).unwrap();
+        let pts = collocation_points(Scheme::Hammersley, &dims, 42, 5, 0).unwrap();
+        let y = DMatrix::from_fn(pts.len(), t_len, |i, t| model(&pts[i], t));
+        let coef = Collocation::new(basis.clone(), pts).unwrap().fit(&y).unwrap();
+        let opts = PdfOptions {
+            samples: 20_000,
+            seed: 11,
+            ..PdfOptions::default()
+        };
+        let sur = surrogate_pdf(&basis, &coef, &opts).unwrap();
+        let mc_pts = collocation_points(Scheme::Random, &dims, 20_000, 0, 99).unwrap();
+        let mc = DMatrix::from_fn(mc_pts.len(), t_len, |i, t| model(&mc_pts[i], t));
+        let emp = empirical_pdf(&mc, &PdfOptions { range: Some((sur.edges[0], sur.edges[10])), ..opts }).unwrap();
+        for t in 0..t_len {
+            let l1: f64 = sur.density[t].iter().zip(&emp.density[t]).map(|(a, b)| (a - b).abs()).sum();
+            assert!(l1 < 0.05, "t={t}: L1 distance of histograms {l1}");
+            assert!((sur.p50[t] - emp.p50[t]).abs() < 0.02);
+        }
+        // W1 of the surrogate's own samples (same points as Random with the
+        // same seed) against the Monte Carlo values, relative to the spread.
+        let sur_pts = collocation_points(Scheme::Random, &dims, 20_000, 0, 11).unwrap();
+        let mut psi = vec![0.0; basis.size()];
+        for t in [0, 10, 20] {
+            let a: Vec<f64> = sur_pts
+                .iter()
+                .map(|z| {
+                    basis.eval(z, &mut psi).unwrap();
+                    psi.iter().zip(coef.column(t).iter()).map(|(p, c)| p * c).sum()
+                })
+                .collect();
+            let b: Vec<f64> = (0..mc.nrows()).map(|i| mc[(i, t)]).collect();
+            let spread = emp.p95[t] - emp.p05[t];
+            assert!(wasserstein1(&a, &b) < 0.02 * spread, "t={t}");
+            // And surrogate_pdf used exactly those samples.
+            assert!((sur.p50[t] - quantile_sorted(&a, 0.5)).abs() < 1e-12);
+        }
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn uncached_basis_path_matches_cached() {
+        // N·S above the cache limit forces the blockwise path; compare with
+        // the same samples pushed through empirical_pdf.
+        let dims = vec![Jacobi::uniform(); 3];
+        let basis = PceBasis::new(dims.clone(), 6).unwrap(); // S = 84
+        let n = PHI_CACHE_ENTRIES / 84 + 7;
+        let coef = DMatrix::from_fn(84, 3, |j, t| 1.0 / (1.0 + j as f64 + t as f64));
+        let opts = PdfOptions {
+            samples: n,
+            seed: 3,
+            ..PdfOptions::default()
+        };
+        let sur = surrogate_pdf(&basis, &coef, &opts).unwrap();
+        let pts = collocation_points(Scheme::Random, &dims, n, 0, 3).unwrap();
+        let phi = basis.matrix(&pts);
+        let vals = &phi * &coef;
+        let emp = empirical_pdf(&vals, &opts).unwrap();
+        assert_eq!(sur.clipped, emp.clipped);
+        for t in 0..3 {
+            assert!((sur.p50[t] - emp.p50[t]).abs() < 1e-12);
+            assert_eq!(sur.density[t].len(), 10);
+        }
+        assert!((sur.edges[0] - emp.edges[0]).abs() < 1e-12);
+    }
+}
