@@ -1,7 +1,7 @@
 //! The Hertzian contact ellipse: semi-axes from the normal force and the
 //! curvatures (SPEC.md section 6, Eq. 3.20–3.25, Table 3.2).
 
-use std::f64::consts::{FRAC_PI_2, PI};
+use std::f64::consts::PI;
 
 /// Semi-axes of the contact ellipse: a longitudinal, b lateral (m).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -78,6 +78,7 @@ pub fn contact_ellipse(f_n: f64, r_w: f64, r_r: f64, psi: f64, compliance: f64) 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::FRAC_PI_2;
 
     fn steel_compliance() -> f64 {
         2.0 * (1.0 - 0.3 * 0.3) / (PI * 2.1e11)

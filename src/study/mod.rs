@@ -1,1 +1,25 @@
-//! Studies: the model, the uncertain inputs and the PCE put together (what the CLI and the page run).
+//! Studies: the model, the uncertain inputs and the polynomial chaos put
+//! together. This is the whole surface the CLI and the wasm boundary call:
+//! a [`StudyConfig`] (from JSON or flags) becomes a [`StudyPlan`] whose
+//! collocation points run one by one, in any order, anywhere (rayon
+//! natively, web workers in the page); [`analyse`] turns the finished runs
+//! into a [`PceReport`].
+
+mod analysis;
+mod config;
+mod fields;
+mod monte_carlo;
+mod plan;
+mod presets;
+mod spectrum;
+mod table;
+mod uncertain;
+
+pub use analysis::{analyse, response_matrix, PceReport, LOO_WARNING};
+pub use config::{FftConfig, StudyConfig, UncertainSpec};
+pub use monte_carlo::{compare_mc, mc_points, monte_carlo, run_at, Comparison, McReport, MAX_RUNS};
+pub use plan::{run_all, StudyPlan};
+pub use presets::{preset, PRESETS};
+pub use spectrum::{fft_report, plan_fft, FftReport};
+pub use table::{describe, parameter_table, uncertain_table, Description, ParamRow, UncertainRow};
+pub use uncertain::{UncertainInput, UNCERTAIN_QUANTITIES};

@@ -1,0 +1,173 @@
+//! The command line of SPEC.md section 15, as clap derives it.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(name = "wheelrail", version, about = "Wheel–rail dynamics with a 3-D friction model and polynomial-chaos uncertainty (see README.md)")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// Every parameter: id, symbol, unit, default, range, meaning.
+    Params(ParamsArgs),
+    /// One deterministic run; every output at every sample.
+    Simulate(SimulateArgs),
+    /// Polynomial chaos by collocation: statistics, Sobol indices, PDFs over time.
+    Pce(StudyArgs),
+    /// The same statistics by direct Monte Carlo, to judge the surrogate.
+    Mc(McArgs),
+    /// Amplitude spectrum of an output (and its spread under uncertainty).
+    Fft(FftArgs),
+    /// Times the default run and a PCE study (median of repeated runs).
+    Bench(BenchArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum TableFormat {
+    Json,
+    Text,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum SeriesFormat {
+    Json,
+    Csv,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum JsonFormat {
+    Json,
+}
+
+#[derive(Args)]
+pub struct ParamsArgs {
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: TableFormat,
+}
+
+/// Model parameters and solver tolerances, shared by every subcommand that runs the model.
+#[derive(Args, Clone)]
+pub struct ModelArgs {
+    /// Set a parameter, e.g. --set train_speed=30 (repeatable).
+    #[arg(long = "set", value_name = "ID=VALUE")]
+    pub set: Vec<String>,
+    /// Relative tolerance of the integrator.
+    #[arg(long)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance of the integrator.
+    #[arg(long)]
+    pub atol: Option<f64>,
+}
+
+#[derive(Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    /// Comma-separated output ids (default: all).
+    #[arg(long, value_delimiter = ',')]
+    pub series: Vec<String>,
+    #[arg(long, value_enum, default_value = "json")]
+    pub format: SeriesFormat,
+    /// Write to FILE instead of stdout.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// The uncertainty study options of `pce` (and of `mc` and `fft`).
+#[derive(Args, Clone)]
+pub struct UqArgs {
+    /// One of the paper's twelve cases, e.g. marr or marr+track_stiffness+sleeper_distance.
+    #[arg(long, conflicts_with = "uncertain")]
+    pub preset: Option<String>,
+    /// Comma-separated uncertain ids (the paper's, or any scalar parameter id).
+    #[arg(long, value_delimiter = ',')]
+    pub uncertain: Vec<String>,
+    /// Relative spread δ: p = p_nominal·(1 + δζ), ζ in [−1, 1].
+    #[arg(long)]
+    pub delta: Option<f64>,
+    /// Jacobi α (Beta weight exponent on 1 − ζ).
+    #[arg(long)]
+    pub alpha: Option<f64>,
+    /// Jacobi β (Beta weight exponent on 1 + ζ).
+    #[arg(long)]
+    pub beta: Option<f64>,
+    /// Total polynomial order p.
+    #[arg(long)]
+    pub order: Option<usize>,
+    /// Number of collocation points Q (default 3S for one parameter, else 2S).
+    #[arg(long)]
+    pub points: Option<usize>,
+    #[arg(long)]
+    pub scheme: Option<String>,
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// The output whose distribution is studied (an id of `simulate --series`).
+    #[arg(long)]
+    pub output: Option<String>,
+    /// Histogram bins of the PDF over time.
+    #[arg(long)]
+    pub bins: Option<usize>,
+    /// Surrogate samples per time for the PDF and quantiles.
+    #[arg(long)]
+    pub samples: Option<usize>,
+    /// PDF value range LO,HI (default: 0.5–99.5 % quantiles over all times).
+    #[arg(long, value_delimiter = ',', num_args = 1)]
+    pub range: Vec<f64>,
+}
+
+#[derive(Args)]
+pub struct StudyArgs {
+    #[command(flatten)]
+    pub uq: UqArgs,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[arg(long, value_enum, default_value = "json")]
+    pub format: JsonFormat,
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Args)]
+pub struct McArgs {
+    #[command(flatten)]
+    pub study: StudyArgs,
+    /// Number of direct simulations.
+    #[arg(long)]
+    pub runs: Option<usize>,
+}
+
+#[derive(Args)]
+pub struct FftArgs {
+    /// The output to transform, e.g. z_r.
+    #[arg(long)]
+    pub series: String,
+    /// Window start (s).
+    #[arg(long)]
+    pub t0: Option<f64>,
+    /// Window end (s).
+    #[arg(long)]
+    pub t1: Option<f64>,
+    #[arg(long)]
+    pub window: Option<String>,
+    /// How many peaks to report.
+    #[arg(long)]
+    pub peaks: Option<usize>,
+    #[command(flatten)]
+    pub study: StudyArgs,
+}
+
+#[derive(Args)]
+pub struct BenchArgs {
+    /// Repetitions of each measurement (the median is reported).
+    #[arg(long, default_value_t = 20)]
+    pub repeat: usize,
+    /// The PCE preset to time end to end.
+    #[arg(long, default_value = "marr+track_stiffness+sleeper_distance")]
+    pub preset: String,
+    #[command(flatten)]
+    pub model: ModelArgs,
+}

@@ -1,0 +1,57 @@
+//! Argument parsing (clap) and dispatch to the subcommands.
+
+mod args;
+mod output;
+mod params;
+mod simulate;
+mod study;
+
+use clap::Parser;
+use wheelrail::error::Error;
+
+/// Runs the CLI; returns the process exit code.
+pub fn run() -> i32 {
+    let cli = match args::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_failure(e),
+    };
+    let result = match cli.command {
+        args::Command::Params(a) => params::run(&a),
+        args::Command::Simulate(a) => simulate::run(&a),
+        args::Command::Pce(a) => study::pce(&a),
+        args::Command::Mc(a) => study::mc(&a),
+        args::Command::Fft(a) => study::fft(&a),
+        args::Command::Bench(a) => study::bench(&a),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {e}");
+            2
+        }
+    }
+}
+
+/// Help and version go to stdout as clap writes them; a usage error
+/// becomes one line (the first of clap's message) on stderr.
+fn clap_failure(e: clap::Error) -> i32 {
+    use clap::error::ErrorKind;
+    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand) {
+        let _ = e.print();
+        return 0;
+    }
+    let text = e.render().to_string();
+    let line = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("invalid arguments");
+    eprintln!("{}", line.trim());
+    2
+}
+
+/// Parses `ID=VALUE` of `--set`, naming the parameter when VALUE is not a number.
+pub fn parse_assignment(text: &str) -> Result<(String, f64), Error> {
+    let Some((id, value)) = text.split_once('=') else {
+        return Err(Error::new("set", format!("'{text}' is not of the form ID=VALUE")));
+    };
+    let id = id.trim();
+    let v: f64 = value.trim().parse().map_err(|_| Error::new(id, format!("'{}' is not a number", value.trim())))?;
+    Ok((id.to_string(), v))
+}

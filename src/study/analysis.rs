@@ -1,0 +1,122 @@
+//! From finished collocation runs to statistics over time: one matrix
+//! product for the coefficients of every sample time, then moments, Sobol
+//! indices, leave-one-out error and the PDF heatmap (SPEC.md section 12).
+
+use super::plan::{output_id, StudyPlan};
+use crate::error::{Error, Result};
+use crate::model::{Output, Trajectory};
+use crate::uq::pdf::{surrogate_pdf, PdfOptions, PdfOverTime};
+use crate::uq::statistics::{loo_error, mean, sobol_first, sobol_total, std};
+use nalgebra::DMatrix;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// 5 %, 50 % and 95 % quantiles per sample time.
+#[derive(Debug, Clone, Serialize)]
+pub struct Quantiles {
+    pub p05: Vec<f64>,
+    pub p50: Vec<f64>,
+    pub p95: Vec<f64>,
+}
+
+/// The histogram of the output per sample time (the μ–t heatmap).
+#[derive(Debug, Clone, Serialize)]
+pub struct PdfReport {
+    pub edges: Vec<f64>,
+    /// One row per sample time, summing to 1 (0 where every sample was clipped).
+    pub density: Vec<Vec<f64>>,
+    /// Samples outside the range, over all times.
+    pub clipped: usize,
+    /// Samples drawn, over all times.
+    pub samples: usize,
+}
+
+/// The design and how well it is conditioned.
+#[derive(Debug, Clone, Serialize)]
+pub struct CollocationReport {
+    #[serde(rename = "S")]
+    pub s: usize,
+    #[serde(rename = "Q")]
+    pub q: usize,
+    pub cond: f64,
+    pub order: usize,
+    pub scheme: String,
+    pub parameters: Vec<String>,
+    pub points: Vec<Vec<f64>>,
+}
+
+/// `wheelrail pce` output (SPEC §15).
+#[derive(Debug, Clone, Serialize)]
+pub struct PceReport {
+    pub t: Vec<f64>,
+    pub output: String,
+    pub unit: String,
+    pub deterministic: Vec<f64>,
+    pub mean: Vec<f64>,
+    pub std: Vec<f64>,
+    pub quantiles: Quantiles,
+    pub sobol_first: BTreeMap<String, Vec<f64>>,
+    pub sobol_total: BTreeMap<String, Vec<f64>>,
+    /// Relative leave-one-out error per time (closed form from the hat matrix).
+    pub loo_error: Vec<f64>,
+    pub pdf: PdfReport,
+    pub collocation: CollocationReport,
+}
+
+/// Relative LOO error above which the page and the CLI warn.
+pub const LOO_WARNING: f64 = 0.05;
+
+/// The Q × T matrix of one output over the runs (row i = point i).
+pub fn response_matrix(runs: &[Trajectory], output: Output) -> Result<DMatrix<f64>> {
+    let t_len = runs.first().map_or(0, |r| r.t.len());
+    if runs.iter().any(|r| r.t.len() != t_len) {
+        return Err(Error::new("runs", "trajectories of different lengths"));
+    }
+    Ok(DMatrix::from_fn(runs.len(), t_len, |i, k| runs[i].get(output)[k]))
+}
+
+/// Fits the surrogate of `output` (or the plan's output) and reports its statistics.
+pub fn analyse(plan: &StudyPlan, deterministic: &Trajectory, runs: &[Trajectory], output: Option<&str>) -> Result<PceReport> {
+    let output = match output {
+        Some(id) => output_id(id, "output")?,
+        None => plan.output(),
+    };
+    if runs.len() != plan.n_points() {
+        return Err(Error::new("runs", format!("{} runs for {} collocation points", runs.len(), plan.n_points())));
+    }
+    let y = response_matrix(runs, output)?;
+    let colloc = plan.collocation();
+    let coef = colloc.fit(&y)?;
+    let basis = plan.basis();
+    let ids = plan.parameter_ids();
+    let per_param = |rows: Vec<Vec<f64>>| ids.iter().cloned().zip(rows).collect::<BTreeMap<_, _>>();
+    let c = plan.config();
+    let pdf = surrogate_pdf(
+        basis,
+        &coef,
+        &PdfOptions { bins: c.bins, samples: c.samples, range: c.range.map(|[lo, hi]| (lo, hi)), seed: c.seed },
+    )?;
+    let PdfOverTime { edges, density, clipped, p05, p50, p95, samples_total } = pdf;
+    Ok(PceReport {
+        t: deterministic.t.clone(),
+        output: output.id().into(),
+        unit: output.unit().into(),
+        deterministic: deterministic.get(output).to_vec(),
+        mean: mean(&coef),
+        std: std(&coef),
+        quantiles: Quantiles { p05, p50, p95 },
+        sobol_first: per_param(sobol_first(basis, &coef)),
+        sobol_total: per_param(sobol_total(basis, &coef)),
+        loo_error: loo_error(colloc, &y, &coef)?,
+        pdf: PdfReport { edges, density, clipped, samples: samples_total },
+        collocation: CollocationReport {
+            s: plan.basis_size(),
+            q: plan.n_points(),
+            cond: plan.cond(),
+            order: c.order,
+            scheme: c.scheme.clone(),
+            parameters: ids.clone(),
+            points: plan.points().to_vec(),
+        },
+    })
+}

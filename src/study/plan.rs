@@ -1,0 +1,190 @@
+//! A study's plan: the validated inputs, the collocation design and its
+//! pseudo-inverse, computed once; then any point can be run on request.
+
+use super::config::StudyConfig;
+use super::presets::preset;
+use super::uncertain::UncertainInput;
+use crate::error::{Error, Result};
+use crate::model::{simulate, ContactFactors, Model, Output, Params, SolverOptions, Trajectory};
+use crate::uq::basis::PceBasis;
+use crate::uq::design::{collocation_points, default_points, Scheme};
+use crate::uq::fit::Collocation;
+use crate::uq::jacobi::Jacobi;
+
+/// Largest basis a study may ask for: beyond it the design matrix and the
+/// runs stop being an interactive study.
+const MAX_BASIS: usize = 1000;
+const MAX_POINTS: usize = 5000;
+
+/// Everything needed to run and fit a study.
+#[derive(Debug, Clone)]
+pub struct StudyPlan {
+    config: StudyConfig,
+    base: Params,
+    inputs: Vec<UncertainInput>,
+    options: SolverOptions,
+    output: Output,
+    collocation: Collocation,
+}
+
+impl StudyPlan {
+    /// Validates the whole config (naming the field at fault) and builds the design.
+    pub fn new(config: StudyConfig) -> Result<StudyPlan> {
+        let base = base_params(&config)?;
+        let options = solver_options(&config)?;
+        let output = output_id(&config.output, "output")?;
+        let inputs = uncertain_inputs(&config, &base)?;
+        if inputs.is_empty() {
+            return Err(Error::new("uncertain", "no uncertain parameter: give a preset or at least one id"));
+        }
+        let collocation = design(&config, &inputs)?;
+        Ok(StudyPlan { config, base, inputs, options, output, collocation })
+    }
+
+    pub fn config(&self) -> &StudyConfig {
+        &self.config
+    }
+    pub fn output(&self) -> Output {
+        self.output
+    }
+    pub fn inputs(&self) -> &[UncertainInput] {
+        &self.inputs
+    }
+    pub fn parameter_ids(&self) -> Vec<String> {
+        self.inputs.iter().map(|i| i.id.clone()).collect()
+    }
+    pub fn collocation(&self) -> &Collocation {
+        &self.collocation
+    }
+    pub fn basis(&self) -> &PceBasis {
+        self.collocation.basis()
+    }
+    pub fn basis_size(&self) -> usize {
+        self.basis().size()
+    }
+    pub fn n_points(&self) -> usize {
+        self.collocation.n_points()
+    }
+    pub fn cond(&self) -> f64 {
+        self.collocation.cond()
+    }
+    pub fn points(&self) -> &[Vec<f64>] {
+        self.collocation.points()
+    }
+    pub fn solver_options(&self) -> SolverOptions {
+        self.options
+    }
+
+    /// The model at ζ (one value per uncertain input).
+    pub fn model_at(&self, zeta: &[f64]) -> Result<Model> {
+        let mut params = self.base.clone();
+        let mut factors = ContactFactors::default();
+        for (input, &z) in self.inputs.iter().zip(zeta) {
+            input.apply(z, &mut params, &mut factors)?;
+        }
+        Model::new(params, factors)
+    }
+
+    /// Runs collocation point `i`.
+    pub fn run_point(&self, i: usize) -> Result<Trajectory> {
+        let zeta = self.points().get(i).ok_or_else(|| {
+            Error::new("point", format!("{i} is beyond the {} collocation points", self.n_points()))
+        })?;
+        simulate(&self.model_at(zeta)?, &self.options).map_err(|e| at_point(e, i, zeta))
+    }
+
+    /// The nominal run (every ζ = 0), drawn against the distribution.
+    pub fn run_deterministic(&self) -> Result<Trajectory> {
+        simulate(&Model::new(self.base.clone(), ContactFactors::default())?, &self.options)
+    }
+}
+
+/// Runs every collocation point, in parallel natively.
+pub fn run_all(plan: &StudyPlan) -> Result<Vec<Trajectory>> {
+    let indices: Vec<usize> = (0..plan.n_points()).collect();
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    {
+        use rayon::prelude::*;
+        indices.par_iter().map(|&i| plan.run_point(i)).collect()
+    }
+    #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
+    {
+        indices.iter().map(|&i| plan.run_point(i)).collect()
+    }
+}
+
+fn at_point(e: Error, i: usize, zeta: &[f64]) -> Error {
+    Error::new(e.field, format!("{} (collocation point {i}, ζ = {zeta:.3?})", e.message))
+}
+
+fn base_params(config: &StudyConfig) -> Result<Params> {
+    let mut params = Params::default();
+    for (id, &v) in &config.set {
+        params.set(id, v)?;
+    }
+    Ok(params)
+}
+
+fn solver_options(config: &StudyConfig) -> Result<SolverOptions> {
+    let d = SolverOptions::default();
+    let o = SolverOptions { rtol: config.rtol.unwrap_or(d.rtol), atol: config.atol.unwrap_or(d.atol) };
+    o.validate()?;
+    Ok(o)
+}
+
+pub(super) fn output_id(id: &str, field: &str) -> Result<Output> {
+    Output::from_id(id).ok_or_else(|| Error::new(field, format!("'{id}' is not an output id (e.g. mu_total, F_n, z_r)")))
+}
+
+fn uncertain_inputs(config: &StudyConfig, base: &Params) -> Result<Vec<UncertainInput>> {
+    let mut specs = config.uncertain.clone();
+    if let Some(name) = &config.preset {
+        let ids = preset(name).ok_or_else(|| {
+            Error::new("preset", format!("'{name}' is not one of the paper's cases (e.g. marr, a+b, marr+track_stiffness+sleeper_distance)"))
+        })?;
+        if !specs.is_empty() && specs.iter().map(|s| s.id.as_str()).ne(ids.iter().copied()) {
+            return Err(Error::new("preset", "give either a preset or uncertain ids, not both"));
+        }
+        if specs.is_empty() {
+            specs = ids.iter().map(|id| super::config::UncertainSpec::id(id)).collect();
+        }
+    }
+    let mut inputs: Vec<UncertainInput> = Vec::with_capacity(specs.len());
+    for s in &specs {
+        if inputs.iter().any(|i| i.id == s.id) {
+            return Err(Error::new("uncertain", format!("'{}' is listed twice", s.id)));
+        }
+        let input = UncertainInput::new(
+            &s.id,
+            s.delta.unwrap_or(config.delta),
+            s.alpha.unwrap_or(config.alpha),
+            s.beta.unwrap_or(config.beta),
+            base,
+        )?;
+        inputs.push(input);
+    }
+    Ok(inputs)
+}
+
+fn design(config: &StudyConfig, inputs: &[UncertainInput]) -> Result<Collocation> {
+    let scheme: Scheme = config.scheme.parse().map_err(|_| {
+        Error::new("scheme", format!("'{}' is not one of hammersley, halton, random, gauss", config.scheme))
+    })?;
+    let dims = inputs.iter().map(|i| Jacobi::new(i.alpha, i.beta)).collect::<Result<Vec<_>>>()?;
+    if config.order > 20 {
+        return Err(Error::new("order", format!("{} is outside the allowed range [0, 20]", config.order)));
+    }
+    let basis = PceBasis::new(dims.clone(), config.order)?;
+    if basis.size() > MAX_BASIS {
+        return Err(Error::new("order", format!("order {} with {} parameters needs {} basis terms; at most {MAX_BASIS}", config.order, inputs.len(), basis.size())));
+    }
+    let q = config.points.unwrap_or_else(|| default_points(inputs.len(), basis.size()));
+    if q > MAX_POINTS {
+        return Err(Error::new("points", format!("{q} is outside the allowed range [S, {MAX_POINTS}]")));
+    }
+    let points = collocation_points(scheme, &dims, q, config.order, config.seed)?;
+    if points.len() > MAX_POINTS {
+        return Err(Error::new("points", format!("the {scheme:?} design has {} points; at most {MAX_POINTS}", points.len())));
+    }
+    Collocation::new(basis, points)
+}
