@@ -131,20 +131,32 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
     let config = StudyConfig { preset: Some(args.preset.clone()), rtol: args.model.rtol, atol: args.model.atol, ..StudyConfig::default() };
     let (mut total, mut runs_t, mut fit_t) = (Vec::new(), Vec::new(), Vec::new());
     let mut shape = (0, 0);
+    let mut fit_only = Vec::new();
     for _ in 0..repeat.min(5) {
         let (ms_total, (ms_runs, ms_fit)) = time_ms(|| {
             let plan = StudyPlan::new(config.clone())?;
             shape = (plan.basis_size(), plan.n_points());
             let (ms_runs, (det, runs)) = time_ms(|| Ok((plan.run_deterministic()?, run_all(&plan)?)))?;
             let (ms_fit, _) = time_ms(|| analyse(&plan, &det, &runs, None))?;
+            let (ms_coef, _) = time_ms(|| fit_and_moments(&plan, &runs))?;
+            fit_only.push(ms_coef);
             Ok((ms_runs, ms_fit))
         })?;
         total.push(ms_total);
         runs_t.push(ms_runs);
         fit_t.push(ms_fit);
     }
-    println!("pce --preset {} (S = {}, Q = {}, {} threads): median {:.1} ms end to end; runs {:.1} ms, fit + statistics + PDF {:.1} ms",
-        args.preset, shape.0, shape.1, threads(), median_ms(total), median_ms(runs_t), median_ms(fit_t));
+    println!("pce --preset {} (S = {}, Q = {}, {} threads): median {:.1} ms end to end; runs {:.1} ms, fit + statistics + PDF {:.1} ms (of which fit + moments + Sobol + LOO {:.1} ms)",
+        args.preset, shape.0, shape.1, threads(), median_ms(total), median_ms(runs_t), median_ms(fit_t), median_ms(fit_only));
+    Ok(())
+}
+
+/// The coefficients and what follows from them alone, without the PDF sampling.
+fn fit_and_moments(plan: &StudyPlan, runs: &[wheelrail::model::Trajectory]) -> Result<()> {
+    use wheelrail::uq::statistics::{loo_error, mean, sobol_first, sobol_total, std};
+    let y = wheelrail::study::response_matrix(runs, plan.output())?;
+    let coef = plan.collocation().fit(&y)?;
+    std::hint::black_box((mean(&coef), std(&coef), sobol_first(plan.basis(), &coef), sobol_total(plan.basis(), &coef), loo_error(plan.collocation(), &y, &coef)?));
     Ok(())
 }
 

@@ -1,3 +1,6 @@
+//! Measures the integrator at several tolerances on the default run: steps,
+//! the change of μ_total when both tolerances are halved, and the error
+//! against a tight reference. `cargo run --release --example tolerance_sweep`.
 use wheelrail::model::*;
 fn main() {
     let m = Model::paper_default();
