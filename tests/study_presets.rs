@@ -1,0 +1,64 @@
+//! Every paper preset on the real model, and what SPEC.md §12 says of the
+//! surrogate's quality.
+
+use wheelrail::model::Output;
+use wheelrail::study::{analyse, run_all, StudyConfig, StudyPlan, PRESETS};
+
+fn study(preset: &str, samples: usize) -> (StudyPlan, wheelrail::study::PceReport) {
+    let plan = StudyPlan::new(StudyConfig { preset: Some(preset.into()), samples, ..StudyConfig::default() }).unwrap();
+    let det = plan.run_deterministic().unwrap();
+    let runs = run_all(&plan).unwrap_or_else(|e| panic!("{preset}: {e}"));
+    let report = analyse(&plan, &det, &runs, None).unwrap();
+    (plan, report)
+}
+
+fn all_finite(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+#[test]
+fn every_paper_preset_yields_finite_statistics_with_the_papers_design_sizes() {
+    for (name, ids) in PRESETS {
+        let (plan, r) = study(name, 500);
+        let (s, q) = match ids.len() { 1 => (5, 15), 2 => (15, 30), _ => (35, 70) };
+        assert_eq!((plan.basis_size(), plan.n_points()), (s, q), "{name}: the paper's S and Q");
+        assert!(plan.cond().is_finite() && plan.cond() >= 1.0);
+        for (what, v) in [("mean", &r.mean), ("std", &r.std), ("loo", &r.loo_error), ("p05", &r.quantiles.p05), ("p95", &r.quantiles.p95)] {
+            assert!(all_finite(v), "{name}: {what} not finite");
+        }
+        for id in ids.iter() {
+            assert!(all_finite(&r.sobol_first[*id]) && all_finite(&r.sobol_total[*id]), "{name}: Sobol of {id}");
+            assert!(r.sobol_first[*id].iter().zip(&r.sobol_total[*id]).all(|(f, t)| *f <= t + 1e-9 && *t <= 1.0 + 1e-9));
+        }
+        for row in &r.pdf.density {
+            let sum: f64 = row.iter().sum();
+            assert!((sum - 1.0).abs() < 1e-9 || sum == 0.0, "{name}: a PDF column sums to {sum}");
+        }
+        assert!(r.quantiles.p05.iter().zip(&r.quantiles.p95).all(|(lo, hi)| lo <= hi));
+    }
+}
+
+#[test]
+fn marr_surrogate_is_excellent_and_sleeper_distance_is_not() {
+    // SPEC §12: the MARR-only surrogate's relative LOO error stays below 1e-3; with ±50 %
+    // sleeper distance the phase drift defeats a degree-4 polynomial (0.1 and more).
+    let (_, marr) = study("marr", 500);
+    let worst = marr.loo_error.iter().copied().fold(0.0, f64::max);
+    assert!(worst < 1e-3, "marr: LOO reaches {worst}");
+    let (_, dist) = study("sleeper_distance", 500);
+    let late = dist.loo_error[dist.loo_error.len() / 2..].iter().copied().fold(0.0, f64::max);
+    assert!(late > 0.1, "sleeper_distance: late LOO only {late}");
+}
+
+#[test]
+fn one_uncertain_parameter_explains_all_the_variance() {
+    let (_, r) = study("marr", 500);
+    for (k, (&f, &sd)) in r.sobol_first["marr"].iter().zip(&r.std).enumerate() {
+        if sd > 1e-9 {
+            assert!((f - 1.0).abs() < 1e-9, "S_marr = {f} at sample {k}");
+        }
+    }
+    // A rougher rail spreads μ: the spread late in the run is well above zero.
+    assert!(r.std.last().copied().unwrap() > 1e-3);
+    assert_eq!(r.output, Output::MuTotal.id());
+}
