@@ -23,7 +23,7 @@ const D_N: f64 = -0.280958376499;
 
 /// Hertz coefficients (m, n) at the curvature angle θ (rad), Eq. 3.24.
 pub fn hertz_coefficients(theta: f64) -> (f64, f64) {
-    coefficients_at(theta, theta.cos())
+    coefficients_at(theta, libm::cos(theta))
 }
 
 /// Eq. 3.24 from θ and cos θ. This runs in every right-hand side, so the
@@ -32,9 +32,9 @@ pub fn hertz_coefficients(theta: f64) -> (f64, f64) {
 fn coefficients_at(theta: f64, cos_theta: f64) -> (f64, f64) {
     let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
     let t = -cos_theta / sin_theta;
-    let ln_theta = theta.ln();
-    let m = A_M * t + B_M * (-C_M * ln_theta).exp() + D_M;
-    let n = 1.0 / (A_N * t + 1.0) + B_N * (C_N * ln_theta).exp() + D_N * sin_theta;
+    let ln_theta = libm::log(theta);
+    let m = A_M * t + B_M * libm::exp(-C_M * ln_theta) + D_M;
+    let n = 1.0 / (A_N * t + 1.0) + B_N * libm::exp(C_N * ln_theta) + D_N * sin_theta;
     (m, n)
 }
 
@@ -43,13 +43,13 @@ fn coefficients_at(theta: f64, cos_theta: f64) -> (f64, f64) {
 fn curvature_cosine(r_w: f64, r_r: f64, psi: f64) -> f64 {
     let (kw, kr) = (1.0 / r_w, 1.0 / r_r);
     let k3 = 0.5 * (kw + kr);
-    let k4 = 0.5 * (kw * kw + kr * kr - 2.0 * kw * kr * (2.0 * psi).cos()).max(0.0).sqrt();
+    let k4 = 0.5 * (kw * kw + kr * kr - 2.0 * kw * kr * libm::cos(2.0 * psi)).max(0.0).sqrt();
     (k4 / k3).clamp(0.0, 1.0)
 }
 
 /// The curvature angle θ = acos(K4/K3) of Eq. 3.25.
 pub fn curvature_angle(r_w: f64, r_r: f64, psi: f64) -> f64 {
-    curvature_cosine(r_w, r_r, psi).acos()
+    libm::acos(curvature_cosine(r_w, r_r, psi))
 }
 
 /// Semi-axes for the normal force `f_n`, with `compliance` = K1 + K2 of
@@ -64,8 +64,8 @@ pub fn contact_ellipse(f_n: f64, r_w: f64, r_r: f64, psi: f64, compliance: f64) 
     }
     let k3 = 0.5 * (1.0 / r_w + 1.0 / r_r);
     let cos_theta = curvature_cosine(r_w, r_r, psi);
-    let (m, n) = coefficients_at(cos_theta.acos(), cos_theta);
-    let scale = (3.0 * PI * f_n * compliance / (4.0 * k3)).cbrt();
+    let (m, n) = coefficients_at(libm::acos(cos_theta), cos_theta);
+    let scale = libm::cbrt(3.0 * PI * f_n * compliance / (4.0 * k3));
     let (l1, l2) = (m * scale, n * scale);
     let (short, long) = (l1.min(l2), l1.max(l2));
     if r_r >= r_w {

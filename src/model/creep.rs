@@ -33,7 +33,7 @@ pub struct Creepage {
 impl Creepage {
     /// V_tan = √(V_long² + V_lat²), the tangential sliding speed of the CoF.
     pub fn v_tan(&self) -> f64 {
-        self.v_long.hypot(self.v_lat)
+        libm::hypot(self.v_long, self.v_lat)
     }
 }
 

@@ -3,7 +3,7 @@
 
 /// Rail roughness r(t) = r_max·sin(ω_r t), positive for an asperity.
 pub fn roughness(marr: f64, omega_r: f64, t: f64) -> f64 {
-    marr * (omega_r * t).sin()
+    marr * libm::sin(omega_r * t)
 }
 
 /// Track stiffness and damping under the wheel at time t.
@@ -32,7 +32,7 @@ impl Track {
     /// two (cosine in time); the ballast is always there. Springs and
     /// dampers act in parallel, so they add.
     pub fn support(&self, t: f64) -> TrackSupport {
-        let over_sleeper = 0.5 * (1.0 + (self.omega_t * t).cos());
+        let over_sleeper = 0.5 * (1.0 + libm::cos(self.omega_t * t));
         TrackSupport {
             stiffness: over_sleeper * (self.k_pad + self.k_sleeper) + self.k_ballast,
             damping: over_sleeper * (self.c_pad + self.c_sleeper) + self.c_ballast,

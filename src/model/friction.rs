@@ -57,16 +57,16 @@ pub fn coefficient_of_friction(k: &CofConstants, x: &CofInputs) -> Friction {
     }
     let damping = x.young * x.a * x.b / (2.0 * (1.0 + x.poisson) * x.speed);
     let (c_long, c_lat) = (damping * x.c11, damping * x.c22);
-    let v_star = std::f64::consts::PI * x.v_tan * c_long.hypot(c_lat) / x.f_n;
+    let v_star = std::f64::consts::PI * x.v_tan * libm::hypot(c_long, c_lat) / x.f_n;
     // T = −d·h_o·b/(σ_tan·a), with b/a the reciprocal of the CoF's a/b.
     let r_star = if x.sigma_tan > 0.0 {
-        -(-k.d * x.h_o / (x.sigma_tan * x.a_over_b)).exp_m1()
+        -libm::expm1(-k.d * x.h_o / (x.sigma_tan * x.a_over_b))
     } else {
         1.0
     };
     let shape = x.a_over_b * x.a_over_b * r_star;
     let mu_slip = if v_star > 0.0 && r_star > 0.0 {
-        k.c1 * (v_star / r_star).powf(0.28) * (-k.c2 * v_star.sqrt()).exp() / (1.0 + k.c3 * shape)
+        k.c1 * libm::pow(v_star / r_star, 0.28) * libm::exp(-k.c2 * v_star.sqrt()) / (1.0 + k.c3 * shape)
     } else {
         0.0
     };

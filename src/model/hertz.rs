@@ -53,7 +53,7 @@ pub fn normal_force(k_h: f64, h_o: f64) -> f64 {
 
 /// The approach that carries a static load: h_o = (F/K_H)^{2/3}.
 pub fn static_approach(k_h: f64, load: f64) -> f64 {
-    (load / k_h).powf(2.0 / 3.0)
+    libm::pow(load / k_h, 2.0 / 3.0)
 }
 
 #[cfg(test)]

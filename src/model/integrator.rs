@@ -124,7 +124,7 @@ pub fn integrate<const N: usize>(
         let err = stages.step(&mut f, t, &y, &k1, h, tol);
         stats.rhs_evals += 6;
         // err^(1/5 − 0.75β) with the previous error's β-weight (PI control).
-        let fac11 = err.powf(0.2 - BETA * 0.75);
+        let fac11 = libm::pow(err, 0.2 - BETA * 0.75);
         if err <= 1.0 {
             stats.steps += 1;
             let t_new = if h >= t_end - t { t_end } else { t + h };
@@ -139,7 +139,7 @@ pub fn integrate<const N: usize>(
             t = t_new;
             y = stages.y_new;
             k1 = stages.k7;
-            let fac = (fac11 / fac_old.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+            let fac = (fac11 / libm::pow(fac_old, BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
             let mut h_new = h / fac;
             if last_rejected {
                 h_new = h_new.min(h);
@@ -188,7 +188,7 @@ fn initial_step<const N: usize>(
     }
     let der2 = norm(&diff) / h;
     let der = dnf.max(der2);
-    let h1 = if der <= 1e-15 { (h * 1e-3).max(1e-6) } else { (0.01 / der).powf(0.2) };
+    let h1 = if der <= 1e-15 { (h * 1e-3).max(1e-6) } else { libm::pow(0.01 / der, 0.2) };
     (100.0 * h).min(h1).min(span)
 }
 

@@ -5,6 +5,12 @@
 //! [`contact_ellipse`], [`kalker`], [`creep`], assembled per instant by
 //! [`contact`], then [`friction`] (the CoF, which does not feed back),
 //! [`equations`] of motion and the [`integrator`].
+//!
+//! Every transcendental function here is the `libm` crate's, not the
+//! platform's (`f64::sin` is glibc's natively and Rust's port in wasm):
+//! with one implementation everywhere, the same parameters give the same
+//! trajectory, bit for bit, natively and in the browser. sqrt is exact
+//! under IEEE 754 and stays the inherent method.
 
 pub mod contact;
 pub mod contact_ellipse;

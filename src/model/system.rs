@@ -91,14 +91,14 @@ impl Model {
                 omega_t: 2.0 * PI * p.train_speed / p.sleeper_distance,
             },
             conicity,
-            tan_conicity: conicity.tan(),
-            sin_conicity: conicity.sin(),
-            cos_conicity: conicity.cos(),
+            tan_conicity: libm::tan(conicity),
+            sin_conicity: libm::sin(conicity),
+            cos_conicity: libm::cos(conicity),
             // Wheel and rail are the same steel (SPEC §2).
             e_prime: p.young,
             compliance: 2.0 * (1.0 - p.poisson * p.poisson) / (PI * p.young),
             kalker: KalkerTable::for_poisson(p.poisson),
-            sigma_tan: sigma_long.hypot(p.sigma_lat),
+            sigma_tan: libm::hypot(sigma_long, p.sigma_lat),
             cof: CofConstants { c1: p.c1, c2: p.c2, c3: p.c3, c4: p.c4, c5: p.c5, d: p.d },
         };
         Ok(Model { params, factors, derived })
