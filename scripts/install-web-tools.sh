@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Installs what the web build and the browser tests need, skipping whatever is
+# already there (idempotent; safe to run on every `make test`):
+#   - the Rust target wasm32-unknown-unknown
+#   - wasm-bindgen-cli at exactly the wasm-bindgen version in Cargo.lock
+#     (brings wasm-bindgen-test-runner too)
+#   - Debian's chromium (for the e2e tests; never a downloaded browser)
+#   - the e2e node packages (playwright-core, no browser download) via npm ci
+set -euo pipefail
+cd "$(dirname "$0")/.."
+log() { echo "install-web-tools: $*"; }
+
+# 1. Rust target
+if rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; then
+  log "wasm32-unknown-unknown: present"
+else
+  log "adding rust target wasm32-unknown-unknown"
+  rustup target add wasm32-unknown-unknown
+fi
+
+# 2. wasm-bindgen CLI, the same version as the wasm-bindgen crate in Cargo.lock
+want=$(awk '/^name = "wasm-bindgen"$/ {getline; gsub(/version = |"/, ""); print; exit}' Cargo.lock)
+if [ -z "$want" ]; then echo "install-web-tools: no wasm-bindgen in Cargo.lock" >&2; exit 1; fi
+have=$(wasm-bindgen --version 2>/dev/null | awk '{print $2}' || true)
+if [ "$have" = "$want" ] && command -v wasm-bindgen-test-runner >/dev/null; then
+  log "wasm-bindgen-cli $have: present"
+else
+  log "installing wasm-bindgen-cli $want (was: ${have:-none}; takes a few minutes)"
+  cargo install wasm-bindgen-cli --version "$want" --force
+fi
+
+# 3. Chromium from Debian (only for the browser tests)
+if [ "${WEB_TOOLS_NO_BROWSER:-0}" != 1 ]; then
+  if [ -x /usr/bin/chromium ]; then
+    log "chromium: present ($(/usr/bin/chromium --version 2>/dev/null | head -1))"
+  else
+    log "installing chromium from Debian"
+    SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"
+    $SUDO apt-get update
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends chromium fonts-dejavu-core
+  fi
+fi
+
+# 4. Node packages of the e2e tests (lock file committed; no browser download)
+e2e=tests/e2e
+stamp=$e2e/node_modules/.lock-stamp
+if [ -f "$stamp" ] && cmp -s "$stamp" "$e2e/package-lock.json"; then
+  log "e2e node_modules: up to date"
+else
+  log "npm ci in $e2e"
+  (cd "$e2e" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund)
+  cp "$e2e/package-lock.json" "$stamp"
+fi
+log "done"
