@@ -1,0 +1,181 @@
+// End-to-end tests of the page in a real browser (Debian chromium, playwright-core).
+// Run: make web-test-e2e  (or, after make web-build: cd tests/e2e && node --test e2e.test.mjs)
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import path from 'node:path';
+import { start, openPage, inkedPixels, CHART_IDS, artifacts } from './lib.mjs';
+
+let env;
+before(async () => {
+  env = await start();
+});
+after(async () => {
+  if (env) await env.close();
+});
+
+const READY = () => window.wheelrail && window.wheelrail.ready;
+async function ready(page) {
+  await page.waitForFunction(READY);
+  await page.evaluate(() => window.wheelrail.ready);
+}
+async function waitDone(page, timeout = 60000) {
+  await page.waitForFunction(() => /^Done/.test(document.getElementById('status').textContent), null, { timeout });
+}
+async function assertChartsDrawn(page, ids = CHART_IDS) {
+  for (const id of ids) {
+    const px = await inkedPixels(page, id);
+    assert.ok(px.w > 50 && px.h > 50, `${id}: canvas has a size (${px.w}x${px.h})`);
+    // axes, labels and data: at least 1 % of the pixels, in more than 2 colours
+    assert.ok(px.inked > 0.01 * px.w * px.h, `${id}: drawn (${px.inked} non-background pixels of ${px.w * px.h})`);
+    assert.ok(px.colours > 2, `${id}: more than axes (${px.colours} colours)`);
+  }
+}
+function noErrors(page) {
+  assert.deepEqual(page.errors, [], 'no console errors');
+}
+
+test('the page loads, exposes window.wheelrail and labels every control', async () => {
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  const api = await page.evaluate(() => ['ready', 'run', 'getState', 'setState'].map((k) => k in window.wheelrail));
+  assert.deepEqual(api, [true, true, true, true]);
+  for (const id of CHART_IDS) assert.equal(await page.locator(`canvas#${id}`).count(), 1, `canvas #${id}`);
+  const unlabelled = await page.evaluate(() =>
+    [...document.querySelectorAll('input, select')]
+      .filter((e) => !(e.labels && e.labels.length) && !e.getAttribute('aria-label'))
+      .map((e) => e.id || e.name),
+  );
+  assert.deepEqual(unlabelled, [], 'every control has a label');
+  await waitDone(page); // the first picture without a click
+  await assertChartsDrawn(page);
+  noErrors(page);
+  await page.close();
+});
+
+test('a preset runs through the UI and every chart draws', async () => {
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  await waitDone(page);
+  await page.selectOption('#preset', 'marr+lateral');
+  await page.selectOption('#output', 'F_n');
+  await page.click('#run');
+  await page.waitForFunction(() => !/^Done/.test(document.getElementById('status').textContent));
+  await waitDone(page);
+  await assertChartsDrawn(page, CHART_IDS.concat(['loo-plot']));
+  const st = await page.evaluate(() => window.wheelrail.getState());
+  assert.equal(st.preset, 'marr+lateral');
+  assert.deepEqual(st.uncertain.map((u) => u.id).sort(), ['lateral', 'marr']);
+  assert.equal(st.output, 'F_n');
+  assert.equal(await page.textContent('#sum-S'), '15');
+  assert.equal(await page.textContent('#sum-Q'), '30');
+  await page.screenshot({ path: path.join(artifacts, 'desktop.png'), fullPage: true });
+  noErrors(page);
+  await page.close();
+});
+
+test('window.wheelrail.run resolves to the SPEC summary', async () => {
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', output: 'mu_total' }));
+  for (const k of ['S', 'Q', 'cond', 'elapsed_ms', 'output', 'mean_last', 'std_last']) assert.ok(k in s, `summary has ${k}`);
+  assert.equal(s.S, 5);
+  assert.equal(s.Q, 15);
+  assert.equal(s.output, 'mu_total');
+  assert.ok(Number.isFinite(s.cond) && s.cond >= 1, `cond ${s.cond}`);
+  assert.ok(Number.isFinite(s.mean_last) && Number.isFinite(s.std_last) && s.std_last >= 0);
+  assert.ok(s.elapsed_ms > 0);
+  await assertChartsDrawn(page);
+  const st = await page.evaluate(() => window.wheelrail.getState());
+  assert.equal(st.preset, 'marr');
+  noErrors(page);
+  await page.close();
+});
+
+test('the URL reproduces the view in a new page', async () => {
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  const s1 = await page.evaluate(() =>
+    window.wheelrail.setState({ preset: 'a+b', uncertain: [{ id: 'a', delta: 0.3, alpha: 2 }, { id: 'b', delta: 0.4, alpha: 0 }], order: 3, seed: 7, bins: 12, output: 'mu_stick', fft: { series: 'z_w', t0: 1, t1: 3.5, window: 'rect' } }),
+  );
+  const state1 = await page.evaluate(() => window.wheelrail.getState());
+  const url = page.url();
+  assert.match(url, /bins=12/);
+  const page2 = await openPage(env.context, url);
+  await ready(page2);
+  await waitDone(page2);
+  const state2 = await page2.evaluate(() => window.wheelrail.getState());
+  assert.deepEqual(state2, state1);
+  assert.equal(await page2.inputValue('#bins'), '12');
+  assert.equal(await page2.inputValue('#d-b'), '0.4');
+  assert.equal(await page2.textContent('#sum-S'), String(s1.S));
+  await assertChartsDrawn(page2);
+  noErrors(page);
+  noErrors(page2);
+  await page.close();
+  await page2.close();
+});
+
+test('bad input shows a message naming the field and the page keeps working', async () => {
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  await waitDone(page);
+  await page.fill('#bins', '1');
+  await page.click('#run');
+  await page.waitForSelector('#error:not([hidden])');
+  assert.match(await page.textContent('#error'), /bins/);
+  assert.equal(await page.getAttribute('#bins', 'aria-invalid'), 'true');
+  const msg = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', points: 2 }).then(() => 'resolved', (e) => `${e instanceof Error}:${e.message}`));
+  assert.match(msg, /^true:points/);
+  const msg2 = await page.evaluate(() => window.wheelrail.run({ uncertain: [{ id: 'no_such_param', delta: 0.5 }] }).then(() => 'resolved', (e) => e.message));
+  assert.match(msg2, /no_such_param/);
+  await page.fill('#bins', '10');
+  await page.click('#run');
+  await waitDone(page);
+  assert.equal(await page.isHidden('#error'), true);
+  await assertChartsDrawn(page);
+  noErrors(page);
+  await page.close();
+});
+
+test('Cancel stops a run at once and the page stays usable', async () => {
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  await waitDone(page);
+  await page.selectOption('#preset', 'marr+track_stiffness+sleeper_distance');
+  await page.fill('#order', '5'); // 112 runs: long enough to cancel
+  await page.click('#run');
+  await page.waitForFunction(() => Number(document.getElementById('progress').value) >= 2);
+  const t = Date.now();
+  await page.click('#cancel');
+  await page.waitForFunction(() => /^Cancelled/.test(document.getElementById('status').textContent), null, { timeout: 2000 });
+  assert.ok(Date.now() - t < 2000, 'cancelled within 2 s');
+  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr' }));
+  assert.equal(s.Q, 15);
+  await assertChartsDrawn(page);
+  noErrors(page);
+  await page.close();
+});
+
+test('?embed=1 shows the charts with minimal chrome; phone layout', async () => {
+  const page = await openPage(env.context);
+  await page.setViewportSize({ width: 390, height: 844 });
+  await page.goto(env.url + '?embed=1&preset=marr&u=marr:0.5:1');
+  await ready(page);
+  await waitDone(page);
+  assert.equal(await page.isVisible('#controls'), false);
+  assert.equal(await page.isVisible('#pdf-heatmap'), true);
+  await assertChartsDrawn(page);
+  await page.screenshot({ path: path.join(artifacts, 'embed-phone.png'), fullPage: true });
+  const page2 = await openPage(env.context);
+  await page2.setViewportSize({ width: 390, height: 844 });
+  await page2.goto(env.url);
+  await ready(page2);
+  await waitDone(page2);
+  const overflow = await page2.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
+  assert.ok(overflow <= 0, `no horizontal scrolling on a phone (${overflow}px)`);
+  await page2.screenshot({ path: path.join(artifacts, 'phone.png'), fullPage: true });
+  noErrors(page);
+  noErrors(page2);
+  await page.close();
+  await page2.close();
+});

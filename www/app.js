@@ -1,0 +1,557 @@
+// The page: controls <-> view state <-> URL, a worker pool that runs the
+// collocation points, the fit and the charts (drawn in Rust into the canvases),
+// and window.wheelrail (SPEC section 15).
+import init, * as engine from './pkg/wheelrail.js';
+import { Pool } from './pool.js';
+import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig, basisSize, defaultPoints } from './state.js';
+
+const $ = (id) => document.getElementById(id);
+const CHARTS = ['pdf-heatmap', 'time-series', 'fft-plot', 'sobol-plot', 'loo-plot'];
+const PAPER_UNCERTAIN = ['marr', 'a_over_b', 'a', 'b', 'lateral', 'track_stiffness', 'track_damping', 'sleeper_distance'];
+const LOO_WARN = 0.01;
+
+let info = null; // engine.describe()
+let presets = {}; // name -> [ids]
+let pool = null;
+let state = normalize(DEFAULTS);
+let lastRun = null; // { study, config, summary, ... } of the last finished run
+let running = null; // { cancel } while a run is in flight
+let mcData = null;
+
+// ---------------------------------------------------------------- public API
+let resolveReady, rejectReady;
+const ready = new Promise((res, rej) => {
+  resolveReady = res;
+  rejectReady = rej;
+});
+ready.catch(() => {});
+window.wheelrail = {
+  ready,
+  /** Runs a study (config: the CLI's pce option names) through the page; resolves to a summary. */
+  run: (config) => ready.then(() => runConfig(config, { fromApi: true })),
+  getState: () => clone(state),
+  /** Sets the view state (controls and URL) and shows it (runs the study). */
+  setState: (s) => ready.then(() => setState(s)),
+  cancel: () => cancel(),
+};
+
+// ---------------------------------------------------------------- start
+main().catch((err) => {
+  showError(`The engine could not start: ${err.message || err}`);
+  setStatus('Engine failed to load.');
+  rejectReady(err);
+});
+
+async function main() {
+  const t0 = performance.now();
+  await init();
+  info = engine.describe();
+  presets = Object.fromEntries(info.presets.map((p) => [p.name, p.uncertain]));
+  buildControls();
+  const q = fromQuery(location.search);
+  state = normalize({ ...q.partial, ...(q.hasView ? q.partial : {}) });
+  document.body.classList.toggle('embed', state.embed);
+  writeControls(state);
+  const cores = navigator.hardwareConcurrency || 2;
+  pool = new Pool(Math.min(Math.max(cores, 1), 8));
+  wireEvents();
+  window.wheelrail.startup_ms = performance.now() - t0;
+  setStatus('Ready.');
+  resolveReady();
+  // A first picture (or the view the link describes) without a click.
+  runState(state).catch(() => {});
+}
+
+// ---------------------------------------------------------------- controls
+function el(tag, attrs = {}, ...kids) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (k === 'class') e.className = v;
+    else if (k === 'text') e.textContent = v;
+    else if (v !== undefined && v !== null && v !== false) e.setAttribute(k, v === true ? '' : v);
+  }
+  for (const kid of kids) e.append(kid);
+  return e;
+}
+
+function paramRow(p) {
+  const id = p.id;
+  const row = el('div', { class: 'uparam', 'data-param': id });
+  const cb = el('input', { type: 'checkbox', id: `u-${id}`, 'data-role': 'on' });
+  const name = el('label', { for: `u-${id}`, class: 'name' });
+  id.split('_').forEach((part, k, all) => {
+    name.append(part + (k < all.length - 1 ? '_' : ''));
+    if (k < all.length - 1) name.append(el('wbr'));
+  });
+  name.append(el('small', { text: p.meaning || '', title: p.meaning || '' }));
+  row.title = p.meaning || '';
+  const d = el('div', { class: 'sub' }, el('label', { for: `d-${id}`, text: 'δ' }));
+  d.append(el('input', { type: 'number', id: `d-${id}`, min: '0', max: '0.99', step: '0.05', value: '0.5', inputmode: 'decimal', 'aria-label': `δ (relative spread) of ${id}`, 'data-role': 'delta' }));
+  const a = el('div', { class: 'sub' }, el('label', { for: `a-${id}`, text: 'α = β' }));
+  a.append(el('input', { type: 'number', id: `a-${id}`, min: '-0.99', step: '0.5', value: '1', inputmode: 'decimal', 'aria-label': `α = β (Beta shape) of ${id}`, 'data-role': 'alpha' }));
+  row.append(cb, name, d, a);
+  return row;
+}
+
+function buildControls() {
+  const sel = $('preset');
+  for (const p of info.presets) sel.append(el('option', { value: p.name, text: p.name }));
+  const known = new Map(info.uncertain.map((u) => [u.id, u]));
+  const first = PAPER_UNCERTAIN.filter((id) => known.has(id)).concat(info.uncertain.map((u) => u.id).filter((id) => !PAPER_UNCERTAIN.includes(id)));
+  for (const id of first) $('uncertain').append(paramRow(known.get(id)));
+  for (const p of info.parameters) {
+    if (known.has(p.id) || p.default === null || p.default === undefined) continue;
+    $('uncertain-more').append(paramRow({ id: p.id, symbol: p.symbol, meaning: `${p.meaning}${p.unit ? ` [${p.unit}]` : ''}` }));
+  }
+  for (const target of [$('output'), $('fft-series')]) {
+    for (const o of info.outputs) target.append(el('option', { value: o.id, text: o.unit ? `${o.id} [${o.unit}]` : o.id, title: o.meaning || '' }));
+  }
+}
+
+function rows() {
+  return [...document.querySelectorAll('.uparam')];
+}
+
+/** The state the controls describe. Empty numbers become NaN so the engine names the field. */
+function readControls() {
+  const n = (id) => {
+    const v = $(id).value.trim();
+    return v === '' ? null : Number(v);
+  };
+  const uncertain = rows()
+    .filter((r) => r.querySelector('[data-role=on]').checked)
+    .map((r) => ({
+      id: r.dataset.param,
+      delta: Number(r.querySelector('[data-role=delta]').value || NaN),
+      alpha: Number(r.querySelector('[data-role=alpha]').value || NaN),
+    }));
+  const lo = n('range-lo');
+  const hi = n('range-hi');
+  return normalize({
+    preset: $('preset').value,
+    uncertain,
+    order: n('order'),
+    points: n('points'),
+    scheme: $('scheme').value,
+    seed: n('seed'),
+    bins: n('bins'),
+    samples: n('samples'),
+    range: lo === null && hi === null ? null : [lo, hi],
+    output: $('output').value,
+    fft: { series: $('fft-series').value, t0: n('t0'), t1: n('t1'), window: $('window').value },
+    embed: state.embed,
+  });
+}
+
+function writeControls(s) {
+  $('preset').value = presets[s.preset] ? s.preset : '';
+  const on = new Map(s.uncertain.map((u) => [u.id, u]));
+  for (const r of rows()) {
+    const u = on.get(r.dataset.param);
+    r.querySelector('[data-role=on]').checked = !!u;
+    r.classList.toggle('on', !!u);
+    if (u) {
+      r.querySelector('[data-role=delta]').value = u.delta;
+      r.querySelector('[data-role=alpha]').value = u.alpha;
+      if (r.closest('details')) r.closest('details').open = true;
+    }
+  }
+  const setv = (id, v) => ($(id).value = v === null || v === undefined ? '' : v);
+  setv('order', s.order);
+  setv('points', s.points);
+  setv('scheme', s.scheme);
+  setv('seed', s.seed);
+  setv('bins', s.bins);
+  setv('samples', s.samples);
+  setv('range-lo', s.range ? s.range[0] : null);
+  setv('range-hi', s.range ? s.range[1] : null);
+  setv('output', s.output);
+  setv('fft-series', s.fft.series);
+  setv('t0', s.fft.t0);
+  setv('t1', s.fft.t1);
+  setv('window', s.fft.window);
+  updateBasisInfo();
+}
+
+function updateBasisInfo() {
+  const n = rows().filter((r) => r.querySelector('[data-role=on]').checked).length;
+  const p = Number($('order').value) || 0;
+  const S = basisSize(n, p);
+  const qv = $('points').value.trim();
+  const Q = qv === '' ? defaultPoints(n, p, $('scheme').value) : Number(qv);
+  $('basis-size').textContent = S;
+  $('points-used').textContent = Number.isFinite(Q) ? Q : '?';
+  $('points').placeholder = `auto (${defaultPoints(n, p, $('scheme').value)})`;
+  $('points-warning').hidden = !(Number.isFinite(Q) && Q < S);
+}
+
+function syncUrl() {
+  const url = location.pathname + toQuery(state) + location.hash;
+  history.replaceState(null, '', url);
+}
+
+function wireEvents() {
+  const form = $('controls');
+  form.addEventListener('submit', (e) => {
+    e.preventDefault();
+    runState(readControls()).catch(() => {});
+  });
+  $('cancel').addEventListener('click', () => cancel());
+  $('preset').addEventListener('change', () => {
+    const ids = presets[$('preset').value];
+    if (!ids) return;
+    const cur = readControls();
+    const keep = new Map(cur.uncertain.map((u) => [u.id, u]));
+    writeControls({ ...cur, preset: $('preset').value, uncertain: ids.map((id) => keep.get(id) || { id, delta: 0.5, alpha: 1 }) });
+  });
+  form.addEventListener('input', (e) => {
+    const row = e.target.closest('.uparam');
+    if (row) {
+      row.classList.toggle('on', row.querySelector('[data-role=on]').checked);
+      if (e.target.dataset.role === 'on') {
+        // a hand-made selection is no longer the preset unless it matches one
+        const ids = rows().filter((r) => r.querySelector('[data-role=on]').checked).map((r) => r.dataset.param);
+        const match = Object.entries(presets).find(([, p]) => p.length === ids.length && p.every((x) => ids.includes(x)));
+        $('preset').value = match ? match[0] : '';
+      }
+    }
+    e.target.removeAttribute('aria-invalid');
+    updateBasisInfo();
+  });
+  $('output').addEventListener('change', () => {
+    // another output of the same runs: refit and redraw without simulating again
+    if (lastRun && !running) refitOutput($('output').value);
+  });
+  $('mc-run').addEventListener('click', () => runMonteCarlo().catch(() => {}));
+  document.querySelectorAll('[data-download]').forEach((b) => b.addEventListener('click', () => download(b.dataset.download)));
+  $('copy-link').addEventListener('click', async () => {
+    try {
+      await navigator.clipboard.writeText(location.href);
+      setStatus('Link copied.');
+    } catch {
+      setStatus(`Link: ${location.href}`);
+    }
+  });
+  let timer = null;
+  new ResizeObserver(() => {
+    clearTimeout(timer);
+    timer = setTimeout(redraw, 150);
+  }).observe($('charts'));
+  document.addEventListener('keydown', (e) => {
+    if (e.key === 'Escape' && running) cancel();
+  });
+}
+
+// ---------------------------------------------------------------- status
+function setStatus(text) {
+  $('status').textContent = text;
+}
+function showError(msg, field) {
+  const box = $('error');
+  box.textContent = msg;
+  box.hidden = false;
+  document.querySelectorAll('[aria-invalid]').forEach((x) => x.removeAttribute('aria-invalid'));
+  const ctl = field && controlFor(field);
+  if (ctl) {
+    ctl.setAttribute('aria-invalid', 'true');
+    ctl.setAttribute('aria-describedby', 'error');
+  }
+}
+function clearError() {
+  $('error').hidden = true;
+  $('error').textContent = '';
+  document.querySelectorAll('[aria-invalid]').forEach((x) => x.removeAttribute('aria-invalid'));
+}
+function controlFor(field) {
+  const f = String(field).replace(/^(fft|config)\./, '');
+  const direct = { order: 'order', points: 'points', scheme: 'scheme', seed: 'seed', bins: 'bins', samples: 'samples', range: 'range-lo', output: 'output', series: 'fft-series', t0: 't0', t1: 't1', window: 'window', preset: 'preset', uncertain: 'uncertain' };
+  if (direct[f]) return $(direct[f]);
+  const m = f.match(/^([A-Za-z0-9_]+)(?:\.(delta|alpha|beta))?$/);
+  if (m && $(`u-${m[1]}`)) return $(m[2] ? `${m[2] === 'delta' ? 'd' : 'a'}-${m[1]}` : `d-${m[1]}`);
+  return null;
+}
+const fieldOf = (msg) => (String(msg).match(/^([A-Za-z0-9_.\[\]]+):/) || [])[1];
+function fmt(x, digits = 4) {
+  if (x === null || x === undefined || Number.isNaN(x)) return '–';
+  const a = Math.abs(x);
+  return a !== 0 && (a < 1e-3 || a >= 1e5) ? x.toExponential(2) : Number(x.toPrecision(digits)).toString();
+}
+
+// ---------------------------------------------------------------- canvases
+/** Sizes a canvas's bitmap to its CSS box × devicePixelRatio (crisp on high-DPI screens). */
+function fit(canvas) {
+  const dpr = window.devicePixelRatio || 1;
+  const w = Math.max(1, Math.round(canvas.clientWidth * dpr));
+  const h = Math.max(1, Math.round(canvas.clientHeight * dpr));
+  if (canvas.width !== w) canvas.width = w;
+  if (canvas.height !== h) canvas.height = h;
+  return dpr;
+}
+
+function drawAll(study) {
+  study.drawHeatmap($('pdf-heatmap'), fit($('pdf-heatmap')));
+  study.drawSeries($('time-series'), fit($('time-series')));
+  study.drawFft($('fft-plot'), fit($('fft-plot')));
+  study.drawSobol($('sobol-plot'), fit($('sobol-plot')));
+  study.drawLoo($('loo-plot'), fit($('loo-plot')), LOO_WARN);
+  if (mcData && !$('mc-plot').hidden) study.drawMonteCarlo($('mc-plot'), fit($('mc-plot')));
+}
+
+function redraw() {
+  if (!lastRun || running) return;
+  try {
+    drawAll(lastRun.study);
+  } catch (err) {
+    showError(err.message);
+  }
+}
+
+// ---------------------------------------------------------------- running
+function cancel() {
+  if (!running) return;
+  running.cancel();
+}
+
+async function setState(partial) {
+  const next = normalize({ ...clone(state), ...partial, fft: { ...state.fft, ...(partial.fft || {}) } });
+  if ('embed' in partial) document.body.classList.toggle('embed', !!partial.embed);
+  writeControls(next);
+  return runState(next);
+}
+
+async function runState(s) {
+  const st = normalize(s);
+  return runConfig(toConfig(st), { viewState: st });
+}
+
+/** Runs one study; resolves to the SPEC section 15 summary or rejects with the engine's Error. */
+async function runConfig(config, { fromApi = false, viewState = null } = {}) {
+  if (running) running.cancel();
+  clearError();
+  let study;
+  try {
+    if (config === null || typeof config !== 'object' || Array.isArray(config)) throw new Error('config: expected an object with the pce options');
+    study = new engine.Study(config);
+  } catch (err) {
+    const e = err instanceof Error ? err : new Error(String(err));
+    showError(e.message, fieldOf(e.message));
+    setStatus('Not run: fix the highlighted setting.');
+    throw e;
+  }
+  // the view follows the run: controls and URL
+  state = viewState ? normalize(viewState) : normalize({ ...fromConfig(config, presets), embed: state.embed });
+  if (fromApi) writeControls(state);
+  syncUrl();
+
+  const t0 = performance.now();
+  const Q = study.nPoints;
+  const total = Q + 1;
+  let done = 0;
+  let firstPicture = null;
+  let drawScheduled = false;
+  let cancelled = false;
+  let finished = false;
+  const tasks = [{ kind: 'det' }, ...Array.from({ length: Q }, (_, i) => ({ kind: 'point', i }))];
+  $('run').disabled = false;
+  $('cancel').disabled = false;
+  $('mc-run').disabled = true;
+  setDownloads(false);
+  $('progress').max = total;
+  $('progress').value = 0;
+  $('sum-S').textContent = study.basisSize;
+  $('sum-Q').textContent = Q;
+  $('sum-cond').textContent = fmt(study.cond);
+  $('sum-loo').textContent = '…';
+  $('sum-time').textContent = '…';
+  $('quality').textContent = '';
+  $('quality').className = 'quality';
+  setStatus(`Running ${total} simulations on ${pool.size} worker${pool.size > 1 ? 's' : ''}…`);
+  const heat = $('pdf-heatmap');
+  const provisional = () => {
+    drawScheduled = false;
+    if (cancelled || finished || study.received === 0) return;
+    const note = study.drawProvisional(heat, fit(heat));
+    if (firstPicture === null) firstPicture = performance.now() - t0;
+    $('heatmap-note').textContent = `provisional: histogram of ${note} of ${total} runs so far`;
+    $('heatmap-note').className = 'note provisional';
+  };
+  const job = pool.run(config, tasks, (task, flat) => {
+    if (task.kind === 'det') study.addDeterministic(flat);
+    else study.addPoint(task.i, flat);
+    done += 1;
+    $('progress').value = done;
+    const el_ = performance.now() - t0;
+    const eta = (el_ / done) * (total - done);
+    setStatus(`${done} of ${total} simulations · ${(el_ / 1000).toFixed(1)} s · ETA ${(eta / 1000).toFixed(1)} s`);
+    if (!drawScheduled && done < total) {
+      drawScheduled = true;
+      if (firstPicture === null) provisional();
+      else setTimeout(provisional, 120);
+    }
+  });
+  running = {
+    cancel: () => {
+      cancelled = true;
+      pool.cancel();
+    },
+  };
+  try {
+    await job;
+  } catch (err) {
+    running = null;
+    $('cancel').disabled = true;
+    if (lastRun) $('mc-run').disabled = false;
+    study.free();
+    if (err.name === 'AbortError') {
+      setStatus(`Cancelled after ${done} of ${total} simulations.`);
+      $('progress').value = 0;
+    } else {
+      showError(err.message, fieldOf(err.message));
+      setStatus('The run failed.');
+    }
+    throw err;
+  }
+  running = null;
+  finished = true;
+  $('cancel').disabled = true;
+  let summary;
+  try {
+    setStatus('Fitting the surrogate…');
+    summary = study.fit();
+    if (firstPicture === null) firstPicture = performance.now() - t0;
+    if (lastRun && lastRun.study !== study) lastRun.study.free();
+    lastRun = { study, config };
+    mcData = null;
+    $('mc-plot').hidden = true;
+    $('mc-result').textContent = '';
+    drawAll(study);
+  } catch (err) {
+    study.free();
+    showError(err.message, fieldOf(err.message));
+    setStatus('The fit failed.');
+    throw err;
+  }
+  const elapsed = performance.now() - t0;
+  summary.elapsed_ms = elapsed;
+  summary.first_picture_ms = firstPicture;
+  summary.workers = pool.size;
+  lastRun.summary = summary;
+  showSummary(summary);
+  setStatus(`Done: ${total} simulations and the fit in ${(elapsed / 1000).toFixed(2)} s.`);
+  $('mc-run').disabled = false;
+  setDownloads(true);
+  return summary;
+}
+
+function showSummary(s) {
+  $('sum-S').textContent = s.S;
+  $('sum-Q').textContent = s.Q;
+  $('sum-cond').textContent = fmt(s.cond);
+  $('sum-loo').textContent = fmt(s.loo_max);
+  $('sum-time').textContent = `${(s.elapsed_ms / 1000).toFixed(2)} s`;
+  const notes = [];
+  if (s.loo_max > LOO_WARN) notes.push(`The surrogate is poor where the leave-one-out error exceeds ${LOO_WARN} (max ${fmt(s.loo_max)} at t = ${fmt(s.loo_max_t)} s): raise the order or check with Monte Carlo.`);
+  if (s.cond > 1e6) notes.push(`cond(A) = ${fmt(s.cond)} is large: the design is nearly singular.`);
+  $('quality').textContent = notes.length ? notes.join(' ') : `Surrogate looks good: leave-one-out error ≤ ${fmt(s.loo_max)}.`;
+  $('quality').className = notes.length ? 'quality bad' : 'quality';
+  const clip = s.clipped ? `, ${s.clipped} of ${s.samples_total} samples outside the range (clipped)` : '';
+  $('heatmap-note').textContent = `surrogate, ${s.samples} samples per time${clip}`;
+  $('heatmap-note').className = 'note';
+}
+
+function refitOutput(output) {
+  const study = lastRun.study;
+  clearError();
+  try {
+    const summary = study.refit(output);
+    Object.assign(lastRun.summary, summary);
+    state = normalize({ ...state, output });
+    lastRun.config = { ...lastRun.config, output };
+    syncUrl();
+    drawAll(study);
+    showSummary(lastRun.summary);
+  } catch (err) {
+    showError(err.message, fieldOf(err.message));
+  }
+}
+
+// ---------------------------------------------------------------- Monte Carlo
+async function runMonteCarlo() {
+  if (!lastRun || running) return;
+  const N = Number($('mc-runs').value);
+  const study = lastRun.study;
+  clearError();
+  try {
+    study.startMonteCarlo(N);
+  } catch (err) {
+    showError(err.message, 'mc-runs');
+    throw err;
+  }
+  const t0 = performance.now();
+  let done = 0;
+  $('progress').max = N;
+  $('progress').value = 0;
+  $('cancel').disabled = false;
+  $('mc-run').disabled = true;
+  const tasks = Array.from({ length: N }, (_, i) => ({ kind: 'mc', i }));
+  const job = pool.run({ ...lastRun.config, runs: N }, tasks, (task, flat) => {
+    study.addMonteCarlo(task.i, flat);
+    done += 1;
+    $('progress').value = done;
+    const e = performance.now() - t0;
+    setStatus(`Monte Carlo: ${done} of ${N} · ETA ${(((e / done) * (N - done)) / 1000).toFixed(1)} s`);
+  });
+  running = { cancel: () => pool.cancel() };
+  try {
+    await job;
+  } catch (err) {
+    running = null;
+    $('cancel').disabled = true;
+    $('mc-run').disabled = false;
+    if (err.name === 'AbortError') setStatus(`Monte Carlo cancelled after ${done} of ${N} runs.`);
+    else showError(err.message);
+    throw err;
+  }
+  running = null;
+  $('cancel').disabled = true;
+  $('mc-run').disabled = false;
+  const cmp = study.finishMonteCarlo();
+  mcData = cmp;
+  $('mc-plot').hidden = false;
+  study.drawMonteCarlo($('mc-plot'), fit($('mc-plot')));
+  $('mc-result').textContent =
+    `${N} direct runs in ${((performance.now() - t0) / 1000).toFixed(1)} s. Largest difference of the mean: ${fmt(cmp.mean_max_abs_diff)} ` +
+    `(${fmt(cmp.mean_rel_diff)} of the output's spread); of the std: ${fmt(cmp.std_max_abs_diff)}; ` +
+    `Wasserstein-1 at the last time: ${fmt(cmp.w1_last)}, KS: ${fmt(cmp.ks_last)}.`;
+  setStatus('Monte Carlo check done.');
+  return cmp;
+}
+
+// ---------------------------------------------------------------- downloads
+function setDownloads(on) {
+  document.querySelectorAll('[data-download]').forEach((b) => (b.disabled = !on));
+}
+
+function save(name, blob) {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(blob);
+  a.download = name;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+
+function download(kind) {
+  if (!lastRun) return;
+  const s = lastRun.study;
+  const base = `wheelrail-${state.preset || 'custom'}-${state.output}`;
+  if (kind === 'stats-csv') save(`${base}-stats.csv`, new Blob([s.statsCsv()], { type: 'text/csv' }));
+  else if (kind === 'heatmap-csv') save(`${base}-heatmap.csv`, new Blob([s.heatmapCsv()], { type: 'text/csv' }));
+  else if (kind === 'json') {
+    const whole = { state, config: lastRun.config, summary: lastRun.summary, pce: s.report(), fft: s.fftReport() };
+    save(`${base}.json`, new Blob([JSON.stringify(whole)], { type: 'application/json' }));
+  } else if (kind === 'png') {
+    for (const id of CHARTS.concat(mcData ? ['mc-plot'] : [])) $(id).toBlob((b) => b && save(`${base}-${id}.png`, b), 'image/png');
+  }
+}

@@ -1,0 +1,42 @@
+// A module Web Worker: instantiates the engine, builds the same (deterministic)
+// study plan from the config as every other worker, and runs the tasks it is
+// given one by one, posting each trajectory back as a transferred Float64Array.
+// Cancel = the page terminates this worker and starts a fresh one.
+import init, { Study } from './pkg/wheelrail.js';
+
+const ready = init();
+let cached = { key: null, study: null };
+
+function studyFor(config) {
+  const key = JSON.stringify(config);
+  if (cached.key !== key) {
+    if (cached.study) cached.study.free();
+    cached = { key, study: new Study(config) };
+  }
+  return cached.study;
+}
+
+self.onmessage = async (ev) => {
+  const { job, config, tasks } = ev.data;
+  try {
+    await ready;
+    const study = studyFor(config);
+    for (const task of tasks) {
+      const t0 = performance.now();
+      let flat;
+      if (task.kind === 'det') flat = study.runDeterministic();
+      else if (task.kind === 'point') flat = study.runPoint(task.i);
+      else if (task.kind === 'mc') flat = study.runMonteCarlo(task.i);
+      else throw new Error(`task: unknown kind ${task.kind}`);
+      self.postMessage({ job, task, flat, ms: performance.now() - t0 }, [flat.buffer]);
+    }
+    self.postMessage({ job, done: true });
+  } catch (err) {
+    self.postMessage({ job, error: err && err.message ? err.message : String(err) });
+  }
+};
+
+ready.then(
+  () => self.postMessage({ ready: true }),
+  (err) => self.postMessage({ error: `engine: cannot load the wasm module (${err && err.message ? err.message : err})` }),
+);
