@@ -1,6 +1,131 @@
+//! Bad configs cross the boundary as a JS `Error` whose message names the
+//! field; nothing panics. Natively the same table checks the crate error the
+//! boundary turns into that message.
+
+use serde_json::{json, Value};
+
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test;
 
+/// (config, the field the refusal must name)
+fn bad_configs() -> Vec<(Value, &'static str)> {
+    vec![
+        (json!({"preset": "marr", "bins": 1}), "bins"),
+        (json!({"preset": "marr", "bins": null}), "bins"),
+        (json!({"preset": "marr", "bins": "ten"}), "bins"),
+        (json!({"preset": "marr", "points": 2}), "points"),
+        (json!({"preset": "marr", "order": -1}), "order"),
+        (json!({"preset": "no_such_case"}), "preset"),
+        (json!({"uncertain": [{"id": "no_such_param", "delta": 0.5}]}), "no_such_param"),
+        (json!({"uncertain": []}), "uncertain"),
+        (json!({"preset": "marr", "scheme": "sobol"}), "scheme"),
+        (json!({"preset": "marr", "output": "nothing"}), "output"),
+        (json!({"preset": "marr", "bns": 10}), "bns"),
+        (json!({"preset": "marr", "fft": {"t0": 3.0, "t1": 2.0}}), "t"),
+        (json!({"preset": "marr", "range": [1.0]}), "range"),
+        (json!({"preset": "marr", "seed": -3}), "seed"),
+    ]
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn refusal(config: &Value) -> Option<String> {
+    use wheelrail::study::{fft_report, StudyConfig, StudyPlan};
+    let plan = StudyConfig::from_json(config.clone()).and_then(StudyPlan::new);
+    match plan {
+        Err(e) => Some(e.to_string()),
+        // t0/t1 are checked when the spectrum is computed
+        Ok(plan) => {
+            let det = plan.run_deterministic().ok()?;
+            fft_report(&plan, &det, None).err().map(|e| e.to_string())
+        }
+    }
+}
+
+#[cfg(target_arch = "wasm32")]
+fn refusal(config: &Value) -> Option<String> {
+    use wasm_bindgen::JsCast;
+    let js = serde_wasm_bindgen::to_value(config).expect("to JS");
+    let js = js_sys::JSON::parse(&js_sys::JSON::stringify(&js).unwrap().as_string().unwrap()).unwrap();
+    match wheelrail::wasm::Study::new(js) {
+        Err(e) => {
+            let err: js_sys::Error = e.dyn_into().expect("a JS Error, not a bare value");
+            Some(String::from(err.message()))
+        }
+        Ok(mut s) => {
+            let det = s.run_deterministic().ok()?;
+            let det = det.to_vec();
+            s.add_deterministic(&det).ok()?;
+            for i in 0..s.n_points() {
+                let p = s.run_point(i).ok()?.to_vec();
+                s.add_point(i, &p).ok()?;
+            }
+            match s.fit() {
+                Err(e) => Some(String::from(e.dyn_into::<js_sys::Error>().expect("a JS Error").message())),
+                Ok(_) => None,
+            }
+        }
+    }
+}
+
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
-fn smoke() { assert_eq!(1 + 1, 2); }
+fn bad_configs_are_refused_naming_the_field() {
+    for (config, field) in bad_configs() {
+        let msg = refusal(&config).unwrap_or_else(|| panic!("{config} was accepted"));
+        assert!(msg.starts_with(field), "{config}: the message {msg:?} does not start with the field {field:?}");
+        assert!(msg.len() > field.len() + 3, "{config}: {msg:?} says what is wrong");
+    }
+}
+
+#[cfg(target_arch = "wasm32")]
+mod js_only {
+    use wasm_bindgen::{JsCast, JsValue};
+    use wasm_bindgen_test::wasm_bindgen_test;
+    use wheelrail::wasm::{describe, Study};
+
+    fn message(e: JsValue) -> String {
+        String::from(e.dyn_into::<js_sys::Error>().expect("a JS Error").message())
+    }
+
+    #[wasm_bindgen_test]
+    fn not_an_object_is_refused_as_config() {
+        for v in [JsValue::NULL, JsValue::UNDEFINED, JsValue::from(3), JsValue::from_str("marr"), js_sys::Array::new().into()] {
+            let m = message(Study::new(v).err().expect("refused"));
+            assert!(m.starts_with("config:"), "{m}");
+        }
+    }
+
+    #[wasm_bindgen_test]
+    fn nan_from_an_empty_box_names_the_field() {
+        let o = js_sys::Object::new();
+        js_sys::Reflect::set(&o, &"preset".into(), &"marr".into()).unwrap();
+        js_sys::Reflect::set(&o, &"bins".into(), &JsValue::from_f64(f64::NAN)).unwrap();
+        let m = message(Study::new(o.into()).err().expect("refused"));
+        assert!(m.starts_with("bins"), "{m}");
+    }
+
+    #[wasm_bindgen_test]
+    fn out_of_range_points_and_garbage_trajectories_are_errors() {
+        let cfg = serde_wasm_bindgen::to_value(&serde_json::json!({"preset": "marr"})).unwrap();
+        let mut s = Study::new(cfg).expect("marr");
+        assert_eq!((s.basis_size(), s.n_points()), (5, 15));
+        assert!(message(s.run_point(15).err().unwrap()).starts_with("point"));
+        assert!(message(s.add_point(99, &[1.0, 2.0]).err().unwrap()).starts_with("point"));
+        assert!(message(s.add_point(0, &[]).err().unwrap()).starts_with("point"));
+        assert!(message(s.add_point(0, &[1e9, 0.0]).err().unwrap()).starts_with("point"));
+        assert!(message(s.add_point(0, &[f64::NAN, 0.0]).err().unwrap()).starts_with("point"));
+        assert!(message(s.add_deterministic(&[3.0, 0.0, 0.1, 0.2, 7.0]).err().unwrap()).starts_with("deterministic"));
+        assert!(message(s.fit().err().unwrap()).starts_with("deterministic"));
+        assert!(message(s.refit("nothing").err().unwrap()).starts_with("output"));
+        assert!(message(s.stats_csv().err().unwrap()).starts_with("fit"));
+    }
+
+    #[wasm_bindgen_test]
+    fn describe_lists_parameters_presets_and_outputs() {
+        let d: serde_json::Value = serde_wasm_bindgen::from_value(describe().unwrap()).unwrap();
+        assert_eq!(d["presets"].as_array().unwrap().len(), 12);
+        assert!(d["parameters"].as_array().unwrap().len() > 30);
+        assert!(d["outputs"].as_array().unwrap().iter().any(|o| o["id"] == "mu_total"));
+        assert!(d["uncertain"].as_array().unwrap().iter().any(|o| o["id"] == "sleeper_distance"));
+    }
+}

@@ -8,7 +8,7 @@ import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig, b
 const $ = (id) => document.getElementById(id);
 const CHARTS = ['pdf-heatmap', 'time-series', 'fft-plot', 'sobol-plot', 'loo-plot'];
 const PAPER_UNCERTAIN = ['marr', 'a_over_b', 'a', 'b', 'lateral', 'track_stiffness', 'track_damping', 'sleeper_distance'];
-const LOO_WARN = 0.01;
+let LOO_WARN = 0.05; // replaced by the engine's study::LOO_WARNING
 
 let info = null; // engine.describe()
 let presets = {}; // name -> [ids]
@@ -47,6 +47,7 @@ async function main() {
   await init();
   info = engine.describe();
   presets = Object.fromEntries(info.presets.map((p) => [p.name, p.uncertain]));
+  if (Number.isFinite(info.loo_warning)) LOO_WARN = info.loo_warning;
   buildControls();
   const q = fromQuery(location.search);
   state = normalize({ ...q.partial, ...(q.hasView ? q.partial : {}) });
@@ -520,9 +521,9 @@ async function runMonteCarlo() {
   $('mc-plot').hidden = false;
   study.drawMonteCarlo($('mc-plot'), fit($('mc-plot')));
   $('mc-result').textContent =
-    `${N} direct runs in ${((performance.now() - t0) / 1000).toFixed(1)} s. Largest difference of the mean: ${fmt(cmp.mean_max_abs_diff)} ` +
-    `(${fmt(cmp.mean_rel_diff)} of the output's spread); of the std: ${fmt(cmp.std_max_abs_diff)}; ` +
-    `Wasserstein-1 at the last time: ${fmt(cmp.w1_last)}, KS: ${fmt(cmp.ks_last)}.`;
+    `${N} direct runs in ${((performance.now() - t0) / 1000).toFixed(1)} s. Largest difference from the surrogate over time: ` +
+    `mean ${fmt(cmp.mean_max_abs_diff)} (${fmt(cmp.mean_rel_diff)} × its largest std), std ${fmt(cmp.std_max_abs_diff)}, ` +
+    `5 % quantile ${fmt(cmp.p05_max_abs_diff)}, 95 % quantile ${fmt(cmp.p95_max_abs_diff)}.`;
   setStatus('Monte Carlo check done.');
   return cmp;
 }

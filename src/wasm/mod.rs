@@ -1,7 +1,313 @@
-//! The wasm-bindgen boundary for the web page (thin: JS config -> study -> charts).
+//! The wasm-bindgen boundary for the web page: thin on purpose.
+//!
+//! JS config -> [`StudyConfig`] (serde-wasm-bindgen) -> [`StudyPlan`]; the
+//! page's workers call [`Study::run_point`] and post the trajectories back;
+//! the page's own `Study` collects them, fits ([`study::analyse`],
+//! [`study::fft_report`]) and draws the charts (`crate::charts`) into the
+//! page's canvases with plotters-canvas.
+//!
+//! Every export returns `Result`: a refusal crosses as a JS `Error` whose
+//! message is the crate error's `"{field}: {message}"`. Nothing here unwraps
+//! on input; `console_error_panic_hook` reports any bug that still panics.
+
+mod config;
+mod data;
+
+use js_sys::Float64Array;
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+use serde::Serialize;
 use wasm_bindgen::prelude::*;
+use web_sys::HtmlCanvasElement;
+
+use crate::error::Error;
+use crate::model::{Output, Trajectory};
+use crate::study::{self, StudyConfig, StudyPlan};
+
+use data::{Fitted, McData};
+
+/// A crate error as a JS `Error` (message `"{field}: {message}"`).
+fn js_err(e: Error) -> JsValue {
+    js_sys::Error::new(&e.to_string()).into()
+}
+
+type JsResult<T> = Result<T, JsValue>;
+
+fn to_js<T: Serialize + ?Sized>(v: &T) -> JsResult<JsValue> {
+    let ser = serde_wasm_bindgen::Serializer::json_compatible();
+    v.serialize(&ser).map_err(|e| js_err(Error::new("result", e.to_string())))
+}
 
 #[wasm_bindgen(start)]
 pub fn start() {
     console_error_panic_hook::set_once();
 }
+
+/// The parameter table, the uncertain quantities, the presets and the outputs
+/// (what `wheelrail params` prints), for the page's controls.
+#[wasm_bindgen]
+pub fn describe() -> JsResult<JsValue> {
+    to_js(&data::describe())
+}
+
+/// Checks a config without running anything; returns the normalised config
+/// (all defaults filled in) or throws the Error naming the bad field.
+#[wasm_bindgen(js_name = checkConfig)]
+pub fn check_config(config: JsValue) -> JsResult<JsValue> {
+    let cfg = config::config_from_js(config).map_err(js_err)?;
+    StudyPlan::new(cfg.clone()).map_err(js_err)?;
+    to_js(&cfg)
+}
+
+/// One study: the plan (same in every worker, deterministic), the
+/// trajectories received so far, and after `fit` the report and charts.
+#[wasm_bindgen]
+pub struct Study {
+    plan: StudyPlan,
+    config: StudyConfig,
+    output: Output,
+    deterministic: Option<Trajectory>,
+    points: Vec<Option<Trajectory>>,
+    received: usize,
+    fitted: Option<Fitted>,
+    mc: Option<McData>,
+}
+
+fn output_of(id: &str) -> Result<Output, Error> {
+    Output::from_id(id).ok_or_else(|| {
+        let all: Vec<&str> = Output::ALL.iter().map(|o| o.id()).collect();
+        Error::new("output", format!("{id:?} is not an output; one of {}", all.join(", ")))
+    })
+}
+
+/// A trajectory as one Float64Array for postMessage: `[T, t_0..t_{T-1}, to_flat()...]`.
+fn encode(tr: &Trajectory) -> Float64Array {
+    let flat = tr.to_flat();
+    let mut v = Vec::with_capacity(1 + tr.t.len() + flat.len());
+    v.push(tr.t.len() as f64);
+    v.extend_from_slice(&tr.t);
+    v.extend_from_slice(&flat);
+    Float64Array::from(v.as_slice())
+}
+
+fn decode(field: &str, flat: &[f64]) -> Result<Trajectory, Error> {
+    let bad = || Error::new(field, "not a trajectory from Study.runPoint (wrong length or header)");
+    let n = *flat.first().ok_or_else(bad)?;
+    if !(n.is_finite() && n >= 1.0 && n.fract() == 0.0 && (n as usize) < flat.len()) {
+        return Err(bad());
+    }
+    let n = n as usize;
+    let t = flat[1..=n].to_vec();
+    Trajectory::from_flat(t, &flat[1 + n..]).map_err(|e| Error::new(field, e.to_string()))
+}
+
+fn canvas_area(canvas: HtmlCanvasElement) -> Result<DrawingArea<CanvasBackend, plotters::coord::Shift>, Error> {
+    if canvas.width() < 2 || canvas.height() < 2 {
+        return Err(Error::new("canvas", format!("{}x{} pixels is too small to draw on", canvas.width(), canvas.height())));
+    }
+    let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| Error::new("canvas", "no 2d context"))?;
+    Ok(backend.into_drawing_area())
+}
+
+fn chart_err(chart: &str) -> impl Fn(String) -> Error + '_ {
+    move |m| Error::new(chart, m)
+}
+
+#[wasm_bindgen]
+impl Study {
+    /// Plans a study from a JS config (the CLI's pce option names).
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> JsResult<Study> {
+        let cfg = config::config_from_js(config).map_err(js_err)?;
+        let output = output_of(&cfg.output).map_err(js_err)?;
+        let plan = StudyPlan::new(cfg.clone()).map_err(js_err)?;
+        let q = plan.n_points();
+        Ok(Study { plan, config: cfg, output, deterministic: None, points: vec![None; q], received: 0, fitted: None, mc: None })
+    }
+
+    #[wasm_bindgen(getter, js_name = nPoints)]
+    pub fn n_points(&self) -> usize {
+        self.plan.n_points()
+    }
+    #[wasm_bindgen(getter, js_name = basisSize)]
+    pub fn basis_size(&self) -> usize {
+        self.plan.basis_size()
+    }
+    #[wasm_bindgen(getter)]
+    pub fn cond(&self) -> f64 {
+        self.plan.cond()
+    }
+    /// Trajectories received so far (collocation points and the deterministic run).
+    #[wasm_bindgen(getter)]
+    pub fn received(&self) -> usize {
+        self.received
+    }
+    #[wasm_bindgen(js_name = parameterIds)]
+    pub fn parameter_ids(&self) -> Vec<String> {
+        self.plan.parameter_ids()
+    }
+    /// The collocation points ζ (Q rows of n).
+    pub fn points(&self) -> JsResult<JsValue> {
+        to_js(self.plan.points())
+    }
+
+    /// Runs collocation point `i` (0-based) and returns it for transfer.
+    #[wasm_bindgen(js_name = runPoint)]
+    pub fn run_point(&self, i: usize) -> JsResult<Float64Array> {
+        if i >= self.plan.n_points() {
+            return Err(js_err(Error::new("point", format!("{i} is out of range 0..{}", self.plan.n_points()))));
+        }
+        self.plan.run_point(i).map(|t| encode(&t)).map_err(js_err)
+    }
+
+    /// Runs the deterministic model (nominal parameters).
+    #[wasm_bindgen(js_name = runDeterministic)]
+    pub fn run_deterministic(&self) -> JsResult<Float64Array> {
+        self.plan.run_deterministic().map(|t| encode(&t)).map_err(js_err)
+    }
+
+    #[wasm_bindgen(js_name = addDeterministic)]
+    pub fn add_deterministic(&mut self, flat: &[f64]) -> JsResult<()> {
+        let tr = decode("deterministic", flat).map_err(js_err)?;
+        if self.deterministic.replace(tr).is_none() {
+            self.received += 1;
+        }
+        Ok(())
+    }
+
+    #[wasm_bindgen(js_name = addPoint)]
+    pub fn add_point(&mut self, i: usize, flat: &[f64]) -> JsResult<()> {
+        let q = self.points.len();
+        let slot = self.points.get_mut(i).ok_or_else(|| js_err(Error::new("point", format!("{i} is out of range 0..{q}"))))?;
+        let tr = decode("point", flat).map_err(js_err)?;
+        if slot.replace(tr).is_none() {
+            self.received += 1;
+        }
+        Ok(())
+    }
+
+    /// Draws the provisional heatmap: the empirical histogram of the
+    /// collocation runs received so far. Returns how many runs it shows.
+    #[wasm_bindgen(js_name = drawProvisional)]
+    pub fn draw_provisional(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<usize> {
+        let area = canvas_area(canvas).map_err(js_err)?;
+        data::draw_provisional(&area, dpr, &self.config, self.output, self.deterministic.as_ref(), &self.points).map_err(js_err)
+    }
+
+    /// Fits the surrogate once every run has arrived; returns the summary
+    /// `{S, Q, cond, output, mean_last, std_last, loo_max, loo_max_t, clipped, samples, samples_total}`.
+    pub fn fit(&mut self) -> JsResult<JsValue> {
+        let output = self.output;
+        self.fit_output(output)
+    }
+
+    /// Fits again for another output of the same runs (no simulation).
+    pub fn refit(&mut self, output: &str) -> JsResult<JsValue> {
+        let output = output_of(output).map_err(js_err)?;
+        self.fit_output(output)
+    }
+
+    fn fit_output(&mut self, output: Output) -> JsResult<JsValue> {
+        let det = self.deterministic.as_ref().ok_or_else(|| js_err(Error::new("deterministic", "the deterministic run has not arrived")))?;
+        let missing = self.points.iter().filter(|p| p.is_none()).count();
+        if missing > 0 {
+            return Err(js_err(Error::new("points", format!("{missing} of {} runs have not arrived", self.points.len()))));
+        }
+        let trajs: Vec<Trajectory> = self.points.iter().flatten().cloned().collect();
+        let fitted = Fitted::new(&self.plan, &self.config, output, det, &trajs).map_err(js_err)?;
+        let summary = fitted.summary.clone();
+        self.output = output;
+        self.config.output = output.id().to_string();
+        self.fitted = Some(fitted);
+        to_js(&summary)
+    }
+
+    fn fitted(&self) -> JsResult<&Fitted> {
+        self.fitted.as_ref().ok_or_else(|| js_err(Error::new("fit", "no fit yet: call fit() after every run has arrived")))
+    }
+
+    #[wasm_bindgen(js_name = drawHeatmap)]
+    pub fn draw_heatmap(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
+        let area = canvas_area(canvas).map_err(js_err)?;
+        self.fitted()?.draw_heatmap(&area, dpr).map_err(js_err)
+    }
+    #[wasm_bindgen(js_name = drawSeries)]
+    pub fn draw_series(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
+        let area = canvas_area(canvas).map_err(js_err)?;
+        self.fitted()?.draw_series(&area, dpr).map_err(js_err)
+    }
+    #[wasm_bindgen(js_name = drawFft)]
+    pub fn draw_fft(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
+        let area = canvas_area(canvas).map_err(js_err)?;
+        self.fitted()?.draw_fft(&area, dpr).map_err(js_err)
+    }
+    #[wasm_bindgen(js_name = drawSobol)]
+    pub fn draw_sobol(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
+        let area = canvas_area(canvas).map_err(js_err)?;
+        self.fitted()?.draw_sobol(&area, dpr).map_err(js_err)
+    }
+    #[wasm_bindgen(js_name = drawLoo)]
+    pub fn draw_loo(&self, canvas: HtmlCanvasElement, dpr: f64, threshold: f64) -> JsResult<()> {
+        let area = canvas_area(canvas).map_err(js_err)?;
+        self.fitted()?.draw_loo(&area, dpr, threshold).map_err(js_err)
+    }
+
+    /// The whole PCE report (SPEC section 15 JSON) as a JS object.
+    pub fn report(&self) -> JsResult<JsValue> {
+        to_js(&self.fitted()?.report)
+    }
+    /// The FFT report (SPEC section 15 JSON) as a JS object.
+    #[wasm_bindgen(js_name = fftReport)]
+    pub fn fft_report(&self) -> JsResult<JsValue> {
+        to_js(&self.fitted()?.fft)
+    }
+    /// Statistics over time as CSV (t, deterministic, mean, std, quantiles, LOO, Sobol).
+    #[wasm_bindgen(js_name = statsCsv)]
+    pub fn stats_csv(&self) -> JsResult<String> {
+        Ok(self.fitted()?.stats_csv())
+    }
+    /// The heatmap as CSV: one row per time, one column per bin.
+    #[wasm_bindgen(js_name = heatmapCsv)]
+    pub fn heatmap_csv(&self) -> JsResult<String> {
+        Ok(self.fitted()?.heatmap_csv())
+    }
+
+    // ---- Monte Carlo check: N direct simulations at random ζ (seeded) ----
+
+    /// Runs Monte Carlo sample `k` of the config's `runs` (seeded, so every worker agrees).
+    #[wasm_bindgen(js_name = runMonteCarlo)]
+    pub fn run_monte_carlo(&self, k: usize) -> JsResult<Float64Array> {
+        data::run_mc_sample(&self.plan, k).map(|t| encode(&t)).map_err(js_err)
+    }
+    #[wasm_bindgen(js_name = startMonteCarlo)]
+    pub fn start_monte_carlo(&mut self, runs: f64) -> JsResult<()> {
+        if !(runs.is_finite() && runs.fract() == 0.0 && (2.0..=100_000.0).contains(&runs)) {
+            return Err(js_err(Error::new("runs", format!("{runs} is not a whole number of runs in 2..=100000"))));
+        }
+        self.fitted()?;
+        self.mc = Some(McData::new(runs as usize));
+        Ok(())
+    }
+    #[wasm_bindgen(js_name = addMonteCarlo)]
+    pub fn add_monte_carlo(&mut self, k: usize, flat: &[f64]) -> JsResult<()> {
+        let tr = decode("runs", flat).map_err(js_err)?;
+        let mc = self.mc.as_mut().ok_or_else(|| js_err(Error::new("runs", "call startMonteCarlo first")))?;
+        mc.add(k, tr).map_err(js_err)
+    }
+    /// Compares the Monte Carlo statistics with the surrogate's; returns the figures.
+    #[wasm_bindgen(js_name = finishMonteCarlo)]
+    pub fn finish_monte_carlo(&mut self) -> JsResult<JsValue> {
+        let fitted = self.fitted.as_ref().ok_or_else(|| js_err(Error::new("fit", "no fit yet")))?;
+        let mc = self.mc.as_mut().ok_or_else(|| js_err(Error::new("runs", "call startMonteCarlo first")))?;
+        let cmp = mc.finish(fitted).map_err(js_err)?;
+        to_js(&cmp)
+    }
+    #[wasm_bindgen(js_name = drawMonteCarlo)]
+    pub fn draw_monte_carlo(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
+        let area = canvas_area(canvas).map_err(js_err)?;
+        let fitted = self.fitted()?;
+        let mc = self.mc.as_ref().ok_or_else(|| js_err(Error::new("runs", "no Monte Carlo run yet")))?;
+        mc.draw(&area, dpr, fitted).map_err(js_err)
+    }
+}
+

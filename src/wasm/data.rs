@@ -1,0 +1,469 @@
+//! What the boundary keeps between calls: the fitted reports, the chart data
+//! derived from them, CSV exports, the provisional picture and the Monte
+//! Carlo check. Plain Rust (no JS types) so it reads like the CLI's code.
+
+use nalgebra::DMatrix;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use serde::Serialize;
+
+use crate::charts;
+use crate::error::{Error, Result};
+use crate::model::{Output, Trajectory};
+use crate::study::{self, FftReport, PceReport, StudyConfig, StudyPlan};
+use crate::uq::pdf::{empirical_pdf, PdfOptions};
+
+// ------------------------------------------------------------------ describe
+
+#[derive(Serialize)]
+pub struct Describe {
+    parameters: Vec<study::ParamRow>,
+    uncertain: Vec<study::UncertainRow>,
+    presets: Vec<PresetRow>,
+    outputs: Vec<OutputRow>,
+    defaults: StudyConfig,
+    loo_warning: f64,
+}
+
+#[derive(Serialize)]
+struct PresetRow {
+    name: &'static str,
+    uncertain: Vec<&'static str>,
+}
+
+#[derive(Serialize)]
+struct OutputRow {
+    id: &'static str,
+    unit: &'static str,
+    meaning: &'static str,
+}
+
+pub fn describe() -> Describe {
+    Describe {
+        parameters: study::parameter_table(),
+        uncertain: study::uncertain_table(),
+        presets: study::PRESETS.iter().map(|(name, ids)| PresetRow { name, uncertain: ids.to_vec() }).collect(),
+        outputs: Output::ALL.iter().map(|o| OutputRow { id: o.id(), unit: o.unit(), meaning: o.meaning() }).collect(),
+        defaults: StudyConfig::default(),
+        loo_warning: study::LOO_WARNING,
+    }
+}
+
+// ------------------------------------------------------------------ helpers
+
+fn style(dpr: f64) -> charts::Style {
+    charts::Style { scale: dpr }
+}
+
+fn last(v: &[f64]) -> f64 {
+    v.last().copied().unwrap_or(f64::NAN)
+}
+
+/// Finite numbers only in summaries (JSON has no NaN).
+fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+fn output_label(o: Output) -> String {
+    o.id().replace("mu_", "μ_")
+}
+
+// ------------------------------------------------------------------ fitted
+
+#[derive(Serialize, Clone)]
+pub struct Summary {
+    #[serde(rename = "S")]
+    s: usize,
+    #[serde(rename = "Q")]
+    q: usize,
+    cond: f64,
+    output: String,
+    unit: String,
+    mean_last: Option<f64>,
+    std_last: Option<f64>,
+    loo_max: Option<f64>,
+    loo_max_t: Option<f64>,
+    loo_warning: f64,
+    clipped: usize,
+    samples: usize,
+    samples_total: usize,
+    peaks_hz: Vec<f64>,
+    parameters: Vec<String>,
+}
+
+pub struct Fitted {
+    pub report: PceReport,
+    pub fft: FftReport,
+    pub summary: Summary,
+    output: Output,
+    names: Vec<String>,
+    first: Vec<Vec<f64>>,
+    total: Vec<Vec<f64>>,
+}
+
+impl Fitted {
+    pub fn new(plan: &StudyPlan, config: &StudyConfig, output: Output, det: &Trajectory, runs: &[Trajectory]) -> Result<Fitted> {
+        let report = study::analyse(plan, det, runs, Some(output.id()))?;
+        let fft = study::fft_report(plan, det, Some(runs))?;
+        let names: Vec<String> = report.sobol_first.keys().cloned().collect();
+        let first = names.iter().map(|n| report.sobol_first[n].clone()).collect();
+        let total = names.iter().map(|n| report.sobol_total.get(n).cloned().unwrap_or_default()).collect();
+        let (loo_max, loo_max_t) = report
+            .loo_error
+            .iter()
+            .zip(&report.t)
+            .filter(|(e, _)| e.is_finite())
+            .fold((f64::NAN, f64::NAN), |(m, mt), (&e, &t)| if !(e <= m) { (e, t) } else { (m, mt) });
+        let summary = Summary {
+            s: plan.basis_size(),
+            q: plan.n_points(),
+            cond: plan.cond(),
+            output: output.id().to_string(),
+            unit: output.unit().to_string(),
+            mean_last: finite(last(&report.mean)),
+            std_last: finite(last(&report.std)),
+            loo_max: finite(loo_max),
+            loo_max_t: finite(loo_max_t),
+            loo_warning: study::LOO_WARNING,
+            clipped: report.pdf.clipped,
+            samples: config.samples,
+            samples_total: report.pdf.samples,
+            peaks_hz: fft.peaks.iter().map(|p| p.f).collect(),
+            parameters: plan.parameter_ids(),
+        };
+        Ok(Fitted { report, fft, summary, output, names, first, total })
+    }
+
+    pub fn draw_heatmap<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64) -> Result<()> {
+        let r = &self.report;
+        let label = output_label(self.output);
+        charts::heatmap::draw(
+            area,
+            &charts::heatmap::Heatmap {
+                t: &r.t,
+                edges: &r.pdf.edges,
+                density: &r.pdf.density,
+                deterministic: Some(&r.deterministic),
+                clipped: r.pdf.clipped,
+                samples: r.pdf.samples,
+                label: &label,
+                unit: &r.unit,
+                style: style(dpr),
+            },
+        )
+        .map_err(|m| Error::new("pdf-heatmap", m))
+    }
+
+    pub fn draw_series<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64) -> Result<()> {
+        let r = &self.report;
+        let label = output_label(self.output);
+        charts::series::draw(
+            area,
+            &charts::series::SeriesChart {
+                t: &r.t,
+                deterministic: &r.deterministic,
+                mean: Some(&r.mean),
+                std: Some(&r.std),
+                label: &label,
+                unit: &r.unit,
+                style: style(dpr),
+            },
+        )
+        .map_err(|m| Error::new("time-series", m))
+    }
+
+    pub fn draw_fft<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64) -> Result<()> {
+        let f = &self.fft;
+        let peaks: Vec<(f64, f64)> = f.peaks.iter().map(|p| (p.f, p.amplitude)).collect();
+        let st = f.stochastic.as_ref();
+        charts::spectrum::draw(
+            area,
+            &charts::spectrum::SpectrumChart {
+                freq: &f.freq,
+                deterministic: &f.amplitude,
+                mean: st.map(|s| s.mean.as_slice()),
+                p05: st.map(|s| s.p05.as_slice()),
+                p95: st.map(|s| s.p95.as_slice()),
+                peaks: &peaks,
+                label: &f.series,
+                unit: &f.unit,
+                f_max: None,
+                style: style(dpr),
+            },
+        )
+        .map_err(|m| Error::new("fft-plot", m))
+    }
+
+    pub fn draw_sobol<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64) -> Result<()> {
+        charts::sobol::draw(
+            area,
+            &charts::sobol::SobolChart { t: &self.report.t, names: &self.names, first: &self.first, total: &self.total, style: style(dpr) },
+        )
+        .map_err(|m| Error::new("sobol-plot", m))
+    }
+
+    pub fn draw_loo<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64, threshold: f64) -> Result<()> {
+        let threshold = if threshold.is_finite() && threshold > 0.0 { threshold } else { study::LOO_WARNING };
+        charts::loo::draw(
+            area,
+            &charts::loo::LooChart { t: &self.report.t, loo: &self.report.loo_error, threshold, style: style(dpr) },
+        )
+        .map_err(|m| Error::new("loo-plot", m))
+    }
+
+    pub fn stats_csv(&self) -> String {
+        let r = &self.report;
+        let mut s = String::from("t,deterministic,mean,std,p05,p50,p95,loo_error");
+        for n in &self.names {
+            s.push_str(&format!(",sobol_first_{n}"));
+        }
+        for n in &self.names {
+            s.push_str(&format!(",sobol_total_{n}"));
+        }
+        s.push('\n');
+        let at = |v: &[f64], k: usize| v.get(k).map_or(String::new(), |x| format!("{x}"));
+        for k in 0..r.t.len() {
+            let mut row = vec![
+                at(&r.t, k),
+                at(&r.deterministic, k),
+                at(&r.mean, k),
+                at(&r.std, k),
+                at(&r.quantiles.p05, k),
+                at(&r.quantiles.p50, k),
+                at(&r.quantiles.p95, k),
+                at(&r.loo_error, k),
+            ];
+            row.extend(self.first.iter().map(|v| at(v, k)));
+            row.extend(self.total.iter().map(|v| at(v, k)));
+            s.push_str(&row.join(","));
+            s.push('\n');
+        }
+        s
+    }
+
+    pub fn heatmap_csv(&self) -> String {
+        let r = &self.report;
+        let e = &r.pdf.edges;
+        let mut s = String::from("t");
+        for b in 0..e.len().saturating_sub(1) {
+            s.push_str(&format!(",[{}..{})", e[b], e[b + 1]));
+        }
+        s.push('\n');
+        for (k, row) in r.pdf.density.iter().enumerate() {
+            s.push_str(&format!("{}", r.t.get(k).copied().unwrap_or(f64::NAN)));
+            for d in row {
+                s.push_str(&format!(",{d}"));
+            }
+            s.push('\n');
+        }
+        s
+    }
+}
+
+// ------------------------------------------------------------------ provisional
+
+/// The empirical histogram of the collocation runs received so far (labelled
+/// provisional): a first picture long before the fit. Returns the runs shown.
+pub fn draw_provisional<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    dpr: f64,
+    config: &StudyConfig,
+    output: Output,
+    det: Option<&Trajectory>,
+    points: &[Option<Trajectory>],
+) -> Result<usize> {
+    let got: Vec<&Trajectory> = points.iter().flatten().collect();
+    let rows: Vec<&[f64]> = if got.is_empty() { det.into_iter().map(|d| d.get(output)).collect() } else { got.iter().map(|t| t.get(output)).collect() };
+    let Some(first) = rows.first() else { return Ok(0) };
+    let n_t = first.len();
+    if rows.iter().any(|r| r.len() != n_t) {
+        return Err(Error::new("points", "trajectories of different lengths"));
+    }
+    let y = DMatrix::from_fn(rows.len(), n_t, |i, k| rows[i][k]);
+    let opts = PdfOptions { bins: config.bins, samples: config.samples, range: config.range.map(|[a, b]| (a, b)), seed: config.seed };
+    let pdf = empirical_pdf(&y, &opts)?;
+    let t: Vec<f64> = det.map(|d| d.t.clone()).or_else(|| got.first().map(|g| g.t.clone())).unwrap_or_default();
+    let label = format!("{} (provisional: {} runs)", output_label(output), got.len());
+    charts::heatmap::draw(
+        area,
+        &charts::heatmap::Heatmap {
+            t: &t,
+            edges: &pdf.edges,
+            density: &pdf.density,
+            deterministic: det.map(|d| d.get(output)),
+            clipped: pdf.clipped,
+            samples: pdf.samples_total,
+            label: &label,
+            unit: output.unit(),
+            style: style(dpr),
+        },
+    )
+    .map_err(|m| Error::new("pdf-heatmap", m))?;
+    Ok(got.len().max(usize::from(det.is_some() && got.is_empty())))
+}
+
+// ------------------------------------------------------------------ Monte Carlo
+
+/// Direct simulation `k` of a Monte Carlo check: ζ drawn from the inputs'
+/// Beta distributions with a generator seeded by (seed, k), so any worker
+/// computes the same sample.
+pub fn run_mc_sample(plan: &StudyPlan, k: usize) -> Result<Trajectory> {
+    let zeta = study::monte_carlo_zeta(plan, k)?;
+    let model = plan.model_at(&zeta)?;
+    crate::model::simulate(&model, &plan.solver_options())
+}
+
+#[derive(Serialize)]
+pub struct McComparison {
+    runs: usize,
+    mean_max_abs_diff: Option<f64>,
+    mean_rel_diff: Option<f64>,
+    std_max_abs_diff: Option<f64>,
+    p05_max_abs_diff: Option<f64>,
+    p95_max_abs_diff: Option<f64>,
+}
+
+pub struct McData {
+    runs: Vec<Option<Trajectory>>,
+    stats: Option<McStats>,
+}
+
+struct McStats {
+    mean: Vec<f64>,
+    std: Vec<f64>,
+    p05: Vec<f64>,
+    p95: Vec<f64>,
+}
+
+fn quantile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let h = p * (sorted.len() - 1) as f64;
+    let lo = h.floor() as usize;
+    let hi = h.ceil() as usize;
+    sorted[lo] + (h - lo as f64) * (sorted[hi] - sorted[lo])
+}
+
+fn max_abs_diff(a: &[f64], b: &[f64]) -> Option<f64> {
+    finite(a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max))
+}
+
+impl McData {
+    pub fn new(n: usize) -> McData {
+        McData { runs: vec![None; n], stats: None }
+    }
+
+    pub fn add(&mut self, k: usize, tr: Trajectory) -> Result<()> {
+        let n = self.runs.len();
+        let slot = self.runs.get_mut(k).ok_or_else(|| Error::new("runs", format!("sample {k} is beyond the {n} runs")))?;
+        *slot = Some(tr);
+        Ok(())
+    }
+
+    pub fn finish(&mut self, fitted: &Fitted) -> Result<McComparison> {
+        let missing = self.runs.iter().filter(|r| r.is_none()).count();
+        if missing > 0 {
+            return Err(Error::new("runs", format!("{missing} of {} Monte Carlo runs have not arrived", self.runs.len())));
+        }
+        let o = fitted.output;
+        let series: Vec<&[f64]> = self.runs.iter().flatten().map(|t| t.get(o)).collect();
+        let n_t = fitted.report.t.len();
+        if series.iter().any(|s| s.len() != n_t) {
+            return Err(Error::new("runs", "Monte Carlo trajectories differ in length from the study's"));
+        }
+        let n = series.len() as f64;
+        let mut st = McStats { mean: vec![0.0; n_t], std: vec![0.0; n_t], p05: vec![0.0; n_t], p95: vec![0.0; n_t] };
+        let mut col = vec![0.0; series.len()];
+        for k in 0..n_t {
+            for (c, s) in col.iter_mut().zip(&series) {
+                *c = s[k];
+            }
+            let m = col.iter().sum::<f64>() / n;
+            let v = col.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0).max(1.0);
+            col.sort_by(f64::total_cmp);
+            st.mean[k] = m;
+            st.std[k] = v.sqrt();
+            st.p05[k] = quantile(&col, 0.05);
+            st.p95[k] = quantile(&col, 0.95);
+        }
+        let r = &fitted.report;
+        let spread = r.std.iter().copied().fold(0.0, f64::max);
+        let mean_diff = max_abs_diff(&st.mean, &r.mean);
+        let cmp = McComparison {
+            runs: self.runs.len(),
+            mean_max_abs_diff: mean_diff,
+            mean_rel_diff: mean_diff.and_then(|d| finite(d / spread)),
+            std_max_abs_diff: max_abs_diff(&st.std, &r.std),
+            p05_max_abs_diff: max_abs_diff(&st.p05, &r.quantiles.p05),
+            p95_max_abs_diff: max_abs_diff(&st.p95, &r.quantiles.p95),
+        };
+        self.stats = Some(st);
+        Ok(cmp)
+    }
+
+    /// The surrogate's mean and 5–95 % band against the Monte Carlo mean and 5–95 % band.
+    pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64, fitted: &Fitted) -> Result<()> {
+        let st = self.stats.as_ref().ok_or_else(|| Error::new("runs", "the Monte Carlo check has not finished"))?;
+        draw_mc(area, dpr, fitted, st).map_err(|m| Error::new("mc-plot", m))
+    }
+}
+
+fn draw_mc<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, dpr: f64, fitted: &Fitted, st: &McStats) -> std::result::Result<(), String> {
+    let k = if dpr.is_finite() && dpr > 0.0 { dpr.clamp(0.25, 8.0) } else { 1.0 };
+    let r = &fitted.report;
+    let t = &r.t;
+    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
+    area.fill(&WHITE).map_err(e)?;
+    if t.len() < 2 {
+        return Ok(());
+    }
+    let all = r.quantiles.p05.iter().chain(&r.quantiles.p95).chain(&st.p05).chain(&st.p95).copied().filter(|x| x.is_finite());
+    let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    let (lo, hi) = if lo < hi { (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo)) } else { (lo - 1.0, hi + 1.0) };
+    let font = (16.0 * k) as u32;
+    let mut chart = ChartBuilder::on(area)
+        .margin((10.0 * k) as u32)
+        .x_label_area_size((36.0 * k) as u32)
+        .y_label_area_size((64.0 * k) as u32)
+        .caption(format!("{}: surrogate vs {} direct runs", output_label(fitted.output), st.mean.len().min(usize::MAX)), ("sans-serif", font))
+        .build_cartesian_2d(t[0]..t[t.len() - 1], lo..hi)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .label_style(("sans-serif", (12.0 * k) as u32))
+        .light_line_style(RGBColor(0xee, 0xee, 0xee))
+        .draw()
+        .map_err(e)?;
+    let pce = charts::style::STOCHASTIC;
+    let mc = charts::style::DETERMINISTIC;
+    let w = (1.5 * k).round().max(1.0) as u32;
+    let band = |p05: &[f64], p95: &[f64]| -> Vec<(f64, f64)> {
+        t.iter().zip(p95).map(|(&a, &b)| (a, b)).chain(t.iter().zip(p05).rev().map(|(&a, &b)| (a, b))).collect()
+    };
+    chart.draw_series(std::iter::once(Polygon::new(band(&r.quantiles.p05, &r.quantiles.p95), pce.mix(0.18)))).map_err(e)?;
+    chart
+        .draw_series(LineSeries::new(t.iter().zip(&r.mean).map(|(&a, &b)| (a, b)), pce.stroke_width(w)))
+        .map_err(e)?
+        .label("surrogate mean, 5–95 %")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], pce.stroke_width(w)));
+    for q in [&st.p05, &st.p95] {
+        chart.draw_series(LineSeries::new(t.iter().zip(q.iter()).map(|(&a, &b)| (a, b)), mc.stroke_width(1))).map_err(e)?;
+    }
+    chart
+        .draw_series(LineSeries::new(t.iter().zip(&st.mean).map(|(&a, &b)| (a, b)), mc.stroke_width(w)))
+        .map_err(e)?
+        .label("Monte Carlo mean, 5–95 %")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], mc.stroke_width(w)));
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(0xcc, 0xcc, 0xcc))
+        .label_font(("sans-serif", (12.0 * k) as u32))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(e)?;
+    area.present().map_err(e)?;
+    Ok(())
+}
