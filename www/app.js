@@ -57,6 +57,7 @@ async function main() {
   pool = new Pool(Math.min(Math.max(cores, 1), 8));
   wireEvents();
   window.wheelrail.startup_ms = performance.now() - t0;
+  window.wheelrail.interactive_at_ms = performance.now(); // since navigation start
   setStatus('Ready.');
   resolveReady();
   // A first picture (or the view the link describes) without a click.
