@@ -101,7 +101,7 @@ function buildControls() {
   const known = new Map(info.uncertain.map((u) => [u.id, u]));
   const first = PAPER_UNCERTAIN.filter((id) => known.has(id)).concat(info.uncertain.map((u) => u.id).filter((id) => !PAPER_UNCERTAIN.includes(id)));
   for (const id of first) $('uncertain').append(paramRow(known.get(id)));
-  for (const p of info.parameters) {
+  for (const p of info.params) {
     if (known.has(p.id) || p.default === null || p.default === undefined) continue;
     $('uncertain-more').append(paramRow({ id: p.id, symbol: p.symbol, meaning: `${p.meaning}${p.unit ? ` [${p.unit}]` : ''}` }));
   }
@@ -523,8 +523,8 @@ async function runMonteCarlo() {
   study.drawMonteCarlo($('mc-plot'), fit($('mc-plot')));
   $('mc-result').textContent =
     `${N} direct runs in ${((performance.now() - t0) / 1000).toFixed(1)} s. Largest difference from the surrogate over time: ` +
-    `mean ${fmt(cmp.mean_max_abs_diff)} (${fmt(cmp.mean_rel_diff)} × its largest std), std ${fmt(cmp.std_max_abs_diff)}, ` +
-    `5 % quantile ${fmt(cmp.p05_max_abs_diff)}, 95 % quantile ${fmt(cmp.p95_max_abs_diff)}.`;
+    `mean ${fmt(cmp.mean_max_abs_diff)} (${fmt(cmp.mean_rel_diff)} × the largest std), std ${fmt(cmp.std_max_abs_diff)}; ` +
+    `Wasserstein-1 ≤ ${fmt(cmp.wasserstein_max)}, KS ≤ ${fmt(cmp.ks_max)}, RMS error at the same ζ ≤ ${fmt(cmp.rmse_max)}.`;
   setStatus('Monte Carlo check done.');
   return cmp;
 }

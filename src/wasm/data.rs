@@ -17,39 +17,22 @@ use crate::uq::pdf::{empirical_pdf, PdfOptions};
 
 #[derive(Serialize)]
 pub struct Describe {
-    parameters: Vec<study::ParamRow>,
-    uncertain: Vec<study::UncertainRow>,
-    presets: Vec<PresetRow>,
-    outputs: Vec<OutputRow>,
+    #[serde(flatten)]
+    table: study::Description,
     defaults: StudyConfig,
     loo_warning: f64,
+    max_mc_runs: usize,
 }
 
-#[derive(Serialize)]
-struct PresetRow {
-    name: &'static str,
-    uncertain: Vec<&'static str>,
-}
-
-#[derive(Serialize)]
-struct OutputRow {
-    id: &'static str,
-    unit: &'static str,
-    meaning: &'static str,
-}
-
+/// The study's own table (what `wheelrail params` prints) plus the defaults.
 pub fn describe() -> Describe {
-    Describe {
-        parameters: study::parameter_table(),
-        uncertain: study::uncertain_table(),
-        presets: study::PRESETS.iter().map(|(name, ids)| PresetRow { name, uncertain: ids.to_vec() }).collect(),
-        outputs: Output::ALL.iter().map(|o| OutputRow { id: o.id(), unit: o.unit(), meaning: o.meaning() }).collect(),
-        defaults: StudyConfig::default(),
-        loo_warning: study::LOO_WARNING,
-    }
+    Describe { table: study::describe(), defaults: StudyConfig::default(), loo_warning: study::LOO_WARNING, max_mc_runs: study::MAX_RUNS }
 }
 
 // ------------------------------------------------------------------ helpers
+
+/// Upper end of the spectrum's axis: the paper's lines (6.9, 33.3, 40 Hz) lie below 50 Hz.
+const F_MAX_HZ: f64 = 100.0;
 
 fn style(dpr: f64) -> charts::Style {
     charts::Style { scale: dpr }
@@ -104,7 +87,7 @@ pub struct Fitted {
 impl Fitted {
     pub fn new(plan: &StudyPlan, config: &StudyConfig, output: Output, det: &Trajectory, runs: &[Trajectory]) -> Result<Fitted> {
         let report = study::analyse(plan, det, runs, Some(output.id()))?;
-        let fft = study::fft_report(plan, det, Some(runs))?;
+        let fft = study::plan_fft(plan, det, runs)?;
         let names: Vec<String> = report.sobol_first.keys().cloned().collect();
         let first = names.iter().map(|n| report.sobol_first[n].clone()).collect();
         let total = names.iter().map(|n| report.sobol_total.get(n).cloned().unwrap_or_default()).collect();
@@ -187,7 +170,7 @@ impl Fitted {
                 peaks: &peaks,
                 label: &f.series,
                 unit: &f.unit,
-                f_max: None,
+                f_max: Some(F_MAX_HZ),
                 style: style(dpr),
             },
         )
@@ -304,54 +287,44 @@ pub fn draw_provisional<DB: DrawingBackend>(
 
 // ------------------------------------------------------------------ Monte Carlo
 
-/// Direct simulation `k` of a Monte Carlo check: ζ drawn from the inputs'
-/// Beta distributions with a generator seeded by (seed, k), so any worker
-/// computes the same sample.
-pub fn run_mc_sample(plan: &StudyPlan, k: usize) -> Result<Trajectory> {
-    let zeta = study::monte_carlo_zeta(plan, k)?;
-    let model = plan.model_at(&zeta)?;
-    crate::model::simulate(&model, &plan.solver_options())
+/// Direct simulation `k` of a Monte Carlo check of `runs` samples (the
+/// study's seeded points, so every worker computes the same ζ).
+pub fn run_mc_sample(plan: &StudyPlan, points: &[Vec<f64>], k: usize) -> Result<Trajectory> {
+    let zeta = points.get(k).ok_or_else(|| Error::new("runs", format!("sample {k} is beyond the {} runs", points.len())))?;
+    study::run_at(plan, zeta)
 }
 
 #[derive(Serialize)]
 pub struct McComparison {
     runs: usize,
+    /// Largest |MC mean − surrogate mean| over time, and relative to the largest surrogate std.
     mean_max_abs_diff: Option<f64>,
     mean_rel_diff: Option<f64>,
     std_max_abs_diff: Option<f64>,
-    p05_max_abs_diff: Option<f64>,
-    p95_max_abs_diff: Option<f64>,
+    /// Largest Wasserstein-1 distance and KS statistic between direct and surrogate values over time.
+    wasserstein_max: Option<f64>,
+    ks_max: Option<f64>,
+    rmse_max: Option<f64>,
 }
 
 pub struct McData {
+    points: Vec<Vec<f64>>,
     runs: Vec<Option<Trajectory>>,
-    stats: Option<McStats>,
-}
-
-struct McStats {
-    mean: Vec<f64>,
-    std: Vec<f64>,
-    p05: Vec<f64>,
-    p95: Vec<f64>,
-}
-
-fn quantile(sorted: &[f64], p: f64) -> f64 {
-    if sorted.is_empty() {
-        return f64::NAN;
-    }
-    let h = p * (sorted.len() - 1) as f64;
-    let lo = h.floor() as usize;
-    let hi = h.ceil() as usize;
-    sorted[lo] + (h - lo as f64) * (sorted[hi] - sorted[lo])
+    report: Option<study::McReport>,
 }
 
 fn max_abs_diff(a: &[f64], b: &[f64]) -> Option<f64> {
     finite(a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max))
 }
 
+fn max_of(a: &[f64]) -> Option<f64> {
+    finite(a.iter().copied().filter(|x| x.is_finite()).fold(f64::NEG_INFINITY, f64::max))
+}
+
 impl McData {
-    pub fn new(n: usize) -> McData {
-        McData { runs: vec![None; n], stats: None }
+    pub fn new(plan: &StudyPlan, n: usize) -> Result<McData> {
+        let points = study::mc_points(plan, n)?;
+        Ok(McData { runs: vec![None; points.len()], points, report: None })
     }
 
     pub fn add(&mut self, k: usize, tr: Trajectory) -> Result<()> {
@@ -361,106 +334,96 @@ impl McData {
         Ok(())
     }
 
-    pub fn finish(&mut self, fitted: &Fitted) -> Result<McComparison> {
+    pub fn finish(&mut self, plan: &StudyPlan, pce_runs: &[Trajectory], fitted: &Fitted) -> Result<McComparison> {
         let missing = self.runs.iter().filter(|r| r.is_none()).count();
         if missing > 0 {
             return Err(Error::new("runs", format!("{missing} of {} Monte Carlo runs have not arrived", self.runs.len())));
         }
-        let o = fitted.output;
-        let series: Vec<&[f64]> = self.runs.iter().flatten().map(|t| t.get(o)).collect();
-        let n_t = fitted.report.t.len();
-        if series.iter().any(|s| s.len() != n_t) {
-            return Err(Error::new("runs", "Monte Carlo trajectories differ in length from the study's"));
-        }
-        let n = series.len() as f64;
-        let mut st = McStats { mean: vec![0.0; n_t], std: vec![0.0; n_t], p05: vec![0.0; n_t], p95: vec![0.0; n_t] };
-        let mut col = vec![0.0; series.len()];
-        for k in 0..n_t {
-            for (c, s) in col.iter_mut().zip(&series) {
-                *c = s[k];
-            }
-            let m = col.iter().sum::<f64>() / n;
-            let v = col.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0).max(1.0);
-            col.sort_by(f64::total_cmp);
-            st.mean[k] = m;
-            st.std[k] = v.sqrt();
-            st.p05[k] = quantile(&col, 0.05);
-            st.p95[k] = quantile(&col, 0.95);
-        }
+        let runs: Vec<Trajectory> = self.runs.iter().flatten().cloned().collect();
+        let edges = fitted.report.pdf.edges.first().zip(fitted.report.pdf.edges.last()).map(|(&a, &b)| (a, b));
+        let rep = study::compare_mc(plan, pce_runs, &self.points, &runs, Some(fitted.output.id()), edges)?;
         let r = &fitted.report;
         let spread = r.std.iter().copied().fold(0.0, f64::max);
-        let mean_diff = max_abs_diff(&st.mean, &r.mean);
+        let mean_diff = max_abs_diff(&rep.mean, &r.mean);
         let cmp = McComparison {
-            runs: self.runs.len(),
+            runs: rep.runs,
             mean_max_abs_diff: mean_diff,
             mean_rel_diff: mean_diff.and_then(|d| finite(d / spread)),
-            std_max_abs_diff: max_abs_diff(&st.std, &r.std),
-            p05_max_abs_diff: max_abs_diff(&st.p05, &r.quantiles.p05),
-            p95_max_abs_diff: max_abs_diff(&st.p95, &r.quantiles.p95),
+            std_max_abs_diff: max_abs_diff(&rep.std, &r.std),
+            wasserstein_max: max_of(&rep.comparison.wasserstein),
+            ks_max: max_of(&rep.comparison.ks),
+            rmse_max: max_of(&rep.comparison.rmse),
         };
-        self.stats = Some(st);
+        self.report = Some(rep);
         Ok(cmp)
+    }
+
+    pub fn report(&self) -> Option<&study::McReport> {
+        self.report.as_ref()
     }
 
     /// The surrogate's mean and 5–95 % band against the Monte Carlo mean and 5–95 % band.
     pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64, fitted: &Fitted) -> Result<()> {
-        let st = self.stats.as_ref().ok_or_else(|| Error::new("runs", "the Monte Carlo check has not finished"))?;
-        draw_mc(area, dpr, fitted, st).map_err(|m| Error::new("mc-plot", m))
+        let rep = self.report.as_ref().ok_or_else(|| Error::new("runs", "the Monte Carlo check has not finished"))?;
+        draw_mc(area, dpr, fitted, rep).map_err(|m| Error::new("mc-plot", m))
     }
 }
 
-fn draw_mc<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, dpr: f64, fitted: &Fitted, st: &McStats) -> std::result::Result<(), String> {
+fn draw_mc<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, dpr: f64, fitted: &Fitted, mc: &study::McReport) -> std::result::Result<(), String> {
     let k = if dpr.is_finite() && dpr > 0.0 { dpr.clamp(0.25, 8.0) } else { 1.0 };
+    let px = |x: f64| (x * k).round().max(1.0) as u32;
     let r = &fitted.report;
     let t = &r.t;
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
     area.fill(&WHITE).map_err(e)?;
-    if t.len() < 2 {
+    if t.len() < 2 || mc.mean.len() != t.len() {
         return Ok(());
     }
-    let all = r.quantiles.p05.iter().chain(&r.quantiles.p95).chain(&st.p05).chain(&st.p95).copied().filter(|x| x.is_finite());
+    let all = r.quantiles.p05.iter().chain(&r.quantiles.p95).chain(&mc.quantiles.p05).chain(&mc.quantiles.p95).copied().filter(|x| x.is_finite());
     let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-    let (lo, hi) = if lo < hi { (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo)) } else { (lo - 1.0, hi + 1.0) };
-    let font = (16.0 * k) as u32;
+    let (lo, hi) = if lo < hi { (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo)) } else if lo.is_finite() { (lo - 1.0, lo + 1.0) } else { (0.0, 1.0) };
+    let unit = if r.unit.is_empty() || r.unit == "-" { String::new() } else { format!(" [{}]", r.unit) };
     let mut chart = ChartBuilder::on(area)
-        .margin((10.0 * k) as u32)
-        .x_label_area_size((36.0 * k) as u32)
-        .y_label_area_size((64.0 * k) as u32)
-        .caption(format!("{}: surrogate vs {} direct runs", output_label(fitted.output), st.mean.len().min(usize::MAX)), ("sans-serif", font))
+        .margin(px(10.0))
+        .x_label_area_size(px(40.0))
+        .y_label_area_size(px(70.0))
+        .caption(format!("{}: surrogate vs {} direct runs", output_label(fitted.output), mc.runs), ("sans-serif", px(15.0)))
         .build_cartesian_2d(t[0]..t[t.len() - 1], lo..hi)
         .map_err(e)?;
     chart
         .configure_mesh()
         .x_desc("t [s]")
-        .label_style(("sans-serif", (12.0 * k) as u32))
-        .light_line_style(RGBColor(0xee, 0xee, 0xee))
+        .y_desc(format!("{}{unit}", output_label(fitted.output)))
+        .label_style(("sans-serif", px(12.0)))
+        .axis_desc_style(("sans-serif", px(13.0)))
+        .light_line_style(charts::style::GRID)
+        .bold_line_style(charts::style::GRID)
         .draw()
         .map_err(e)?;
     let pce = charts::style::STOCHASTIC;
-    let mc = charts::style::DETERMINISTIC;
-    let w = (1.5 * k).round().max(1.0) as u32;
-    let band = |p05: &[f64], p95: &[f64]| -> Vec<(f64, f64)> {
-        t.iter().zip(p95).map(|(&a, &b)| (a, b)).chain(t.iter().zip(p05).rev().map(|(&a, &b)| (a, b))).collect()
-    };
-    chart.draw_series(std::iter::once(Polygon::new(band(&r.quantiles.p05, &r.quantiles.p95), pce.mix(0.18)))).map_err(e)?;
+    let direct = charts::style::DETERMINISTIC;
+    let w = px(1.6);
+    let band: Vec<(f64, f64)> =
+        t.iter().zip(&r.quantiles.p95).map(|(&a, &b)| (a, b)).chain(t.iter().zip(&r.quantiles.p05).rev().map(|(&a, &b)| (a, b))).collect();
+    chart.draw_series(std::iter::once(Polygon::new(band, pce.mix(0.2)))).map_err(e)?;
     chart
         .draw_series(LineSeries::new(t.iter().zip(&r.mean).map(|(&a, &b)| (a, b)), pce.stroke_width(w)))
         .map_err(e)?
-        .label("surrogate mean, 5–95 %")
+        .label("surrogate: mean, 5–95 % band")
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], pce.stroke_width(w)));
-    for q in [&st.p05, &st.p95] {
-        chart.draw_series(LineSeries::new(t.iter().zip(q.iter()).map(|(&a, &b)| (a, b)), mc.stroke_width(1))).map_err(e)?;
+    for q in [&mc.quantiles.p05, &mc.quantiles.p95] {
+        chart.draw_series(LineSeries::new(t.iter().zip(q.iter()).map(|(&a, &b)| (a, b)), direct.stroke_width(px(1.0)))).map_err(e)?;
     }
     chart
-        .draw_series(LineSeries::new(t.iter().zip(&st.mean).map(|(&a, &b)| (a, b)), mc.stroke_width(w)))
+        .draw_series(LineSeries::new(t.iter().zip(&mc.mean).map(|(&a, &b)| (a, b)), direct.stroke_width(w)))
         .map_err(e)?
-        .label("Monte Carlo mean, 5–95 %")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], mc.stroke_width(w)));
+        .label("direct runs: mean, 5 % and 95 %")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], direct.stroke_width(w)));
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(0xcc, 0xcc, 0xcc))
-        .label_font(("sans-serif", (12.0 * k) as u32))
+        .border_style(charts::style::GRID)
+        .label_font(("sans-serif", px(12.0)))
         .position(SeriesLabelPosition::UpperRight)
         .draw()
         .map_err(e)?;

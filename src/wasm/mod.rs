@@ -71,6 +71,8 @@ pub struct Study {
     received: usize,
     fitted: Option<Fitted>,
     mc: Option<McData>,
+    /// The Monte Carlo ζ of `config.runs` samples (workers), computed once.
+    mc_points: Option<Vec<Vec<f64>>>,
 }
 
 fn output_of(id: &str) -> Result<Output, Error> {
@@ -109,10 +111,6 @@ fn canvas_area(canvas: HtmlCanvasElement) -> Result<DrawingArea<CanvasBackend, p
     Ok(backend.into_drawing_area())
 }
 
-fn chart_err(chart: &str) -> impl Fn(String) -> Error + '_ {
-    move |m| Error::new(chart, m)
-}
-
 #[wasm_bindgen]
 impl Study {
     /// Plans a study from a JS config (the CLI's pce option names).
@@ -122,7 +120,7 @@ impl Study {
         let output = output_of(&cfg.output).map_err(js_err)?;
         let plan = StudyPlan::new(cfg.clone()).map_err(js_err)?;
         let q = plan.n_points();
-        Ok(Study { plan, config: cfg, output, deterministic: None, points: vec![None; q], received: 0, fitted: None, mc: None })
+        Ok(Study { plan, config: cfg, output, deterministic: None, points: vec![None; q], received: 0, fitted: None, mc: None, mc_points: None })
     }
 
     #[wasm_bindgen(getter, js_name = nPoints)]
@@ -256,6 +254,14 @@ impl Study {
     pub fn report(&self) -> JsResult<JsValue> {
         to_js(&self.fitted()?.report)
     }
+    /// The Monte Carlo report (the CLI's `mc` JSON) of the last check, or null.
+    #[wasm_bindgen(js_name = mcReport)]
+    pub fn mc_report(&self) -> JsResult<JsValue> {
+        match self.mc.as_ref().and_then(|m| m.report()) {
+            Some(r) => to_js(r),
+            None => Ok(JsValue::NULL),
+        }
+    }
     /// The FFT report (SPEC section 15 JSON) as a JS object.
     #[wasm_bindgen(js_name = fftReport)]
     pub fn fft_report(&self) -> JsResult<JsValue> {
@@ -276,8 +282,13 @@ impl Study {
 
     /// Runs Monte Carlo sample `k` of the config's `runs` (seeded, so every worker agrees).
     #[wasm_bindgen(js_name = runMonteCarlo)]
-    pub fn run_monte_carlo(&self, k: usize) -> JsResult<Float64Array> {
-        data::run_mc_sample(&self.plan, k).map(|t| encode(&t)).map_err(js_err)
+    pub fn run_monte_carlo(&mut self, k: usize) -> JsResult<Float64Array> {
+        if self.mc_points.is_none() {
+            let pts = study::mc_points(&self.plan, self.config.runs).map_err(js_err)?;
+            self.mc_points = Some(pts);
+        }
+        let pts = self.mc_points.as_deref().unwrap_or_default();
+        data::run_mc_sample(&self.plan, pts, k).map(|t| encode(&t)).map_err(js_err)
     }
     #[wasm_bindgen(js_name = startMonteCarlo)]
     pub fn start_monte_carlo(&mut self, runs: f64) -> JsResult<()> {
@@ -285,7 +296,7 @@ impl Study {
             return Err(js_err(Error::new("runs", format!("{runs} is not a whole number of runs in 2..=100000"))));
         }
         self.fitted()?;
-        self.mc = Some(McData::new(runs as usize));
+        self.mc = Some(McData::new(&self.plan, runs as usize).map_err(js_err)?);
         Ok(())
     }
     #[wasm_bindgen(js_name = addMonteCarlo)]
@@ -299,7 +310,8 @@ impl Study {
     pub fn finish_monte_carlo(&mut self) -> JsResult<JsValue> {
         let fitted = self.fitted.as_ref().ok_or_else(|| js_err(Error::new("fit", "no fit yet")))?;
         let mc = self.mc.as_mut().ok_or_else(|| js_err(Error::new("runs", "call startMonteCarlo first")))?;
-        let cmp = mc.finish(fitted).map_err(js_err)?;
+        let runs: Vec<Trajectory> = self.points.iter().flatten().cloned().collect();
+        let cmp = mc.finish(&self.plan, &runs, fitted).map_err(js_err)?;
         to_js(&cmp)
     }
     #[wasm_bindgen(js_name = drawMonteCarlo)]
