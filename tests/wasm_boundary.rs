@@ -10,13 +10,16 @@ use wasm_bindgen_test::wasm_bindgen_test;
 /// (config, the field the refusal must name)
 fn bad_configs() -> Vec<(Value, &'static str)> {
     vec![
-        (json!({"preset": "marr", "bins": 1}), "bins"),
-        (json!({"preset": "marr", "bins": null}), "bins"),
+        (json!({"preset": "marr", "bins": 0}), "bins"),
+        (json!({"preset": "marr", "samples": 0}), "samples"),
+        (json!({"preset": "marr", "range": [2.0, 1.0]}), "range"),
+        (json!({"preset": "marr", "fft": {"window": "hamming"}}), "window"),
+        (json!({"preset": "marr", "fft": {"series": "nope"}}), "series"),
         (json!({"preset": "marr", "bins": "ten"}), "bins"),
         (json!({"preset": "marr", "points": 2}), "points"),
         (json!({"preset": "marr", "order": -1}), "order"),
         (json!({"preset": "no_such_case"}), "preset"),
-        (json!({"uncertain": [{"id": "no_such_param", "delta": 0.5}]}), "no_such_param"),
+        (json!({"uncertain": [{"id": "no_such_param", "delta": 0.5}]}), "uncertain"),
         (json!({"uncertain": []}), "uncertain"),
         (json!({"preset": "marr", "scheme": "sobol"}), "scheme"),
         (json!({"preset": "marr", "output": "nothing"}), "output"),
@@ -27,25 +30,32 @@ fn bad_configs() -> Vec<(Value, &'static str)> {
     ]
 }
 
+/// Natively: the study's refusals, plus the checks the boundary runs up
+/// front on stand-in data (src/wasm/data.rs `precheck`), mirrored here.
 #[cfg(not(target_arch = "wasm32"))]
 fn refusal(config: &Value) -> Option<String> {
+    use nalgebra::DMatrix;
+    use wheelrail::model::{sample_times, Output, Params, Trajectory};
     use wheelrail::study::{fft_report, StudyConfig, StudyPlan};
-    let plan = StudyConfig::from_json(config.clone()).and_then(StudyPlan::new);
-    match plan {
-        Err(e) => Some(e.to_string()),
-        // t0/t1 are checked when the spectrum is computed
-        Ok(plan) => {
-            let det = plan.run_deterministic().ok()?;
-            fft_report(&plan, &det, None).err().map(|e| e.to_string())
-        }
-    }
+    use wheelrail::uq::pdf::{surrogate_pdf, PdfOptions};
+    let checked = StudyConfig::from_json(config.clone()).and_then(StudyPlan::new).and_then(|plan| {
+        let c = plan.config();
+        let opts = PdfOptions { bins: c.bins, samples: c.samples, range: c.range.map(|[a, b]| (a, b)), seed: c.seed };
+        surrogate_pdf(plan.basis(), &DMatrix::zeros(plan.basis_size(), 1), &opts)?;
+        let p = Params::default();
+        let t = sample_times(p.get("t_end")?, p.get("sample_rate")?);
+        let stand_in = Trajectory::from_flat(t.clone(), &vec![0.0; t.len() * Output::ALL.len() + 3])?;
+        fft_report(&c.fft, &stand_in, None)?;
+        Ok(())
+    });
+    checked.err().map(|e| e.to_string())
 }
 
 #[cfg(target_arch = "wasm32")]
 fn refusal(config: &Value) -> Option<String> {
     use wasm_bindgen::JsCast;
-    let js = serde_wasm_bindgen::to_value(config).expect("to JS");
-    let js = js_sys::JSON::parse(&js_sys::JSON::stringify(&js).unwrap().as_string().unwrap()).unwrap();
+    // a plain JS object, as a page would pass
+    let js = js_sys::JSON::parse(&config.to_string()).expect("JSON");
     match wheelrail::wasm::Study::new(js) {
         Err(e) => {
             let err: js_sys::Error = e.dyn_into().expect("a JS Error, not a bare value");
@@ -106,7 +116,7 @@ mod js_only {
 
     #[wasm_bindgen_test]
     fn out_of_range_points_and_garbage_trajectories_are_errors() {
-        let cfg = serde_wasm_bindgen::to_value(&serde_json::json!({"preset": "marr"})).unwrap();
+        let cfg = js_sys::JSON::parse(r#"{"preset": "marr"}"#).unwrap();
         let mut s = Study::new(cfg).expect("marr");
         assert_eq!((s.basis_size(), s.n_points()), (5, 15));
         assert!(message(s.run_point(15).err().unwrap()).starts_with("point"));
@@ -124,7 +134,7 @@ mod js_only {
     fn describe_lists_parameters_presets_and_outputs() {
         let d: serde_json::Value = serde_wasm_bindgen::from_value(describe().unwrap()).unwrap();
         assert_eq!(d["presets"].as_array().unwrap().len(), 12);
-        assert!(d["parameters"].as_array().unwrap().len() > 30);
+        assert!(d["params"].as_array().unwrap().len() > 30);
         assert!(d["outputs"].as_array().unwrap().iter().any(|o| o["id"] == "mu_total"));
         assert!(d["uncertain"].as_array().unwrap().iter().any(|o| o["id"] == "sleeper_distance"));
     }

@@ -5,9 +5,12 @@
 //! fixtures are compiled in, natively they are read if present. The same
 //! tests run on both (`wasm-bindgen-test` on node, `cargo test` natively).
 //!
-//! Tolerance: 1e-12 relative to each series' largest magnitude. Native code
-//! calls the platform's libm (sin, exp, pow), wasm calls Rust's libm port; the
-//! two may differ in the last bit, which an adaptive solver can amplify a little.
+//! Tolerance, relative to each series' largest magnitude: measured 1.5e-9 at
+//! most (dz_r, mu_stick), with the same 17444 accepted steps. The cause: native
+//! code calls glibc's sin/cos/exp/powf/acos/cbrt/hypot, wasm calls Rust's libm
+//! port, and last-bit differences grow a little along 4 s of integration. Once
+//! the model calls the `libm` crate on both targets the runs are bit-identical
+//! and TOL can be 0; until then 1e-8 (still far below any physical meaning).
 
 use serde_json::Value;
 use wheelrail::model::{simulate, ContactFactors, Model, Output, Params, SolverOptions, Trajectory};
@@ -16,7 +19,7 @@ use wheelrail::study::{analyse, run_all, StudyConfig, StudyPlan};
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test;
 
-const TOL: f64 = 1e-12;
+const TOL: f64 = 1e-8;
 
 #[cfg(target_arch = "wasm32")]
 fn fixture(name: &str) -> Option<Value> {
@@ -68,12 +71,25 @@ fn default_trajectory_matches_native() {
     assert_close("t", &tr.t, &floats(&fx["t"]));
     let series = fx["series"].as_object().expect("series");
     assert!(!series.is_empty());
-    for (id, want) in series {
-        let o = Output::from_id(id).unwrap_or_else(|| panic!("unknown output {id} in the fixture"));
-        assert_close(id, tr.get(o), &floats(want));
-    }
+    let mut diffs: Vec<(f64, &str)> = series
+        .iter()
+        .map(|(id, want)| {
+            let o = Output::from_id(id).unwrap_or_else(|| panic!("unknown output {id} in the fixture"));
+            (rel_diff(tr.get(o), &floats(want)), id.as_str())
+        })
+        .collect();
+    diffs.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let steps = (fx["stats"]["steps"].as_u64(), tr.stats.steps as u64);
+    let identical = diffs.iter().filter(|d| d.0 == 0.0).count();
+    assert!(
+        diffs[0].0 <= TOL,
+        "{identical} of {} series bit-identical; the largest relative differences from native: {:?}; accepted steps native/wasm {:?}",
+        diffs.len(),
+        &diffs[..diffs.len().min(6)],
+        steps
+    );
     // same solver path, not just the same samples
-    assert_eq!(fx["stats"]["steps"].as_u64(), Some(tr.stats.steps as u64), "accepted steps");
+    assert_eq!(steps.0, Some(steps.1), "accepted steps");
 }
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]

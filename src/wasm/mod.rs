@@ -55,7 +55,8 @@ pub fn describe() -> JsResult<JsValue> {
 #[wasm_bindgen(js_name = checkConfig)]
 pub fn check_config(config: JsValue) -> JsResult<JsValue> {
     let cfg = config::config_from_js(config).map_err(js_err)?;
-    StudyPlan::new(cfg.clone()).map_err(js_err)?;
+    let plan = StudyPlan::new(cfg.clone()).map_err(js_err)?;
+    data::precheck(&plan).map_err(js_err)?;
     to_js(&cfg)
 }
 
@@ -119,6 +120,7 @@ impl Study {
         let cfg = config::config_from_js(config).map_err(js_err)?;
         let output = output_of(&cfg.output).map_err(js_err)?;
         let plan = StudyPlan::new(cfg.clone()).map_err(js_err)?;
+        data::precheck(&plan).map_err(js_err)?;
         let q = plan.n_points();
         Ok(Study { plan, config: cfg, output, deterministic: None, points: vec![None; q], received: 0, fitted: None, mc: None, mc_points: None })
     }

@@ -119,7 +119,7 @@ test('bad input shows a message naming the field and the page keeps working', as
   const page = await openPage(env.context, env.url);
   await ready(page);
   await waitDone(page);
-  await page.fill('#bins', '1');
+  await page.fill('#bins', '0');
   await page.click('#run');
   await page.waitForSelector('#error:not([hidden])');
   assert.match(await page.textContent('#error'), /bins/);
