@@ -419,14 +419,18 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   let summary;
   try {
     setStatus('Fitting the surrogate…');
+    const tf = performance.now();
     summary = study.fit();
+    summary.fit_ms = performance.now() - tf;
     if (firstPicture === null) firstPicture = performance.now() - t0;
     if (lastRun && lastRun.study !== study) lastRun.study.free();
     lastRun = { study, config };
     mcData = null;
     $('mc-plot').hidden = true;
     $('mc-result').textContent = '';
+    const td = performance.now();
     drawAll(study);
+    summary.draw_ms = performance.now() - td;
   } catch (err) {
     study.free();
     showError(err.message, fieldOf(err.message));

@@ -417,7 +417,9 @@ fn draw_mc<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, dpr: f64, fitted: 
         .y_desc(format!("{}{unit}", output_label(fitted.output)))
         .label_style(("sans-serif", px(12.0)))
         .axis_desc_style(("sans-serif", px(13.0)))
-        .light_line_style(charts::style::GRID)
+        .x_labels(9)
+        .y_labels(6)
+        .light_line_style(TRANSPARENT)
         .bold_line_style(charts::style::GRID)
         .draw()
         .map_err(e)?;
@@ -445,7 +447,7 @@ fn draw_mc<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, dpr: f64, fitted: 
         .background_style(WHITE.mix(0.85))
         .border_style(charts::style::GRID)
         .label_font(("sans-serif", px(12.0)))
-        .position(SeriesLabelPosition::UpperRight)
+        .position(SeriesLabelPosition::LowerRight)
         .draw()
         .map_err(e)?;
     area.present().map_err(e)?;

@@ -156,6 +156,26 @@ test('Cancel stops a run at once and the page stays usable', async () => {
   await page.close();
 });
 
+test('Monte Carlo check overlays the comparison; downloads work', async () => {
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  await waitDone(page);
+  await page.fill('#mc-runs', '20');
+  await page.click('#mc-run');
+  await page.waitForFunction(() => /direct runs/.test(document.getElementById('mc-result').textContent), null, { timeout: 60000 });
+  assert.match(await page.textContent('#mc-result'), /Wasserstein-1/);
+  await assertChartsDrawn(page, ['mc-plot']);
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.click('[data-download=stats-csv]')]);
+  const csv = await (await import('node:fs')).promises.readFile(await dl.path(), 'utf8');
+  assert.match(csv.split('\n')[0], /^t,deterministic,mean,std,p05,p50,p95,loo_error,sobol_first_marr/);
+  assert.equal(csv.trim().split('\n').length, 2102);
+  const [dj] = await Promise.all([page.waitForEvent('download'), page.click('[data-download=json]')]);
+  const whole = JSON.parse(await (await import('node:fs')).promises.readFile(await dj.path(), 'utf8'));
+  assert.ok(whole.pce.mean.length === 2101 && whole.fft.freq.length > 10 && whole.state.preset === 'marr');
+  noErrors(page);
+  await page.close();
+});
+
 test('?embed=1 shows the charts with minimal chrome; phone layout', async () => {
   const page = await openPage(env.context);
   await page.setViewportSize({ width: 390, height: 844 });

@@ -31,6 +31,7 @@ try {
   console.log(`  navigation (load event)                   ${loadRun.toFixed(0)} ms`);
   console.log(`  marr preset, 15 runs + fit                ${median(marr.map((s) => s.elapsed_ms)).toFixed(0)} ms median of 3 (${marr.map((s) => s.elapsed_ms.toFixed(0)).join(', ')})   (target < 300 ms)`);
   console.log(`  marr+track_stiffness+sleeper_distance, 70 runs + fit on ${w} workers: ${three.map((s) => s.elapsed_ms.toFixed(0)).join(', ')} ms   (target < 1500 ms)`);
+  console.log(`    of which fit ${three.map((s) => s.fit_ms.toFixed(0)).join(', ')} ms, drawing ${three.map((s) => s.draw_ms.toFixed(0)).join(', ')} ms; marr fit ${marr.map((s) => s.fit_ms.toFixed(0)).join(', ')} ms`);
   console.log(`    first heatmap after Run                 ${three.map((s) => s.first_picture_ms.toFixed(0)).join(', ')} ms   (target < 150 ms)`);
   console.log(`  wheelrail_bg.wasm                         ${(wasm.length / 1024).toFixed(0)} KiB raw, ${(gz / 1024).toFixed(0)} KiB gzipped   (target < 600 KB gzipped)`);
   console.log(`  JSON: ${JSON.stringify({ interactive_ms: interactive, marr_ms: marr.map((s) => s.elapsed_ms), three_ms: three.map((s) => s.elapsed_ms), first_picture_ms: three.map((s) => s.first_picture_ms), workers: w, wasm_bytes: wasm.length, wasm_gzip_bytes: gz })}`);
