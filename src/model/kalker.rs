@@ -15,6 +15,8 @@ pub struct KalkerCoefficients {
 type Row = [[f64; 3]; 4];
 
 /// Rows g = a/b = 0.1, 0.2, …, 1.0 (the a ≤ b half).
+// Kalker's 3.14 is a table value, not an approximation of π.
+#[allow(clippy::approx_constant)]
 const A_OVER_B: [Row; 10] = [
     [[2.51, 3.31, 4.85], [2.51, 2.52, 2.53], [0.334, 0.473, 0.731], [6.42, 8.28, 11.7]],
     [[2.59, 3.37, 4.81], [2.59, 2.63, 2.66], [0.483, 0.603, 0.809], [3.46, 4.27, 5.66]],
@@ -29,6 +31,7 @@ const A_OVER_B: [Row; 10] = [
 ];
 
 /// Rows g = b/a = 0.1, 0.2, …, 1.0 (the b < a half).
+#[allow(clippy::approx_constant)]
 const B_OVER_A: [Row; 10] = [
     [[10.7, 11.7, 12.9], [10.7, 12.8, 16.0], [12.2, 14.6, 18.0], [0.795, 0.526, 0.228]],
     [[6.96, 7.78, 8.82], [6.96, 8.14, 9.79], [5.72, 6.63, 7.89], [0.828, 0.601, 0.341]],

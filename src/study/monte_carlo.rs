@@ -44,7 +44,7 @@ pub struct McReport {
 
 /// `n` seeded random ζ, each coordinate from its input's Beta law.
 pub fn mc_points(plan: &StudyPlan, n: usize) -> Result<Vec<Vec<f64>>> {
-    if n < 2 || n > MAX_RUNS {
+    if !(2..=MAX_RUNS).contains(&n) {
         return Err(Error::new("runs", format!("{n} is outside the allowed range [2, {MAX_RUNS}]")));
     }
     let dims = plan.basis().dims();
