@@ -5,7 +5,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::style::{
-    check_finite, check_len, draw_dashed, draw_message, err, extent, linear_chart, padded,
+    band_outline, curve,     check_finite, check_len, draw_dashed, draw_message, err, extent, linear_chart, padded,
     split_legend, style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style,
     DETERMINISTIC, STOCHASTIC,
 };
@@ -130,24 +130,14 @@ pub fn draw<DB: DrawingBackend>(
     let plot = ctx.plotting_area();
     let t = chart.t;
     if let Some((lo, hi)) = &band {
-        let outline: Vec<(f64, f64)> = t
-            .iter()
-            .zip(hi)
-            .map(|(&t, &v)| (t, v))
-            .chain(t.iter().zip(lo).rev().map(|(&t, &v)| (t, v)))
-            .collect();
+        let outline = band_outline(t, lo, hi);
         plot.draw(&Polygon::new(
             outline,
             STOCHASTIC.mix(BAND_OPACITY).filled(),
         ))
         .map_err(err)?;
     }
-    let line = |values: &[f64]| {
-        t.iter()
-            .copied()
-            .zip(values.iter().copied())
-            .collect::<Vec<_>>()
-    };
+    let line = |values: &[f64]| curve(t, values);
     plot.draw(&PathElement::new(
         line(chart.deterministic),
         ShapeStyle::from(&DETERMINISTIC).stroke_width(style.stroke(1.5)),

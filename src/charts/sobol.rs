@@ -5,7 +5,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::style::{
-    check_finite, check_len, clip_y, draw_dashed, draw_message, err, linear_chart, padded,
+    curve,     check_finite, check_len, clip_y, draw_dashed, draw_message, err, linear_chart, padded,
     split_legend, style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style,
     CATEGORICAL, INK,
 };
@@ -105,12 +105,7 @@ pub fn draw<DB: DrawingBackend>(
 
     let plot = ctx.plotting_area();
     let t = chart.t;
-    let line = |values: &[f64]| {
-        t.iter()
-            .copied()
-            .zip(values.iter().copied())
-            .collect::<Vec<_>>()
-    };
+    let line = |values: &[f64]| curve(t, values);
     // Totals first so the first-order lines, the main message, stay on top.
     for (i, row) in chart.total.iter().enumerate() {
         let s = ShapeStyle::from(&color(i).mix(0.85)).stroke_width(style.stroke(1.5));

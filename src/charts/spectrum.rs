@@ -6,7 +6,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::style::{
-    check_finite, check_len, draw_dashed, draw_message, err, linear_chart, split_legend,
+    band_outline, curve,     check_finite, check_len, draw_dashed, draw_message, err, linear_chart, split_legend,
     style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style, DETERMINISTIC, INK,
     STOCHASTIC,
 };
@@ -147,24 +147,14 @@ pub fn draw<DB: DrawingBackend>(
 
     let plot = ctx.plotting_area();
     if let Some((lo, hi)) = band {
-        let outline: Vec<(f64, f64)> = freq
-            .iter()
-            .zip(hi)
-            .map(|(&f, &a)| (f, a))
-            .chain(freq.iter().zip(lo).rev().map(|(&f, &a)| (f, a)))
-            .collect();
+        let outline = band_outline(freq, lo, hi);
         plot.draw(&Polygon::new(
             outline,
             STOCHASTIC.mix(BAND_OPACITY).filled(),
         ))
         .map_err(err)?;
     }
-    let line = |values: &[f64]| {
-        freq.iter()
-            .copied()
-            .zip(values.iter().copied())
-            .collect::<Vec<_>>()
-    };
+    let line = |values: &[f64]| curve(freq, values);
     plot.draw(&PathElement::new(
         line(det),
         ShapeStyle::from(&DETERMINISTIC).stroke_width(style.stroke(1.5)),
