@@ -94,6 +94,16 @@ mod tests {
     }
 
     #[test]
+    fn hertz_m_and_n_by_hand() {
+        // θ = 0.4925 rad: tan(θ − π/2) = −1.86357, θ^1.35 = 0.384369, θ^0.2 = 0.867923,
+        // sin θ = 0.472830 (worked out with Python's math module, an independent libm),
+        // so m = 2.024640 − 0.277067 + 1.057886 = 2.805439 and n = 0.409606 + 0.222792 − 0.132846 = 0.499552.
+        let (m, n) = hertz_coefficients(0.4925);
+        assert!((m - 2.805439).abs() < 1e-6, "m = {m}");
+        assert!((n - 0.499552).abs() < 1e-6, "n = {n}");
+    }
+
+    #[test]
     fn curvature_angle_by_hand() {
         let (kw, kr): (f64, f64) = (1.0 / 0.46, 1.0 / 7.259);
         let expected = ((kw - kr) / (kw + kr)).acos();
