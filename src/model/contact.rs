@@ -45,7 +45,7 @@ pub enum Normal {
 /// Evaluates the contact of `model` at time `t` in state `x`.
 pub fn evaluate(model: &Model, t: f64, x: &State, normal: Normal) -> Contact {
     let (p, d, f) = (&model.params, &model.derived, &model.factors);
-    let r = roughness(p.marr, d.omega_r, t);
+    let r = roughness(p.marr, d.roughness_frequency, t);
     // Step 1: radii at the contact point. **Decision (lateral)**, SPEC §11:
     // an uncertain lateral displacement scales the y of the geometry only.
     let y_contact = x.y() * f.lateral;

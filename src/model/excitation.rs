@@ -1,9 +1,21 @@
 //! The excitation: rail roughness and the sleeper-periodic track support
 //! (SPEC.md section 3, Eq. 3.6–3.8).
 
-/// Rail roughness r(t) = r_max·sin(ω_r t), positive for an asperity.
-pub fn roughness(marr: f64, omega_r: f64, t: f64) -> f64 {
-    marr * libm::sin(omega_r * t)
+use std::f64::consts::TAU;
+
+/// The phase 2π·f·t reduced to [−π, π] before the trigonometry: after 4 s
+/// the raw argument is ~1000 rad, and libm's reduction of large arguments
+/// was a tenth of the right-hand side's cost. Subtracting whole cycles is
+/// exact, so this is sin(ωt) to the same rounding.
+fn phase(frequency: f64, t: f64) -> f64 {
+    let cycles = frequency * t;
+    TAU * (cycles - cycles.round())
+}
+
+/// Rail roughness r(t) = r_max·sin(ω_r t) with ω_r = 2π·`frequency`,
+/// positive for an asperity.
+pub fn roughness(marr: f64, frequency: f64, t: f64) -> f64 {
+    marr * libm::sin(phase(frequency, t))
 }
 
 /// Track stiffness and damping under the wheel at time t.
@@ -23,8 +35,8 @@ pub struct Track {
     pub c_pad: f64,
     pub c_sleeper: f64,
     pub c_ballast: f64,
-    /// Sleeper passing angular frequency ω_t = 2πV/dist.
-    pub omega_t: f64,
+    /// Sleeper passing frequency V/dist in Hz (ω_t = 2πV/dist).
+    pub sleeper_frequency: f64,
 }
 
 impl Track {
@@ -32,7 +44,7 @@ impl Track {
     /// two (cosine in time); the ballast is always there. Springs and
     /// dampers act in parallel, so they add.
     pub fn support(&self, t: f64) -> TrackSupport {
-        let over_sleeper = 0.5 * (1.0 + libm::cos(self.omega_t * t));
+        let over_sleeper = 0.5 * (1.0 + libm::cos(phase(self.sleeper_frequency, t)));
         TrackSupport {
             stiffness: over_sleeper * (self.k_pad + self.k_sleeper) + self.k_ballast,
             damping: over_sleeper * (self.c_pad + self.c_sleeper) + self.c_ballast,
@@ -49,7 +61,7 @@ mod tests {
         Track {
             k_pad: 110e6, k_sleeper: 100e6, k_ballast: 200e6,
             c_pad: 98e3, c_sleeper: 98e3, c_ballast: 245e3,
-            omega_t: 2.0 * PI * 20.0 / 0.6,
+            sleeper_frequency: 20.0 / 0.6,
         }
     }
 
@@ -67,8 +79,15 @@ mod tests {
 
     #[test]
     fn roughness_has_the_wavelength_period() {
-        let omega_r = 2.0 * PI * 20.0 / 0.5; // 40 Hz
-        assert!((roughness(20e-6, omega_r, 1.0 / 160.0) - 20e-6).abs() < 1e-18);
-        assert!(roughness(20e-6, omega_r, 1.0 / 40.0).abs() < 1e-18);
+        let f = 20.0 / 0.5; // 40 Hz
+        assert!((roughness(20e-6, f, 1.0 / 160.0) - 20e-6).abs() < 1e-18);
+        assert!(roughness(20e-6, f, 1.0 / 40.0).abs() < 1e-18);
+        // Late in a run the reduced phase gives sin(ω_r t) to the rounding of
+        // the direct argument ω_r·t (a few ulp of ~1e3–1e4 rad).
+        for t in [3.999_123, 2.5e1, 59.87] {
+            let arg = 2.0 * PI * f * t;
+            let direct = arg.sin() * 20e-6;
+            assert!((roughness(20e-6, f, t) - direct).abs() < 20e-6 * 4.0 * arg * f64::EPSILON, "t = {t}");
+        }
     }
 }

@@ -111,7 +111,9 @@ pub fn integrate<const N: usize>(
     stats.rhs_evals += 1;
     let mut h = initial_step(&mut f, t, &y, &k1, t_end, tol, &mut stats);
     let mut stages = Stages::new();
-    let mut fac_old: f64 = 1e-4;
+    // ln of the previous accepted error, for the PI term (logs, not powf:
+    // the controller runs every step and powf costs two of each).
+    let mut ln_err_old = (1e-4f64).ln();
     let mut last_rejected = false;
     while next < samples.len() {
         if stats.steps + stats.rejected >= MAX_STEPS {
@@ -124,7 +126,8 @@ pub fn integrate<const N: usize>(
         let err = stages.step(&mut f, t, &y, &k1, h, tol);
         stats.rhs_evals += 6;
         // err^(1/5 − 0.75β) with the previous error's β-weight (PI control).
-        let fac11 = libm::pow(err, 0.2 - BETA * 0.75);
+        let ln_err = libm::log(err.max(1e-300));
+        let fac11 = libm::exp((0.2 - BETA * 0.75) * ln_err);
         if err <= 1.0 {
             stats.steps += 1;
             let t_new = if h >= t_end - t { t_end } else { t + h };
@@ -139,12 +142,12 @@ pub fn integrate<const N: usize>(
             t = t_new;
             y = stages.y_new;
             k1 = stages.k7;
-            let fac = (fac11 / libm::pow(fac_old, BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+            let fac = (fac11 / libm::exp(BETA * ln_err_old) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
             let mut h_new = h / fac;
             if last_rejected {
                 h_new = h_new.min(h);
             }
-            fac_old = err.max(1e-4);
+            ln_err_old = ln_err.max((1e-4f64).ln());
             last_rejected = false;
             h = h_new;
         } else {

@@ -54,8 +54,8 @@ pub struct Model {
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Derived {
     pub rail_mass: f64,
-    /// Roughness angular frequency ω_r = 2πV/γ.
-    pub omega_r: f64,
+    /// Roughness frequency V/γ in Hz (ω_r = 2πV/γ).
+    pub roughness_frequency: f64,
     pub track: Track,
     pub conicity: f64,
     pub tan_conicity: f64,
@@ -80,7 +80,7 @@ impl Model {
         let sigma_long = p.sigma_long_in_use();
         let derived = Derived {
             rail_mass: p.rail_mass(),
-            omega_r: 2.0 * PI * p.train_speed / p.wavelength,
+            roughness_frequency: p.train_speed / p.wavelength,
             track: Track {
                 k_pad: p.k_pad,
                 k_sleeper: p.k_sleeper,
@@ -88,7 +88,7 @@ impl Model {
                 c_pad: p.c_pad,
                 c_sleeper: p.c_sleeper,
                 c_ballast: p.c_ballast,
-                omega_t: 2.0 * PI * p.train_speed / p.sleeper_distance,
+                sleeper_frequency: p.train_speed / p.sleeper_distance,
             },
             conicity,
             tan_conicity: libm::tan(conicity),
