@@ -8,7 +8,7 @@ use std::fmt;
 
 /// A refused input or a failed run, naming the field (parameter id or
 /// option name) and saying what was wrong and what is allowed.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Error {
     pub field: String,
     pub message: String,
