@@ -9,5 +9,6 @@ pub mod basis;
 pub mod design;
 pub mod fit;
 pub mod statistics;
+mod column_stats;
 pub mod pdf;
 pub mod compare;

@@ -6,10 +6,17 @@
 //! evaluated once, and the N × T sample values are only ever materialised a
 //! chunk of times at a time (≈ 2 MB), each chunk one matrix product. The
 //! default value range (pooled 0.5–99.5 % quantiles over all times) is exact:
-//! a first pass keeps only the two tails, a second pass histograms.
+//! a first pass keeps only the two tails, a second pass histograms. Per-time
+//! work is one counting pass per value (see `column_stats`). Natively, with
+//! the `parallel` feature, both passes spread the time chunks over all
+//! cores; the results are the same either way (and in wasm).
+//!
+//! Bins are [edge_b, edge_{b+1}), the last one also holding hi; edges are
+//! resolved to round-off of (x − lo)·bins/(hi − lo).
 
 use super::basis::{BasisEvaluator, PceBasis};
 use super::design::random_zeta;
+use super::column_stats::{k_smallest, ColumnStats, Smallest, Tails};
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DMatrixViewMut};
 use rand::SeedableRng;
@@ -31,7 +38,7 @@ const PHI_CACHE_ENTRIES: usize = 1 << 20;
 const SAMPLE_BLOCK: usize = 1024;
 /// At most this many pooled values decide the default range; beyond it only
 /// the first ⌊POOL_VALUES / T⌋ samples (i.i.d., so an unbiased subset) count,
-/// which keeps the tail buffers around 1 MB.
+/// which keeps each tail buffer below ~1.5 MB.
 const POOL_VALUES: usize = 1 << 24;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -104,8 +111,8 @@ pub fn surrogate_pdf(basis: &PceBasis, coef: &DMatrix<f64>, opts: &PdfOptions) -
     if coef.iter().any(|c| !c.is_finite()) {
         return Err(Error::new("coefficients", "a coefficient is not finite"));
     }
-    let mut src = Surrogate::new(basis, coef, opts.samples, opts.seed);
-    histogram_over_time(&mut src, opts)
+    let src = Surrogate::new(basis, coef, opts.samples, opts.seed);
+    histogram_over_time(&src, opts)
 }
 
 /// The same picture from given samples (N × T, row i = one run over time),
@@ -122,7 +129,7 @@ pub fn empirical_pdf(samples: &DMatrix<f64>, opts: &PdfOptions) -> Result<PdfOve
         let (i, t) = (pos % samples.nrows(), pos / samples.nrows());
         return Err(Error::new("samples", format!("value of run {i} at time index {t} is not finite")));
     }
-    histogram_over_time(&mut Empirical { samples }, opts)
+    histogram_over_time(&Empirical { samples }, opts)
 }
 
 fn check_bins_and_range(opts: &PdfOptions) -> Result<()> {
@@ -131,20 +138,24 @@ fn check_bins_and_range(opts: &PdfOptions) -> Result<()> {
     }
     if let Some((lo, hi)) = opts.range {
         let width = hi - lo;
-        if !(lo.is_finite() && hi.is_finite() && lo < hi && width.is_finite() && (opts.bins as f64 / width).is_finite()) {
+        // The sub-bucket scale (≤ 4096 / width) must be finite too.
+        if !(lo.is_finite() && hi.is_finite() && lo < hi && width.is_finite() && (4096.0 / width).is_finite()) {
             return Err(Error::new("range", format!("[{lo}, {hi}] must be finite with lo < hi")));
         }
     }
     Ok(())
 }
 
-/// Where sample values come from, a chunk of times at a time.
-trait ColumnSource {
+/// Where sample values come from, a chunk of times at a time. Shared by
+/// worker threads, so filling needs only `&self` plus per-worker scratch.
+trait ColumnSource: Sync {
+    type Scratch: Send;
+    fn scratch(&self) -> Self::Scratch;
     fn n_samples(&self) -> usize;
     fn n_times(&self) -> usize;
     /// Values of the first `rows` samples at times t0..t0+tc into `out`,
     /// column-major rows × tc (one contiguous column per time).
-    fn fill(&mut self, t0: usize, tc: usize, rows: usize, out: &mut [f64]);
+    fn fill(&self, t0: usize, tc: usize, rows: usize, out: &mut [f64], scratch: &mut Self::Scratch);
     /// Values per chunk buffer.
     fn chunk_values(&self) -> usize {
         CHUNK_VALUES
@@ -152,13 +163,17 @@ trait ColumnSource {
 }
 
 struct Surrogate<'a> {
+    basis: &'a PceBasis,
     coef: &'a DMatrix<f64>,
     n: usize,
     /// ζ of all samples, sample-major (N × n_dims).
     zeta: Vec<f64>,
     /// Ψ(ζ_i) as rows (N × S), when small enough to keep.
     phi: Option<DMatrix<f64>>,
-    /// Otherwise: one block of rows, refilled per chunk.
+}
+
+/// Without a cached basis matrix: one block of its rows, refilled per chunk.
+struct BlockScratch<'a> {
     block: DMatrix<f64>,
     evaluator: BasisEvaluator<'a>,
     row: Vec<f64>,
@@ -173,38 +188,49 @@ impl<'a> Surrogate<'a> {
             random_zeta(&mut rng, basis.dims(), z);
         }
         let mut src = Surrogate {
+            basis,
             coef,
             n,
             zeta,
             phi: None,
-            block: DMatrix::zeros(0, 0),
-            evaluator: basis.evaluator(),
-            row: vec![0.0; s],
         };
         if n * s <= PHI_CACHE_ENTRIES {
             let mut phi = DMatrix::zeros(n, s);
-            src.fill_basis_rows(0, n, &mut phi);
+            let mut scratch = src.block_scratch(0);
+            src.fill_basis_rows(0, n, &mut phi, &mut scratch);
             src.phi = Some(phi);
-        } else {
-            src.block = DMatrix::zeros(SAMPLE_BLOCK, s);
         }
         src
     }
 
+    fn block_scratch(&self, rows: usize) -> BlockScratch<'a> {
+        BlockScratch {
+            block: DMatrix::zeros(rows, self.basis.size()),
+            evaluator: self.basis.evaluator(),
+            row: vec![0.0; self.basis.size()],
+        }
+    }
+
     /// Basis rows first..first+count into rows 0..count of m.
-    fn fill_basis_rows(&mut self, first: usize, count: usize, m: &mut DMatrix<f64>) {
-        let d = self.zeta.len() / self.n;
+    fn fill_basis_rows(&self, first: usize, count: usize, m: &mut DMatrix<f64>, scratch: &mut BlockScratch<'a>) {
+        let d = self.basis.n_dims();
         for r in 0..count {
             let i = first + r;
-            self.evaluator.eval(&self.zeta[i * d..(i + 1) * d], &mut self.row);
-            for (j, v) in self.row.iter().enumerate() {
+            scratch.evaluator.eval(&self.zeta[i * d..(i + 1) * d], &mut scratch.row);
+            for (j, v) in scratch.row.iter().enumerate() {
                 m[(r, j)] = *v;
             }
         }
     }
 }
 
-impl ColumnSource for Surrogate<'_> {
+impl<'a> ColumnSource for Surrogate<'a> {
+    type Scratch = Option<BlockScratch<'a>>;
+
+    fn scratch(&self) -> Self::Scratch {
+        self.phi.is_none().then(|| self.block_scratch(SAMPLE_BLOCK))
+    }
+
     fn n_samples(&self) -> usize {
         self.n
     }
@@ -223,20 +249,22 @@ impl ColumnSource for Surrogate<'_> {
         }
     }
 
-    fn fill(&mut self, t0: usize, tc: usize, rows: usize, out: &mut [f64]) {
+    fn fill(&self, t0: usize, tc: usize, rows: usize, out: &mut [f64], scratch: &mut Self::Scratch) {
         let c = self.coef.columns(t0, tc);
         let mut out = DMatrixViewMut::from_slice(out, rows, tc);
-        if let Some(phi) = &self.phi {
-            out.gemm(1.0, &phi.rows(0, rows), &c, 0.0);
-            return;
+        match (&self.phi, scratch) {
+            (Some(phi), _) => out.gemm(1.0, &phi.rows(0, rows), &c, 0.0),
+            (None, Some(s)) => {
+                let mut block = std::mem::take(&mut s.block);
+                for first in (0..rows).step_by(SAMPLE_BLOCK) {
+                    let nb = SAMPLE_BLOCK.min(rows - first);
+                    self.fill_basis_rows(first, nb, &mut block, s);
+                    out.rows_mut(first, nb).gemm(1.0, &block.rows(0, nb), &c, 0.0);
+                }
+                s.block = block;
+            }
+            (None, None) => unreachable!("scratch() gives a block whenever phi is not cached"),
         }
-        let mut block = std::mem::take(&mut self.block);
-        for first in (0..rows).step_by(SAMPLE_BLOCK) {
-            let nb = SAMPLE_BLOCK.min(rows - first);
-            self.fill_basis_rows(first, nb, &mut block);
-            out.rows_mut(first, nb).gemm(1.0, &block.rows(0, nb), &c, 0.0);
-        }
-        self.block = block;
     }
 }
 
@@ -245,6 +273,10 @@ struct Empirical<'a> {
 }
 
 impl ColumnSource for Empirical<'_> {
+    type Scratch = ();
+
+    fn scratch(&self) {}
+
     fn n_samples(&self) -> usize {
         self.samples.nrows()
     }
@@ -253,7 +285,7 @@ impl ColumnSource for Empirical<'_> {
         self.samples.ncols()
     }
 
-    fn fill(&mut self, t0: usize, tc: usize, rows: usize, out: &mut [f64]) {
+    fn fill(&self, t0: usize, tc: usize, rows: usize, out: &mut [f64], _: &mut ()) {
         let n = self.samples.nrows();
         let all = self.samples.as_slice(); // column-major
         for (k, col) in out.chunks_exact_mut(rows).take(tc).enumerate() {
@@ -263,22 +295,78 @@ impl ColumnSource for Empirical<'_> {
     }
 }
 
-fn histogram_over_time(src: &mut impl ColumnSource, opts: &PdfOptions) -> Result<PdfOverTime> {
+/// Runs `f` on every time chunk (given by its first time) and returns, per
+/// worker, its state and its results in chunk order. Natively with the
+/// `parallel` feature the chunks are cut into one contiguous piece per core
+/// (so at most that many buffers exist); otherwise (wasm) one piece. The
+/// results do not depend on the split.
+#[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+fn run_pieces<W: Send, T: Send>(
+    starts: &[usize],
+    init: impl Fn() -> W + Sync,
+    f: impl Fn(&mut W, usize) -> Result<T> + Sync,
+) -> Result<Vec<(W, Vec<T>)>> {
+    use rayon::prelude::*;
+    let per = starts.len().div_ceil(rayon::current_num_threads()).max(1);
+    starts.par_chunks(per).map(|piece| run_piece(piece, &init, &f)).collect()
+}
+
+#[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
+fn run_pieces<W, T>(starts: &[usize], init: impl Fn() -> W, f: impl Fn(&mut W, usize) -> Result<T>) -> Result<Vec<(W, Vec<T>)>> {
+    Ok(vec![run_piece(starts, &init, &f)?])
+}
+
+fn run_piece<W, T>(piece: &[usize], init: &impl Fn() -> W, f: &impl Fn(&mut W, usize) -> Result<T>) -> Result<(W, Vec<T>)> {
+    let mut w = init();
+    let results = piece.iter().map(|&t0| f(&mut w, t0)).collect::<Result<Vec<T>>>()?;
+    Ok((w, results))
+}
+
+/// The per-time results of one chunk of times.
+struct ChunkStats {
+    density: Vec<Vec<f64>>,
+    quantiles: Vec<[f64; 3]>,
+    clipped: usize,
+}
+
+fn histogram_over_time<S: ColumnSource>(src: &S, opts: &PdfOptions) -> Result<PdfOverTime> {
     let (n, t_len) = (src.n_samples(), src.n_times());
-    let tc_max = (src.chunk_values() / n).clamp(1, t_len);
-    let mut buf = vec![0.0; n * tc_max];
     let (lo, hi) = match opts.range {
         Some(r) => r,
-        None => pooled_range(src, &mut buf, tc_max)?,
+        None => pooled_range(src)?,
     };
     let bins = opts.bins;
-    let scale = bins as f64 / (hi - lo);
-    let edges: Vec<f64> = (0..=bins)
-        .map(|b| if b == bins { hi } else { lo + (hi - lo) * b as f64 / bins as f64 })
-        .collect();
-    let plan = QuantilePlan::new(n, [0.05, 0.5, 0.95]);
+    let tc_max = (src.chunk_values() / n).clamp(1, t_len);
+    let starts: Vec<usize> = (0..t_len).step_by(tc_max).collect();
+    let init = || {
+        let stats = ColumnStats::new(n, lo, hi, bins, [0.05, 0.5, 0.95]);
+        (vec![0.0; n * tc_max], src.scratch(), stats)
+    };
+    let pieces = run_pieces(&starts, init, |(buf, scratch, stats), t0| -> Result<ChunkStats> {
+        let tc = tc_max.min(t_len - t0);
+        let chunk = &mut buf[..n * tc];
+        src.fill(t0, tc, n, chunk, scratch);
+        let mut out = ChunkStats {
+            density: Vec::with_capacity(tc),
+            quantiles: Vec::with_capacity(tc),
+            clipped: 0,
+        };
+        for col in chunk.chunks_exact(n) {
+            let mut density = vec![0.0; bins];
+            let r = stats.eval(col, &mut density);
+            if !r.finite {
+                return Err(non_finite_samples());
+            }
+            out.clipped += r.outside;
+            out.density.push(density);
+            out.quantiles.push(r.quantiles);
+        }
+        Ok(out)
+    })?;
     let mut out = PdfOverTime {
-        edges,
+        edges: (0..=bins)
+            .map(|b| if b == bins { hi } else { lo + (hi - lo) * b as f64 / bins as f64 })
+            .collect(),
         density: Vec::with_capacity(t_len),
         clipped: 0,
         p05: Vec::with_capacity(t_len),
@@ -286,38 +374,10 @@ fn histogram_over_time(src: &mut impl ColumnSource, opts: &PdfOptions) -> Result
         p95: Vec::with_capacity(t_len),
         samples_total: n * t_len,
     };
-    let mut counts = vec![0usize; bins];
-    let mut stats = vec![0.0; plan.ranks.len()];
-    for t0 in (0..t_len).step_by(tc_max) {
-        let tc = tc_max.min(t_len - t0);
-        let chunk = &mut buf[..n * tc];
-        src.fill(t0, tc, n, chunk);
-        for col in chunk.chunks_exact_mut(n) {
-            counts.fill(0);
-            let (mut outside, mut bad) = (0usize, false);
-            for &x in col.iter() {
-                if x >= lo && x <= hi {
-                    // x = hi lands in the last bin.
-                    let b = ((x - lo) * scale) as usize;
-                    counts[b.min(bins - 1)] += 1;
-                } else {
-                    outside += 1;
-                    bad |= !x.is_finite();
-                }
-            }
-            if bad {
-                return Err(non_finite_samples());
-            }
-            out.clipped += outside;
-            let inside = n - outside;
-            out.density.push(if inside == 0 {
-                vec![0.0; bins]
-            } else {
-                // A division per bin (not a multiply by 1/inside) keeps
-                // shares like 3/10 exactly the doubles one expects.
-                counts.iter().map(|&c| c as f64 / inside as f64).collect()
-            });
-            let [q05, q50, q95] = plan.eval(col, &mut stats);
+    for chunk in pieces.into_iter().flat_map(|(_, chunks)| chunks) {
+        out.clipped += chunk.clipped;
+        out.density.extend(chunk.density);
+        for [q05, q50, q95] in chunk.quantiles {
             out.p05.push(q05);
             out.p50.push(q50);
             out.p95.push(q95);
@@ -330,8 +390,8 @@ fn non_finite_samples() -> Error {
     Error::new("coefficients", "the surrogate overflowed: a sampled value is not finite")
 }
 
-/// The pooled RANGE_QUANTILES over all times, widened if degenerate.
-fn pooled_range(src: &mut impl ColumnSource, buf: &mut [f64], tc_max: usize) -> Result<(f64, f64)> {
+/// The pooled RANGE_QUANTILES over all times, exact, widened if degenerate.
+fn pooled_range<S: ColumnSource>(src: &S) -> Result<(f64, f64)> {
     let (n, t_len) = (src.n_samples(), src.n_times());
     let rows = n.min((POOL_VALUES / t_len).max(1));
     let m = rows * t_len;
@@ -342,33 +402,12 @@ fn pooled_range(src: &mut impl ColumnSource, buf: &mut [f64], tc_max: usize) -> 
     };
     let (i_lo, f_lo) = pos(RANGE_QUANTILES.0);
     let (i_hi, f_hi) = pos(RANGE_QUANTILES.1);
-    // Order statistics i_lo, i_lo+1 from the bottom; i_hi, i_hi+1 from the top.
-    let mut low = Smallest::new((i_lo + 2).min(m));
-    let mut high = Smallest::new(m - i_hi);
-    let tc_rows = (tc_max * n / rows).clamp(1, t_len);
-    for t0 in (0..t_len).step_by(tc_rows) {
-        let tc = tc_rows.min(t_len - t0);
-        let chunk = &mut buf[..rows * tc];
-        src.fill(t0, tc, rows, chunk);
-        let mut bad = false;
-        for &x in chunk.iter() {
-            bad |= !x.is_finite();
-            low.push(x);
-            high.push(-x);
-        }
-        if bad {
-            return Err(non_finite_samples());
-        }
-    }
-    let low = low.finish();
-    let high = high.finish();
-    let order_stat = |i: usize| {
-        if i < low.len() {
-            low[i]
-        } else {
-            -high[m - 1 - i]
-        }
-    };
+    // Order statistics i_lo, i_lo+1 from the bottom; i_hi, i_hi+1 from the
+    // top (kept negated, as the smallest of −x).
+    let (k_lo, k_hi) = ((i_lo + 2).min(m), m - i_hi);
+    let tc_max = (src.chunk_values() / rows).clamp(1, t_len);
+    let (low, high) = scan_tails(src, tc_max, rows, (k_lo, k_hi))?;
+    let order_stat = |i: usize| if i < low.len() { low[i] } else { -high[m - 1 - i] };
     let interp = |i: usize, f: f64| {
         let a = order_stat(i);
         if i + 1 < m && f > 0.0 {
@@ -378,7 +417,72 @@ fn pooled_range(src: &mut impl ColumnSource, buf: &mut [f64], tc_max: usize) -> 
         }
     };
     let (lo, hi) = (interp(i_lo, f_lo), interp(i_hi, f_hi));
+    // Pass 1 does not test every value (pass 2 does); an infinite tail
+    // shows here.
+    if !(lo.is_finite() && hi.is_finite() && (hi - lo).is_finite()) {
+        return Err(non_finite_samples());
+    }
     Ok(widen_if_degenerate(lo, hi))
+}
+
+/// The k_lo smallest and the k_hi largest (negated) values of the first
+/// `rows` samples over all times, each ascending.
+fn scan_tails<S: ColumnSource>(src: &S, tc_max: usize, rows: usize, (k_lo, k_hi): (usize, usize)) -> Result<(Vec<f64>, Vec<f64>)> {
+    let t_len = src.n_times();
+    // Chunks in a scrambled order (a golden-ratio stride): a keeper's
+    // cutoff then sees the whole run early and tightens to the pooled tail
+    // after a few chunks, whatever the output does over time (a drift would
+    // otherwise make every new chunk a candidate). Exactness does not
+    // depend on the order.
+    let chunks = t_len.div_ceil(tc_max);
+    let step = coprime_stride(chunks);
+    let starts: Vec<usize> = (0..chunks).map(|j| (j * step % chunks) * tc_max).collect();
+    // One keeper pair per worker; partial tails merge exactly (the k
+    // smallest of a union are among the k smallest of each part).
+    let init = || {
+        (
+            vec![0.0; rows * tc_max],
+            src.scratch(),
+            Tails {
+                low: Smallest::new(k_lo),
+                high: Smallest::new(k_hi),
+            },
+        )
+    };
+    let pieces = run_pieces(&starts, init, |(buf, scratch, tails), t0| -> Result<()> {
+        let tc = tc_max.min(t_len - t0);
+        let chunk = &mut buf[..rows * tc];
+        src.fill(t0, tc, rows, chunk, scratch);
+        tails.offer(chunk);
+        Ok(())
+    })?;
+    let (mut low, mut high) = (Vec::new(), Vec::new());
+    for ((_, _, tails), _) in pieces {
+        low.extend(tails.low.into_candidates());
+        high.extend(tails.high.into_candidates());
+    }
+    match (k_smallest(low, k_lo), k_smallest(high, k_hi)) {
+        (Some(l), Some(h)) => Ok((l, h)),
+        // Only if k exceeds the number of values, which the ranks exclude.
+        _ => Err(Error::new("samples", "too few values for the default range")),
+    }
+}
+
+/// A stride near n/φ that is coprime to n, so j·stride mod n visits every
+/// chunk once.
+fn coprime_stride(n: usize) -> usize {
+    fn gcd(a: usize, b: usize) -> usize {
+        if b == 0 {
+            a
+        } else {
+            gcd(b, a % b)
+        }
+    }
+    let mut s = ((n as f64 * 0.618_033_988_75) as usize).max(1);
+    while gcd(s, n) != 1 {
+        s += 1;
+    }
+    s
 }
 
 /// A constant output (lo = hi up to round-off) still needs an interval to
@@ -390,104 +494,6 @@ fn widen_if_degenerate(lo: f64, hi: f64) -> (f64, f64) {
     let c = 0.5 * (lo + hi);
     let half = (1e-3 * c.abs()).max(1e-9);
     (c - half, c + half)
-}
-
-/// Keeps the k smallest values pushed, in amortised O(1) per value: a buffer
-/// of up to 2k + slack candidates, cut back to the k smallest by selection
-/// whenever full; afterwards only values below the current k-th are taken.
-struct Smallest {
-    k: usize,
-    buf: Vec<f64>,
-    cutoff: f64,
-}
-
-impl Smallest {
-    fn new(k: usize) -> Self {
-        Smallest {
-            k,
-            buf: Vec::with_capacity(2 * k + 1024),
-            cutoff: f64::INFINITY,
-        }
-    }
-
-    #[inline]
-    fn push(&mut self, x: f64) {
-        if x < self.cutoff {
-            self.buf.push(x);
-            if self.buf.len() >= 2 * self.k + 1024 {
-                self.compact();
-            }
-        }
-    }
-
-    fn compact(&mut self) {
-        if self.k > 0 && self.buf.len() > self.k {
-            self.buf.select_nth_unstable_by(self.k - 1, f64::total_cmp);
-            self.buf.truncate(self.k);
-            self.cutoff = self.buf[self.k - 1];
-        }
-    }
-
-    /// The kept values, ascending.
-    fn finish(mut self) -> Vec<f64> {
-        self.compact();
-        self.buf.sort_unstable_by(f64::total_cmp);
-        self.buf
-    }
-}
-
-/// Which order statistics three quantiles of N values need, found by nested
-/// selection instead of a full sort (O(N) per time instead of O(N log N)).
-struct QuantilePlan {
-    /// Distinct ranks, ascending.
-    ranks: Vec<usize>,
-    /// Per quantile: index into `ranks` of the lower order statistic, of the
-    /// upper one, and the interpolation fraction.
-    picks: [(usize, usize, f64); 3],
-}
-
-impl QuantilePlan {
-    fn new(n: usize, qs: [f64; 3]) -> Self {
-        let pos = qs.map(|q| {
-            let h = (n - 1) as f64 * q;
-            let i = (h.floor() as usize).min(n - 1);
-            (i, (i + 1).min(n - 1), h - i as f64)
-        });
-        let mut ranks: Vec<usize> = pos.iter().flat_map(|&(a, b, _)| [a, b]).collect();
-        ranks.sort_unstable();
-        ranks.dedup();
-        let at = |r: usize| ranks.iter().position(|&x| x == r).unwrap_or(0);
-        let picks = pos.map(|(a, b, f)| (at(a), at(b), f));
-        QuantilePlan { ranks, picks }
-    }
-
-    /// Reorders `col`; `stats` is scratch of length ranks.len().
-    fn eval(&self, col: &mut [f64], stats: &mut [f64]) -> [f64; 3] {
-        select_order_statistics(col, 0, &self.ranks, stats);
-        self.picks.map(|(a, b, f)| {
-            let (x, y) = (stats[a], stats[b]);
-            if f > 0.0 {
-                x + f * (y - x)
-            } else {
-                x
-            }
-        })
-    }
-}
-
-/// The order statistics at `ranks` (ascending, relative to the full slice
-/// that starts `offset` before `v`) into `out`, partitioning recursively.
-fn select_order_statistics(v: &mut [f64], offset: usize, ranks: &[usize], out: &mut [f64]) {
-    if ranks.is_empty() {
-        return;
-    }
-    let mid = ranks.len() / 2;
-    let r = ranks[mid] - offset;
-    let (left, nth, right) = v.select_nth_unstable_by(r, f64::total_cmp);
-    out[mid] = *nth;
-    let (out_left, out_right) = out.split_at_mut(mid);
-    select_order_statistics(left, offset, &ranks[..mid], out_left);
-    select_order_statistics(right, ranks[mid] + 1, &ranks[mid + 1..], &mut out_right[1..]);
 }
 
 #[cfg(test)]
@@ -519,20 +525,6 @@ mod tests {
                 ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.3).powi(3)
             })
             .collect()
-    }
-
-    #[cfg_attr(not(target_arch = "wasm32"), test)]
-    fn quantiles_by_selection_match_a_full_sort() {
-        for n in [1usize, 2, 3, 10, 11, 101, 5000] {
-            let v = lcg_values(n, n as u64);
-            let plan = QuantilePlan::new(n, [0.05, 0.5, 0.95]);
-            let mut col = v.clone();
-            let mut stats = vec![0.0; plan.ranks.len()];
-            let got = plan.eval(&mut col, &mut stats);
-            for (g, q) in got.iter().zip([0.05, 0.5, 0.95]) {
-                assert_eq!(*g, quantile_sorted(&v, q), "n={n} q={q}");
-            }
-        }
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
