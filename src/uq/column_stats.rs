@@ -213,11 +213,11 @@ impl ColumnStats {
     }
 }
 
-/// x is neither NaN nor ±∞, as one subtraction and one comparison that
-/// vectorise (x − x is 0 exactly for finite x, NaN otherwise).
+/// x is neither NaN nor ±∞, as one multiplication and one comparison that
+/// vectorise (x·0 is ±0 for finite x, NaN otherwise).
 #[inline(always)]
 pub(crate) fn is_finite_fast(x: f64) -> bool {
-    x - x == 0.0
+    x * 0.0 == 0.0
 }
 
 /// Keeps the k smallest values offered (through [`Tails::offer`]), in

@@ -61,7 +61,7 @@ impl Collocation {
                 ));
             }
             // A hair of tolerance for points computed as 2x − 1 in floating point.
-            if let Some(z) = p.iter().find(|z| !(z.abs() <= 1.0 + 1e-12)) {
+            if let Some(z) = p.iter().find(|z| z.is_nan() || z.abs() > 1.0 + 1e-12) {
                 return Err(Error::new("points", format!("point {i} has coordinate {z}, outside [-1, 1]")));
             }
         }
@@ -72,7 +72,7 @@ impl Collocation {
             .ok_or_else(|| Error::new("points", "the SVD of the design matrix did not converge"))?;
         let sv = &svd.singular_values;
         let (smax, smin) = (sv[0], sv[s - 1]); // sorted descending by `try_svd`
-        if !(smin > RANK_TOLERANCE * smax) {
+        if smin.is_nan() || smin <= RANK_TOLERANCE * smax {
             let rank = sv.iter().filter(|&&v| v > RANK_TOLERANCE * smax).count();
             return Err(Error::new(
                 "points",

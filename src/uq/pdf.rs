@@ -32,9 +32,11 @@ pub const RANGE_QUANTILES: (f64, f64) = (0.005, 0.995);
 
 /// Sample values per time chunk (2 MB of doubles).
 const CHUNK_VALUES: usize = 1 << 18;
-/// Basis matrices up to this many entries (8 MB) are kept; larger N·S are
-/// re-evaluated per chunk from the stored ζ, in blocks.
-const PHI_CACHE_ENTRIES: usize = 1 << 20;
+/// Basis matrices up to this many entries (32 MB: N up to ~120 000 at
+/// S = 35) are kept. Larger N·S are re-evaluated per chunk from the stored
+/// ζ, in blocks: memory stays bounded, but the scalar basis evaluation then
+/// costs several times the product (a million samples take tens of seconds).
+const PHI_CACHE_ENTRIES: usize = 1 << 22;
 const SAMPLE_BLOCK: usize = 1024;
 /// At most this many pooled values decide the default range; beyond it only
 /// the first ⌊POOL_VALUES / T⌋ samples (i.i.d., so an unbiased subset) count,
@@ -47,7 +49,9 @@ pub struct PdfOptions {
     pub bins: usize,
     /// Surrogate samples N per time, 10..=1 000 000 (ignored by [`empirical_pdf`]).
     pub samples: usize,
-    /// Value range (lo < hi, finite); `None` = pooled 0.5–99.5 % quantiles.
+    /// Value range (lo < hi, finite); `None` = the 0.5–99.5 % quantiles of
+    /// all samples over all times, pooled (of at most 2²⁴ values: beyond
+    /// that, of the first ⌊2²⁴/T⌋ samples), widened if they coincide.
     pub range: Option<(f64, f64)>,
     /// Seed of the input samples (ignored by [`empirical_pdf`]).
     pub seed: u64,
@@ -648,9 +652,9 @@ mod tests {
         // N·S above the cache limit forces the blockwise path; compare with
         // the same samples pushed through empirical_pdf.
         let dims = vec![Jacobi::uniform(); 3];
-        let basis = PceBasis::new(dims.clone(), 6).unwrap(); // S = 84
-        let n = PHI_CACHE_ENTRIES / 84 + 7;
-        let coef = DMatrix::from_fn(84, 3, |j, t| 1.0 / (1.0 + j as f64 + t as f64));
+        let basis = PceBasis::new(dims.clone(), 8).unwrap(); // S = 165
+        let n = PHI_CACHE_ENTRIES / 165 + 7;
+        let coef = DMatrix::from_fn(165, 3, |j, t| 1.0 / (1.0 + j as f64 + t as f64));
         let opts = PdfOptions {
             samples: n,
             seed: 3,

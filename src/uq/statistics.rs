@@ -87,7 +87,7 @@ pub fn sobol_indices(basis: &PceBasis, coef: &DMatrix<f64>) -> (Vec<Vec<f64>>, V
 /// RMS value) is the round-off of fitting a constant, not variation: its
 /// "shares" would be noise, so indices and errors report 0 there.
 fn is_round_off(var: f64, mean_square: f64) -> bool {
-    !(var > 1e-24 * mean_square) || !var.is_finite()
+    !var.is_finite() || var <= 1e-24 * mean_square
 }
 
 /// part / whole for a part of a sum of squares; 0 for a zero or non-finite whole.
@@ -202,9 +202,7 @@ mod tests {
         let dims = vec![Jacobi::uniform(); 3];
         let (basis, c) = fit_fn(&dims, 3, Scheme::Halton, 40, |z| z[0] * z[1]);
         let (s1, st) = sobol_indices(&basis, &c);
-        for k in 0..3 {
-            assert!(s1[k][0].abs() < 1e-12);
-        }
+        assert!(s1.iter().all(|s| s[0].abs() < 1e-12));
         assert!((st[0][0] - 1.0).abs() < 1e-12 && (st[1][0] - 1.0).abs() < 1e-12);
         assert!(st[2][0].abs() < 1e-12);
     }
