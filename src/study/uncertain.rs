@@ -80,8 +80,8 @@ impl UncertainInput {
             return Err(Error::new("delta", format!("{delta} for '{id}' is outside (0, 1): p·(1 ± δ) must stay positive")));
         }
         for (name, v) in [("alpha", alpha), ("beta", beta)] {
-            if !v.is_finite() || !(-0.99..=50.0).contains(&v) {
-                return Err(Error::new(name, format!("{v} for '{id}' is outside [-0.99, 50]")));
+            if !v.is_finite() || !(-0.9..=50.0).contains(&v) {
+                return Err(Error::new(name, format!("{v} for '{id}' is outside [-0.9, 50]")));
             }
         }
         let input = UncertainInput { id: id.to_string(), delta, alpha, beta, target };

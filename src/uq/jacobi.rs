@@ -178,8 +178,10 @@ impl Jacobi {
 /// result is as accurate as a ζ near ±1 can be.
 fn beta22_inverse_cdf(u: f64) -> f64 {
     let lower = |u: f64| {
-        let s = (2.0 / 3.0) * u.sqrt().asin();
-        let x = 2.0 * (0.5 * s).sin() * (std::f64::consts::FRAC_PI_6 - 0.5 * s).cos();
+        // libm, not the platform's asin/sin/cos, so the design points are the
+        // same bits natively and in wasm (see src/model/mod.rs).
+        let s = (2.0 / 3.0) * libm::asin(u.sqrt());
+        let x = 2.0 * libm::sin(0.5 * s) * libm::cos(std::f64::consts::FRAC_PI_6 - 0.5 * s);
         2.0 * x - 1.0
     };
     if u <= 0.5 {
