@@ -62,3 +62,19 @@ fn one_uncertain_parameter_explains_all_the_variance() {
     assert!(r.std.last().copied().unwrap() > 1e-3);
     assert_eq!(r.output, Output::MuTotal.id());
 }
+
+#[test]
+fn reporting_settings_are_refused_before_any_run() {
+    // A plan is cheap; runs are not: bad PDF or FFT settings must fail at planning.
+    for (config, field) in [
+        (StudyConfig { bins: 0, ..StudyConfig::default() }, "bins"),
+        (StudyConfig { samples: 3, ..StudyConfig::default() }, "samples"),
+        (StudyConfig { range: Some([1.0, 0.0]), ..StudyConfig::default() }, "range"),
+        (StudyConfig { fft: wheelrail::study::FftConfig { t0: Some(3.0), t1: Some(2.0), ..Default::default() }, ..StudyConfig::default() }, "t1"),
+        (StudyConfig { fft: wheelrail::study::FftConfig { window: "kaiser".into(), ..Default::default() }, ..StudyConfig::default() }, "window"),
+        (StudyConfig { fft: wheelrail::study::FftConfig { series: "nope".into(), ..Default::default() }, ..StudyConfig::default() }, "series"),
+    ] {
+        let config = StudyConfig { preset: Some("marr".into()), ..config };
+        assert_eq!(StudyPlan::new(config).unwrap_err().field, field);
+    }
+}

@@ -82,8 +82,8 @@ pub fn fft(args: &FftArgs) -> Result<()> {
     let d = FftConfig::default();
     let fft = FftConfig {
         series: args.series.clone(),
-        t0: args.t0.unwrap_or(d.t0),
-        t1: args.t1.unwrap_or(d.t1),
+        t0: args.t0,
+        t1: args.t1,
         window: args.window.clone().unwrap_or(d.window),
         peaks: args.peaks.unwrap_or(d.peaks),
     };

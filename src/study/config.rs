@@ -29,17 +29,34 @@ impl UncertainSpec {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FftConfig {
     pub series: String,
-    pub t0: f64,
-    pub t1: f64,
+    /// Window start; `None` takes the paper's, see [`FftConfig::window`].
+    pub t0: Option<f64>,
+    /// Window end; `None` takes the paper's, see [`FftConfig::window`].
+    pub t1: Option<f64>,
     pub window: String,
     pub peaks: usize,
 }
 
 impl Default for FftConfig {
     fn default() -> Self {
-        FftConfig { series: "z_r".into(), t0: 1.7, t1: 4.0, window: "hann".into(), peaks: 5 }
+        FftConfig { series: "z_r".into(), t0: None, t1: None, window: "hann".into(), peaks: 5 }
     }
 }
+
+impl FftConfig {
+    /// The window [t0, t1] for a run ending at `t_end`. Unset ends take the
+    /// paper's 1.7–4 s; a run shorter than 4 s keeps the paper's proportion
+    /// (the last 57.5 %, past the start-up transient), so a short run still
+    /// has a default spectrum.
+    pub fn window(&self, t_end: f64) -> (f64, f64) {
+        let t1 = self.t1.unwrap_or(PAPER_WINDOW.1.min(t_end));
+        let t0 = self.t0.unwrap_or(if t1 >= PAPER_WINDOW.1 { PAPER_WINDOW.0 } else { t1 * PAPER_WINDOW.0 / PAPER_WINDOW.1 });
+        (t0, t1)
+    }
+}
+
+/// The paper's FFT window (section 4.3), in s.
+const PAPER_WINDOW: (f64, f64) = (1.7, 4.0);
 
 /// Everything a study needs; field names are the CLI option names.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -177,8 +194,8 @@ fn fft(f: &mut Fields) -> Result<FftConfig> {
     let mut g = Fields::new(v, "fft.")?;
     let config = FftConfig {
         series: g.string("series")?.unwrap_or(d.series),
-        t0: g.f64("t0")?.unwrap_or(d.t0),
-        t1: g.f64("t1")?.unwrap_or(d.t1),
+        t0: g.f64("t0")?,
+        t1: g.f64("t1")?,
         window: g.string("window")?.unwrap_or(d.window),
         peaks: g.usize("peaks")?.unwrap_or(d.peaks),
     };
@@ -190,6 +207,17 @@ fn fft(f: &mut Fields) -> Result<FftConfig> {
 mod tests {
     use super::*;
     use serde_json::json;
+
+    #[test]
+    fn the_default_fft_window_is_the_papers_or_its_proportion() {
+        let d = FftConfig::default();
+        assert_eq!(d.window(4.0), (1.7, 4.0));
+        assert_eq!(d.window(10.0), (1.7, 4.0));
+        let (t0, t1) = d.window(2.0);
+        assert!((t0 - 0.85).abs() < 1e-15 && t1 == 2.0);
+        let set = FftConfig { t0: Some(0.5), t1: Some(1.5), ..d };
+        assert_eq!(set.window(4.0), (0.5, 1.5));
+    }
 
     #[test]
     fn defaults_and_fields_named_in_errors() {

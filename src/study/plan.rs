@@ -5,7 +5,10 @@ use super::config::StudyConfig;
 use super::presets::preset;
 use super::uncertain::UncertainInput;
 use crate::error::{Error, Result};
-use crate::model::{simulate, ContactFactors, Model, Output, Params, SolverOptions, Trajectory};
+use super::spectrum::parse_window;
+use crate::model::{sample_times, simulate, ContactFactors, Model, Output, Params, SolverOptions, Trajectory};
+use crate::signal::amplitude_spectrum;
+use crate::uq::pdf::PdfOptions;
 use crate::uq::basis::PceBasis;
 use crate::uq::design::{collocation_points, default_points, Scheme};
 use crate::uq::fit::Collocation;
@@ -38,6 +41,7 @@ impl StudyPlan {
             return Err(Error::new("uncertain", "no uncertain parameter: give a preset or at least one id"));
         }
         let collocation = design(&config, &inputs)?;
+        check_reporting(&config, &base)?;
         Ok(StudyPlan { config, base, inputs, options, output, collocation })
     }
 
@@ -111,6 +115,20 @@ pub fn run_all(plan: &StudyPlan) -> Result<Vec<Trajectory>> {
     {
         indices.iter().map(|&i| plan.run_point(i)).collect()
     }
+}
+
+/// Refuses PDF and FFT settings before any simulation is spent on them.
+/// The FFT window is checked by transforming a zero signal on the run's
+/// own sample times: the same code decides as will later, on real data.
+fn check_reporting(config: &StudyConfig, base: &Params) -> Result<()> {
+    PdfOptions { bins: config.bins, samples: config.samples, range: config.range.map(|[lo, hi]| (lo, hi)), seed: config.seed }
+        .validate()?;
+    let fft = &config.fft;
+    output_id(&fft.series, "series")?;
+    let t = sample_times(base.t_end, base.sample_rate);
+    let (t0, t1) = fft.window(t.last().copied().unwrap_or(0.0));
+    amplitude_spectrum(&t, &vec![0.0; t.len()], t0, t1, parse_window(&fft.window)?)?;
+    Ok(())
 }
 
 fn at_point(e: Error, i: usize, zeta: &[f64]) -> Error {

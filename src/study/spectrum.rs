@@ -39,7 +39,8 @@ pub struct FftReport {
 fn spectrum_of(traj: &Trajectory, fft: &FftConfig) -> Result<Spectrum> {
     let output = output_id(&fft.series, "series")?;
     let window: Window = parse_window(&fft.window)?;
-    amplitude_spectrum(&traj.t, traj.get(output), fft.t0, fft.t1, window)
+    let (t0, t1) = fft.window(traj.t.last().copied().unwrap_or(0.0));
+    amplitude_spectrum(&traj.t, traj.get(output), t0, t1, window)
 }
 
 pub(crate) fn parse_window(name: &str) -> Result<Window> {
@@ -59,7 +60,8 @@ pub fn fft_report(fft: &FftConfig, deterministic: &Trajectory, runs: Option<&[Tr
         _ => None,
     };
     let unit = output_id(&fft.series, "series")?.unit().to_string();
-    Ok(FftReport { series: fft.series.clone(), unit, t0: fft.t0, t1: fft.t1, window: fft.window.clone(), freq: det.freq, amplitude: det.amplitude, peaks, stochastic })
+    let (t0, t1) = fft.window(deterministic.t.last().copied().unwrap_or(0.0));
+    Ok(FftReport { series: fft.series.clone(), unit, t0, t1, window: fft.window.clone(), freq: det.freq, amplitude: det.amplitude, peaks, stochastic })
 }
 
 /// The plan's FFT settings applied to its runs.

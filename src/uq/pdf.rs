@@ -94,13 +94,7 @@ pub struct PdfOverTime {
 /// `collocation_points(Scheme::Random, basis.dims(), N, _, seed)`, so a Monte
 /// Carlo check can run the model at exactly the same points.
 pub fn surrogate_pdf(basis: &PceBasis, coef: &DMatrix<f64>, opts: &PdfOptions) -> Result<PdfOverTime> {
-    check_bins_and_range(opts)?;
-    if !(MIN_SAMPLES..=MAX_SAMPLES).contains(&opts.samples) {
-        return Err(Error::new(
-            "samples",
-            format!("{} is outside the allowed range {MIN_SAMPLES}..={MAX_SAMPLES}", opts.samples),
-        ));
-    }
+    opts.validate()?;
     if coef.nrows() != basis.size() || coef.ncols() == 0 {
         return Err(Error::new(
             "coefficients",
@@ -134,6 +128,21 @@ pub fn empirical_pdf(samples: &DMatrix<f64>, opts: &PdfOptions) -> Result<PdfOve
         return Err(Error::new("samples", format!("value of run {i} at time index {t} is not finite")));
     }
     histogram_over_time(&Empirical { samples }, opts)
+}
+
+impl PdfOptions {
+    /// Checks bins, samples and range, so a study can refuse them before
+    /// it spends any simulation on them.
+    pub fn validate(&self) -> Result<()> {
+        check_bins_and_range(self)?;
+        if !(MIN_SAMPLES..=MAX_SAMPLES).contains(&self.samples) {
+            return Err(Error::new(
+                "samples",
+                format!("{} is outside the allowed range {MIN_SAMPLES}..={MAX_SAMPLES}", self.samples),
+            ));
+        }
+        Ok(())
+    }
 }
 
 fn check_bins_and_range(opts: &PdfOptions) -> Result<()> {
