@@ -20,6 +20,8 @@ const A_N: f64 = -0.7734444080706;
 const B_N: f64 = 0.256695354565;
 const C_N: f64 = 0.2;
 const D_N: f64 = -0.280958376499;
+// `coefficients_at` builds θ^C_N and θ^C_M from θ^0.05 (C_N = 4·0.05, C_M = 1 + 7·0.05).
+const _: () = assert!(C_M == 1.0 + 7.0 * 0.05 && C_N == 4.0 * 0.05);
 
 /// Hertz coefficients (m, n) at the curvature angle θ (rad), Eq. 3.24.
 pub fn hertz_coefficients(theta: f64) -> (f64, f64) {
@@ -32,9 +34,13 @@ pub fn hertz_coefficients(theta: f64) -> (f64, f64) {
 fn coefficients_at(theta: f64, cos_theta: f64) -> (f64, f64) {
     let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
     let t = -cos_theta / sin_theta;
-    let ln_theta = libm::log(theta);
-    let m = A_M * t + B_M * libm::exp(-C_M * ln_theta) + D_M;
-    let n = 1.0 / (A_N * t + 1.0) + B_N * libm::exp(C_N * ln_theta) + D_N * sin_theta;
+    // θ^C_N and θ^C_M share one log and one exp: with w = θ^0.05,
+    // θ^0.2 = w⁴ and θ^1.35 = θ·w⁷ (checked against C_N, C_M above).
+    let w = libm::exp(0.05 * libm::log(theta));
+    let w2 = w * w;
+    let w4 = w2 * w2;
+    let m = A_M * t + B_M / (theta * w4 * w2 * w) + D_M;
+    let n = 1.0 / (A_N * t + 1.0) + B_N * w4 + D_N * sin_theta;
     (m, n)
 }
 
