@@ -46,6 +46,7 @@ web-fixtures:
 	mkdir -p $(WEB_FIXTURES)
 	$(WEB_CARGO) run --release --quiet -- simulate --format json --out $(WEB_FIXTURES)/simulate.json
 	$(WEB_CARGO) run --release --quiet -- pce --preset marr --format json --out $(WEB_FIXTURES)/pce_marr.json
+	$(WEB_CARGO) run --release --quiet -- pce --uncertain marr --alpha 0 --beta 0 --format json --out $(WEB_FIXTURES)/pce_marr_uniform.json
 
 web-test-wasm: web-fixtures
 	CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
