@@ -1,8 +1,11 @@
 // The page: controls <-> view state <-> URL, a worker pool that runs the
-// collocation points, the fit and the charts (drawn in Rust into the canvases),
-// and window.wheelrail (SPEC section 15).
+// collocation points, a fit worker that fits the surrogate, and the charts
+// (drawn in Rust into the canvases: the one job the main thread keeps, since
+// plotters-canvas measures text through the document), and window.wheelrail
+// (SPEC section 15).
 import init, * as engine from './pkg/wheelrail.js';
 import { Pool } from './pool.js';
+import { Fitter } from './fit.js';
 import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig, basisSize, defaultPoints } from './state.js';
 
 const $ = (id) => document.getElementById(id);
@@ -13,10 +16,11 @@ let LOO_WARN = 0.05; // replaced by the engine's study::LOO_WARNING
 let info = null; // engine.describe()
 let presets = {}; // name -> [ids]
 let pool = null;
+let fitter = null; // the fit worker (www/fit-worker.js)
 let state = normalize(DEFAULTS);
-let lastRun = null; // { study, config, summary, ... } of the last finished run
-let running = null; // { cancel } while a run is in flight
-let mcData = null;
+let lastRun = null; // { job, charts, config, summary, mc } of the last finished run (its data lives in the fit worker)
+let running = null; // { cancel } while a run (simulations and fit) or a Monte Carlo check is in flight
+let jobs = 0; // run ids shared with the fit worker
 
 // ---------------------------------------------------------------- public API
 let resolveReady, rejectReady;
@@ -55,6 +59,7 @@ async function main() {
   writeControls(state);
   const cores = navigator.hardwareConcurrency || 2;
   pool = new Pool(Math.min(Math.max(cores, 1), 8));
+  fitter = new Fitter();
   wireEvents();
   window.wheelrail.startup_ms = performance.now() - t0;
   window.wheelrail.interactive_at_ms = performance.now(); // since navigation start
@@ -221,8 +226,8 @@ function wireEvents() {
     updateBasisInfo();
   });
   $('output').addEventListener('change', () => {
-    // another output of the same runs: refit and redraw without simulating again
-    if (lastRun && !running) refitOutput($('output').value);
+    // another output of the same runs: refit (in the fit worker) and redraw without simulating again
+    if (lastRun && !running) refitOutput($('output').value).catch(() => {});
   });
   $('mc-run').addEventListener('click', () => runMonteCarlo().catch(() => {}));
   document.querySelectorAll('[data-download]').forEach((b) => b.addEventListener('click', () => download(b.dataset.download)));
@@ -290,22 +295,42 @@ function fit(canvas) {
   return dpr;
 }
 
-function drawAll(study) {
-  study.drawHeatmap($('pdf-heatmap'), fit($('pdf-heatmap')));
-  study.drawSeries($('time-series'), fit($('time-series')));
-  study.drawFft($('fft-plot'), fit($('fft-plot')));
-  study.drawSobol($('sobol-plot'), fit($('sobol-plot')));
-  study.drawLoo($('loo-plot'), fit($('loo-plot')), LOO_WARN);
-  if (mcData && !$('mc-plot').hidden) study.drawMonteCarlo($('mc-plot'), fit($('mc-plot')));
+/** Draws every chart from a Charts object (the numbers the fit worker sent). */
+function drawAll(charts) {
+  charts.drawHeatmap($('pdf-heatmap'), fit($('pdf-heatmap')));
+  charts.drawSeries($('time-series'), fit($('time-series')));
+  charts.drawFft($('fft-plot'), fit($('fft-plot')));
+  charts.drawSobol($('sobol-plot'), fit($('sobol-plot')));
+  charts.drawLoo($('loo-plot'), fit($('loo-plot')), LOO_WARN);
+  if (charts.hasMonteCarlo && !$('mc-plot').hidden) charts.drawMonteCarlo($('mc-plot'), fit($('mc-plot')));
 }
 
 function redraw() {
   if (!lastRun || running) return;
   try {
-    drawAll(lastRun.study);
+    drawAll(lastRun.charts);
   } catch (err) {
     showError(err.message);
   }
+}
+
+/** The fit worker's {summary, charts: {meta, data}} as a Charts object to draw from. */
+function chartsOf(reply) {
+  return new engine.Charts(reply.charts.meta, reply.charts.data);
+}
+
+function abortError() {
+  const e = new Error('cancelled');
+  e.name = 'AbortError';
+  return e;
+}
+
+/** A promise that rejects when `stop(err)` is called: raced against the work, so Cancel and errors win at once. */
+function stopper() {
+  let stop;
+  const p = new Promise((_, reject) => (stop = reject));
+  p.catch(() => {});
+  return { promise: p, stop: (err) => stop(err) };
 }
 
 // ---------------------------------------------------------------- running
@@ -326,11 +351,14 @@ async function runState(s) {
   return runConfig(toConfig(st), { viewState: st });
 }
 
-/** Runs one study; resolves to the SPEC section 15 summary or rejects with the engine's Error. */
+/** Runs one study; resolves to the SPEC section 15 summary or rejects with the engine's Error.
+ *  The pool runs the simulations; each trajectory goes on (transferred) to the fit worker, and
+ *  its chosen output stays here for the provisional heatmap; the fit worker fits and sends back
+ *  the chart data, and this thread draws. */
 async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   if (running) running.cancel();
   clearError();
-  let study;
+  let study; // this thread's: checks the config, S, Q, cond, the provisional picture
   try {
     if (config === null || typeof config !== 'object' || Array.isArray(config)) throw new Error('config: expected an object with the pce options');
     study = new engine.Study(config);
@@ -345,14 +373,16 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   if (fromApi) writeControls(state);
   syncUrl();
 
+  const job = ++jobs;
   const t0 = performance.now();
   const Q = study.nPoints;
   const total = Q + 1;
   let done = 0;
   let firstPicture = null;
   let drawScheduled = false;
-  let cancelled = false;
-  let finished = false;
+  let over = false;
+  const stop = stopper();
+  const fail = (err) => stop.stop(err);
   const tasks = [{ kind: 'det' }, ...Array.from({ length: Q }, (_, i) => ({ kind: 'point', i }))];
   $('run').disabled = false;
   $('cancel').disabled = false;
@@ -371,15 +401,18 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   const heat = $('pdf-heatmap');
   const provisional = () => {
     drawScheduled = false;
-    if (cancelled || finished || study.received === 0) return;
+    if (over || study.noted === 0) return;
     const note = study.drawProvisional(heat, fit(heat));
     if (firstPicture === null) firstPicture = performance.now() - t0;
     $('heatmap-note').textContent = `provisional: histogram of ${note} of ${total} runs so far`;
     $('heatmap-note').className = 'note provisional';
   };
-  const job = pool.run(config, tasks, (task, flat) => {
-    if (task.kind === 'det') study.addDeterministic(flat);
-    else study.addPoint(task.i, flat);
+  fitter.call('begin', { job, config }).catch(fail);
+  const sims = pool.run(config, tasks, (task, flat) => {
+    // keep the chosen output here (a copy), then hand the whole run to the fit worker (no copy)
+    if (task.kind === 'det') study.noteDeterministic(flat);
+    else study.notePoint(task.i, flat);
+    fitter.call(task.kind === 'det' ? 'det' : 'point', { job, i: task.i, flat }, [flat.buffer]).catch(fail);
     done += 1;
     $('progress').value = done;
     const el_ = performance.now() - t0;
@@ -391,50 +424,63 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
       else setTimeout(provisional, 120);
     }
   });
+  const simsJob = pool.job;
   running = {
     cancel: () => {
-      cancelled = true;
-      pool.cancel();
+      pool.cancelJob(simsJob); // rejects `sims` with an AbortError while the simulations run
+      fail(abortError()); // and stops waiting for the fit, if it is under way (the worker's result is dropped)
     },
   };
-  try {
-    await job;
-  } catch (err) {
-    running = null;
-    $('cancel').disabled = true;
-    if (lastRun) $('mc-run').disabled = false;
+  const cleanUp = () => {
+    over = true;
+    if (running && running.job === job) running = null;
     study.free();
+  };
+  running.job = job;
+  let reply;
+  try {
+    await Promise.race([sims, stop.promise]);
+    // every run is in: the whole provisional picture while the fit worker fits
+    setStatus(`Fitting the surrogate to ${total} runs…`);
+    provisional();
+    reply = await Promise.race([fitter.call('fit', { job }), stop.promise]);
+  } catch (err) {
+    cleanUp();
+    pool.cancelJob(simsJob); // a failed fit or a forwarding error: stop the simulations too
+    fitter.call('drop', { job }).catch(() => {});
+    if (running) throw err; // a newer run or check took over the page: leave its status alone
+    $('cancel').disabled = true;
+    if (lastRun) {
+      $('mc-run').disabled = false;
+      setDownloads(true);
+    }
     if (err.name === 'AbortError') {
-      setStatus(`Cancelled after ${done} of ${total} simulations.`);
+      setStatus(`Cancelled after ${done} of ${total} simulations${done === total ? ' (during the fit)' : ''}.`);
       $('progress').value = 0;
     } else {
       showError(err.message, fieldOf(err.message));
-      setStatus('The run failed.');
+      setStatus(done === total ? 'The fit failed.' : 'The run failed.');
     }
     throw err;
   }
-  running = null;
-  finished = true;
+  cleanUp();
   $('cancel').disabled = true;
   let summary;
   try {
-    setStatus('Fitting the surrogate…');
-    const tf = performance.now();
-    summary = study.fit();
-    summary.fit_ms = performance.now() - tf;
-    if (firstPicture === null) firstPicture = performance.now() - t0;
-    if (lastRun && lastRun.study !== study) lastRun.study.free();
-    lastRun = { study, config };
-    mcData = null;
+    const charts = chartsOf(reply);
+    summary = reply.summary;
+    if (lastRun) lastRun.charts.free();
+    lastRun = { job, charts, config, summary: null };
+    fitter.call('keep', { job }).catch(() => {});
     $('mc-plot').hidden = true;
     $('mc-result').textContent = '';
     const td = performance.now();
-    drawAll(study);
+    drawAll(charts);
     summary.draw_ms = performance.now() - td;
+    if (firstPicture === null) firstPicture = performance.now() - t0;
   } catch (err) {
-    study.free();
     showError(err.message, fieldOf(err.message));
-    setStatus('The fit failed.');
+    setStatus('Drawing the charts failed.');
     throw err;
   }
   const elapsed = performance.now() - t0;
@@ -465,19 +511,29 @@ function showSummary(s) {
   $('heatmap-note').className = 'note';
 }
 
-function refitOutput(output) {
-  const study = lastRun.study;
+/** Another output of the same runs: the fit worker refits, this thread redraws. */
+async function refitOutput(output) {
+  const run = lastRun;
   clearError();
+  setStatus(`Fitting ${output} to the same runs…`);
   try {
-    const summary = study.refit(output);
-    Object.assign(lastRun.summary, summary);
+    const reply = await fitter.call('refit', { job: run.job, output });
+    if (lastRun !== run || running) return; // a newer run took over meanwhile
+    const charts = chartsOf(reply);
+    run.charts.free();
+    run.charts = charts;
+    Object.assign(run.summary, reply.summary);
     state = normalize({ ...state, output });
-    lastRun.config = { ...lastRun.config, output };
+    run.config = { ...run.config, output };
     syncUrl();
-    drawAll(study);
-    showSummary(lastRun.summary);
+    $('mc-plot').hidden = true; // the check compared the previous output
+    $('mc-result').textContent = '';
+    drawAll(charts);
+    showSummary(run.summary);
+    setStatus(`Done: refitted for ${output} in ${(reply.summary.fit_ms / 1000).toFixed(2)} s.`);
   } catch (err) {
-    showError(err.message, fieldOf(err.message));
+    if (lastRun === run) showError(err.message, fieldOf(err.message));
+    throw err;
   }
 }
 
@@ -485,12 +541,20 @@ function refitOutput(output) {
 async function runMonteCarlo() {
   if (!lastRun || running) return;
   const N = Number($('mc-runs').value);
-  const study = lastRun.study;
+  const run = lastRun;
+  const job = run.job;
   clearError();
+  if (!(Number.isInteger(N) && N >= 2 && N <= 100000)) {
+    const e = new Error(`runs: ${$('mc-runs').value} is not a whole number of runs in 2..=100000`);
+    showError(e.message, 'mc-runs');
+    throw e;
+  }
+  const stop = stopper();
+  const fail = (err) => stop.stop(err);
   try {
-    study.startMonteCarlo(N);
+    await Promise.race([fitter.call('mc-start', { job, runs: N }), stop.promise]);
   } catch (err) {
-    showError(err.message, 'mc-runs');
+    showError(err.message);
     throw err;
   }
   const t0 = performance.now();
@@ -500,17 +564,24 @@ async function runMonteCarlo() {
   $('cancel').disabled = false;
   $('mc-run').disabled = true;
   const tasks = Array.from({ length: N }, (_, i) => ({ kind: 'mc', i }));
-  const job = pool.run({ ...lastRun.config, runs: N }, tasks, (task, flat) => {
-    study.addMonteCarlo(task.i, flat);
+  const sims = pool.run({ ...run.config, runs: N }, tasks, (task, flat) => {
+    fitter.call('mc', { job, k: task.i, flat }, [flat.buffer]).catch(fail);
     done += 1;
     $('progress').value = done;
     const e = performance.now() - t0;
     setStatus(`Monte Carlo: ${done} of ${N} · ETA ${(((e / done) * (N - done)) / 1000).toFixed(1)} s`);
   });
-  running = { cancel: () => pool.cancel() };
+  const simsJob = pool.job;
+  running = { cancel: () => (pool.cancelJob(simsJob), fail(abortError())) };
+  const mine = running;
+  let reply;
   try {
-    await job;
+    await Promise.race([sims, stop.promise]);
+    setStatus(`Monte Carlo: comparing ${N} direct runs with the surrogate…`);
+    reply = await Promise.race([fitter.call('mc-finish', { job }), stop.promise]);
   } catch (err) {
+    pool.cancelJob(simsJob);
+    if (running !== mine) throw err; // a run took over the page
     running = null;
     $('cancel').disabled = true;
     $('mc-run').disabled = false;
@@ -518,13 +589,15 @@ async function runMonteCarlo() {
     else showError(err.message);
     throw err;
   }
-  running = null;
+  if (running === mine) running = null;
   $('cancel').disabled = true;
   $('mc-run').disabled = false;
-  const cmp = study.finishMonteCarlo();
-  mcData = cmp;
+  if (lastRun !== run) return reply.cmp;
+  const cmp = reply.cmp;
+  run.charts.setMonteCarlo(reply.chart.meta, reply.chart.data);
+  run.mc = cmp;
   $('mc-plot').hidden = false;
-  study.drawMonteCarlo($('mc-plot'), fit($('mc-plot')));
+  run.charts.drawMonteCarlo($('mc-plot'), fit($('mc-plot')));
   $('mc-result').textContent =
     `${N} direct runs in ${((performance.now() - t0) / 1000).toFixed(1)} s. Largest difference from the surrogate over time: ` +
     `mean ${fmt(cmp.mean_max_abs_diff)} (${fmt(cmp.mean_rel_diff)} × the largest std), std ${fmt(cmp.std_max_abs_diff)}; ` +
@@ -548,16 +621,21 @@ function save(name, blob) {
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
 
-function download(kind) {
+async function download(kind) {
   if (!lastRun) return;
-  const s = lastRun.study;
+  const run = lastRun;
   const base = `wheelrail-${state.preset || 'custom'}-${state.output}`;
-  if (kind === 'stats-csv') save(`${base}-stats.csv`, new Blob([s.statsCsv()], { type: 'text/csv' }));
-  else if (kind === 'heatmap-csv') save(`${base}-heatmap.csv`, new Blob([s.heatmapCsv()], { type: 'text/csv' }));
-  else if (kind === 'json') {
-    const whole = { state, config: lastRun.config, summary: lastRun.summary, pce: s.report(), fft: s.fftReport() };
-    save(`${base}.json`, new Blob([JSON.stringify(whole)], { type: 'application/json' }));
-  } else if (kind === 'png') {
-    for (const id of CHARTS.concat(mcData ? ['mc-plot'] : [])) $(id).toBlob((b) => b && save(`${base}-${id}.png`, b), 'image/png');
+  try {
+    if (kind === 'stats-csv') save(`${base}-stats.csv`, new Blob([await fitter.call('export', { job: run.job, kind })], { type: 'text/csv' }));
+    else if (kind === 'heatmap-csv') save(`${base}-heatmap.csv`, new Blob([await fitter.call('export', { job: run.job, kind })], { type: 'text/csv' }));
+    else if (kind === 'json') {
+      const { pce, fft } = await fitter.call('export', { job: run.job, kind: 'json' });
+      const whole = { state, config: run.config, summary: run.summary, pce, fft };
+      save(`${base}.json`, new Blob([JSON.stringify(whole)], { type: 'application/json' }));
+    } else if (kind === 'png') {
+      for (const id of CHARTS.concat(run.charts.hasMonteCarlo && !$('mc-plot').hidden ? ['mc-plot'] : [])) $(id).toBlob((b) => b && save(`${base}-${id}.png`, b), 'image/png');
+    }
+  } catch (err) {
+    showError(err.message);
   }
 }

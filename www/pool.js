@@ -87,6 +87,11 @@ export class Pool {
     this.readyPromise = this.spawn();
   }
 
+  /** Stops job `job` (the value of `this.job` right after its run()) if it is still the running one. */
+  cancelJob(job) {
+    if (this.current && this.current.job === job) this.cancel();
+  }
+
   /** Stops the running job at once (its promise rejects with an AbortError). */
   cancel() {
     const cur = this.current;

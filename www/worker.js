@@ -26,7 +26,7 @@ self.onmessage = async (ev) => {
       let flat;
       if (task.kind === 'det') flat = study.runDeterministic();
       else if (task.kind === 'point') flat = study.runPoint(task.i);
-      else if (task.kind === 'mc') flat = study.runMonteCarlo(task.i);
+      else if (task.kind === 'mc') flat = study.runMonteCarloSeries(task.i); // only the checked output
       else throw new Error(`task: unknown kind ${task.kind}`);
       self.postMessage({ job, task, flat, ms: performance.now() - t0 }, [flat.buffer]);
     }

@@ -7,6 +7,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::Serialize;
 
+use super::charts::{ChartData, ChartMeta, McChart, McMeta};
 use crate::charts;
 use crate::error::{Error, Result};
 use crate::model::{sample_times, Output, Params, Trajectory};
@@ -52,13 +53,6 @@ pub fn precheck(plan: &StudyPlan) -> Result<()> {
 
 // ------------------------------------------------------------------ helpers
 
-/// Upper end of the spectrum's axis: the paper's lines (6.9, 33.3, 40 Hz) lie below 50 Hz.
-const F_MAX_HZ: f64 = 100.0;
-
-fn style(dpr: f64) -> charts::Style {
-    charts::Style { scale: dpr }
-}
-
 fn last(v: &[f64]) -> f64 {
     v.last().copied().unwrap_or(f64::NAN)
 }
@@ -99,19 +93,15 @@ pub struct Fitted {
     pub report: PceReport,
     pub fft: FftReport,
     pub summary: Summary,
-    output: Output,
-    names: Vec<String>,
-    first: Vec<Vec<f64>>,
-    total: Vec<Vec<f64>>,
+    pub output: Output,
+    /// What the charts draw (also what the fit worker ships to the main thread).
+    pub charts: ChartData,
 }
 
 impl Fitted {
     pub fn new(plan: &StudyPlan, config: &StudyConfig, output: Output, det: &Trajectory, runs: &[Trajectory]) -> Result<Fitted> {
         let report = study::analyse(plan, det, runs, Some(output.id()))?;
         let fft = study::plan_fft(plan, det, runs)?;
-        let names: Vec<String> = report.sobol_first.keys().cloned().collect();
-        let first = names.iter().map(|n| report.sobol_first[n].clone()).collect();
-        let total = names.iter().map(|n| report.sobol_total.get(n).cloned().unwrap_or_default()).collect();
         let (loo_max, loo_max_t) = report
             .loo_error
             .iter()
@@ -135,93 +125,17 @@ impl Fitted {
             peaks_hz: fft.peaks.iter().map(|p| p.f).collect(),
             parameters: plan.parameter_ids(),
         };
-        Ok(Fitted { report, fft, summary, output, names, first, total })
-    }
-
-    pub fn draw_heatmap<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64) -> Result<()> {
-        let r = &self.report;
-        let label = output_label(self.output);
-        charts::heatmap::draw(
-            area,
-            &charts::heatmap::Heatmap {
-                t: &r.t,
-                edges: &r.pdf.edges,
-                density: &r.pdf.density,
-                deterministic: Some(&r.deterministic),
-                clipped: r.pdf.clipped,
-                samples: r.pdf.samples,
-                label: &label,
-                unit: &r.unit,
-                style: style(dpr),
-            },
-        )
-        .map_err(|m| Error::new("pdf-heatmap", m))
-    }
-
-    pub fn draw_series<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64) -> Result<()> {
-        let r = &self.report;
-        let label = output_label(self.output);
-        charts::series::draw(
-            area,
-            &charts::series::SeriesChart {
-                t: &r.t,
-                deterministic: &r.deterministic,
-                mean: Some(&r.mean),
-                std: Some(&r.std),
-                label: &label,
-                unit: &r.unit,
-                style: style(dpr),
-            },
-        )
-        .map_err(|m| Error::new("time-series", m))
-    }
-
-    pub fn draw_fft<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64) -> Result<()> {
-        let f = &self.fft;
-        let peaks: Vec<(f64, f64)> = f.peaks.iter().map(|p| (p.f, p.amplitude)).collect();
-        let st = f.stochastic.as_ref();
-        charts::spectrum::draw(
-            area,
-            &charts::spectrum::SpectrumChart {
-                freq: &f.freq,
-                deterministic: &f.amplitude,
-                mean: st.map(|s| s.mean.as_slice()),
-                p05: st.map(|s| s.p05.as_slice()),
-                p95: st.map(|s| s.p95.as_slice()),
-                peaks: &peaks,
-                label: &f.series,
-                unit: &f.unit,
-                f_max: Some(F_MAX_HZ),
-                style: style(dpr),
-            },
-        )
-        .map_err(|m| Error::new("fft-plot", m))
-    }
-
-    pub fn draw_sobol<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64) -> Result<()> {
-        charts::sobol::draw(
-            area,
-            &charts::sobol::SobolChart { t: &self.report.t, names: &self.names, first: &self.first, total: &self.total, style: style(dpr) },
-        )
-        .map_err(|m| Error::new("sobol-plot", m))
-    }
-
-    pub fn draw_loo<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64, threshold: f64) -> Result<()> {
-        let threshold = if threshold.is_finite() && threshold > 0.0 { threshold } else { study::LOO_WARNING };
-        charts::loo::draw(
-            area,
-            &charts::loo::LooChart { t: &self.report.t, loo: &self.report.loo_error, threshold, style: style(dpr) },
-        )
-        .map_err(|m| Error::new("loo-plot", m))
+        let charts = chart_data(output, &report, &fft);
+        Ok(Fitted { report, fft, summary, output, charts })
     }
 
     pub fn stats_csv(&self) -> String {
         let r = &self.report;
         let mut s = String::from("t,deterministic,mean,std,p05,p50,p95,loo_error");
-        for n in &self.names {
+        for n in &self.charts.meta.names {
             s.push_str(&format!(",sobol_first_{n}"));
         }
-        for n in &self.names {
+        for n in &self.charts.meta.names {
             s.push_str(&format!(",sobol_total_{n}"));
         }
         s.push('\n');
@@ -237,8 +151,8 @@ impl Fitted {
                 at(&r.quantiles.p95, k),
                 at(&r.loo_error, k),
             ];
-            row.extend(self.first.iter().map(|v| at(v, k)));
-            row.extend(self.total.iter().map(|v| at(v, k)));
+            row.extend(self.charts.first.iter().map(|v| at(v, k)));
+            row.extend(self.charts.total.iter().map(|v| at(v, k)));
             s.push_str(&row.join(","));
             s.push('\n');
         }
@@ -264,46 +178,114 @@ impl Fitted {
     }
 }
 
+/// The numbers the five charts draw, taken from the reports.
+fn chart_data(output: Output, r: &PceReport, f: &FftReport) -> ChartData {
+    let names: Vec<String> = r.sobol_first.keys().cloned().collect();
+    let first = names.iter().map(|n| r.sobol_first[n].clone()).collect();
+    let total = names.iter().map(|n| r.sobol_total.get(n).cloned().unwrap_or_default()).collect();
+    let st = f.stochastic.as_ref();
+    ChartData {
+        meta: ChartMeta {
+            label: output_label(output),
+            unit: r.unit.clone(),
+            clipped: r.pdf.clipped,
+            samples: r.pdf.samples,
+            names,
+            fft_label: f.series.clone(),
+            fft_unit: f.unit.clone(),
+            peaks: f.peaks.iter().map(|p| (p.f, p.amplitude)).collect(),
+            fft_stochastic: st.is_some(),
+        },
+        t: r.t.clone(),
+        deterministic: r.deterministic.clone(),
+        mean: r.mean.clone(),
+        std: r.std.clone(),
+        loo: r.loo_error.clone(),
+        edges: r.pdf.edges.clone(),
+        density: r.pdf.density.clone(),
+        first,
+        total,
+        freq: f.freq.clone(),
+        amplitude: f.amplitude.clone(),
+        fft_mean: st.map(|s| s.mean.clone()).unwrap_or_default(),
+        fft_p05: st.map(|s| s.p05.clone()).unwrap_or_default(),
+        fft_p95: st.map(|s| s.p95.clone()).unwrap_or_default(),
+    }
+}
+
 // ------------------------------------------------------------------ provisional
 
-/// The empirical histogram of the collocation runs received so far (labelled
-/// provisional): a first picture long before the fit. Returns the runs shown.
-pub fn draw_provisional<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    dpr: f64,
-    config: &StudyConfig,
+/// The chosen output of the runs received so far, for the provisional
+/// heatmap on the main thread (the whole trajectories go on to the fit worker).
+pub struct Provisional {
+    config: StudyConfig,
     output: Output,
-    det: Option<&Trajectory>,
-    points: &[Option<Trajectory>],
-) -> Result<usize> {
-    let got: Vec<&Trajectory> = points.iter().flatten().collect();
-    let rows: Vec<&[f64]> = if got.is_empty() { det.into_iter().map(|d| d.get(output)).collect() } else { got.iter().map(|t| t.get(output)).collect() };
-    let Some(first) = rows.first() else { return Ok(0) };
-    let n_t = first.len();
-    if rows.iter().any(|r| r.len() != n_t) {
-        return Err(Error::new("points", "trajectories of different lengths"));
+    t: Vec<f64>,
+    deterministic: Option<Vec<f64>>,
+    rows: Vec<Option<Vec<f64>>>,
+}
+
+impl Provisional {
+    pub fn new(config: StudyConfig, output: Output, n_points: usize) -> Provisional {
+        Provisional { config, output, t: Vec::new(), deterministic: None, rows: vec![None; n_points] }
     }
-    let y = DMatrix::from_fn(rows.len(), n_t, |i, k| rows[i][k]);
-    let opts = PdfOptions { bins: config.bins, samples: config.samples, range: config.range.map(|[a, b]| (a, b)), seed: config.seed };
-    let pdf = empirical_pdf(&y, &opts)?;
-    let t: Vec<f64> = det.map(|d| d.t.clone()).or_else(|| got.first().map(|g| g.t.clone())).unwrap_or_default();
-    let label = format!("{} (provisional: {} runs)", output_label(output), got.len());
-    charts::heatmap::draw(
-        area,
-        &charts::heatmap::Heatmap {
-            t: &t,
-            edges: &pdf.edges,
-            density: &pdf.density,
-            deterministic: det.map(|d| d.get(output)),
-            clipped: pdf.clipped,
-            samples: pdf.samples_total,
-            label: &label,
-            unit: output.unit(),
-            style: style(dpr),
-        },
-    )
-    .map_err(|m| Error::new("pdf-heatmap", m))?;
-    Ok(got.len().max(usize::from(det.is_some() && got.is_empty())))
+
+    pub fn output(&self) -> Output {
+        self.output
+    }
+
+    pub fn set_deterministic(&mut self, t: &[f64], row: &[f64]) {
+        self.t = t.to_vec();
+        self.deterministic = Some(row.to_vec());
+    }
+
+    pub fn add(&mut self, i: usize, t: &[f64], row: &[f64]) -> Result<()> {
+        let q = self.rows.len();
+        let slot = self.rows.get_mut(i).ok_or_else(|| Error::new("point", format!("{i} is out of range 0..{q}")))?;
+        if self.t.is_empty() {
+            self.t = t.to_vec();
+        }
+        *slot = Some(row.to_vec());
+        Ok(())
+    }
+
+    pub fn received(&self) -> usize {
+        self.rows.iter().flatten().count() + usize::from(self.deterministic.is_some())
+    }
+
+    /// The empirical histogram of the collocation runs received so far
+    /// (labelled provisional): a first picture long before the fit. Returns
+    /// the runs shown.
+    pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64) -> Result<usize> {
+        let got: Vec<&Vec<f64>> = self.rows.iter().flatten().collect();
+        let rows: Vec<&Vec<f64>> = if got.is_empty() { self.deterministic.iter().collect() } else { got.clone() };
+        let Some(first) = rows.first() else { return Ok(0) };
+        let n_t = first.len();
+        if rows.iter().any(|r| r.len() != n_t) || self.t.len() != n_t {
+            return Err(Error::new("points", "trajectories of different lengths"));
+        }
+        let y = DMatrix::from_fn(rows.len(), n_t, |i, k| rows[i][k]);
+        let c = &self.config;
+        let opts = PdfOptions { bins: c.bins, samples: c.samples, range: c.range.map(|[a, b]| (a, b)), seed: c.seed };
+        let pdf = empirical_pdf(&y, &opts)?;
+        let label = format!("{} (provisional: {} runs)", output_label(self.output), got.len());
+        charts::heatmap::draw(
+            area,
+            &charts::heatmap::Heatmap {
+                t: &self.t,
+                edges: &pdf.edges,
+                density: &pdf.density,
+                deterministic: self.deterministic.as_deref(),
+                clipped: pdf.clipped,
+                samples: pdf.samples_total,
+                label: &label,
+                unit: self.output.unit(),
+                style: charts::Style { scale: dpr },
+            },
+        )
+        .map_err(|m| Error::new("pdf-heatmap", m))?;
+        Ok(got.len().max(usize::from(self.deterministic.is_some() && got.is_empty())))
+    }
 }
 
 // ------------------------------------------------------------------ Monte Carlo
@@ -330,8 +312,11 @@ pub struct McComparison {
 
 pub struct McData {
     points: Vec<Vec<f64>>,
+    /// The direct runs; only their `t` and the checked output are kept
+    /// (the other series are empty), which is all `compare_mc` reads.
     runs: Vec<Option<Trajectory>>,
     report: Option<study::McReport>,
+    chart: Option<McChart>,
 }
 
 fn max_abs_diff(a: &[f64], b: &[f64]) -> Option<f64> {
@@ -342,10 +327,18 @@ fn max_of(a: &[f64]) -> Option<f64> {
     finite(a.iter().copied().filter(|x| x.is_finite()).fold(f64::NEG_INFINITY, f64::max))
 }
 
+/// A trajectory that holds only `output` (the other series empty).
+pub fn only(output: Output, tr: Trajectory) -> Trajectory {
+    let mut series: Vec<Vec<f64>> = vec![Vec::new(); tr.series.len()];
+    let mut tr = tr;
+    series[output as usize] = std::mem::take(&mut tr.series[output as usize]);
+    Trajectory { t: tr.t, series, stats: tr.stats }
+}
+
 impl McData {
     pub fn new(plan: &StudyPlan, n: usize) -> Result<McData> {
         let points = study::mc_points(plan, n)?;
-        Ok(McData { runs: vec![None; points.len()], points, report: None })
+        Ok(McData { runs: vec![None; points.len()], points, report: None, chart: None })
     }
 
     pub fn add(&mut self, k: usize, tr: Trajectory) -> Result<()> {
@@ -375,6 +368,16 @@ impl McData {
             ks_max: max_of(&rep.comparison.ks),
             rmse_max: max_of(&rep.comparison.rmse),
         };
+        self.chart = Some(McChart {
+            meta: McMeta { label: output_label(fitted.output), unit: r.unit.clone(), runs: rep.runs },
+            t: r.t.clone(),
+            mean: r.mean.clone(),
+            p05: r.quantiles.p05.clone(),
+            p95: r.quantiles.p95.clone(),
+            mc_mean: rep.mean.clone(),
+            mc_p05: rep.quantiles.p05.clone(),
+            mc_p95: rep.quantiles.p95.clone(),
+        });
         self.report = Some(rep);
         Ok(cmp)
     }
@@ -383,73 +386,7 @@ impl McData {
         self.report.as_ref()
     }
 
-    /// The surrogate's mean and 5–95 % band against the Monte Carlo mean and 5–95 % band.
-    pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64, fitted: &Fitted) -> Result<()> {
-        let rep = self.report.as_ref().ok_or_else(|| Error::new("runs", "the Monte Carlo check has not finished"))?;
-        draw_mc(area, dpr, fitted, rep).map_err(|m| Error::new("mc-plot", m))
+    pub fn chart(&self) -> Result<&McChart> {
+        self.chart.as_ref().ok_or_else(|| Error::new("runs", "the Monte Carlo check has not finished"))
     }
-}
-
-fn draw_mc<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, dpr: f64, fitted: &Fitted, mc: &study::McReport) -> std::result::Result<(), String> {
-    let k = if dpr.is_finite() && dpr > 0.0 { dpr.clamp(0.25, 8.0) } else { 1.0 };
-    let px = |x: f64| (x * k).round().max(1.0) as u32;
-    let r = &fitted.report;
-    let t = &r.t;
-    let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
-    area.fill(&WHITE).map_err(e)?;
-    if t.len() < 2 || mc.mean.len() != t.len() {
-        return Ok(());
-    }
-    let all = r.quantiles.p05.iter().chain(&r.quantiles.p95).chain(&mc.quantiles.p05).chain(&mc.quantiles.p95).copied().filter(|x| x.is_finite());
-    let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-    let (lo, hi) = if lo < hi { (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo)) } else if lo.is_finite() { (lo - 1.0, lo + 1.0) } else { (0.0, 1.0) };
-    let unit = if r.unit.is_empty() || r.unit == "-" { String::new() } else { format!(" [{}]", r.unit) };
-    let mut chart = ChartBuilder::on(area)
-        .margin(px(10.0))
-        .x_label_area_size(px(40.0))
-        .y_label_area_size(px(70.0))
-        .caption(format!("{}: surrogate vs {} direct runs", output_label(fitted.output), mc.runs), ("sans-serif", px(15.0)))
-        .build_cartesian_2d(t[0]..t[t.len() - 1], lo..hi)
-        .map_err(e)?;
-    chart
-        .configure_mesh()
-        .x_desc("t [s]")
-        .y_desc(format!("{}{unit}", output_label(fitted.output)))
-        .label_style(("sans-serif", px(12.0)))
-        .axis_desc_style(("sans-serif", px(13.0)))
-        .x_labels(9)
-        .y_labels(6)
-        .light_line_style(TRANSPARENT)
-        .bold_line_style(charts::style::GRID)
-        .draw()
-        .map_err(e)?;
-    let pce = charts::style::STOCHASTIC;
-    let direct = charts::style::DETERMINISTIC;
-    let w = px(1.6);
-    let band: Vec<(f64, f64)> =
-        t.iter().zip(&r.quantiles.p95).map(|(&a, &b)| (a, b)).chain(t.iter().zip(&r.quantiles.p05).rev().map(|(&a, &b)| (a, b))).collect();
-    chart.draw_series(std::iter::once(Polygon::new(band, pce.mix(0.2)))).map_err(e)?;
-    chart
-        .draw_series(LineSeries::new(t.iter().zip(&r.mean).map(|(&a, &b)| (a, b)), pce.stroke_width(w)))
-        .map_err(e)?
-        .label("surrogate: mean, 5–95 % band")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], pce.stroke_width(w)));
-    for q in [&mc.quantiles.p05, &mc.quantiles.p95] {
-        chart.draw_series(LineSeries::new(t.iter().zip(q.iter()).map(|(&a, &b)| (a, b)), direct.stroke_width(px(1.0)))).map_err(e)?;
-    }
-    chart
-        .draw_series(LineSeries::new(t.iter().zip(&mc.mean).map(|(&a, &b)| (a, b)), direct.stroke_width(w)))
-        .map_err(e)?
-        .label("direct runs: mean, 5 % and 95 %")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], direct.stroke_width(w)));
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(charts::style::GRID)
-        .label_font(("sans-serif", px(12.0)))
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()
-        .map_err(e)?;
-    area.present().map_err(e)?;
-    Ok(())
 }

@@ -1,15 +1,21 @@
 //! The wasm-bindgen boundary for the web page: thin on purpose.
 //!
-//! JS config -> [`StudyConfig`] (serde-wasm-bindgen) -> [`StudyPlan`]; the
-//! page's workers call [`Study::run_point`] and post the trajectories back;
-//! the page's own `Study` collects them, fits ([`study::analyse`],
-//! [`study::fft_report`]) and draws the charts (`crate::charts`) into the
-//! page's canvases with plotters-canvas.
+//! JS config -> [`StudyConfig`] (serde-wasm-bindgen) -> [`StudyPlan`]. The
+//! page's pool workers call [`Study::run_point`] and post the trajectories
+//! back; the main thread's `Study` keeps only the chosen output of each for
+//! the provisional heatmap ([`Study::note_point`]) and hands the whole
+//! trajectory on, transferred, to the fit worker, whose `Study` collects
+//! them, fits ([`study::analyse`], [`study::fft_report`]) and returns
+//! [`Study::chart_data`]: the numbers the charts draw, one Float64Array plus
+//! a small JSON `meta`. The main thread's [`Charts`] draws them
+//! (`crate::charts`) into the page's canvases with plotters-canvas, which
+//! needs the document, so drawing is the one thing left on the main thread.
 //!
 //! Every export returns `Result`: a refusal crosses as a JS `Error` whose
 //! message is the crate error's `"{field}: {message}"`. Nothing here unwraps
 //! on input; `console_error_panic_hook` reports any bug that still panics.
 
+pub mod charts;
 mod config;
 mod data;
 
@@ -24,7 +30,8 @@ use crate::error::Error;
 use crate::model::{Output, Trajectory};
 use crate::study::{self, StudyConfig, StudyPlan};
 
-use data::{Fitted, McData};
+use charts::{ChartData, McChart};
+use data::{Fitted, McData, Provisional};
 
 /// A crate error as a JS `Error` (message `"{field}: {message}"`).
 fn js_err(e: Error) -> JsValue {
@@ -74,6 +81,8 @@ pub struct Study {
     mc: Option<McData>,
     /// The Monte Carlo ζ of `config.runs` samples (workers), computed once.
     mc_points: Option<Vec<Vec<f64>>>,
+    /// The chosen output of the runs the main thread has seen (`note*`).
+    provisional: Provisional,
 }
 
 fn output_of(id: &str) -> Result<Output, Error> {
@@ -104,6 +113,18 @@ fn decode(field: &str, flat: &[f64]) -> Result<Trajectory, Error> {
     Trajectory::from_flat(t, &flat[1 + n..]).map_err(|e| Error::new(field, e.to_string()))
 }
 
+/// The sample times and one output of an encoded trajectory, without decoding the rest.
+fn output_row<'a>(field: &str, flat: &'a [f64], output: Output) -> Result<(&'a [f64], &'a [f64]), Error> {
+    let bad = || Error::new(field, "not a trajectory from Study.runPoint (wrong length or header)");
+    let n = *flat.first().ok_or_else(bad)?;
+    if !(n.is_finite() && n >= 1.0 && n.fract() == 0.0 && flat.len() == 1 + n as usize * (1 + Output::ALL.len()) + 3) {
+        return Err(bad());
+    }
+    let n = n as usize;
+    let at = 1 + n + n * output as usize;
+    Ok((&flat[1..=n], &flat[at..at + n]))
+}
+
 fn canvas_area(canvas: HtmlCanvasElement) -> Result<DrawingArea<CanvasBackend, plotters::coord::Shift>, Error> {
     if canvas.width() < 2 || canvas.height() < 2 {
         return Err(Error::new("canvas", format!("{}x{} pixels is too small to draw on", canvas.width(), canvas.height())));
@@ -122,7 +143,8 @@ impl Study {
         let plan = StudyPlan::new(cfg.clone()).map_err(js_err)?;
         data::precheck(&plan).map_err(js_err)?;
         let q = plan.n_points();
-        Ok(Study { plan, config: cfg, output, deterministic: None, points: vec![None; q], received: 0, fitted: None, mc: None, mc_points: None })
+        let provisional = Provisional::new(cfg.clone(), output, q);
+        Ok(Study { plan, config: cfg, output, deterministic: None, points: vec![None; q], received: 0, fitted: None, mc: None, mc_points: None, provisional })
     }
 
     #[wasm_bindgen(getter, js_name = nPoints)]
@@ -186,12 +208,34 @@ impl Study {
         Ok(())
     }
 
+    /// Keeps the chosen output of the deterministic run for the provisional
+    /// heatmap (the main thread's `Study`; the fit worker gets the whole run).
+    #[wasm_bindgen(js_name = noteDeterministic)]
+    pub fn note_deterministic(&mut self, flat: &[f64]) -> JsResult<()> {
+        let (t, row) = output_row("deterministic", flat, self.provisional.output()).map_err(js_err)?;
+        self.provisional.set_deterministic(t, row);
+        Ok(())
+    }
+
+    /// Keeps the chosen output of collocation run `i` for the provisional heatmap.
+    #[wasm_bindgen(js_name = notePoint)]
+    pub fn note_point(&mut self, i: usize, flat: &[f64]) -> JsResult<()> {
+        let (t, row) = output_row("point", flat, self.provisional.output()).map_err(js_err)?;
+        self.provisional.add(i, t, row).map_err(js_err)
+    }
+
+    /// Runs noted so far (`noteDeterministic`, `notePoint`).
+    #[wasm_bindgen(getter)]
+    pub fn noted(&self) -> usize {
+        self.provisional.received()
+    }
+
     /// Draws the provisional heatmap: the empirical histogram of the
-    /// collocation runs received so far. Returns how many runs it shows.
+    /// collocation runs noted so far. Returns how many runs it shows.
     #[wasm_bindgen(js_name = drawProvisional)]
     pub fn draw_provisional(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<usize> {
         let area = canvas_area(canvas).map_err(js_err)?;
-        data::draw_provisional(&area, dpr, &self.config, self.output, self.deterministic.as_ref(), &self.points).map_err(js_err)
+        self.provisional.draw(&area, dpr).map_err(js_err)
     }
 
     /// Fits the surrogate once every run has arrived; returns the summary
@@ -219,6 +263,8 @@ impl Study {
         self.output = output;
         self.config.output = output.id().to_string();
         self.fitted = Some(fitted);
+        // a Monte Carlo check compares one output: it does not carry over
+        self.mc = None;
         to_js(&summary)
     }
 
@@ -229,27 +275,43 @@ impl Study {
     #[wasm_bindgen(js_name = drawHeatmap)]
     pub fn draw_heatmap(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
         let area = canvas_area(canvas).map_err(js_err)?;
-        self.fitted()?.draw_heatmap(&area, dpr).map_err(js_err)
+        self.fitted()?.charts.draw_heatmap(&area, dpr).map_err(js_err)
     }
     #[wasm_bindgen(js_name = drawSeries)]
     pub fn draw_series(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
         let area = canvas_area(canvas).map_err(js_err)?;
-        self.fitted()?.draw_series(&area, dpr).map_err(js_err)
+        self.fitted()?.charts.draw_series(&area, dpr).map_err(js_err)
     }
     #[wasm_bindgen(js_name = drawFft)]
     pub fn draw_fft(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
         let area = canvas_area(canvas).map_err(js_err)?;
-        self.fitted()?.draw_fft(&area, dpr).map_err(js_err)
+        self.fitted()?.charts.draw_fft(&area, dpr).map_err(js_err)
     }
     #[wasm_bindgen(js_name = drawSobol)]
     pub fn draw_sobol(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
         let area = canvas_area(canvas).map_err(js_err)?;
-        self.fitted()?.draw_sobol(&area, dpr).map_err(js_err)
+        self.fitted()?.charts.draw_sobol(&area, dpr).map_err(js_err)
     }
     #[wasm_bindgen(js_name = drawLoo)]
     pub fn draw_loo(&self, canvas: HtmlCanvasElement, dpr: f64, threshold: f64) -> JsResult<()> {
         let area = canvas_area(canvas).map_err(js_err)?;
-        self.fitted()?.draw_loo(&area, dpr, threshold).map_err(js_err)
+        self.fitted()?.charts.draw_loo(&area, dpr, threshold).map_err(js_err)
+    }
+
+    /// What the charts draw, `{meta, data}` (a JSON string and a Float64Array
+    /// to transfer) for [`Charts`] on the main thread.
+    #[wasm_bindgen(js_name = chartData)]
+    pub fn chart_data(&self) -> JsResult<JsValue> {
+        let (meta, data) = self.fitted()?.charts.pack();
+        packed(&meta, &data)
+    }
+
+    /// The Monte Carlo chart's numbers, `{meta, data}`, after `finishMonteCarlo`.
+    #[wasm_bindgen(js_name = mcChartData)]
+    pub fn mc_chart_data(&self) -> JsResult<JsValue> {
+        let mc = self.mc.as_ref().ok_or_else(|| js_err(Error::new("runs", "no Monte Carlo run yet")))?;
+        let (meta, data) = mc.chart().map_err(js_err)?.pack();
+        packed(&meta, &data)
     }
 
     /// The whole PCE report (SPEC section 15 JSON) as a JS object.
@@ -292,6 +354,25 @@ impl Study {
         let pts = self.mc_points.as_deref().unwrap_or_default();
         data::run_mc_sample(&self.plan, pts, k).map(|t| encode(&t)).map_err(js_err)
     }
+
+    /// Like `runMonteCarlo`, but returns only the study's output,
+    /// `[T, t_0..t_{T-1}, y_0..y_{T-1}]`: 1/41 of the data to post, and all
+    /// the check reads (`addMonteCarlo` takes either form).
+    #[wasm_bindgen(js_name = runMonteCarloSeries)]
+    pub fn run_monte_carlo_series(&mut self, k: usize) -> JsResult<Float64Array> {
+        if self.mc_points.is_none() {
+            let pts = study::mc_points(&self.plan, self.config.runs).map_err(js_err)?;
+            self.mc_points = Some(pts);
+        }
+        let pts = self.mc_points.as_deref().unwrap_or_default();
+        let tr = data::run_mc_sample(&self.plan, pts, k).map_err(js_err)?;
+        let y = tr.get(self.output);
+        let mut v = Vec::with_capacity(1 + 2 * tr.t.len());
+        v.push(tr.t.len() as f64);
+        v.extend_from_slice(&tr.t);
+        v.extend_from_slice(y);
+        Ok(Float64Array::from(v.as_slice()))
+    }
     #[wasm_bindgen(js_name = startMonteCarlo)]
     pub fn start_monte_carlo(&mut self, runs: f64) -> JsResult<()> {
         if !(runs.is_finite() && runs.fract() == 0.0 && (2.0..=100_000.0).contains(&runs)) {
@@ -303,9 +384,9 @@ impl Study {
     }
     #[wasm_bindgen(js_name = addMonteCarlo)]
     pub fn add_monte_carlo(&mut self, k: usize, flat: &[f64]) -> JsResult<()> {
-        let tr = decode("runs", flat).map_err(js_err)?;
+        let tr = decode_mc(self.output, flat).map_err(js_err)?;
         let mc = self.mc.as_mut().ok_or_else(|| js_err(Error::new("runs", "call startMonteCarlo first")))?;
-        mc.add(k, tr).map_err(js_err)
+        mc.add(k, data::only(self.output, tr)).map_err(js_err)
     }
     /// Compares the Monte Carlo statistics with the surrogate's; returns the figures.
     #[wasm_bindgen(js_name = finishMonteCarlo)]
@@ -319,9 +400,81 @@ impl Study {
     #[wasm_bindgen(js_name = drawMonteCarlo)]
     pub fn draw_monte_carlo(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
         let area = canvas_area(canvas).map_err(js_err)?;
-        let fitted = self.fitted()?;
         let mc = self.mc.as_ref().ok_or_else(|| js_err(Error::new("runs", "no Monte Carlo run yet")))?;
-        mc.draw(&area, dpr, fitted).map_err(js_err)
+        mc.chart().and_then(|c| c.draw(&area, dpr)).map_err(js_err)
+    }
+}
+
+fn packed(meta: &str, data: &[f64]) -> JsResult<JsValue> {
+    let o = js_sys::Object::new();
+    js_sys::Reflect::set(&o, &"meta".into(), &JsValue::from_str(meta))?;
+    js_sys::Reflect::set(&o, &"data".into(), &Float64Array::from(data).into())?;
+    Ok(o.into())
+}
+
+/// A direct run from `runMonteCarlo` (whole) or `runMonteCarloSeries` (`output` only).
+fn decode_mc(output: Output, flat: &[f64]) -> Result<Trajectory, Error> {
+    let n = flat.first().copied().unwrap_or(0.0);
+    if n.is_finite() && n >= 1.0 && n.fract() == 0.0 && flat.len() == 1 + 2 * n as usize {
+        let n = n as usize;
+        let mut series = vec![Vec::new(); Output::ALL.len()];
+        series[output as usize] = flat[1 + n..].to_vec();
+        return Ok(Trajectory { t: flat[1..=n].to_vec(), series, stats: Default::default() });
+    }
+    decode("runs", flat)
+}
+
+/// The main thread's charts, drawn from the numbers a fit worker's
+/// `Study.chartData()` / `mcChartData()` returned.
+#[wasm_bindgen]
+pub struct Charts {
+    data: ChartData,
+    mc: Option<McChart>,
+}
+
+#[wasm_bindgen]
+impl Charts {
+    #[wasm_bindgen(constructor)]
+    pub fn new(meta: &str, data: &[f64]) -> JsResult<Charts> {
+        Ok(Charts { data: ChartData::unpack(meta, data).map_err(js_err)?, mc: None })
+    }
+    /// The Monte Carlo chart's numbers (`mcChartData()`), or clears them with null/undefined.
+    #[wasm_bindgen(js_name = setMonteCarlo)]
+    pub fn set_monte_carlo(&mut self, meta: Option<String>, data: Option<Vec<f64>>) -> JsResult<()> {
+        self.mc = match (meta, data) {
+            (Some(m), Some(d)) => Some(McChart::unpack(&m, &d).map_err(js_err)?),
+            _ => None,
+        };
+        Ok(())
+    }
+    #[wasm_bindgen(getter, js_name = hasMonteCarlo)]
+    pub fn has_monte_carlo(&self) -> bool {
+        self.mc.is_some()
+    }
+    #[wasm_bindgen(js_name = drawHeatmap)]
+    pub fn draw_heatmap(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
+        self.data.draw_heatmap(&canvas_area(canvas).map_err(js_err)?, dpr).map_err(js_err)
+    }
+    #[wasm_bindgen(js_name = drawSeries)]
+    pub fn draw_series(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
+        self.data.draw_series(&canvas_area(canvas).map_err(js_err)?, dpr).map_err(js_err)
+    }
+    #[wasm_bindgen(js_name = drawFft)]
+    pub fn draw_fft(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
+        self.data.draw_fft(&canvas_area(canvas).map_err(js_err)?, dpr).map_err(js_err)
+    }
+    #[wasm_bindgen(js_name = drawSobol)]
+    pub fn draw_sobol(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
+        self.data.draw_sobol(&canvas_area(canvas).map_err(js_err)?, dpr).map_err(js_err)
+    }
+    #[wasm_bindgen(js_name = drawLoo)]
+    pub fn draw_loo(&self, canvas: HtmlCanvasElement, dpr: f64, threshold: f64) -> JsResult<()> {
+        self.data.draw_loo(&canvas_area(canvas).map_err(js_err)?, dpr, threshold).map_err(js_err)
+    }
+    #[wasm_bindgen(js_name = drawMonteCarlo)]
+    pub fn draw_monte_carlo(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
+        let mc = self.mc.as_ref().ok_or_else(|| js_err(Error::new("runs", "no Monte Carlo run yet")))?;
+        mc.draw(&canvas_area(canvas).map_err(js_err)?, dpr).map_err(js_err)
     }
 }
 

@@ -1,0 +1,98 @@
+// The fit worker: a module Web Worker that holds the trajectories of a study,
+// fits the surrogate (fit, refit for another output, the Monte Carlo
+// comparison, the exports) and posts back only what the charts draw
+// (`Study.chartData()`: a small JSON meta and one transferred Float64Array),
+// so the main thread never blocks on the fit and only draws.
+//
+// Requests: {rid, op, job, ...}; replies: {rid, value} or {rid, error}.
+// Messages are handled one at a time in arrival order, so the trajectories a
+// run forwards are all in before its `fit`. Studies are kept by job: the one
+// being built and the last finished one (for refit, Monte Carlo and the
+// downloads) until the page says `keep` (a new run finished) or `drop` (a run
+// was cancelled or failed).
+import init, { Study } from './pkg/wheelrail.js';
+
+const ready = init();
+const studies = new Map(); // job -> Study
+
+function get(job) {
+  const s = studies.get(job);
+  if (!s) throw new Error(`fit: study ${job} is not here (cancelled, or replaced by a newer run)`);
+  return s;
+}
+
+function fitted(s, summary) {
+  const charts = s.chartData();
+  return { value: { summary, charts }, transfer: [charts.data.buffer] };
+}
+
+const ops = {
+  begin({ job, config }) {
+    if (studies.has(job)) studies.get(job).free();
+    studies.set(job, new Study(config));
+  },
+  det({ job, flat }) {
+    get(job).addDeterministic(flat);
+  },
+  point({ job, i, flat }) {
+    get(job).addPoint(i, flat);
+  },
+  fit({ job }) {
+    const s = get(job);
+    const t0 = performance.now();
+    const summary = s.fit();
+    summary.fit_ms = performance.now() - t0;
+    return fitted(s, summary);
+  },
+  refit({ job, output }) {
+    const s = get(job);
+    const t0 = performance.now();
+    const summary = s.refit(output);
+    summary.fit_ms = performance.now() - t0;
+    return fitted(s, summary);
+  },
+  keep({ job }) {
+    for (const [k, s] of studies) if (k !== job) (s.free(), studies.delete(k));
+  },
+  drop({ job }) {
+    const s = studies.get(job);
+    if (s) (s.free(), studies.delete(job));
+  },
+  'mc-start'({ job, runs }) {
+    get(job).startMonteCarlo(runs);
+  },
+  mc({ job, k, flat }) {
+    get(job).addMonteCarlo(k, flat);
+  },
+  'mc-finish'({ job }) {
+    const s = get(job);
+    const cmp = s.finishMonteCarlo();
+    const chart = s.mcChartData();
+    return { value: { cmp, chart }, transfer: [chart.data.buffer] };
+  },
+  export({ job, kind }) {
+    const s = get(job);
+    if (kind === 'stats-csv') return { value: s.statsCsv() };
+    if (kind === 'heatmap-csv') return { value: s.heatmapCsv() };
+    if (kind === 'json') return { value: { pce: s.report(), fft: s.fftReport() } };
+    throw new Error(`export: unknown kind ${kind}`);
+  },
+};
+
+self.onmessage = async (ev) => {
+  const msg = ev.data;
+  try {
+    await ready;
+    const op = ops[msg.op];
+    if (!op) throw new Error(`fit: unknown request ${msg.op}`);
+    const out = op(msg) || {};
+    self.postMessage({ rid: msg.rid, value: out.value }, out.transfer || []);
+  } catch (err) {
+    self.postMessage({ rid: msg.rid, error: err && err.message ? err.message : String(err) });
+  }
+};
+
+ready.then(
+  () => self.postMessage({ ready: true }),
+  (err) => self.postMessage({ fatal: `engine: cannot load the wasm module (${err && err.message ? err.message : err})` }),
+);
