@@ -46,9 +46,21 @@ main().catch((err) => {
   rejectReady(err);
 });
 
+/** The engine compiled once; the workers get the compiled module and only instantiate it. */
+async function compileEngine() {
+  const url = new URL('./pkg/wheelrail_bg.wasm', import.meta.url);
+  try {
+    return await WebAssembly.compileStreaming(fetch(url));
+  } catch {
+    // a host that serves .wasm without application/wasm: compile from the bytes
+    return WebAssembly.compile(await (await fetch(url)).arrayBuffer());
+  }
+}
+
 async function main() {
   const t0 = performance.now();
-  await init();
+  const module = await compileEngine();
+  await init({ module_or_path: module });
   info = engine.describe();
   presets = Object.fromEntries(info.presets.map((p) => [p.name, p.uncertain]));
   if (Number.isFinite(info.loo_warning)) LOO_WARN = info.loo_warning;
@@ -58,8 +70,8 @@ async function main() {
   document.body.classList.toggle('embed', state.embed);
   writeControls(state);
   const cores = navigator.hardwareConcurrency || 2;
-  pool = new Pool(Math.min(Math.max(cores, 1), 8));
-  fitter = new Fitter();
+  pool = new Pool(Math.min(Math.max(cores, 1), 8), module);
+  fitter = new Fitter(module);
   wireEvents();
   window.wheelrail.startup_ms = performance.now() - t0;
   window.wheelrail.interactive_at_ms = performance.now(); // since navigation start

@@ -12,7 +12,11 @@
 // was cancelled or failed).
 import init, { Study } from './pkg/wheelrail.js';
 
-const ready = init();
+// The page's first message is {module}: the engine it compiled (instantiating it is quick);
+// with module undefined the worker fetches and compiles it itself.
+let resolveModule;
+const moduleGiven = new Promise((resolve) => (resolveModule = resolve));
+const ready = moduleGiven.then((module) => init(module ? { module_or_path: module } : undefined));
 const studies = new Map(); // job -> Study
 
 function get(job) {
@@ -80,6 +84,7 @@ const ops = {
 };
 
 self.onmessage = async (ev) => {
+  if (ev.data && 'module' in ev.data && !('op' in ev.data) && !('job' in ev.data)) return resolveModule(ev.data.module);
   const msg = ev.data;
   try {
     await ready;

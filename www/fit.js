@@ -2,7 +2,8 @@
 // transfer) posts one request and resolves to its reply (or rejects with the
 // engine's Error). Requests are answered in the order they were sent.
 export class Fitter {
-  constructor() {
+  /** `module`: the compiled engine (WebAssembly.Module), so the worker only instantiates it. */
+  constructor(module) {
     this.rid = 0;
     this.pending = new Map();
     this.worker = new Worker(new URL('./fit-worker.js', import.meta.url), { type: 'module', name: 'wheelrail-fit' });
@@ -27,6 +28,7 @@ export class Fitter {
       };
     });
     this.readyPromise.catch(() => {});
+    this.worker.postMessage({ module });
   }
 
   failAll(err) {

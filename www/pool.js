@@ -4,8 +4,10 @@
 // so the page never waits for a simulation to finish.
 
 export class Pool {
-  constructor(size) {
+  /** `module`: the compiled engine (WebAssembly.Module), posted to each worker so none compiles it again. */
+  constructor(size, module) {
     this.size = Math.max(1, size | 0);
+    this.module = module;
     this.job = 0;
     this.current = null;
     this.workers = [];
@@ -33,6 +35,7 @@ export class Pool {
         }),
       );
       w.onmessage = (ev) => this.onMessage(ev.data);
+      w.postMessage({ module: this.module });
       this.workers.push(w);
     }
     return Promise.all(readies);

@@ -4,7 +4,11 @@
 // Cancel = the page terminates this worker and starts a fresh one.
 import init, { Study } from './pkg/wheelrail.js';
 
-const ready = init();
+// The page's first message is {module}: the engine it compiled (instantiating it is quick);
+// with module undefined the worker fetches and compiles it itself.
+let resolveModule;
+const moduleGiven = new Promise((resolve) => (resolveModule = resolve));
+const ready = moduleGiven.then((module) => init(module ? { module_or_path: module } : undefined));
 let cached = { key: null, study: null };
 
 function studyFor(config) {
@@ -17,6 +21,7 @@ function studyFor(config) {
 }
 
 self.onmessage = async (ev) => {
+  if (ev.data && 'module' in ev.data && !('op' in ev.data) && !('job' in ev.data)) return resolveModule(ev.data.module);
   const { job, config, tasks } = ev.data;
   try {
     await ready;

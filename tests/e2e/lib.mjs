@@ -8,7 +8,8 @@ import { chromium } from 'playwright-core';
 import { serve } from '../../scripts/serve.mjs';
 
 export const here = path.dirname(fileURLToPath(import.meta.url));
-export const www = path.resolve(here, '../../www');
+// WHEELRAIL_WWW serves another build (e.g. main's, to compare figures before and after a change).
+export const www = path.resolve(process.env.WHEELRAIL_WWW || path.resolve(here, '../../www'));
 export const artifacts = path.join(here, 'artifacts');
 
 export const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';

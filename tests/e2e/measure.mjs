@@ -1,40 +1,78 @@
 // Prints the page's speed and size figures (measured, not asserted):
 //   node tests/e2e/measure.mjs      (after make web-build; or: make web-measure)
+//   WHEELRAIL_WWW=/other/www node tests/e2e/measure.mjs   (another build, for before/after)
 // - interactive: navigation start -> window.wheelrail.ready resolved
 // - marr: wheelrail.run({preset: 'marr'}) elapsed_ms (first run after load, then the median of 3)
 // - three parameters: marr+track_stiffness+sleeper_distance (70 runs), elapsed and first heatmap
+// - the main thread's longest task during each run (PerformanceObserver 'longtask': tasks > 50 ms)
 // - the release .wasm, raw and gzipped
 import fs from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
 import zlib from 'node:zlib';
 import { start, openPage, www } from './lib.mjs';
 
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+const ms = (xs) => xs.map((x) => (x === undefined || x === null ? '–' : x.toFixed(0))).join(', ');
 const wasm = fs.readFileSync(path.join(www, 'pkg', 'wheelrail_bg.wasm'));
 const gz = zlib.gzipSync(wasm, { level: 9 }).length;
 const env = await start();
 try {
   const page = await openPage(env.context);
+  await page.addInitScript(() => {
+    window.__longtasks = [];
+    try {
+      new PerformanceObserver((list) => {
+        for (const e of list.getEntries()) window.__longtasks.push({ start: e.startTime, duration: e.duration });
+      }).observe({ type: 'longtask', buffered: true });
+    } catch {
+      window.__longtasks = null; // not supported
+    }
+  });
   await page.goto(env.url + '?preset=marr&u=marr:0.5:1');
   await page.waitForFunction(() => window.wheelrail && window.wheelrail.interactive_at_ms);
   const interactive = await page.evaluate(() => window.wheelrail.ready.then(() => window.wheelrail.interactive_at_ms));
   // the load's own run (cold: workers just started), then warm runs
   await page.waitForFunction(() => /^Done/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
+  const run = (config) =>
+    page.evaluate(async (config) => {
+      const t0 = performance.now();
+      const s = await window.wheelrail.run(config);
+      const t1 = performance.now();
+      await new Promise((r) => setTimeout(r, 100)); // long tasks are reported after they end
+      const lt = window.__longtasks && window.__longtasks.filter((e) => e.start >= t0 - 1 && e.start <= t1);
+      s.longest_task_ms = lt ? lt.reduce((m, e) => Math.max(m, e.duration), 0) : null;
+      s.long_tasks = lt ? lt.length : null;
+      return s;
+    }, config);
   const marr = [];
-  for (let k = 0; k < 3; k++) marr.push(await page.evaluate(() => window.wheelrail.run({ preset: 'marr' })));
+  for (let k = 0; k < 3; k++) marr.push(await run({ preset: 'marr' }));
   const three = [];
-  for (let k = 0; k < 2; k++) three.push(await page.evaluate(() => window.wheelrail.run({ preset: 'marr+track_stiffness+sleeper_distance' })));
+  for (let k = 0; k < 2; k++) three.push(await run({ preset: 'marr+track_stiffness+sleeper_distance' }));
   const loadRun = await page.evaluate(() => performance.getEntriesByType('navigation')[0].duration);
   const w = three[0].workers;
-  console.log('wheelrail page figures (headless chromium, this machine)');
+  console.log(`wheelrail page figures (headless chromium, this machine: ${os.cpus().length} cores, load average ${os.loadavg().map((x) => x.toFixed(2)).join(' ')})`);
+  console.log(`  serving ${www}`);
   console.log(`  page interactive (wheelrail.ready)        ${interactive.toFixed(0)} ms after navigation start   (target < 1000 ms)`);
   console.log(`  navigation (load event)                   ${loadRun.toFixed(0)} ms`);
-  console.log(`  marr preset, 15 runs + fit                ${median(marr.map((s) => s.elapsed_ms)).toFixed(0)} ms median of 3 (${marr.map((s) => s.elapsed_ms.toFixed(0)).join(', ')})   (target < 300 ms)`);
-  console.log(`  marr+track_stiffness+sleeper_distance, 70 runs + fit on ${w} workers: ${three.map((s) => s.elapsed_ms.toFixed(0)).join(', ')} ms   (target < 1500 ms)`);
-  console.log(`    of which fit ${three.map((s) => s.fit_ms.toFixed(0)).join(', ')} ms, drawing ${three.map((s) => s.draw_ms.toFixed(0)).join(', ')} ms; marr fit ${marr.map((s) => s.fit_ms.toFixed(0)).join(', ')} ms`);
-  console.log(`    first heatmap after Run                 ${three.map((s) => s.first_picture_ms.toFixed(0)).join(', ')} ms   (target < 150 ms)`);
+  console.log(`  marr preset, 15 runs + fit                ${median(marr.map((s) => s.elapsed_ms)).toFixed(0)} ms median of 3 (${ms(marr.map((s) => s.elapsed_ms))})   (target < 300 ms)`);
+  console.log(`  marr+track_stiffness+sleeper_distance, 70 runs + fit on ${w} workers: ${ms(three.map((s) => s.elapsed_ms))} ms   (target < 1500 ms)`);
+  console.log(`    of which fit ${ms(three.map((s) => s.fit_ms))} ms, drawing ${ms(three.map((s) => s.draw_ms))} ms; marr fit ${ms(marr.map((s) => s.fit_ms))} ms`);
+  console.log(`    first heatmap after Run                 ${ms(three.map((s) => s.first_picture_ms))} ms   (target < 150 ms)`);
+  console.log(`  main thread's longest task during a run   marr ${ms(marr.map((s) => s.longest_task_ms))} ms; 70 runs ${ms(three.map((s) => s.longest_task_ms))} ms (tasks > 50 ms: ${ms(three.map((s) => s.long_tasks))})`);
   console.log(`  wheelrail_bg.wasm                         ${(wasm.length / 1024).toFixed(0)} KiB raw, ${(gz / 1024).toFixed(0)} KiB gzipped   (target < 600 KB gzipped)`);
-  console.log(`  JSON: ${JSON.stringify({ interactive_ms: interactive, marr_ms: marr.map((s) => s.elapsed_ms), three_ms: three.map((s) => s.elapsed_ms), first_picture_ms: three.map((s) => s.first_picture_ms), workers: w, wasm_bytes: wasm.length, wasm_gzip_bytes: gz })}`);
+  console.log(
+    `  JSON: ${JSON.stringify({
+      interactive_ms: interactive,
+      marr_ms: marr.map((s) => s.elapsed_ms),
+      three_ms: three.map((s) => s.elapsed_ms),
+      first_picture_ms: three.map((s) => s.first_picture_ms),
+      longest_task_ms: { marr: marr.map((s) => s.longest_task_ms), three: three.map((s) => s.longest_task_ms) },
+      workers: w,
+      wasm_bytes: wasm.length,
+      wasm_gzip_bytes: gz,
+    })}`,
+  );
   if (page.errors.length) console.log('  console errors:', page.errors);
 } finally {
   await env.close();
