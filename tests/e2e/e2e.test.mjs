@@ -199,3 +199,72 @@ test('?embed=1 shows the charts with minimal chrome; phone layout', async () => 
   await page.close();
   await page2.close();
 });
+
+/** Records the main thread's long tasks (> 50 ms) from page load on. */
+async function watchLongTasks(page) {
+  await page.addInitScript(() => {
+    window.__longtasks = [];
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longtasks.push({ start: e.startTime, duration: e.duration });
+    }).observe({ type: 'longtask', buffered: true });
+  });
+}
+
+test('the fit runs off the main thread: no long task while the surrogate is fitted', async () => {
+  const page = await openPage(env.context);
+  await watchLongTasks(page);
+  await page.goto(env.url);
+  await ready(page);
+  await waitDone(page);
+  // 100 000 samples per time: a fit of seconds, which used to freeze the page for as long
+  const r = await page.evaluate(async () => {
+    const t0 = performance.now();
+    let ticks = 0;
+    let worst = 0;
+    let last = performance.now();
+    const timer = setInterval(() => {
+      const now = performance.now();
+      worst = Math.max(worst, now - last);
+      last = now;
+      ticks++;
+    }, 20);
+    const s = await window.wheelrail.run({ preset: 'marr', samples: 100000 });
+    clearInterval(timer);
+    await new Promise((res) => setTimeout(res, 100));
+    const lt = window.__longtasks.filter((e) => e.start >= t0);
+    return { fit_ms: s.fit_ms, ticks, worst, longest: lt.reduce((m, e) => Math.max(m, e.duration), 0) };
+  });
+  assert.ok(r.fit_ms > 300, `a long fit (${r.fit_ms} ms)`);
+  // drawing the five charts is the main thread's largest job (~30 ms); the fit is not there
+  assert.ok(r.longest < Math.max(250, r.fit_ms / 3), `longest main-thread task ${r.longest} ms during a ${r.fit_ms} ms fit`);
+  assert.ok(r.worst < Math.max(300, r.fit_ms / 2), `a 20 ms timer was held up at most ${r.worst} ms (${r.ticks} ticks)`);
+  await assertChartsDrawn(page);
+  noErrors(page);
+  await page.close();
+});
+
+test('Cancel during the fit stops at once; refit on another output works after it', async () => {
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  await waitDone(page);
+  await page.fill('#samples', '100000');
+  await page.click('#run');
+  await page.waitForFunction(() => /^Fitting/.test(document.getElementById('status').textContent), null, { timeout: 30000 });
+  assert.equal(await page.isDisabled('#cancel'), false, 'Cancel is live during the fit');
+  const t = Date.now();
+  await page.click('#cancel');
+  await page.waitForFunction(() => /^Cancelled/.test(document.getElementById('status').textContent), null, { timeout: 1000 });
+  assert.ok(Date.now() - t < 1000, 'cancelled within 1 s');
+  assert.match(await page.textContent('#status'), /during the fit/);
+  // the previous run is still the page's: refit it for another output
+  await page.selectOption('#output', 'F_n');
+  await page.waitForFunction(() => /^Done: refitted for F_n/.test(document.getElementById('status').textContent), null, { timeout: 30000 });
+  assert.equal((await page.evaluate(() => window.wheelrail.getState())).output, 'F_n');
+  assert.match(page.url(), /output=F_n/);
+  await assertChartsDrawn(page, CHART_IDS.concat(['loo-plot']));
+  await page.fill('#samples', '5000');
+  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', output: 'mu_slip' }));
+  assert.equal(s.output, 'mu_slip');
+  noErrors(page);
+  await page.close();
+});
