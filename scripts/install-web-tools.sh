@@ -5,7 +5,8 @@
 #   - wasm-bindgen-cli at exactly the wasm-bindgen version in Cargo.lock
 #     (brings wasm-bindgen-test-runner too)
 #   - Debian's chromium (for the e2e tests; never a downloaded browser)
-#   - the e2e node packages (playwright-core, no browser download) via npm ci
+#   - the e2e node packages via npm ci: playwright-core (no browser download) and
+#     binaryen@132, whose wasm-opt the build runs (wasm-pack.toml [wasm-opt])
 set -euo pipefail
 cd "$(dirname "$0")/.."
 log() { echo "install-web-tools: $*"; }
