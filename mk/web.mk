@@ -1,6 +1,7 @@
 # Web page: the engine compiled to wasm, served from www/ (included by the Makefile).
 #   make web-tools   install the wasm target, wasm-bindgen-cli (= Cargo.lock), chromium, e2e node packages
-#   make web-build   cargo build the cdylib for wasm32 + wasm-bindgen into www/pkg (settings: wasm-pack.toml)
+#   make web-build   cargo build the cdylib for wasm32 + wasm-bindgen (+ wasm-opt) into www/pkg (settings:
+#                    wasm-pack.toml); copies ../shared/SPEC.md to www/SPEC.md when present (WEB_SPEC=… overrides)
 #   make web-serve   build, then serve www/ on http://127.0.0.1:$(PORT)/ (PORT=8080 by default)
 #   make web-test    wasm-bindgen tests on node (against native fixtures) + browser end-to-end tests
 #   make web-measure print the page's speed and size figures (headless chromium)
@@ -23,6 +24,9 @@ WEB_WASM      := $(WEB_WASM_DIR)/wheelrail.wasm
 WEB_WASM_OPT  := tests/e2e/node_modules/.bin/wasm-opt
 WEB_FIXTURES  := target/web-fixtures
 WEB_WASM_TESTS:= $(patsubst tests/%.rs,--test %,$(wildcard tests/wasm_*.rs))
+# The model specification lives beside the repository, not in it; the page's
+# spec.html shows the copy in www/ (git-ignored), or says where it lives.
+WEB_SPEC      ?= ../shared/SPEC.md
 
 .PHONY: web-tools web-build web-serve web-test web-test-wasm web-test-e2e web-fixtures web-measure
 
@@ -35,6 +39,8 @@ web-build:
 ifeq ($(WEB_OPT),true)
 	$(WEB_WASM_OPT) $(WEB_OPT_FLAGS) -o $(WEB_OUT_DIR)/wheelrail_bg.wasm $(WEB_OUT_DIR)/wheelrail_bg.wasm
 endif
+	@if [ -f "$(WEB_SPEC)" ]; then cp "$(WEB_SPEC)" www/SPEC.md && echo "web-build: copied $(WEB_SPEC) to www/SPEC.md"; \
+	else echo "web-build: no $(WEB_SPEC): the page's spec link says where the specification lives"; fi
 	@echo "web-build: $(WEB_OUT_DIR)/wheelrail_bg.wasm $$(wc -c < $(WEB_OUT_DIR)/wheelrail_bg.wasm) bytes, $$(gzip -9c $(WEB_OUT_DIR)/wheelrail_bg.wasm | wc -c) gzipped"
 
 web-serve: web-build

@@ -268,3 +268,40 @@ test('Cancel during the fit stops at once; refit on another output works after i
   noErrors(page);
   await page.close();
 });
+
+test('the explanation panel links to the specification, which renders with section anchors or says where it lives', async () => {
+  const fs = await import('node:fs');
+  const { www } = await import('./lib.mjs');
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  assert.equal(await page.getAttribute('#spec-link', 'href'), 'spec.html');
+  assert.equal(await page.locator('.about a[href="spec.html#s15"]').count(), 1, 'a link to section 15, the page contract');
+  // a site built with SPEC.md beside the repository (make web-build copies it): the real one
+  if (fs.existsSync(path.join(www, 'SPEC.md'))) {
+    const p = await openPage(env.context, env.url + 'spec.html#s15');
+    await p.waitForFunction(() => document.body.dataset.spec === 'shown');
+    assert.match(await p.textContent('#s15'), /Interfaces/);
+    assert.match(await p.textContent('#spec'), /window\.wheelrail/);
+    noErrors(p);
+    await p.close();
+  }
+  // a stand-in SPEC.md: headings get anchors, tables and code render
+  const fake = await openPage(env.context);
+  await fake.route('**/SPEC.md', (r) => r.fulfill({ contentType: 'text/plain', body: '# Spec\n\n## 12. Chaos\n\nUse `pinv` **always**.\n\n| a | b |\n|---|---|\n| 1 | 2 |\n\n```\nx < y\n```\n' }));
+  await fake.goto(env.url + 'spec.html#s12');
+  await fake.waitForFunction(() => document.body.dataset.spec === 'shown');
+  assert.equal(await fake.locator('#s12 + p code').textContent(), 'pinv');
+  assert.equal(await fake.locator('#spec td').count(), 2);
+  assert.equal(await fake.locator('#spec pre').textContent(), 'x < y');
+  noErrors(fake);
+  await fake.close();
+  // a site built without it: the page says where the specification lives
+  const none = await openPage(env.context);
+  await none.route('**/SPEC.md', (r) => r.fulfill({ status: 404, body: 'not found' }));
+  await none.goto(env.url + 'spec.html');
+  await none.waitForFunction(() => document.body.dataset.spec === 'missing');
+  assert.match(await none.textContent('#spec'), /\.\.\/shared\/SPEC\.md/);
+  await none.close();
+  noErrors(page);
+  await page.close();
+});
