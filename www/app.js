@@ -214,6 +214,11 @@ function wireEvents() {
   form.addEventListener('submit', (e) => {
     e.preventDefault();
     runState(readControls()).catch(() => {});
+    // on a phone the settings are below the charts: show what the Run does (or the setting at fault)
+    if (window.matchMedia('(max-width: 899px)').matches && !state.embed) {
+      const target = $('error').hidden ? $('charts') : document.querySelector('[aria-invalid=true]') || $('error');
+      target.scrollIntoView({ block: $('error').hidden ? 'start' : 'center' });
+    }
   });
   $('cancel').addEventListener('click', () => cancel());
   $('preset').addEventListener('change', () => {

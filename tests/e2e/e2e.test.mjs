@@ -68,6 +68,11 @@ test('a preset runs through the UI and every chart draws', async () => {
   assert.equal(st.output, 'F_n');
   assert.equal(await page.textContent('#sum-S'), '15');
   assert.equal(await page.textContent('#sum-Q'), '30');
+  // settings beside the charts, with Run on screen at the bottom of the settings column
+  const run = await page.evaluate(() => document.getElementById('run').getBoundingClientRect().toJSON());
+  const [controls, charts] = await page.evaluate(() => ['controls', 'charts'].map((id) => document.getElementById(id).getBoundingClientRect().toJSON()));
+  assert.ok(controls.right <= charts.left, 'settings beside the charts');
+  assert.ok(run.top >= 0 && run.bottom <= 1000, `Run is on screen (${run.top}..${run.bottom})`);
   await page.screenshot({ path: path.join(artifacts, 'desktop.png'), fullPage: true });
   noErrors(page);
   await page.close();
@@ -193,6 +198,18 @@ test('?embed=1 shows the charts with minimal chrome; phone layout', async () => 
   await waitDone(page2);
   const overflow = await page2.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
   assert.ok(overflow <= 0, `no horizontal scrolling on a phone (${overflow}px)`);
+  // results first: the heatmap above the settings, and Run on screen without scrolling
+  const box = (id) => page2.evaluate((id) => document.getElementById(id).getBoundingClientRect().toJSON(), id);
+  const [heat, controls, run] = [await box('pdf-heatmap'), await box('controls'), await box('run')];
+  assert.ok(heat.top < controls.top, `heatmap (${heat.top}) before the settings (${controls.top})`);
+  assert.ok(heat.top < 844, 'the heatmap starts on the first screen');
+  assert.ok(run.top >= 0 && run.bottom <= 844, `Run is on screen (${run.top}..${run.bottom})`);
+  // Run from the settings brings the charts into view
+  await page2.click('.to-settings');
+  await page2.selectOption('#preset', 'marr+lateral');
+  await page2.click('#run');
+  await page2.waitForFunction(() => document.getElementById('charts').getBoundingClientRect().top <= 50);
+  await waitDone(page2);
   await page2.screenshot({ path: path.join(artifacts, 'phone.png'), fullPage: true });
   noErrors(page);
   noErrors(page2);
