@@ -138,4 +138,88 @@ mod js_only {
         assert!(d["outputs"].as_array().unwrap().iter().any(|o| o["id"] == "mu_total"));
         assert!(d["uncertain"].as_array().unwrap().iter().any(|o| o["id"] == "sleeper_distance"));
     }
+
+    fn get(o: &JsValue, key: &str) -> JsValue {
+        js_sys::Reflect::get(o, &key.into()).expect("property")
+    }
+
+    fn marr_fitted() -> Study {
+        let mut s = Study::new(js_sys::JSON::parse(r#"{"preset": "marr"}"#).unwrap()).expect("marr");
+        let det = s.run_deterministic().unwrap().to_vec();
+        s.add_deterministic(&det).unwrap();
+        for i in 0..s.n_points() {
+            let p = s.run_point(i).unwrap().to_vec();
+            s.add_point(i, &p).unwrap();
+        }
+        s.fit().expect("fit");
+        s
+    }
+
+    /// What the fit worker sends (`chartData`) is what the main thread's `Charts` reads back,
+    /// and anything else is refused by name rather than drawn wrong.
+    #[wasm_bindgen_test]
+    fn chart_data_crosses_threads_and_garbage_is_refused() {
+        use wheelrail::wasm::charts::ChartData;
+        use wheelrail::wasm::Charts;
+        let s = marr_fitted();
+        let cd = s.chart_data().expect("chart data");
+        let meta = get(&cd, "meta").as_string().expect("meta is a string");
+        let data = js_sys::Float64Array::from(get(&cd, "data")).to_vec();
+        let c = ChartData::unpack(&meta, &data).expect("unpack");
+        assert_eq!(c.pack(), (meta.clone(), data.clone()), "pack ∘ unpack is the identity");
+        assert_eq!((c.t.len(), c.density.len(), c.meta.names.clone()), (2101, 2101, vec!["marr".to_string()]));
+        assert_eq!(c.edges.len(), 11, "10 bins");
+        assert!(c.meta.fft_stochastic && c.fft_mean.len() == c.freq.len());
+        // small: the chart numbers, not the 16 trajectories of 41 series
+        assert!(data.len() < 2101 * 20, "{} numbers", data.len());
+        assert!(Charts::new(&meta, &data).is_ok());
+        let short = &data[..data.len() - 1];
+        assert!(message(Charts::new(&meta, short).err().unwrap()).starts_with("charts"));
+        let mut longer = data.clone();
+        longer.push(0.0);
+        assert!(message(Charts::new(&meta, &longer).err().unwrap()).starts_with("charts"));
+        assert!(message(Charts::new("{}", &data).err().unwrap()).starts_with("charts"));
+        assert!(message(Charts::new(&meta, &[1e300]).err().unwrap()).starts_with("charts"));
+    }
+
+    /// The main thread keeps only the chosen output for the provisional picture.
+    #[wasm_bindgen_test]
+    fn noted_runs_feed_the_provisional_picture_only() {
+        let mut s = Study::new(js_sys::JSON::parse(r#"{"preset": "marr"}"#).unwrap()).expect("marr");
+        let det = s.run_deterministic().unwrap().to_vec();
+        s.note_deterministic(&det).unwrap();
+        let p = s.run_point(3).unwrap().to_vec();
+        s.note_point(3, &p).unwrap();
+        assert_eq!((s.noted(), s.received()), (2, 0), "noted, not added for a fit");
+        assert!(message(s.note_point(99, &p).err().unwrap()).starts_with("point"));
+        assert!(message(s.note_point(0, &p[..p.len() - 1]).err().unwrap()).starts_with("point"));
+        assert!(message(s.note_deterministic(&[2.0, 0.0, 1.0]).err().unwrap()).starts_with("deterministic"));
+    }
+
+    /// A Monte Carlo check from output-only runs (what the page posts) equals one from whole runs.
+    #[wasm_bindgen_test]
+    fn monte_carlo_from_the_output_alone_equals_from_whole_runs() {
+        let cfg = || js_sys::JSON::parse(r#"{"preset": "marr", "runs": 3}"#).unwrap();
+        let mut worker = Study::new(cfg()).expect("marr");
+        let mut whole = marr_fitted();
+        let mut series = marr_fitted();
+        whole.start_monte_carlo(3.0).unwrap();
+        series.start_monte_carlo(3.0).unwrap();
+        for k in 0..3 {
+            let a = worker.run_monte_carlo(k).unwrap().to_vec();
+            let b = worker.run_monte_carlo_series(k).unwrap().to_vec();
+            assert_eq!(b.len(), 1 + 2 * 2101, "t and one output");
+            whole.add_monte_carlo(k, &a).unwrap();
+            series.add_monte_carlo(k, &b).unwrap();
+        }
+        let a = js_sys::JSON::stringify(&whole.finish_monte_carlo().unwrap()).unwrap();
+        let b = js_sys::JSON::stringify(&series.finish_monte_carlo().unwrap()).unwrap();
+        assert_eq!(a, b);
+        let ca = whole.mc_chart_data().unwrap();
+        let cb = series.mc_chart_data().unwrap();
+        assert_eq!(js_sys::Float64Array::from(get(&ca, "data")).to_vec(), js_sys::Float64Array::from(get(&cb, "data")).to_vec());
+        // a refit for another output drops the check (it compared the previous output)
+        series.refit("F_n").unwrap();
+        assert!(message(series.mc_chart_data().err().unwrap()).starts_with("runs"));
+    }
 }
