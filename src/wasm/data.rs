@@ -107,7 +107,7 @@ impl Fitted {
             .iter()
             .zip(&report.t)
             .filter(|(e, _)| e.is_finite())
-            .fold((f64::NAN, f64::NAN), |(m, mt), (&e, &t)| if !(e <= m) { (e, t) } else { (m, mt) });
+            .fold((f64::NAN, f64::NAN), |(m, mt), (&e, &t)| if m.is_nan() || e > m { (e, t) } else { (m, mt) });
         let summary = Summary {
             s: plan.basis_size(),
             q: plan.n_points(),
