@@ -20,7 +20,11 @@
 //! The fixtures are JSON. serde_json prints the shortest string that round-
 //! trips (ryu), but its default *parser* is not correctly rounded (exact
 //! parsing is its `float_roundtrip` feature, which this crate does not enable),
-//! so reading the fixture with it could be 1 ulp off and fake a difference.
+//! so reading the fixture with it fakes differences: measured on these
+//! fixtures, it reads 10 569 of simulate.json's 88 245 numbers and 1 592 of
+//! pce_marr.json's 42 052 one or two ulps off (e.g. "3.6493427356236996" ->
+//! 3.649342735623699), which alone kept the old relative-tolerance test from
+//! ever seeing the identity.
 //! [`exact_json`] therefore quotes every number before serde_json sees it, and
 //! the numbers are parsed by `str::parse::<f64>`, which is correctly rounded.
 
@@ -258,8 +262,10 @@ fn uniform_marr_report_is_bit_identical_to_native() {
 
 /// The paper's Beta(2, 2) marr preset. Not bit-identical, and the one cause
 /// is statrs: `Beta::inverse_cdf` (which maps the Hammersley u to ζ, and the
-/// PDF's random u to its samples) calls std's `ln`/`exp`/`powf`, which are
-/// glibc natively and Rust's libm port in wasm. Measured on 2026-12-13:
+/// PDF's random u to its samples) is `statrs::function::beta::inv_beta_reg`,
+/// which calls std's `ln`, `exp` and `powf` (and `ln_beta`, itself `ln`/`exp`
+/// of its gamma series): glibc natively, Rust's libm port in wasm. The uniform
+/// test above runs everything else and is identical. Measured on 2026-12-13:
 /// - 6 of the 15 collocation ζ differ, by at most 16 ulps (4.3e-16 relative);
 /// - cond(A), the deterministic run, t, the Sobol indices (1 for one
 ///   parameter), the PDF's densities and clipped count are still identical;
