@@ -331,6 +331,15 @@ function redraw() {
   }
 }
 
+/** Whether the fit worker still holds the run's data (it is replaced after an engine failure). */
+function held(run) {
+  if (run.gen === fitter.generation) return true;
+  showError('The fit worker was restarted after an engine failure, so this run’s data is gone: run it again.');
+  $('mc-run').disabled = true;
+  setDownloads(false);
+  return false;
+}
+
 /** The fit worker's {summary, charts: {meta, data}} as a Charts object to draw from. */
 function chartsOf(reply) {
   return new engine.Charts(reply.charts.meta, reply.charts.data);
@@ -391,6 +400,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   syncUrl();
 
   const job = ++jobs;
+  const gen = fitter.generation;
   const t0 = performance.now();
   const Q = study.nPoints;
   const total = Q + 1;
@@ -487,7 +497,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     const charts = chartsOf(reply);
     summary = reply.summary;
     if (lastRun) lastRun.charts.free();
-    lastRun = { job, charts, config, summary: null };
+    lastRun = { job, gen, charts, config, summary: null };
     fitter.call('keep', { job }).catch(() => {});
     $('mc-plot').hidden = true;
     $('mc-result').textContent = '';
@@ -532,6 +542,7 @@ function showSummary(s) {
 async function refitOutput(output) {
   const run = lastRun;
   clearError();
+  if (!held(run)) return;
   setStatus(`Fitting ${output} to the same runs…`);
   try {
     const reply = await fitter.call('refit', { job: run.job, output });
@@ -561,6 +572,7 @@ async function runMonteCarlo() {
   const run = lastRun;
   const job = run.job;
   clearError();
+  if (!held(run)) return;
   if (!(Number.isInteger(N) && N >= 2 && N <= 100000)) {
     const e = new Error(`runs: ${$('mc-runs').value} is not a whole number of runs in 2..=100000`);
     showError(e.message, 'mc-runs');
@@ -641,6 +653,7 @@ function save(name, blob) {
 async function download(kind) {
   if (!lastRun) return;
   const run = lastRun;
+  if (kind !== 'png' && !held(run)) return;
   const base = `wheelrail-${state.preset || 'custom'}-${state.output}`;
   try {
     if (kind === 'stats-csv') save(`${base}-stats.csv`, new Blob([await fitter.call('export', { job: run.job, kind })], { type: 'text/csv' }));

@@ -93,7 +93,9 @@ self.onmessage = async (ev) => {
     const out = op(msg) || {};
     self.postMessage({ rid: msg.rid, value: out.value }, out.transfer || []);
   } catch (err) {
-    self.postMessage({ rid: msg.rid, error: err && err.message ? err.message : String(err) });
+    // a trap (a panic in the engine) leaves this instance unusable: the page starts a fresh worker
+    const trap = err instanceof WebAssembly.RuntimeError;
+    self.postMessage({ rid: msg.rid, error: err && err.message ? err.message : String(err), trap });
   }
 };
 

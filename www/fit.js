@@ -1,34 +1,42 @@
 // The page's side of the fit worker (www/fit-worker.js): call(op, args,
 // transfer) posts one request and resolves to its reply (or rejects with the
-// engine's Error). Requests are answered in the order they were sent.
+// engine's Error). Requests are answered in the order they were sent. If the
+// engine traps (a bug: a panic), the worker is replaced by a fresh one and
+// `generation` goes up: the studies the old one held are gone.
 export class Fitter {
   /** `module`: the compiled engine (WebAssembly.Module), so the worker only instantiates it. */
   constructor(module) {
+    this.module = module;
     this.rid = 0;
+    this.generation = 0;
     this.pending = new Map();
-    this.worker = new Worker(new URL('./fit-worker.js', import.meta.url), { type: 'module', name: 'wheelrail-fit' });
-    this.readyPromise = new Promise((resolve, reject) => {
-      this.worker.onmessage = (ev) => {
-        const m = ev.data;
-        if (m.ready) return resolve();
-        if (m.fatal) {
-          reject(new Error(m.fatal));
-          return this.failAll(new Error(m.fatal));
-        }
-        const p = this.pending.get(m.rid);
-        if (!p) return;
+    this.spawn();
+  }
+
+  spawn() {
+    const w = new Worker(new URL('./fit-worker.js', import.meta.url), { type: 'module', name: 'wheelrail-fit' });
+    w.onmessage = (ev) => {
+      const m = ev.data;
+      if (m.ready) return;
+      if (m.fatal) return this.failAll(new Error(m.fatal));
+      const p = this.pending.get(m.rid);
+      if (p) {
         this.pending.delete(m.rid);
         if ('error' in m) p.reject(new Error(m.error));
         else p.resolve(m.value);
-      };
-      this.worker.onerror = (e) => {
-        const err = new Error(`fit worker: ${e.message || 'failed'}`);
-        reject(err);
-        this.failAll(err);
-      };
-    });
-    this.readyPromise.catch(() => {});
-    this.worker.postMessage({ module });
+      }
+      if (m.trap) this.restart(new Error(`fit worker: the engine failed (${m.error}); its data is gone, run again`));
+    };
+    w.onerror = (e) => this.restart(new Error(`fit worker: ${e.message || 'failed'}`));
+    w.postMessage({ module: this.module });
+    this.worker = w;
+  }
+
+  restart(err) {
+    this.worker.terminate();
+    this.generation += 1;
+    this.failAll(err);
+    this.spawn();
   }
 
   failAll(err) {

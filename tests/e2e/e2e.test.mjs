@@ -156,6 +156,7 @@ test('Cancel stops a run at once and the page stays usable', async () => {
   assert.ok(Date.now() - t < 2000, 'cancelled within 2 s');
   const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr' }));
   assert.equal(s.Q, 15);
+  assert.equal(served, 2, 'a second fit worker was started');
   await assertChartsDrawn(page);
   noErrors(page);
   await page.close();
@@ -319,6 +320,33 @@ test('the explanation panel links to the specification, which renders with secti
   await none.waitForFunction(() => document.body.dataset.spec === 'missing');
   assert.match(await none.textContent('#spec'), /\.\.\/shared\/SPEC\.md/);
   await none.close();
+  noErrors(page);
+  await page.close();
+});
+
+test('an engine failure in the fit worker is reported, and the next run gets a fresh worker', async () => {
+  const fs = await import('node:fs');
+  const { www } = await import('./lib.mjs');
+  const page = await openPage(env.context);
+  // a fit worker whose first fit traps, as a panic in the engine would
+  const src = fs.readFileSync(path.join(www, 'fit-worker.js'), 'utf8').replace(
+    '  fit({ job }) {',
+    "  fit({ job }) {\n    if (!self.__trapped) { self.__trapped = true; throw new WebAssembly.RuntimeError('unreachable'); }",
+  );
+  assert.ok(src.includes('__trapped'), 'patched the fit worker');
+  let served = 0; // the first fit worker gets the patched script, its replacement the real one
+  await page.route('**/fit-worker.js', (r) =>
+    served++ === 0 ? r.fulfill({ contentType: 'text/javascript', headers: { 'cache-control': 'no-store' }, body: src }) : r.continue(),
+  );
+  await page.goto(env.url);
+  await ready(page);
+  await page.waitForFunction(() => /failed/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
+  assert.match(await page.textContent('#error'), /unreachable/);
+  page.errors.length = 0;
+  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr' }));
+  assert.equal(s.Q, 15);
+  assert.equal(served, 2, 'a second fit worker was started');
+  await assertChartsDrawn(page);
   noErrors(page);
   await page.close();
 });
