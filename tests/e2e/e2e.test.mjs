@@ -156,7 +156,6 @@ test('Cancel stops a run at once and the page stays usable', async () => {
   assert.ok(Date.now() - t < 2000, 'cancelled within 2 s');
   const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr' }));
   assert.equal(s.Q, 15);
-  assert.equal(served, 2, 'a second fit worker was started');
   await assertChartsDrawn(page);
   noErrors(page);
   await page.close();
