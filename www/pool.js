@@ -4,8 +4,10 @@
 // so the page never waits for a simulation to finish.
 
 export class Pool {
-  constructor(size) {
+  /** `module`: the compiled engine (WebAssembly.Module), posted to each worker so none compiles it again. */
+  constructor(size, module) {
     this.size = Math.max(1, size | 0);
+    this.module = module;
     this.job = 0;
     this.current = null;
     this.workers = [];
@@ -33,6 +35,7 @@ export class Pool {
         }),
       );
       w.onmessage = (ev) => this.onMessage(ev.data);
+      w.postMessage({ module: this.module });
       this.workers.push(w);
     }
     return Promise.all(readies);
@@ -85,6 +88,11 @@ export class Pool {
   restart() {
     for (const w of this.workers) w.terminate();
     this.readyPromise = this.spawn();
+  }
+
+  /** Stops job `job` (the value of `this.job` right after its run()) if it is still the running one. */
+  cancelJob(job) {
+    if (this.current && this.current.job === job) this.cancel();
   }
 
   /** Stops the running job at once (its promise rejects with an AbortError). */

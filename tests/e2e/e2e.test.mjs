@@ -68,6 +68,11 @@ test('a preset runs through the UI and every chart draws', async () => {
   assert.equal(st.output, 'F_n');
   assert.equal(await page.textContent('#sum-S'), '15');
   assert.equal(await page.textContent('#sum-Q'), '30');
+  // settings beside the charts, with Run on screen at the bottom of the settings column
+  const run = await page.evaluate(() => document.getElementById('run').getBoundingClientRect().toJSON());
+  const [controls, charts] = await page.evaluate(() => ['controls', 'charts'].map((id) => document.getElementById(id).getBoundingClientRect().toJSON()));
+  assert.ok(controls.right <= charts.left, 'settings beside the charts');
+  assert.ok(run.top >= 0 && run.bottom <= 1000, `Run is on screen (${run.top}..${run.bottom})`);
   await page.screenshot({ path: path.join(artifacts, 'desktop.png'), fullPage: true });
   noErrors(page);
   await page.close();
@@ -193,9 +198,154 @@ test('?embed=1 shows the charts with minimal chrome; phone layout', async () => 
   await waitDone(page2);
   const overflow = await page2.evaluate(() => document.documentElement.scrollWidth - window.innerWidth);
   assert.ok(overflow <= 0, `no horizontal scrolling on a phone (${overflow}px)`);
+  // results first: the heatmap above the settings, and Run on screen without scrolling
+  const box = (id) => page2.evaluate((id) => document.getElementById(id).getBoundingClientRect().toJSON(), id);
+  const [heat, controls, run] = [await box('pdf-heatmap'), await box('controls'), await box('run')];
+  assert.ok(heat.top < controls.top, `heatmap (${heat.top}) before the settings (${controls.top})`);
+  assert.ok(heat.top < 844, 'the heatmap starts on the first screen');
+  assert.ok(run.top >= 0 && run.bottom <= 844, `Run is on screen (${run.top}..${run.bottom})`);
+  // Run from the settings brings the charts into view
+  await page2.click('.to-settings');
+  await page2.selectOption('#preset', 'marr+lateral');
+  await page2.click('#run');
+  await page2.waitForFunction(() => document.getElementById('charts').getBoundingClientRect().top <= 50);
+  await waitDone(page2);
   await page2.screenshot({ path: path.join(artifacts, 'phone.png'), fullPage: true });
   noErrors(page);
   noErrors(page2);
   await page.close();
   await page2.close();
+});
+
+/** Records the main thread's long tasks (> 50 ms) from page load on. */
+async function watchLongTasks(page) {
+  await page.addInitScript(() => {
+    window.__longtasks = [];
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) window.__longtasks.push({ start: e.startTime, duration: e.duration });
+    }).observe({ type: 'longtask', buffered: true });
+  });
+}
+
+test('the fit runs off the main thread: no long task while the surrogate is fitted', async () => {
+  const page = await openPage(env.context);
+  await watchLongTasks(page);
+  await page.goto(env.url);
+  await ready(page);
+  await waitDone(page);
+  // 100 000 samples per time: a fit of seconds, which used to freeze the page for as long
+  const r = await page.evaluate(async () => {
+    const t0 = performance.now();
+    let ticks = 0;
+    let worst = 0;
+    let last = performance.now();
+    const timer = setInterval(() => {
+      const now = performance.now();
+      worst = Math.max(worst, now - last);
+      last = now;
+      ticks++;
+    }, 20);
+    const s = await window.wheelrail.run({ preset: 'marr', samples: 100000 });
+    clearInterval(timer);
+    await new Promise((res) => setTimeout(res, 100));
+    const lt = window.__longtasks.filter((e) => e.start >= t0);
+    return { fit_ms: s.fit_ms, ticks, worst, longest: lt.reduce((m, e) => Math.max(m, e.duration), 0) };
+  });
+  assert.ok(r.fit_ms > 300, `a long fit (${r.fit_ms} ms)`);
+  // drawing the five charts is the main thread's largest job (~30 ms); the fit is not there
+  assert.ok(r.longest < Math.max(250, r.fit_ms / 3), `longest main-thread task ${r.longest} ms during a ${r.fit_ms} ms fit`);
+  assert.ok(r.worst < Math.max(300, r.fit_ms / 2), `a 20 ms timer was held up at most ${r.worst} ms (${r.ticks} ticks)`);
+  await assertChartsDrawn(page);
+  noErrors(page);
+  await page.close();
+});
+
+test('Cancel during the fit stops at once; refit on another output works after it', async () => {
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  await waitDone(page);
+  await page.fill('#samples', '100000');
+  await page.click('#run');
+  await page.waitForFunction(() => /^Fitting/.test(document.getElementById('status').textContent), null, { timeout: 30000 });
+  assert.equal(await page.isDisabled('#cancel'), false, 'Cancel is live during the fit');
+  const t = Date.now();
+  await page.click('#cancel');
+  await page.waitForFunction(() => /^Cancelled/.test(document.getElementById('status').textContent), null, { timeout: 1000 });
+  assert.ok(Date.now() - t < 1000, 'cancelled within 1 s');
+  assert.match(await page.textContent('#status'), /during the fit/);
+  // the previous run is still the page's: refit it for another output
+  await page.selectOption('#output', 'F_n');
+  await page.waitForFunction(() => /^Done: refitted for F_n/.test(document.getElementById('status').textContent), null, { timeout: 30000 });
+  assert.equal((await page.evaluate(() => window.wheelrail.getState())).output, 'F_n');
+  assert.match(page.url(), /output=F_n/);
+  await assertChartsDrawn(page, CHART_IDS.concat(['loo-plot']));
+  await page.fill('#samples', '5000');
+  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', output: 'mu_slip' }));
+  assert.equal(s.output, 'mu_slip');
+  noErrors(page);
+  await page.close();
+});
+
+test('the explanation panel links to the specification, which renders with section anchors or says where it lives', async () => {
+  const fs = await import('node:fs');
+  const { www } = await import('./lib.mjs');
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  assert.equal(await page.getAttribute('#spec-link', 'href'), 'spec.html');
+  assert.equal(await page.locator('.about a[href="spec.html#s15"]').count(), 1, 'a link to section 15, the page contract');
+  // a site built with SPEC.md beside the repository (make web-build copies it): the real one
+  if (fs.existsSync(path.join(www, 'SPEC.md'))) {
+    const p = await openPage(env.context, env.url + 'spec.html#s15');
+    await p.waitForFunction(() => document.body.dataset.spec === 'shown');
+    assert.match(await p.textContent('#s15'), /Interfaces/);
+    assert.match(await p.textContent('#spec'), /window\.wheelrail/);
+    noErrors(p);
+    await p.close();
+  }
+  // a stand-in SPEC.md: headings get anchors, tables and code render
+  const fake = await openPage(env.context);
+  await fake.route('**/SPEC.md', (r) => r.fulfill({ contentType: 'text/plain', body: '# Spec\n\n## 12. Chaos\n\nUse `pinv` **always**.\n\n| a | b |\n|---|---|\n| 1 | 2 |\n\n```\nx < y\n```\n' }));
+  await fake.goto(env.url + 'spec.html#s12');
+  await fake.waitForFunction(() => document.body.dataset.spec === 'shown');
+  assert.equal(await fake.locator('#s12 + p code').textContent(), 'pinv');
+  assert.equal(await fake.locator('#spec td').count(), 2);
+  assert.equal(await fake.locator('#spec pre').textContent(), 'x < y');
+  noErrors(fake);
+  await fake.close();
+  // a site built without it: the page says where the specification lives
+  const none = await openPage(env.context);
+  await none.route('**/SPEC.md', (r) => r.fulfill({ status: 404, body: 'not found' }));
+  await none.goto(env.url + 'spec.html');
+  await none.waitForFunction(() => document.body.dataset.spec === 'missing');
+  assert.match(await none.textContent('#spec'), /\.\.\/shared\/SPEC\.md/);
+  await none.close();
+  noErrors(page);
+  await page.close();
+});
+
+test('an engine failure in the fit worker is reported, and the next run gets a fresh worker', async () => {
+  const fs = await import('node:fs');
+  const { www } = await import('./lib.mjs');
+  const page = await openPage(env.context);
+  // a fit worker whose first fit traps, as a panic in the engine would
+  const src = fs.readFileSync(path.join(www, 'fit-worker.js'), 'utf8').replace(
+    '  fit({ job }) {',
+    "  fit({ job }) {\n    if (!self.__trapped) { self.__trapped = true; throw new WebAssembly.RuntimeError('unreachable'); }",
+  );
+  assert.ok(src.includes('__trapped'), 'patched the fit worker');
+  let served = 0; // the first fit worker gets the patched script, its replacement the real one
+  await page.route('**/fit-worker.js', (r) =>
+    served++ === 0 ? r.fulfill({ contentType: 'text/javascript', headers: { 'cache-control': 'no-store' }, body: src }) : r.continue(),
+  );
+  await page.goto(env.url);
+  await ready(page);
+  await page.waitForFunction(() => /failed/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
+  assert.match(await page.textContent('#error'), /unreachable/);
+  page.errors.length = 0;
+  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr' }));
+  assert.equal(s.Q, 15);
+  assert.equal(served, 2, 'a second fit worker was started');
+  await assertChartsDrawn(page);
+  noErrors(page);
+  await page.close();
 });
