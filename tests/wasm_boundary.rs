@@ -30,25 +30,12 @@ fn bad_configs() -> Vec<(Value, &'static str)> {
     ]
 }
 
-/// Natively: the study's refusals, plus the checks the boundary runs up
-/// front on stand-in data (src/wasm/data.rs `precheck`), mirrored here.
+/// Natively: the study's own refusals. The plan checks every setting,
+/// PDF and FFT ones included, before any run, as the boundary relies on.
 #[cfg(not(target_arch = "wasm32"))]
 fn refusal(config: &Value) -> Option<String> {
-    use nalgebra::DMatrix;
-    use wheelrail::model::{sample_times, Output, Params, Trajectory};
-    use wheelrail::study::{fft_report, StudyConfig, StudyPlan};
-    use wheelrail::uq::pdf::{surrogate_pdf, PdfOptions};
-    let checked = StudyConfig::from_json(config.clone()).and_then(StudyPlan::new).and_then(|plan| {
-        let c = plan.config();
-        let opts = PdfOptions { bins: c.bins, samples: c.samples, range: c.range.map(|[a, b]| (a, b)), seed: c.seed };
-        surrogate_pdf(plan.basis(), &DMatrix::zeros(plan.basis_size(), 1), &opts)?;
-        let p = Params::default();
-        let t = sample_times(p.get("t_end")?, p.get("sample_rate")?);
-        let stand_in = Trajectory::from_flat(t.clone(), &vec![0.0; t.len() * Output::ALL.len() + 3])?;
-        fft_report(&c.fft, &stand_in, None)?;
-        Ok(())
-    });
-    checked.err().map(|e| e.to_string())
+    use wheelrail::study::{StudyConfig, StudyPlan};
+    StudyConfig::from_json(config.clone()).and_then(StudyPlan::new).err().map(|e| e.to_string())
 }
 
 #[cfg(target_arch = "wasm32")]

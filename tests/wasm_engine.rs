@@ -260,26 +260,23 @@ fn uniform_marr_report_is_bit_identical_to_native() {
     }
 }
 
-/// The paper's Beta(2, 2) marr preset. Not bit-identical, and the one cause
-/// is statrs: `Beta::inverse_cdf` (which maps the Hammersley u to ζ, and the
-/// PDF's random u to its samples) is `statrs::function::beta::inv_beta_reg`,
-/// which calls std's `ln`, `exp` and `powf` (and `ln_beta`, itself `ln`/`exp`
-/// of its gamma series): glibc natively, Rust's libm port in wasm. The uniform
-/// test above runs everything else and is identical. Measured on 2026-12-13:
-/// - 6 of the 15 collocation ζ differ, by at most 16 ulps (4.3e-16 relative);
-/// - cond(A), the deterministic run, t, the Sobol indices (1 for one
-///   parameter), the PDF's densities and clipped count are still identical;
-/// - the 15 runs at those ζ differ accordingly, and the statistics by at most
-///   (relative to each series' largest magnitude) mean 3.5e-12, std 5.7e-12,
-///   p05 1.7e-12, p50 7.9e-12, p95 1.2e-12, the PDF's edges 4.5e-12, and the
-///   LOO error 3.7e-10 (a ratio over a residual variance that nearly vanishes
-///   at some times).
-/// The bounds below are those figures rounded up to the next power of ten
-/// (16 ulps for ζ, exact where it is exact). With a libm-based inverse Beta
-/// CDF in src/uq/jacobi.rs this test could assert identity like the uniform one.
-const MAX_ULPS_POINTS: u64 = 16;
-const TOL_STATS: f64 = 1e-11;
-const TOL_LOO: f64 = 1e-9;
+/// The paper's Beta(2, 2) marr preset. Since the closed-form Beta(2, 2)
+/// inverse CDF uses libm (src/uq/jacobi.rs), the 15 collocation ζ, the
+/// deterministic run, t, the Sobol indices, the PDF's densities and clipped
+/// count are identical. What still differs comes from the linear algebra:
+/// cond(A) by 5 ulps for a bit-identical design matrix, i.e. nalgebra's SVD
+/// and products round differently in the two builds (natively the matrix
+/// products run matrixmultiply's FMA kernels, which it picks at run time;
+/// wasm has none). Measured on 2026-12-13, relative to each series' largest
+/// magnitude: mean 2.2e-12, std 7.0e-12, p05 8.1e-12, p50 7.9e-12,
+/// p95 6.2e-12, PDF edges 4.0e-11 (the pooled quantiles of 10⁷ samples), and
+/// the LOO error 4.4e-9 (a ratio over a residual variance that nearly
+/// vanishes at some times). The bounds are those figures rounded up to the
+/// next power of ten; cond(A) may differ by a few ulps.
+const MAX_ULPS_POINTS: u64 = 0;
+const MAX_ULPS_COND: u64 = 8;
+const TOL_STATS: f64 = 1e-10;
+const TOL_LOO: f64 = 1e-8;
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
@@ -289,6 +286,7 @@ fn marr_preset_report_matches_native() {
         .iter()
         .filter(|(what, x)| match what.as_str() {
             "collocation.points" => x.max_ulps > MAX_ULPS_POINTS,
+            "cond" => x.max_ulps > MAX_ULPS_COND,
             "mean" | "std" | "p05" | "p50" | "p95" | "pdf.edges" => !(x.max_rel <= TOL_STATS),
             "loo_error" => !(x.max_rel <= TOL_LOO),
             _ => x.differing > 0,

@@ -107,7 +107,7 @@ function paramRow(p) {
   const d = el('div', { class: 'sub' }, el('label', { for: `d-${id}`, text: 'δ' }));
   d.append(el('input', { type: 'number', id: `d-${id}`, min: '0', max: '0.99', step: '0.05', value: '0.5', inputmode: 'decimal', 'aria-label': `δ (relative spread) of ${id}`, 'data-role': 'delta' }));
   const a = el('div', { class: 'sub' }, el('label', { for: `a-${id}`, text: 'α = β' }));
-  a.append(el('input', { type: 'number', id: `a-${id}`, min: '-0.99', step: '0.5', value: '1', inputmode: 'decimal', 'aria-label': `α = β (Beta shape) of ${id}`, 'data-role': 'alpha' }));
+  a.append(el('input', { type: 'number', id: `a-${id}`, min: '-0.9', step: '0.5', value: '1', inputmode: 'decimal', 'aria-label': `α = β (Beta shape) of ${id}`, 'data-role': 'alpha' }));
   row.append(cb, name, d, a);
   return row;
 }

@@ -10,9 +10,9 @@ use serde::Serialize;
 use super::charts::{ChartData, ChartMeta, McChart, McMeta};
 use crate::charts;
 use crate::error::{Error, Result};
-use crate::model::{sample_times, Output, Params, Trajectory};
+use crate::model::{Output, Trajectory};
 use crate::study::{self, FftReport, PceReport, StudyConfig, StudyPlan};
-use crate::uq::pdf::{empirical_pdf, surrogate_pdf, PdfOptions};
+use crate::uq::pdf::{empirical_pdf, PdfOptions};
 
 // ------------------------------------------------------------------ describe
 
@@ -28,27 +28,6 @@ pub struct Describe {
 /// The study's own table (what `wheelrail params` prints) plus the defaults.
 pub fn describe() -> Describe {
     Describe { table: study::describe(), defaults: StudyConfig::default(), loo_warning: study::LOO_WARNING, max_mc_runs: study::MAX_RUNS }
-}
-
-// ------------------------------------------------------------------ precheck
-
-/// Refuses, before any simulation, the settings the study checks only when
-/// it fits or transforms (bins, samples, range; the FFT's series, t0, t1,
-/// window): in the page a bad value must not cost a whole run to find.
-/// The checks are the study's own, run on stand-in data of the right shape.
-pub fn precheck(plan: &StudyPlan) -> Result<()> {
-    let c = plan.config();
-    let opts = PdfOptions { bins: c.bins, samples: c.samples, range: c.range.map(|[a, b]| (a, b)), seed: c.seed };
-    surrogate_pdf(plan.basis(), &DMatrix::zeros(plan.basis_size(), 1), &opts)?;
-    let mut params = Params::default();
-    for (id, &v) in &c.set {
-        params.set(id, v)?;
-    }
-    let t = sample_times(params.get("t_end")?, params.get("sample_rate")?);
-    let zeros = vec![0.0; t.len() * Output::ALL.len() + 3];
-    let stand_in = Trajectory::from_flat(t, &zeros)?;
-    study::fft_report(&c.fft, &stand_in, None)?;
-    Ok(())
 }
 
 // ------------------------------------------------------------------ helpers

@@ -62,8 +62,8 @@ pub fn describe() -> JsResult<JsValue> {
 #[wasm_bindgen(js_name = checkConfig)]
 pub fn check_config(config: JsValue) -> JsResult<JsValue> {
     let cfg = config::config_from_js(config).map_err(js_err)?;
-    let plan = StudyPlan::new(cfg.clone()).map_err(js_err)?;
-    data::precheck(&plan).map_err(js_err)?;
+    // The plan refuses every setting, PDF and FFT ones included, before any run.
+    StudyPlan::new(cfg.clone()).map_err(js_err)?;
     to_js(&cfg)
 }
 
@@ -141,7 +141,6 @@ impl Study {
         let cfg = config::config_from_js(config).map_err(js_err)?;
         let output = output_of(&cfg.output).map_err(js_err)?;
         let plan = StudyPlan::new(cfg.clone()).map_err(js_err)?;
-        data::precheck(&plan).map_err(js_err)?;
         let q = plan.n_points();
         let provisional = Provisional::new(cfg.clone(), output, q);
         Ok(Study { plan, config: cfg, output, deterministic: None, points: vec![None; q], received: 0, fitted: None, mc: None, mc_points: None, provisional })
