@@ -134,3 +134,20 @@ fn mc_compares_with_the_surrogate() {
     assert!(w.iter().all(|x| x.as_f64().unwrap().is_finite()));
     refused(&["mc", "--preset", "marr", "--runs", "1"], "runs");
 }
+
+#[test]
+fn a_reader_that_stops_early_is_not_an_error() {
+    use std::io::Read;
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_wheelrail"))
+        .args(["simulate"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap(); // then drop the pipe, like `| head`
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && err.is_empty(), "exit {:?}, stderr {err:?}", out.status);
+}

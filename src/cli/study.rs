@@ -2,7 +2,7 @@
 //! library does the rest.
 
 use super::args::{BenchArgs, FftArgs, McArgs, ModelArgs, StudyArgs, UqArgs};
-use super::output::write_out;
+use super::output::{say, write_out};
 use super::parse_assignment;
 use super::simulate::model_from;
 use std::time::Instant;
@@ -125,9 +125,9 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
         stats = Some(traj.stats);
     }
     let stats = stats.expect("repeat ≥ 1");
-    println!("default run ({} samples): median {:.2} ms over {repeat} runs; {} steps, {} rejected, {} rhs evals ({:.0} ns per rhs)",
+    say(&format!("default run ({} samples): median {:.2} ms over {repeat} runs; {} steps, {} rejected, {} rhs evals ({:.0} ns per rhs)",
         model.params.t_end * model.params.sample_rate + 1.0, median_ms(times.clone()), stats.steps, stats.rejected, stats.rhs_evals,
-        median_ms(times) * 1e6 / stats.rhs_evals as f64);
+        median_ms(times) * 1e6 / stats.rhs_evals as f64))?;
     let config = StudyConfig { preset: Some(args.preset.clone()), rtol: args.model.rtol, atol: args.model.atol, ..StudyConfig::default() };
     let (mut total, mut runs_t, mut fit_t) = (Vec::new(), Vec::new(), Vec::new());
     let mut shape = (0, 0);
@@ -146,9 +146,8 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
         runs_t.push(ms_runs);
         fit_t.push(ms_fit);
     }
-    println!("pce --preset {} (S = {}, Q = {}, {} threads): median {:.1} ms end to end; runs {:.1} ms, fit + statistics + PDF {:.1} ms (of which fit + moments + Sobol + LOO {:.1} ms)",
-        args.preset, shape.0, shape.1, threads(), median_ms(total), median_ms(runs_t), median_ms(fit_t), median_ms(fit_only));
-    Ok(())
+    say(&format!("pce --preset {} (S = {}, Q = {}, {} threads): median {:.1} ms end to end; runs {:.1} ms, fit + statistics + PDF {:.1} ms (of which fit + moments + Sobol + LOO {:.1} ms)",
+        args.preset, shape.0, shape.1, threads(), median_ms(total), median_ms(runs_t), median_ms(fit_t), median_ms(fit_only)))
 }
 
 /// The coefficients and what follows from them alone, without the PDF sampling.
