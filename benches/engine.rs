@@ -10,10 +10,15 @@ use wheelrail::model::{simulate, Model, SolverOptions};
 fn default_run(c: &mut Criterion) {
     let model = Model::paper_default();
     let stats = simulate(&model, &SolverOptions::default()).unwrap().stats;
-    eprintln!("default run: {} steps, {} rejected, {} rhs evals", stats.steps, stats.rejected, stats.rhs_evals);
+    eprintln!(
+        "default run: {} steps, {} rejected, {} rhs evals",
+        stats.steps, stats.rejected, stats.rhs_evals
+    );
     let mut group = c.benchmark_group("model");
     group.sample_size(30);
-    group.bench_function("default_run_4s", |b| b.iter(|| simulate(black_box(&model), &SolverOptions::default()).unwrap()));
+    group.bench_function("default_run_4s", |b| {
+        b.iter(|| simulate(black_box(&model), &SolverOptions::default()).unwrap())
+    });
     group.finish();
 }
 

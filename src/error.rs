@@ -16,7 +16,10 @@ pub struct Error {
 
 impl Error {
     pub fn new(field: impl Into<String>, message: impl Into<String>) -> Self {
-        Error { field: field.into(), message: message.into() }
+        Error {
+            field: field.into(),
+            message: message.into(),
+        }
     }
 }
 

@@ -6,9 +6,7 @@
 use std::f64::consts::PI;
 
 use plotters::prelude::*;
-use plotters_backend::{
-    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
-};
+use plotters_backend::{BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind};
 use wheelrail::charts::{heatmap, loo, series, sobol, spectrum};
 use wheelrail::charts::{Heatmap, LooChart, SeriesChart, SobolChart, SpectrumChart, Style};
 use wheelrail::signal::{amplitude_spectrum, band, find_peaks, Window};
@@ -175,11 +173,7 @@ impl DrawingBackend for Counter {
     fn present(&mut self) -> Result<(), DrawingErrorKind<NoError>> {
         Ok(())
     }
-    fn draw_pixel(
-        &mut self,
-        _: BackendCoord,
-        _: BackendColor,
-    ) -> Result<(), DrawingErrorKind<NoError>> {
+    fn draw_pixel(&mut self, _: BackendCoord, _: BackendColor) -> Result<(), DrawingErrorKind<NoError>> {
         Ok(())
     }
     fn draw_rect<S: BackendStyle>(
@@ -237,9 +231,7 @@ fn heatmap_draw_calls_are_bounded_by_pixels_not_samples() {
     let c = backend.borrow();
     assert!(c.rects <= (W as usize) * 100, "{} rectangles", c.rects);
     assert!(
-        c.texts
-            .iter()
-            .any(|s| s == "0 of 1,000 samples outside range"),
+        c.texts.iter().any(|s| s == "0 of 1,000 samples outside range"),
         "{:?}",
         c.texts
     );
@@ -269,10 +261,7 @@ fn spectrum_draws_band_and_labels_the_peaks() {
         })
         .collect();
     let stoch = band(&spectra).unwrap();
-    let peaks: Vec<(f64, f64)> = find_peaks(&det, 5)
-        .iter()
-        .map(|p| (p.f, p.amplitude))
-        .collect();
+    let peaks: Vec<(f64, f64)> = find_peaks(&det, 5).iter().map(|p| (p.f, p.amplitude)).collect();
     for (name, f_max, scale, w, h) in [
         ("spectrum", Some(60.0), 1.0, W, H),
         ("spectrum_full", None, 2.0, 2 * W, 2 * H),
@@ -399,8 +388,7 @@ fn loo_draws_threshold_and_shading() {
     assert!(svg.contains("10⁻³"), "decade labels missing");
 }
 
-type DrawFn<'a> =
-    dyn Fn(&DrawingArea<SVGBackend, plotters::coord::Shift>) -> Result<(), String> + 'a;
+type DrawFn<'a> = dyn Fn(&DrawingArea<SVGBackend, plotters::coord::Shift>) -> Result<(), String> + 'a;
 
 #[test]
 fn degenerate_inputs_do_not_panic() {

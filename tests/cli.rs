@@ -4,12 +4,19 @@ use serde_json::Value;
 use std::process::{Command, Output};
 
 fn wheelrail(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wheelrail")).args(args).output().expect("the binary runs")
+    Command::new(env!("CARGO_BIN_EXE_wheelrail"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
 }
 
 fn json_of(args: &[&str]) -> Value {
     let out = wheelrail(args);
-    assert!(out.status.success(), "{args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("{args:?}: not JSON ({e})"))
 }
 
@@ -18,7 +25,11 @@ fn refused(args: &[&str], field: &str) {
     let out = wheelrail(args);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "{args:?} should fail");
-    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: one line expected, got {err:?}");
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{args:?}: one line expected, got {err:?}"
+    );
     assert!(err.contains(field), "{args:?}: {err:?} does not name {field}");
     assert!(!err.contains("panicked"), "{args:?}: {err}");
     assert!(out.stdout.is_empty(), "{args:?}: nothing on stdout");
@@ -29,7 +40,18 @@ fn params_lists_every_parameter_with_unit_default_and_range() {
     let table = json_of(&["params", "--format", "json"]);
     let rows = table.as_array().unwrap();
     let ids: Vec<&str> = rows.iter().map(|r| r["id"].as_str().unwrap()).collect();
-    for id in ["m_body", "m_wheel", "marr", "sleeper_distance", "conicity", "c5", "t_end", "sample_rate", "m_rail", "sigma_long"] {
+    for id in [
+        "m_body",
+        "m_wheel",
+        "marr",
+        "sleeper_distance",
+        "conicity",
+        "c5",
+        "t_end",
+        "sample_rate",
+        "m_rail",
+        "sigma_long",
+    ] {
         assert!(ids.contains(&id), "{id} missing");
     }
     let m_rail = rows.iter().find(|r| r["id"] == "m_rail").unwrap();
@@ -51,7 +73,10 @@ fn simulate_writes_the_contract_json() {
     }
     let all = json_of(&["simulate", "--set", "t_end=0.5"]);
     assert_eq!(all["t"].as_array().unwrap().len(), 263);
-    assert!(all["series"].as_object().unwrap().len() >= 35, "every output of SPEC §10 by default");
+    assert!(
+        all["series"].as_object().unwrap().len() >= 35,
+        "every output of SPEC §10 by default"
+    );
 }
 
 #[test]
@@ -59,7 +84,17 @@ fn simulate_csv_and_out_file() {
     let dir = std::env::temp_dir().join(format!("wheelrail-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("run.csv");
-    let out = wheelrail(&["simulate", "--set", "t_end=0.1", "--series", "mu_total,a", "--format", "csv", "--out", file.to_str().unwrap()]);
+    let out = wheelrail(&[
+        "simulate",
+        "--set",
+        "t_end=0.1",
+        "--series",
+        "mu_total,a",
+        "--format",
+        "csv",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
     assert!(out.status.success());
     let text = std::fs::read_to_string(&file).unwrap();
     let mut lines = text.lines();
@@ -83,7 +118,19 @@ fn bad_arguments_name_the_parameter() {
 #[test]
 fn pce_writes_the_contract_json() {
     let v = json_of(&["pce", "--preset", "marr", "--samples", "2000"]);
-    for key in ["t", "output", "deterministic", "mean", "std", "quantiles", "sobol_first", "sobol_total", "loo_error", "pdf", "collocation"] {
+    for key in [
+        "t",
+        "output",
+        "deterministic",
+        "mean",
+        "std",
+        "quantiles",
+        "sobol_first",
+        "sobol_total",
+        "loo_error",
+        "pdf",
+        "collocation",
+    ] {
         assert!(!v[key].is_null(), "{key} missing");
     }
     assert_eq!(v["output"], "mu_total");
@@ -94,7 +141,10 @@ fn pce_writes_the_contract_json() {
     assert_eq!(density.len(), 2101);
     for row in density {
         let sum: f64 = row.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).sum();
-        assert!((sum - 1.0).abs() < 1e-9 || sum == 0.0, "a time column sums to {sum}");
+        assert!(
+            (sum - 1.0).abs() < 1e-9 || sum == 0.0,
+            "a time column sums to {sum}"
+        );
     }
     assert_eq!(v["pdf"]["edges"].as_array().unwrap().len(), 11);
     assert!(v["sobol_first"]["marr"].is_array());
@@ -116,11 +166,25 @@ fn pce_refusals_name_the_field() {
 #[test]
 fn fft_finds_the_roughness_and_sleeper_lines() {
     let v = json_of(&["fft", "--series", "z_r", "--peaks", "4"]);
-    let peaks: Vec<f64> = v["peaks"].as_array().unwrap().iter().map(|p| p["f"].as_f64().unwrap()).collect();
-    assert!(peaks.iter().any(|f| (f - 40.0).abs() < 1.0), "roughness line at V/γ = 40 Hz in {peaks:?}");
-    assert!(v["stochastic"].is_null(), "no stochastic part without uncertain parameters");
+    let peaks: Vec<f64> = v["peaks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["f"].as_f64().unwrap())
+        .collect();
+    assert!(
+        peaks.iter().any(|f| (f - 40.0).abs() < 1.0),
+        "roughness line at V/γ = 40 Hz in {peaks:?}"
+    );
+    assert!(
+        v["stochastic"].is_null(),
+        "no stochastic part without uncertain parameters"
+    );
     let s = json_of(&["fft", "--series", "z_r", "--preset", "marr"]);
-    assert_eq!(s["stochastic"]["mean"].as_array().unwrap().len(), s["freq"].as_array().unwrap().len());
+    assert_eq!(
+        s["stochastic"]["mean"].as_array().unwrap().len(),
+        s["freq"].as_array().unwrap().len()
+    );
     refused(&["fft", "--series", "z_r", "--t0", "3", "--t1", "2"], "t0");
     refused(&["fft", "--series", "z_r", "--window", "kaiser"], "window");
 }
@@ -149,5 +213,9 @@ fn a_reader_that_stops_early_is_not_an_error() {
     child.stdout.take().unwrap().read_exact(&mut first).unwrap(); // then drop the pipe, like `| head`
     let out = child.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success() && err.is_empty(), "exit {:?}, stderr {err:?}", out.status);
+    assert!(
+        out.status.success() && err.is_empty(),
+        "exit {:?}, stderr {err:?}",
+        out.status
+    );
 }

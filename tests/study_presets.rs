@@ -5,7 +5,12 @@ use wheelrail::model::Output;
 use wheelrail::study::{analyse, run_all, StudyConfig, StudyPlan, PRESETS};
 
 fn study(preset: &str, samples: usize) -> (StudyPlan, wheelrail::study::PceReport) {
-    let plan = StudyPlan::new(StudyConfig { preset: Some(preset.into()), samples, ..StudyConfig::default() }).unwrap();
+    let plan = StudyPlan::new(StudyConfig {
+        preset: Some(preset.into()),
+        samples,
+        ..StudyConfig::default()
+    })
+    .unwrap();
     let det = plan.run_deterministic().unwrap();
     let runs = run_all(&plan).unwrap_or_else(|e| panic!("{preset}: {e}"));
     let report = analyse(&plan, &det, &runs, None).unwrap();
@@ -20,21 +25,49 @@ fn all_finite(v: &[f64]) -> bool {
 fn every_paper_preset_yields_finite_statistics_with_the_papers_design_sizes() {
     for (name, ids) in PRESETS {
         let (plan, r) = study(name, 500);
-        let (s, q) = match ids.len() { 1 => (5, 15), 2 => (15, 30), _ => (35, 70) };
-        assert_eq!((plan.basis_size(), plan.n_points()), (s, q), "{name}: the paper's S and Q");
+        let (s, q) = match ids.len() {
+            1 => (5, 15),
+            2 => (15, 30),
+            _ => (35, 70),
+        };
+        assert_eq!(
+            (plan.basis_size(), plan.n_points()),
+            (s, q),
+            "{name}: the paper's S and Q"
+        );
         assert!(plan.cond().is_finite() && plan.cond() >= 1.0);
-        for (what, v) in [("mean", &r.mean), ("std", &r.std), ("loo", &r.loo_error), ("p05", &r.quantiles.p05), ("p95", &r.quantiles.p95)] {
+        for (what, v) in [
+            ("mean", &r.mean),
+            ("std", &r.std),
+            ("loo", &r.loo_error),
+            ("p05", &r.quantiles.p05),
+            ("p95", &r.quantiles.p95),
+        ] {
             assert!(all_finite(v), "{name}: {what} not finite");
         }
         for id in ids.iter() {
-            assert!(all_finite(&r.sobol_first[*id]) && all_finite(&r.sobol_total[*id]), "{name}: Sobol of {id}");
-            assert!(r.sobol_first[*id].iter().zip(&r.sobol_total[*id]).all(|(f, t)| *f <= t + 1e-9 && *t <= 1.0 + 1e-9));
+            assert!(
+                all_finite(&r.sobol_first[*id]) && all_finite(&r.sobol_total[*id]),
+                "{name}: Sobol of {id}"
+            );
+            assert!(r.sobol_first[*id]
+                .iter()
+                .zip(&r.sobol_total[*id])
+                .all(|(f, t)| *f <= t + 1e-9 && *t <= 1.0 + 1e-9));
         }
         for row in &r.pdf.density {
             let sum: f64 = row.iter().sum();
-            assert!((sum - 1.0).abs() < 1e-9 || sum == 0.0, "{name}: a PDF column sums to {sum}");
+            assert!(
+                (sum - 1.0).abs() < 1e-9 || sum == 0.0,
+                "{name}: a PDF column sums to {sum}"
+            );
         }
-        assert!(r.quantiles.p05.iter().zip(&r.quantiles.p95).all(|(lo, hi)| lo <= hi));
+        assert!(r
+            .quantiles
+            .p05
+            .iter()
+            .zip(&r.quantiles.p95)
+            .all(|(lo, hi)| lo <= hi));
     }
 }
 
@@ -46,7 +79,10 @@ fn marr_surrogate_is_excellent_and_sleeper_distance_is_not() {
     let worst = marr.loo_error.iter().copied().fold(0.0, f64::max);
     assert!(worst < 1e-3, "marr: LOO reaches {worst}");
     let (_, dist) = study("sleeper_distance", 500);
-    let late = dist.loo_error[dist.loo_error.len() / 2..].iter().copied().fold(0.0, f64::max);
+    let late = dist.loo_error[dist.loo_error.len() / 2..]
+        .iter()
+        .copied()
+        .fold(0.0, f64::max);
     assert!(late > 0.1, "sleeper_distance: late LOO only {late}");
 }
 
@@ -67,14 +103,63 @@ fn one_uncertain_parameter_explains_all_the_variance() {
 fn reporting_settings_are_refused_before_any_run() {
     // A plan is cheap; runs are not: bad PDF or FFT settings must fail at planning.
     for (config, field) in [
-        (StudyConfig { bins: 0, ..StudyConfig::default() }, "bins"),
-        (StudyConfig { samples: 3, ..StudyConfig::default() }, "samples"),
-        (StudyConfig { range: Some([1.0, 0.0]), ..StudyConfig::default() }, "range"),
-        (StudyConfig { fft: wheelrail::study::FftConfig { t0: Some(3.0), t1: Some(2.0), ..Default::default() }, ..StudyConfig::default() }, "t1"),
-        (StudyConfig { fft: wheelrail::study::FftConfig { window: "kaiser".into(), ..Default::default() }, ..StudyConfig::default() }, "window"),
-        (StudyConfig { fft: wheelrail::study::FftConfig { series: "nope".into(), ..Default::default() }, ..StudyConfig::default() }, "series"),
+        (
+            StudyConfig {
+                bins: 0,
+                ..StudyConfig::default()
+            },
+            "bins",
+        ),
+        (
+            StudyConfig {
+                samples: 3,
+                ..StudyConfig::default()
+            },
+            "samples",
+        ),
+        (
+            StudyConfig {
+                range: Some([1.0, 0.0]),
+                ..StudyConfig::default()
+            },
+            "range",
+        ),
+        (
+            StudyConfig {
+                fft: wheelrail::study::FftConfig {
+                    t0: Some(3.0),
+                    t1: Some(2.0),
+                    ..Default::default()
+                },
+                ..StudyConfig::default()
+            },
+            "t1",
+        ),
+        (
+            StudyConfig {
+                fft: wheelrail::study::FftConfig {
+                    window: "kaiser".into(),
+                    ..Default::default()
+                },
+                ..StudyConfig::default()
+            },
+            "window",
+        ),
+        (
+            StudyConfig {
+                fft: wheelrail::study::FftConfig {
+                    series: "nope".into(),
+                    ..Default::default()
+                },
+                ..StudyConfig::default()
+            },
+            "series",
+        ),
     ] {
-        let config = StudyConfig { preset: Some("marr".into()), ..config };
+        let config = StudyConfig {
+            preset: Some("marr".into()),
+            ..config
+        };
         assert_eq!(StudyPlan::new(config).unwrap_err().field, field);
     }
 }

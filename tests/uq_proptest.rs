@@ -64,31 +64,45 @@ fn config() -> impl Strategy<Value = Config> {
         1 => Just(Some((f64::NAN, 1.0))),
     ];
     (
-        (exponent(), exponent(), prop_oneof![1 => Just(0usize), 6 => 1usize..4], 0usize..6, 0usize..90, scheme, any::<u64>()),
+        (
+            exponent(),
+            exponent(),
+            prop_oneof![1 => Just(0usize), 6 => 1usize..4],
+            0usize..6,
+            0usize..90,
+            scheme,
+            any::<u64>(),
+        ),
         (1usize..5, 0usize..30, 0usize..400, range, any::<u64>()),
     )
-        .prop_map(|((alpha, beta, n, order, q, scheme, seed), (t_len, bins, samples, range, pdf_seed))| Config {
-            alpha,
-            beta,
-            n,
-            order,
-            q,
-            scheme,
-            seed,
-            t_len,
-            opts: PdfOptions {
-                bins,
-                samples,
-                range,
-                seed: pdf_seed,
+        .prop_map(
+            |((alpha, beta, n, order, q, scheme, seed), (t_len, bins, samples, range, pdf_seed))| Config {
+                alpha,
+                beta,
+                n,
+                order,
+                q,
+                scheme,
+                seed,
+                t_len,
+                opts: PdfOptions {
+                    bins,
+                    samples,
+                    range,
+                    seed: pdf_seed,
+                },
             },
-        })
+        )
 }
 
 /// A smooth model output over "time" for the collocation runs.
 fn model(z: &[f64], t: usize) -> f64 {
     let s = 1.0 + t as f64;
-    z.iter().enumerate().map(|(k, v)| (0.3 * s * v).exp() / (1.0 + k as f64)).sum::<f64>() + 0.1 * s
+    z.iter()
+        .enumerate()
+        .map(|(k, v)| (0.3 * s * v).exp() / (1.0 + k as f64))
+        .sum::<f64>()
+        + 0.1 * s
 }
 
 fn all_finite(v: &[f64]) -> bool {
@@ -101,7 +115,10 @@ fn run(c: &Config) -> Result<(), Error> {
         .collect::<Result<Vec<_>, _>>()?;
     let basis = PceBasis::new(dims.clone(), c.order)?;
     let pts = collocation_points(c.scheme, &dims, c.q, c.order, c.seed)?;
-    assert!(pts.iter().flatten().all(|z| z.abs() <= 1.0), "design points outside [-1, 1]");
+    assert!(
+        pts.iter().flatten().all(|z| z.abs() <= 1.0),
+        "design points outside [-1, 1]"
+    );
     let col = Collocation::new(basis.clone(), pts.clone())?;
     assert!(col.cond().is_finite() && col.cond() >= 1.0 - 1e-12);
     let y = DMatrix::from_fn(pts.len(), c.t_len, |i, t| model(&pts[i], t));
@@ -113,8 +130,14 @@ fn run(c: &Config) -> Result<(), Error> {
     assert!(all_finite(&mean) && all_finite(&std) && all_finite(&loo));
     assert!(loo.iter().all(|&v| v >= 0.0));
     for (f, t) in s1.iter().zip(&st) {
-        assert!(f.iter().chain(t).all(|v| (0.0..=1.0).contains(v)), "Sobol indices outside [0, 1]");
-        assert!(f.iter().zip(t).all(|(a, b)| a <= &(b + 1e-12)), "first-order above total");
+        assert!(
+            f.iter().chain(t).all(|v| (0.0..=1.0).contains(v)),
+            "Sobol indices outside [0, 1]"
+        );
+        assert!(
+            f.iter().zip(t).all(|(a, b)| a <= &(b + 1e-12)),
+            "first-order above total"
+        );
     }
     let pdf = surrogate_pdf(&basis, &coef, &c.opts)?;
     assert_eq!(pdf.edges.len(), c.opts.bins + 1);
@@ -122,7 +145,10 @@ fn run(c: &Config) -> Result<(), Error> {
     assert_eq!(pdf.samples_total, c.opts.samples * c.t_len);
     for (t, col) in pdf.density.iter().enumerate() {
         let sum: f64 = col.iter().sum();
-        assert!(all_finite(col) && ((sum - 1.0).abs() < 1e-9 || sum == 0.0), "column {t} sums to {sum}");
+        assert!(
+            all_finite(col) && ((sum - 1.0).abs() < 1e-9 || sum == 0.0),
+            "column {t} sums to {sum}"
+        );
         assert!(pdf.p05[t] <= pdf.p50[t] && pdf.p50[t] <= pdf.p95[t]);
     }
     // The Monte Carlo path on the collocation runs themselves.
@@ -159,4 +185,3 @@ proptest! {
             "α={alpha} β={beta} u={u} z={z}: cdf between {below} and {above}");
     }
 }
-

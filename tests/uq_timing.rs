@@ -50,7 +50,13 @@ fn time<T>(reps: u32, mut f: impl FnMut() -> T) -> (Timing, T) {
         (Some(a), Some(b)) => Some((b - a) / reps),
         _ => None,
     };
-    (Timing { best_wall: best, mean_cpu }, last.expect("reps > 0"))
+    (
+        Timing {
+            best_wall: best,
+            mean_cpu,
+        },
+        last.expect("reps > 0"),
+    )
 }
 
 #[test]
@@ -80,7 +86,9 @@ fn paper_case_fit_stats_pdf() {
         std::hint::black_box((m, s, s1, st));
         statistics::loo_error(&col, &y, &coef).unwrap()
     });
-    let (t_pdf, pdf) = time(20, || surrogate_pdf(&basis, &coef, &PdfOptions::default()).unwrap());
+    let (t_pdf, pdf) = time(20, || {
+        surrogate_pdf(&basis, &coef, &PdfOptions::default()).unwrap()
+    });
     let (t_pdf_range, _) = time(20, || {
         let o = PdfOptions {
             range: Some((0.2, 0.45)),
@@ -88,7 +96,11 @@ fn paper_case_fit_stats_pdf() {
         };
         surrogate_pdf(&basis, &coef, &o).unwrap()
     });
-    eprintln!("S={} Q={q} T={t_len} N=5000 cond(A)={:.2}", basis.size(), col.cond());
+    eprintln!(
+        "S={} Q={q} T={t_len} N=5000 cond(A)={:.2}",
+        basis.size(),
+        col.cond()
+    );
     eprintln!("  Collocation::new (SVD, once)  {t_colloc}");
     eprintln!("  fit                           {t_fit}");
     eprintln!("  mean+std+sobol+loo            {t_stats}");
@@ -127,7 +139,10 @@ fn pdf_only() {
         range: if given { Some((0.2, 0.4)) } else { None },
         ..PdfOptions::default()
     };
-    let reps = std::env::var("UQ_REPS").ok().and_then(|r| r.parse().ok()).unwrap_or(20);
+    let reps = std::env::var("UQ_REPS")
+        .ok()
+        .and_then(|r| r.parse().ok())
+        .unwrap_or(20);
     let (t, p) = time(reps, || surrogate_pdf(&basis, &coef, &opts).unwrap());
     eprintln!("surrogate_pdf (given range: {given}) {t}, clipped {}", p.clipped);
 }

@@ -19,7 +19,10 @@ fn bad_configs() -> Vec<(Value, &'static str)> {
         (json!({"preset": "marr", "points": 2}), "points"),
         (json!({"preset": "marr", "order": -1}), "order"),
         (json!({"preset": "no_such_case"}), "preset"),
-        (json!({"uncertain": [{"id": "no_such_param", "delta": 0.5}]}), "uncertain"),
+        (
+            json!({"uncertain": [{"id": "no_such_param", "delta": 0.5}]}),
+            "uncertain",
+        ),
         (json!({"uncertain": []}), "uncertain"),
         (json!({"preset": "marr", "scheme": "sobol"}), "scheme"),
         (json!({"preset": "marr", "output": "nothing"}), "output"),
@@ -35,7 +38,10 @@ fn bad_configs() -> Vec<(Value, &'static str)> {
 #[cfg(not(target_arch = "wasm32"))]
 fn refusal(config: &Value) -> Option<String> {
     use wheelrail::study::{StudyConfig, StudyPlan};
-    StudyConfig::from_json(config.clone()).and_then(StudyPlan::new).err().map(|e| e.to_string())
+    StudyConfig::from_json(config.clone())
+        .and_then(StudyPlan::new)
+        .err()
+        .map(|e| e.to_string())
 }
 
 #[cfg(target_arch = "wasm32")]
@@ -57,7 +63,9 @@ fn refusal(config: &Value) -> Option<String> {
                 s.add_point(i, &p).ok()?;
             }
             match s.fit() {
-                Err(e) => Some(String::from(e.dyn_into::<js_sys::Error>().expect("a JS Error").message())),
+                Err(e) => Some(String::from(
+                    e.dyn_into::<js_sys::Error>().expect("a JS Error").message(),
+                )),
                 Ok(_) => None,
             }
         }
@@ -69,8 +77,14 @@ fn refusal(config: &Value) -> Option<String> {
 fn bad_configs_are_refused_naming_the_field() {
     for (config, field) in bad_configs() {
         let msg = refusal(&config).unwrap_or_else(|| panic!("{config} was accepted"));
-        assert!(msg.starts_with(field), "{config}: the message {msg:?} does not start with the field {field:?}");
-        assert!(msg.len() > field.len() + 3, "{config}: {msg:?} says what is wrong");
+        assert!(
+            msg.starts_with(field),
+            "{config}: the message {msg:?} does not start with the field {field:?}"
+        );
+        assert!(
+            msg.len() > field.len() + 3,
+            "{config}: {msg:?} says what is wrong"
+        );
     }
 }
 
@@ -86,7 +100,13 @@ mod js_only {
 
     #[wasm_bindgen_test]
     fn not_an_object_is_refused_as_config() {
-        for v in [JsValue::NULL, JsValue::UNDEFINED, JsValue::from(3), JsValue::from_str("marr"), js_sys::Array::new().into()] {
+        for v in [
+            JsValue::NULL,
+            JsValue::UNDEFINED,
+            JsValue::from(3),
+            JsValue::from_str("marr"),
+            js_sys::Array::new().into(),
+        ] {
             let m = message(Study::new(v).err().expect("refused"));
             assert!(m.starts_with("config:"), "{m}");
         }
@@ -111,7 +131,10 @@ mod js_only {
         assert!(message(s.add_point(0, &[]).err().unwrap()).starts_with("point"));
         assert!(message(s.add_point(0, &[1e9, 0.0]).err().unwrap()).starts_with("point"));
         assert!(message(s.add_point(0, &[f64::NAN, 0.0]).err().unwrap()).starts_with("point"));
-        assert!(message(s.add_deterministic(&[3.0, 0.0, 0.1, 0.2, 7.0]).err().unwrap()).starts_with("deterministic"));
+        assert!(
+            message(s.add_deterministic(&[3.0, 0.0, 0.1, 0.2, 7.0]).err().unwrap())
+                .starts_with("deterministic")
+        );
         assert!(message(s.fit().err().unwrap()).starts_with("deterministic"));
         assert!(message(s.refit("nothing").err().unwrap()).starts_with("output"));
         assert!(message(s.stats_csv().err().unwrap()).starts_with("fit"));
@@ -122,8 +145,16 @@ mod js_only {
         let d: serde_json::Value = serde_wasm_bindgen::from_value(describe().unwrap()).unwrap();
         assert_eq!(d["presets"].as_array().unwrap().len(), 12);
         assert!(d["params"].as_array().unwrap().len() > 30);
-        assert!(d["outputs"].as_array().unwrap().iter().any(|o| o["id"] == "mu_total"));
-        assert!(d["uncertain"].as_array().unwrap().iter().any(|o| o["id"] == "sleeper_distance"));
+        assert!(d["outputs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|o| o["id"] == "mu_total"));
+        assert!(d["uncertain"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|o| o["id"] == "sleeper_distance"));
     }
 
     fn get(o: &JsValue, key: &str) -> JsValue {
@@ -153,8 +184,15 @@ mod js_only {
         let meta = get(&cd, "meta").as_string().expect("meta is a string");
         let data = js_sys::Float64Array::from(get(&cd, "data")).to_vec();
         let c = ChartData::unpack(&meta, &data).expect("unpack");
-        assert_eq!(c.pack(), (meta.clone(), data.clone()), "pack ∘ unpack is the identity");
-        assert_eq!((c.t.len(), c.density.len(), c.meta.names.clone()), (2101, 2101, vec!["marr".to_string()]));
+        assert_eq!(
+            c.pack(),
+            (meta.clone(), data.clone()),
+            "pack ∘ unpack is the identity"
+        );
+        assert_eq!(
+            (c.t.len(), c.density.len(), c.meta.names.clone()),
+            (2101, 2101, vec!["marr".to_string()])
+        );
         assert_eq!(c.edges.len(), 11, "10 bins");
         assert!(c.meta.fft_stochastic && c.fft_mean.len() == c.freq.len());
         // small: the chart numbers, not the 16 trajectories of 41 series
@@ -204,7 +242,10 @@ mod js_only {
         assert_eq!(a, b);
         let ca = whole.mc_chart_data().unwrap();
         let cb = series.mc_chart_data().unwrap();
-        assert_eq!(js_sys::Float64Array::from(get(&ca, "data")).to_vec(), js_sys::Float64Array::from(get(&cb, "data")).to_vec());
+        assert_eq!(
+            js_sys::Float64Array::from(get(&ca, "data")).to_vec(),
+            js_sys::Float64Array::from(get(&cb, "data")).to_vec()
+        );
         // a refit for another output drops the check (it compared the previous output)
         series.refit("F_n").unwrap();
         assert!(message(series.mc_chart_data().err().unwrap()).starts_with("runs"));

@@ -38,16 +38,29 @@ use wasm_bindgen_test::wasm_bindgen_test;
 #[cfg(target_arch = "wasm32")]
 fn fixture_text(name: &str) -> Option<&'static str> {
     match name {
-        "simulate" => Some(include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/target/web-fixtures/simulate.json"))),
-        "pce_marr" => Some(include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/target/web-fixtures/pce_marr.json"))),
-        "pce_marr_uniform" => Some(include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/target/web-fixtures/pce_marr_uniform.json"))),
+        "simulate" => Some(include_str!(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/target/web-fixtures/simulate.json"
+        ))),
+        "pce_marr" => Some(include_str!(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/target/web-fixtures/pce_marr.json"
+        ))),
+        "pce_marr_uniform" => Some(include_str!(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/target/web-fixtures/pce_marr_uniform.json"
+        ))),
         _ => None,
     }
 }
 
 #[cfg(not(target_arch = "wasm32"))]
 fn fixture_text(name: &str) -> Option<String> {
-    std::fs::read_to_string(format!("{}/target/web-fixtures/{name}.json", env!("CARGO_MANIFEST_DIR"))).ok()
+    std::fs::read_to_string(format!(
+        "{}/target/web-fixtures/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .ok()
 }
 
 /// JSON text with every number turned into a string holding its exact text.
@@ -101,7 +114,11 @@ fn num(v: &Value) -> f64 {
 }
 
 fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap_or_else(|| panic!("{v} is not an array")).iter().map(num).collect()
+    v.as_array()
+        .unwrap_or_else(|| panic!("{v} is not an array"))
+        .iter()
+        .map(num)
+        .collect()
 }
 
 /// How two series differ: values not bit-identical, the largest distance in
@@ -129,7 +146,10 @@ fn ulps(a: f64, b: f64) -> u64 {
 
 fn diff(got: &[f64], want: &[f64]) -> Diff {
     assert_eq!(got.len(), want.len(), "lengths");
-    let scale = want.iter().fold(0.0_f64, |m, x| m.max(x.abs())).max(f64::MIN_POSITIVE);
+    let scale = want
+        .iter()
+        .fold(0.0_f64, |m, x| m.max(x.abs()))
+        .max(f64::MIN_POSITIVE);
     let mut d = Diff::default();
     for (&a, &b) in got.iter().zip(want) {
         if a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()) {
@@ -147,7 +167,12 @@ fn assert_identical(what: &str, diffs: Vec<(String, Diff)>) {
     let n = diffs.len();
     let mut bad: Vec<(String, Diff)> = diffs.into_iter().filter(|d| d.1.differing > 0).collect();
     bad.sort_by(|a, b| b.1.max_rel.total_cmp(&a.1.max_rel));
-    assert!(bad.is_empty(), "{what}: {} of {n} series differ from native (worst first): {:?}", bad.len(), &bad[..bad.len().min(8)]);
+    assert!(
+        bad.is_empty(),
+        "{what}: {} of {n} series differ from native (worst first): {:?}",
+        bad.len(),
+        &bad[..bad.len().min(8)]
+    );
 }
 
 fn default_run() -> Trajectory {
@@ -162,16 +187,29 @@ fn fixture_numbers_are_parsed_exactly() {
     let v: Value = serde_json::from_str(&quote_numbers(text)).expect("JSON");
     let a = floats(&v["a"]);
     let want: [f64; 7] = [0.1, -2.5e-7, 1e300, 5e-324, 0.0, -0.0, 17444.0];
-    assert!(a.iter().zip(&want).all(|(x, y)| x.to_bits() == y.to_bits()), "{a:?}");
+    assert!(
+        a.iter().zip(&want).all(|(x, y)| x.to_bits() == y.to_bits()),
+        "{a:?}"
+    );
     assert_eq!(v["s"], Value::String("x\"1,2\"".into()), "strings are left alone");
     assert!(num(&v["n"]).is_nan());
     // what the wasm side prints is what the fixture holds: ryu's shortest round trip
     for x in [0.1, 1.0 / 3.0, 2.0_f64.sqrt() * 1e-9, f64::MAX, f64::MIN_POSITIVE] {
-        assert_eq!(serde_json::to_string(&x).expect("print").parse::<f64>().expect("parse").to_bits(), x.to_bits());
+        assert_eq!(
+            serde_json::to_string(&x)
+                .expect("print")
+                .parse::<f64>()
+                .expect("parse")
+                .to_bits(),
+            x.to_bits()
+        );
     }
     assert_eq!(ulps(1.0, 1.0 + f64::EPSILON), 1);
     assert_eq!(ulps(-0.0, 0.0), 0);
-    assert_eq!(ulps(-f64::MIN_POSITIVE, f64::MIN_POSITIVE), 2 * f64::MIN_POSITIVE.to_bits());
+    assert_eq!(
+        ulps(-f64::MIN_POSITIVE, f64::MIN_POSITIVE),
+        2 * f64::MIN_POSITIVE.to_bits()
+    );
 }
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
@@ -209,7 +247,10 @@ fn report_diffs(config: Value, name: &str) -> Option<Vec<(String, Diff)>> {
     let det = plan.run_deterministic().expect("deterministic");
     let runs = run_all(&plan).expect("runs");
     let r = analyse(&plan, &det, &runs, None).expect("analyse");
-    assert!(r.mean.iter().chain(&r.std).all(|x| x.is_finite()), "finite statistics");
+    assert!(
+        r.mean.iter().chain(&r.std).all(|x| x.is_finite()),
+        "finite statistics"
+    );
     let Some(fx) = exact_json(name) else {
         eprintln!("no target/web-fixtures/{name}.json (make web-fixtures): checked the run only");
         return None;
@@ -220,7 +261,12 @@ fn report_diffs(config: Value, name: &str) -> Option<Vec<(String, Diff)>> {
     let mut check = |what: &str, got: &[f64], want: Vec<f64>| d.push((what.to_string(), diff(got, &want)));
     check("cond", &[plan.cond()], vec![num(&col["cond"])]);
     let points: Vec<f64> = plan.points().iter().flatten().copied().collect();
-    let want_points: Vec<f64> = col["points"].as_array().expect("points").iter().flat_map(floats).collect();
+    let want_points: Vec<f64> = col["points"]
+        .as_array()
+        .expect("points")
+        .iter()
+        .flat_map(floats)
+        .collect();
     check("collocation.points", &points, want_points);
     check("t", &r.t, floats(&fx["t"]));
     check("deterministic", &r.deterministic, floats(&fx["deterministic"]));
@@ -243,7 +289,11 @@ fn report_diffs(config: Value, name: &str) -> Option<Vec<(String, Diff)>> {
     let got: Vec<f64> = r.pdf.density.iter().flatten().copied().collect();
     let want: Vec<f64> = density.iter().flat_map(floats).collect();
     check("pdf.density", &got, want);
-    check("pdf.clipped", &[r.pdf.clipped as f64], vec![num(&fx["pdf"]["clipped"])]);
+    check(
+        "pdf.clipped",
+        &[r.pdf.clipped as f64],
+        vec![num(&fx["pdf"]["clipped"])],
+    );
     Some(d)
 }
 
@@ -281,7 +331,9 @@ const TOL_LOO: f64 = 1e-8;
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn marr_preset_report_matches_native() {
-    let Some(d) = report_diffs(serde_json::json!({"preset": "marr"}), "pce_marr") else { return };
+    let Some(d) = report_diffs(serde_json::json!({"preset": "marr"}), "pce_marr") else {
+        return;
+    };
     let over: Vec<&(String, Diff)> = d
         .iter()
         .filter(|(what, x)| match what.as_str() {
@@ -292,5 +344,8 @@ fn marr_preset_report_matches_native() {
             _ => x.differing > 0,
         })
         .collect();
-    assert!(over.is_empty(), "marr preset: beyond the measured native/wasm differences: {over:?}; all: {d:?}");
+    assert!(
+        over.is_empty(),
+        "marr preset: beyond the measured native/wasm differences: {over:?}; all: {d:?}"
+    );
 }

@@ -5,8 +5,8 @@ use plotters::prelude::*;
 
 use super::colormap::viridis;
 use super::style::{
-    check_finite, check_len, clip_y, draw_message, err, padded, split_legend, style_mesh,
-    tick_count, widest, x_label_area, y_label_area, AxisFormat, LegendEntry, Mark, Style,
+    check_finite, check_len, clip_y, draw_message, err, padded, split_legend, style_mesh, tick_count, widest,
+    x_label_area, y_label_area, AxisFormat, LegendEntry, Mark, Style,
 };
 
 /// The deterministic curve's colour: viridis has no red, so a red line stands
@@ -47,10 +47,7 @@ pub struct Heatmap<'a> {
 ///
 /// Mismatched lengths, non-finite or negative values and edges that do not
 /// increase are refused; no data (T = 0 or B = 0) draws a message instead.
-pub fn draw<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    chart: &Heatmap,
-) -> Result<(), String> {
+pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &Heatmap) -> Result<(), String> {
     let style = &chart.style;
     let n_t = chart.t.len();
     let n_bins = chart.edges.len().saturating_sub(1);
@@ -206,12 +203,7 @@ struct Column {
 /// Groups consecutive time samples so there are at most `plot_w` columns
 /// (one per pixel), averaging the probabilities of a group. A sample's cell
 /// reaches halfway to its neighbours, so the cells tile the time axis.
-fn merge_columns(
-    t: &[f64],
-    density: &[Vec<f64>],
-    plot_w: usize,
-    (x_lo, x_hi): (f64, f64),
-) -> Vec<Column> {
+fn merge_columns(t: &[f64], density: &[Vec<f64>], plot_w: usize, (x_lo, x_hi): (f64, f64)) -> Vec<Column> {
     let n = t.len();
     let group = n.div_ceil(plot_w).max(1);
     let left = |i: usize| {
@@ -278,11 +270,8 @@ fn draw_colour_bar<DB: DrawingBackend>(
     for i in 0..steps {
         let (a, b) = (i as f64 / steps as f64, (i + 1) as f64 / steps as f64);
         let color = viridis(0.5 * (a + b));
-        plot.draw(&Rectangle::new(
-            [(0.0, b * hi), (1.0, a * hi)],
-            color.filled(),
-        ))
-        .map_err(err)?;
+        plot.draw(&Rectangle::new([(0.0, b * hi), (1.0, a * hi)], color.filled()))
+            .map_err(err)?;
     }
     let mut mesh = ctx.configure_mesh();
     style_mesh(&mut mesh, style, false);

@@ -5,9 +5,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::style::{
-    check_finite, check_len, draw_message, err, padded, split_legend, style_mesh, superscript,
-    tick_count, widest, x_label_area, y_label_area, AxisFormat, LegendEntry, Mark, Style, ALERT,
-    DETERMINISTIC,
+    check_finite, check_len, draw_message, err, padded, split_legend, style_mesh, superscript, tick_count,
+    widest, x_label_area, y_label_area, AxisFormat, LegendEntry, Mark, Style, ALERT, DETERMINISTIC,
 };
 
 /// The data of the LOO chart.
@@ -32,10 +31,7 @@ const SHADE_OPACITY: f64 = 0.13;
 /// Draws the LOO error on `area` (log y). Mismatched lengths, non-finite or
 /// negative errors and a threshold that is not positive are refused; no
 /// samples draw a message.
-pub fn draw<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    chart: &LooChart,
-) -> Result<(), String> {
+pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &LooChart) -> Result<(), String> {
     let style = &chart.style;
     let n = chart.t.len();
     check_finite("t", chart.t)?;
@@ -68,10 +64,7 @@ pub fn draw<DB: DrawingBackend>(
     let top = (3.0 * max).log10().floor() as i32 + 1;
     let bottom = (min_positive.log10().floor() as i32).clamp(top - MAX_DECADES, top - 1);
     // Widened by a hair: plotters rounds the end decades away otherwise.
-    let y_range = (
-        10f64.powi(bottom) * (1.0 - 1e-9),
-        10f64.powi(top) * (1.0 + 1e-9),
-    );
+    let y_range = (10f64.powi(bottom) * (1.0 - 1e-9), 10f64.powi(top) * (1.0 + 1e-9));
     let decades = (top - bottom) as usize;
     let y_ticks = tick_count(height, style, 30.0).min(decades + 1);
 

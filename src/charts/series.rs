@@ -5,8 +5,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::style::{
-    band_outline, curve,     check_finite, check_len, draw_dashed, draw_message, err, extent, linear_chart, padded,
-    split_legend, style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style,
+    band_outline, check_finite, check_len, curve, draw_dashed, draw_message, err, extent, linear_chart,
+    padded, split_legend, style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style,
     DETERMINISTIC, STOCHASTIC,
 };
 
@@ -33,10 +33,7 @@ const BAND_OPACITY: f64 = 0.22;
 
 /// Draws the time series on `area`. Lengths that differ from `t`, non-finite
 /// values or a negative std are refused; no samples draw a message.
-pub fn draw<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    chart: &SeriesChart,
-) -> Result<(), String> {
+pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SeriesChart) -> Result<(), String> {
     let style = &chart.style;
     let n = chart.t.len();
     check_finite("t", chart.t)?;
@@ -131,11 +128,8 @@ pub fn draw<DB: DrawingBackend>(
     let t = chart.t;
     if let Some((lo, hi)) = &band {
         let outline = band_outline(t, lo, hi);
-        plot.draw(&Polygon::new(
-            outline,
-            STOCHASTIC.mix(BAND_OPACITY).filled(),
-        ))
-        .map_err(err)?;
+        plot.draw(&Polygon::new(outline, STOCHASTIC.mix(BAND_OPACITY).filled()))
+            .map_err(err)?;
     }
     let line = |values: &[f64]| curve(t, values);
     plot.draw(&PathElement::new(

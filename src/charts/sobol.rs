@@ -5,9 +5,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::style::{
-    curve,     check_finite, check_len, clip_y, draw_dashed, draw_message, err, linear_chart, padded,
-    split_legend, style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style,
-    CATEGORICAL, INK,
+    check_finite, check_len, clip_y, curve, draw_dashed, draw_message, err, linear_chart, padded,
+    split_legend, style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style, CATEGORICAL, INK,
 };
 
 /// The data of the Sobol chart: one row per uncertain parameter.
@@ -28,10 +27,7 @@ pub struct SobolChart<'a> {
 /// first order solid, total dashed. Values a hair outside [0, 1] (rounding
 /// in the PCE) are clipped at the axis. Mismatched shapes or non-finite
 /// values are refused; no parameters or no samples draw a message.
-pub fn draw<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    chart: &SobolChart,
-) -> Result<(), String> {
+pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SobolChart) -> Result<(), String> {
     let style = &chart.style;
     let n = chart.t.len();
     let dims = chart.names.len();

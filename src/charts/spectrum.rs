@@ -6,9 +6,8 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::style::{
-    band_outline, curve,     check_finite, check_len, draw_dashed, draw_message, err, linear_chart, split_legend,
-    style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style, DETERMINISTIC, INK,
-    STOCHASTIC,
+    band_outline, check_finite, check_len, curve, draw_dashed, draw_message, err, linear_chart, split_legend,
+    style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style, DETERMINISTIC, INK, STOCHASTIC,
 };
 
 /// The data of the spectrum chart.
@@ -42,10 +41,7 @@ const BAND_OPACITY: f64 = 0.22;
 /// Draws the spectrum chart on `area`. Lengths that differ from `freq`, or
 /// non-finite values, are refused; fewer than two frequencies (or an empty
 /// range below `f_max`) draw a message.
-pub fn draw<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    chart: &SpectrumChart,
-) -> Result<(), String> {
+pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SpectrumChart) -> Result<(), String> {
     let style = &chart.style;
     let n = chart.freq.len();
     check_finite("freq", chart.freq)?;
@@ -148,11 +144,8 @@ pub fn draw<DB: DrawingBackend>(
     let plot = ctx.plotting_area();
     if let Some((lo, hi)) = band {
         let outline = band_outline(freq, lo, hi);
-        plot.draw(&Polygon::new(
-            outline,
-            STOCHASTIC.mix(BAND_OPACITY).filled(),
-        ))
-        .map_err(err)?;
+        plot.draw(&Polygon::new(outline, STOCHASTIC.mix(BAND_OPACITY).filled()))
+            .map_err(err)?;
     }
     let line = |values: &[f64]| curve(freq, values);
     plot.draw(&PathElement::new(
@@ -185,9 +178,7 @@ fn draw_peak_labels<DB: DrawingBackend>(
 ) -> Result<(), String> {
     let style = &chart.style;
     let plot = ctx.plotting_area();
-    let font = style
-        .annotation_font()
-        .pos(Pos::new(HPos::Center, VPos::Bottom));
+    let font = style.annotation_font().pos(Pos::new(HPos::Center, VPos::Bottom));
     let (x_px, y_px) = plot.get_pixel_range();
     let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
     let marker = style.px(3.5);

@@ -380,20 +380,12 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
         let y = row as i32 * row_h + row_h / 2;
         let text_x = match e.mark {
             Mark::None => x,
-            Mark::Line {
-                color,
-                width,
-                dashed,
-            } => {
+            Mark::Line { color, width, dashed } => {
                 let s = ShapeStyle::from(&color).stroke_width(style.stroke(width));
                 let pts = [(x, y), (x + mark_w, y)];
                 if dashed {
-                    let dash = plotters::element::DashedPathElement::new(
-                        pts,
-                        style.px(5.0),
-                        style.px(3.0),
-                        s,
-                    );
+                    let dash =
+                        plotters::element::DashedPathElement::new(pts, style.px(5.0), style.px(3.0), s);
                     area.draw(&dash).map_err(err)?;
                 } else {
                     area.draw(&PathElement::new(pts, s)).map_err(err)?;
@@ -402,10 +394,7 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
             }
             Mark::Band { color, opacity } => {
                 let h = style.px(5.0);
-                let rect = Rectangle::new(
-                    [(x, y - h), (x + mark_w, y + h)],
-                    color.mix(opacity).filled(),
-                );
+                let rect = Rectangle::new([(x, y - h), (x + mark_w, y + h)], color.mix(opacity).filled());
                 area.draw(&rect).map_err(err)?;
                 x + mark_w + style.px(6.0)
             }
@@ -470,13 +459,8 @@ pub(crate) fn y_area_for<DB: DrawingBackend>(
     (lo, hi): (f64, f64),
     max_ticks: usize,
 ) -> Result<u32, String> {
-    let labels = sample_ticks(lo, hi, max_ticks)
-        .into_iter()
-        .map(|v| fmt.label(v));
-    Ok(y_label_area(
-        style,
-        widest(area, labels, &style.tick_font())?,
-    ))
+    let labels = sample_ticks(lo, hi, max_ticks).into_iter().map(|v| fmt.label(v));
+    Ok(y_label_area(style, widest(area, labels, &style.tick_font())?))
 }
 
 /// Draws a dashed polyline through data `points` on `plot`. Points closer
@@ -523,9 +507,7 @@ pub(crate) fn draw_message<DB: DrawingBackend>(
 ) -> Result<(), String> {
     area.fill(&WHITE).map_err(err)?;
     let (w, h) = area.dim_in_pixel();
-    let font = style
-        .message_font()
-        .pos(Pos::new(HPos::Center, VPos::Center));
+    let font = style.message_font().pos(Pos::new(HPos::Center, VPos::Center));
     area.draw(&Text::new(
         message.to_string(),
         (w as i32 / 2, h as i32 / 2),

@@ -4,7 +4,11 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
 #[derive(Parser)]
-#[command(name = "wheelrail", version, about = "Wheel–rail dynamics with a 3-D friction model and polynomial-chaos uncertainty (see README.md)")]
+#[command(
+    name = "wheelrail",
+    version,
+    about = "Wheel–rail dynamics with a 3-D friction model and polynomial-chaos uncertainty (see README.md)"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,

@@ -36,12 +36,20 @@ pub fn run() -> i32 {
 /// becomes one line (the first of clap's message) on stderr.
 fn clap_failure(e: clap::Error) -> i32 {
     use clap::error::ErrorKind;
-    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand) {
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
         let _ = e.print();
         return 0;
     }
     let text = e.render().to_string();
-    let line = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("invalid arguments");
+    let line = text
+        .lines()
+        .find(|l| !l.trim().is_empty())
+        .unwrap_or("invalid arguments");
     eprintln!("{}", line.trim());
     2
 }
@@ -52,6 +60,9 @@ pub fn parse_assignment(text: &str) -> Result<(String, f64), Error> {
         return Err(Error::new("set", format!("'{text}' is not of the form ID=VALUE")));
     };
     let id = id.trim();
-    let v: f64 = value.trim().parse().map_err(|_| Error::new(id, format!("'{}' is not a number", value.trim())))?;
+    let v: f64 = value
+        .trim()
+        .parse()
+        .map_err(|_| Error::new(id, format!("'{}' is not a number", value.trim())))?;
     Ok((id.to_string(), v))
 }

@@ -15,11 +15,17 @@ pub fn run(args: &ParamsArgs) -> Result<(), Error> {
 }
 
 fn text_table() -> String {
-    let mut s = format!("{:<18} {:<10} {:<10} {:>12} {:>24}  {}\n", "id", "symbol", "unit", "default", "range", "meaning");
+    let mut s = format!(
+        "{:<18} {:<10} {:<10} {:>12} {:>24}  {}\n",
+        "id", "symbol", "unit", "default", "range", "meaning"
+    );
     for p in parameters() {
         let default = p.default.map_or("derived".to_string(), |d| format!("{d}"));
         let range = format!("[{}, {}]", p.min, p.max);
-        s += &format!("{:<18} {:<10} {:<10} {:>12} {:>24}  {}\n", p.id, p.symbol, p.unit, default, range, p.meaning);
+        s += &format!(
+            "{:<18} {:<10} {:<10} {:>12} {:>24}  {}\n",
+            p.id, p.symbol, p.unit, default, range, p.meaning
+        );
     }
     s
 }

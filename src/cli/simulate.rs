@@ -13,11 +13,17 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let traj = simulate(&model, &options)?;
     let text = match args.format {
         SeriesFormat::Json => {
-            let series: Map<String, Value> = outputs.iter().map(|&o| (o.id().to_string(), json!(traj.get(o)))).collect();
+            let series: Map<String, Value> = outputs
+                .iter()
+                .map(|&o| (o.id().to_string(), json!(traj.get(o))))
+                .collect();
             json!({"t": traj.t, "series": series, "stats": traj.stats}).to_string()
         }
         SeriesFormat::Csv => {
-            let mut s = std::iter::once("t").chain(outputs.iter().map(|o| o.id())).collect::<Vec<_>>().join(",");
+            let mut s = std::iter::once("t")
+                .chain(outputs.iter().map(|o| o.id()))
+                .collect::<Vec<_>>()
+                .join(",");
             s.push('\n');
             for (k, t) in traj.t.iter().enumerate() {
                 s += &t.to_string();
@@ -45,7 +51,10 @@ pub fn model_from(args: &ModelArgs) -> Result<(Model, SolverOptions)> {
 
 pub fn solver_options(args: &ModelArgs) -> Result<SolverOptions> {
     let d = SolverOptions::default();
-    let options = SolverOptions { rtol: args.rtol.unwrap_or(d.rtol), atol: args.atol.unwrap_or(d.atol) };
+    let options = SolverOptions {
+        rtol: args.rtol.unwrap_or(d.rtol),
+        atol: args.atol.unwrap_or(d.atol),
+    };
     options.validate()?;
     Ok(options)
 }
@@ -55,6 +64,13 @@ fn selected_outputs(ids: &[String]) -> Result<Vec<Output>> {
         return Ok(Output::ALL.to_vec());
     }
     ids.iter()
-        .map(|id| Output::from_id(id.trim()).ok_or_else(|| Error::new("series", format!("'{id}' is not an output id (see README: Outputs)"))))
+        .map(|id| {
+            Output::from_id(id.trim()).ok_or_else(|| {
+                Error::new(
+                    "series",
+                    format!("'{id}' is not an output id (see README: Outputs)"),
+                )
+            })
+        })
         .collect()
 }

@@ -8,7 +8,9 @@ use super::simulate::model_from;
 use std::time::Instant;
 use wheelrail::error::{Error, Result};
 use wheelrail::model::simulate;
-use wheelrail::study::{analyse, fft_report, monte_carlo, run_all, FftConfig, StudyConfig, StudyPlan, UncertainSpec, LOO_WARNING};
+use wheelrail::study::{
+    analyse, fft_report, monte_carlo, run_all, FftConfig, StudyConfig, StudyPlan, UncertainSpec, LOO_WARNING,
+};
 
 /// The study config the flags describe (defaults where a flag is absent).
 fn config_from(uq: &UqArgs, model: &ModelArgs) -> Result<StudyConfig> {
@@ -16,7 +18,12 @@ fn config_from(uq: &UqArgs, model: &ModelArgs) -> Result<StudyConfig> {
     let range = match uq.range.as_slice() {
         [] => None,
         [lo, hi] => Some([*lo, *hi]),
-        other => return Err(Error::new("range", format!("expected LO,HI, got {} values", other.len()))),
+        other => {
+            return Err(Error::new(
+                "range",
+                format!("expected LO,HI, got {} values", other.len()),
+            ))
+        }
     };
     let mut set = std::collections::BTreeMap::new();
     for a in &model.set {
@@ -128,7 +135,12 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
     say(&format!("default run ({} samples): median {:.2} ms over {repeat} runs; {} steps, {} rejected, {} rhs evals ({:.0} ns per rhs)",
         model.params.t_end * model.params.sample_rate + 1.0, median_ms(times.clone()), stats.steps, stats.rejected, stats.rhs_evals,
         median_ms(times) * 1e6 / stats.rhs_evals as f64))?;
-    let config = StudyConfig { preset: Some(args.preset.clone()), rtol: args.model.rtol, atol: args.model.atol, ..StudyConfig::default() };
+    let config = StudyConfig {
+        preset: Some(args.preset.clone()),
+        rtol: args.model.rtol,
+        atol: args.model.atol,
+        ..StudyConfig::default()
+    };
     let (mut total, mut runs_t, mut fit_t) = (Vec::new(), Vec::new(), Vec::new());
     let mut shape = (0, 0);
     let mut fit_only = Vec::new();
@@ -155,7 +167,13 @@ fn fit_and_moments(plan: &StudyPlan, runs: &[wheelrail::model::Trajectory]) -> R
     use wheelrail::uq::statistics::{loo_error, mean, sobol_first, sobol_total, std};
     let y = wheelrail::study::response_matrix(runs, plan.output())?;
     let coef = plan.collocation().fit(&y)?;
-    std::hint::black_box((mean(&coef), std(&coef), sobol_first(plan.basis(), &coef), sobol_total(plan.basis(), &coef), loo_error(plan.collocation(), &y, &coef)?));
+    std::hint::black_box((
+        mean(&coef),
+        std(&coef),
+        sobol_first(plan.basis(), &coef),
+        sobol_total(plan.basis(), &coef),
+        loo_error(plan.collocation(), &y, &coef)?,
+    ));
     Ok(())
 }
 

@@ -4,7 +4,9 @@
 //! recorded outputs read it, so the two can never disagree.
 
 use super::contact_ellipse::{contact_ellipse, Ellipse};
-use super::creep::{contact_forces, creep_forces, creepage, ContactForces, CreepForces, Creepage, Kinematics};
+use super::creep::{
+    contact_forces, creep_forces, creepage, ContactForces, CreepForces, Creepage, Kinematics,
+};
 use super::excitation::{roughness, TrackSupport};
 use super::geometry::{rail_radius, wheel_radius};
 use super::hertz::{hertz_stiffness, normal_force, static_approach};
@@ -65,7 +67,10 @@ pub fn evaluate(model: &Model, t: f64, x: &State, normal: Normal) -> Contact {
     };
     // Step 3: ellipse (then the uncertain factors, SPEC §11) and creepage.
     let hertz = contact_ellipse(f_n, r_w, r_r, x.psi(), d.compliance);
-    let ellipse = Ellipse { a: hertz.a * f.a, b: hertz.b * f.b };
+    let ellipse = Ellipse {
+        a: hertz.a * f.a,
+        b: hertz.b * f.b,
+    };
     let creepage = creepage(&Kinematics {
         speed: p.train_speed,
         half_gauge: p.half_gauge,

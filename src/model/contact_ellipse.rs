@@ -49,7 +49,10 @@ fn coefficients_at(theta: f64, cos_theta: f64) -> (f64, f64) {
 fn curvature_cosine(r_w: f64, r_r: f64, psi: f64) -> f64 {
     let (kw, kr) = (1.0 / r_w, 1.0 / r_r);
     let k3 = 0.5 * (kw + kr);
-    let k4 = 0.5 * (kw * kw + kr * kr - 2.0 * kw * kr * libm::cos(2.0 * psi)).max(0.0).sqrt();
+    let k4 = 0.5
+        * (kw * kw + kr * kr - 2.0 * kw * kr * libm::cos(2.0 * psi))
+            .max(0.0)
+            .sqrt();
     (k4 / k3).clamp(0.0, 1.0)
 }
 
@@ -121,7 +124,10 @@ mod tests {
     fn m_and_n_of_a_circle_like_contact_are_close() {
         // θ → π/2 means equal curvatures: the ellipse becomes a circle, m ≈ n ≈ 1.
         let (m, n) = hertz_coefficients(FRAC_PI_2);
-        assert!((m - 1.0).abs() < 0.02 && (n - 1.0).abs() < 0.02, "m = {m}, n = {n}");
+        assert!(
+            (m - 1.0).abs() < 0.02 && (n - 1.0).abs() < 0.02,
+            "m = {m}, n = {n}"
+        );
     }
 
     #[test]

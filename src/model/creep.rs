@@ -52,7 +52,13 @@ pub fn creepage(k: &Kinematics) -> Creepage {
     let v_long_rail = v * k.rolling_radius / k.mean_radius;
     let v_long = v_long_wheel - v_long_rail;
     let v_lat = v_lat_wheel;
-    Creepage { long: v_long / v, lat: v_lat / v, spin: spin_wheel / v, v_long, v_lat }
+    Creepage {
+        long: v_long / v,
+        lat: v_lat / v,
+        spin: spin_wheel / v,
+        v_long,
+        v_lat,
+    }
 }
 
 /// Creep forces in the contact plane and the spin moment.
@@ -102,8 +108,14 @@ mod tests {
 
     fn centred() -> Kinematics {
         Kinematics {
-            speed: 20.0, half_gauge: 0.72365, conicity: 2.86f64.to_radians(), mean_radius: 0.46,
-            rolling_radius: 0.46, dy: 0.0, psi: 0.0, dpsi: 0.0,
+            speed: 20.0,
+            half_gauge: 0.72365,
+            conicity: 2.86f64.to_radians(),
+            mean_radius: 0.46,
+            rolling_radius: 0.46,
+            dy: 0.0,
+            psi: 0.0,
+            dpsi: 0.0,
         }
     }
 
@@ -119,21 +131,41 @@ mod tests {
     #[test]
     fn creepage_signs() {
         // A yaw angle alone gives ξ_lat = −ψ (V_lat_w = ẏ − Vψ).
-        let xi = creepage(&Kinematics { psi: 1e-3, ..centred() });
+        let xi = creepage(&Kinematics {
+            psi: 1e-3,
+            ..centred()
+        });
         assert!((xi.lat + 1e-3).abs() < 1e-15);
         // A smaller rolling radius (wheel shifted right) makes the wheel roll faster than the rail.
-        let xi = creepage(&Kinematics { rolling_radius: 0.4599, ..centred() });
+        let xi = creepage(&Kinematics {
+            rolling_radius: 0.4599,
+            ..centred()
+        });
         assert!(xi.long > 0.0);
     }
 
     #[test]
     fn creep_forces_oppose_creepage() {
-        let c = KalkerCoefficients { c11: 4.0, c22: 3.5, c23: 1.5, c33: 1.0 };
-        let xi = Creepage { long: 1e-3, lat: 1e-3, spin: 0.0, v_long: 0.02, v_lat: 0.02 };
+        let c = KalkerCoefficients {
+            c11: 4.0,
+            c22: 3.5,
+            c23: 1.5,
+            c33: 1.0,
+        };
+        let xi = Creepage {
+            long: 1e-3,
+            lat: 1e-3,
+            spin: 0.0,
+            v_long: 0.02,
+            v_lat: 0.02,
+        };
         let f = creep_forces(0.77e11, 1.8e-3, 9.9e-3, &c, &xi);
         assert!(f.f_long < 0.0 && f.f_lat < 0.0);
         // Spin alone pushes the wheel laterally against it and twists it back.
-        let spin = Creepage { spin: 0.1, ..Creepage::default() };
+        let spin = Creepage {
+            spin: 0.1,
+            ..Creepage::default()
+        };
         let f = creep_forces(0.77e11, 1.8e-3, 9.9e-3, &c, &spin);
         assert!(f.f_long == 0.0 && f.f_lat < 0.0 && f.m_spin < 0.0);
         let gab = 0.77e11 * 1.8e-3 * 9.9e-3;
@@ -142,7 +174,11 @@ mod tests {
 
     #[test]
     fn contact_forces_resolve_by_the_conicity() {
-        let creep = CreepForces { f_long: -100.0, f_lat: -800.0, m_spin: -5.0 };
+        let creep = CreepForces {
+            f_long: -100.0,
+            f_lat: -800.0,
+            m_spin: -5.0,
+        };
         let (s, c) = 0.05f64.sin_cos();
         let f = contact_forces(7848.0, &creep, s, c);
         assert!((f.vertical - (7848.0 * c + 800.0 * s)).abs() < 1e-9);

@@ -59,8 +59,12 @@ mod tests {
 
     fn default_track() -> Track {
         Track {
-            k_pad: 110e6, k_sleeper: 100e6, k_ballast: 200e6,
-            c_pad: 98e3, c_sleeper: 98e3, c_ballast: 245e3,
+            k_pad: 110e6,
+            k_sleeper: 100e6,
+            k_ballast: 200e6,
+            c_pad: 98e3,
+            c_sleeper: 98e3,
+            c_ballast: 245e3,
             sleeper_frequency: 20.0 / 0.6,
         }
     }
@@ -87,7 +91,10 @@ mod tests {
         for t in [3.999_123, 2.5e1, 59.87] {
             let arg = 2.0 * PI * f * t;
             let direct = arg.sin() * 20e-6;
-            assert!((roughness(20e-6, f, t) - direct).abs() < 20e-6 * 4.0 * arg * f64::EPSILON, "t = {t}");
+            assert!(
+                (roughness(20e-6, f, t) - direct).abs() < 20e-6 * 4.0 * arg * f64::EPSILON,
+                "t = {t}"
+            );
         }
     }
 }

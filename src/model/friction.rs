@@ -71,19 +71,44 @@ pub fn coefficient_of_friction(k: &CofConstants, x: &CofInputs) -> Friction {
         0.0
     };
     let mu_stick = k.c4 / (1.0 + k.c5 * shape);
-    Friction { c_long, c_lat, v_star, r_star, mu_slip, mu_stick, mu_total: mu_slip + mu_stick }
+    Friction {
+        c_long,
+        c_lat,
+        v_star,
+        r_star,
+        mu_slip,
+        mu_stick,
+        mu_total: mu_slip + mu_stick,
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    const PAPER: CofConstants = CofConstants { c1: 2.31, c2: 7.0, c3: 0.322, c4: 7.0, c5: 33800.0, d: 0.0245 };
+    const PAPER: CofConstants = CofConstants {
+        c1: 2.31,
+        c2: 7.0,
+        c3: 0.322,
+        c4: 7.0,
+        c5: 33800.0,
+        d: 0.0245,
+    };
 
     fn static_contact() -> CofInputs {
         CofInputs {
-            young: 2.1e11, poisson: 0.3, speed: 20.0, a: 1.76e-3, b: 9.93e-3, a_over_b: 1.76 / 9.93,
-            c11: 3.5, c22: 2.6, v_tan: 1e-3, f_n: 7848.0, h_o: 1.37e-5, sigma_tan: 20e-6 / 2f64.sqrt(),
+            young: 2.1e11,
+            poisson: 0.3,
+            speed: 20.0,
+            a: 1.76e-3,
+            b: 9.93e-3,
+            a_over_b: 1.76 / 9.93,
+            c11: 3.5,
+            c22: 2.6,
+            v_tan: 1e-3,
+            f_n: 7848.0,
+            h_o: 1.37e-5,
+            sigma_tan: 20e-6 / 2f64.sqrt(),
         }
     }
 
@@ -106,12 +131,31 @@ mod tests {
 
     #[test]
     fn degenerate_cases_are_zero_not_nan() {
-        let lost = coefficient_of_friction(&PAPER, &CofInputs { h_o: -1e-7, f_n: 0.0, ..static_contact() });
+        let lost = coefficient_of_friction(
+            &PAPER,
+            &CofInputs {
+                h_o: -1e-7,
+                f_n: 0.0,
+                ..static_contact()
+            },
+        );
         assert_eq!(lost, Friction::default());
-        let rolling = coefficient_of_friction(&PAPER, &CofInputs { v_tan: 0.0, ..static_contact() });
+        let rolling = coefficient_of_friction(
+            &PAPER,
+            &CofInputs {
+                v_tan: 0.0,
+                ..static_contact()
+            },
+        );
         assert_eq!(rolling.mu_slip, 0.0);
         assert!(rolling.mu_stick > 0.0);
-        let smooth = coefficient_of_friction(&PAPER, &CofInputs { sigma_tan: 0.0, ..static_contact() });
+        let smooth = coefficient_of_friction(
+            &PAPER,
+            &CofInputs {
+                sigma_tan: 0.0,
+                ..static_contact()
+            },
+        );
         assert_eq!(smooth.r_star, 1.0);
         assert!(smooth.mu_total.is_finite());
     }
@@ -119,7 +163,13 @@ mod tests {
     #[test]
     fn barely_touching_gives_the_full_stick_value() {
         // R* → 0 as h_o → 0+: μ_stick → c4, the spike the paper's figures show.
-        let f = coefficient_of_friction(&PAPER, &CofInputs { h_o: 1e-15, ..static_contact() });
+        let f = coefficient_of_friction(
+            &PAPER,
+            &CofInputs {
+                h_o: 1e-15,
+                ..static_contact()
+            },
+        );
         assert!((f.mu_stick - 7.0).abs() < 1e-6);
     }
 }

@@ -12,7 +12,14 @@ pub fn wheel_radius(r_o: f64, y: f64, tan_conicity: f64) -> f64 {
 /// **Decision (profile coefficients)**, SPEC §4: P1 = −2.4749e-11; the
 /// printed "×10^11" lost its minus sign (with +11 the head would fall 25 m
 /// over 10 mm).
-pub const RAIL_PROFILE: [f64; 6] = [-2.4749e-11, -899.0, 8.7881e-14, -6.8877e-2, -4.5924e-17, -1.5865e-4];
+pub const RAIL_PROFILE: [f64; 6] = [
+    -2.4749e-11,
+    -899.0,
+    8.7881e-14,
+    -6.8877e-2,
+    -4.5924e-17,
+    -1.5865e-4,
+];
 
 /// Height of the rail head at lateral position y.
 pub fn rail_profile(y: f64) -> f64 {
@@ -53,7 +60,11 @@ mod tests {
         let d1 = (rail_profile(y + h) - rail_profile(y - h)) / (2.0 * h);
         let d2 = (rail_profile(y + h) - 2.0 * rail_profile(y) + rail_profile(y - h)) / (h * h);
         let fd = (1.0 + d1 * d1).powf(1.5) / d2.abs();
-        assert!((rail_radius(y) - fd).abs() / fd < 1e-5, "{} vs {fd}", rail_radius(y));
+        assert!(
+            (rail_radius(y) - fd).abs() / fd < 1e-5,
+            "{} vs {fd}",
+            rail_radius(y)
+        );
     }
 
     #[test]

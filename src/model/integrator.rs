@@ -97,7 +97,9 @@ pub fn integrate<const N: usize>(
     mut observe: impl FnMut(usize, f64, &[f64; N]) -> bool,
 ) -> Result<SolverStats, Failure> {
     let mut stats = SolverStats::default();
-    let Some(&t_end) = samples.last() else { return Ok(stats) };
+    let Some(&t_end) = samples.last() else {
+        return Ok(stats);
+    };
     let mut next = 0;
     while next < samples.len() && samples[next] <= t0 {
         if !observe(next, samples[next], &y0) {
@@ -153,7 +155,11 @@ pub fn integrate<const N: usize>(
         } else {
             stats.rejected += 1;
             // A non-finite error (the trial state overflowed) shrinks hard.
-            let shrink = if err.is_finite() { (fac11 / SAFETY).min(1.0 / FAC_MIN) } else { 10.0 };
+            let shrink = if err.is_finite() {
+                (fac11 / SAFETY).min(1.0 / FAC_MIN)
+            } else {
+                10.0
+            };
             h /= shrink;
             last_rejected = true;
         }
@@ -173,10 +179,21 @@ fn initial_step<const N: usize>(
     stats: &mut SolverStats,
 ) -> f64 {
     let scale = |i: usize| tol.atol + tol.rtol * y[i].abs();
-    let norm = |v: &[f64; N]| (v.iter().enumerate().map(|(i, x)| (x / scale(i)).powi(2)).sum::<f64>() / N as f64).sqrt();
+    let norm = |v: &[f64; N]| {
+        (v.iter()
+            .enumerate()
+            .map(|(i, x)| (x / scale(i)).powi(2))
+            .sum::<f64>()
+            / N as f64)
+            .sqrt()
+    };
     let (dnf, dny) = (norm(k1), norm(y));
     let span = t_end - t;
-    let mut h = if dnf <= 1e-10 || dny <= 1e-10 { 1e-6 } else { 0.01 * dny / dnf };
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        0.01 * dny / dnf
+    };
     h = h.min(span);
     let mut y1 = [0.0; N];
     for i in 0..N {
@@ -191,7 +208,11 @@ fn initial_step<const N: usize>(
     }
     let der2 = norm(&diff) / h;
     let der = dnf.max(der2);
-    let h1 = if der <= 1e-15 { (h * 1e-3).max(1e-6) } else { libm::pow(0.01 / der, 0.2) };
+    let h1 = if der <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        libm::pow(0.01 / der, 0.2)
+    };
     (100.0 * h).min(h1).min(span)
 }
 
@@ -215,13 +236,23 @@ impl<const N: usize> Dense<N> {
     fn at(&self, theta: f64) -> [f64; N] {
         let theta1 = 1.0 - theta;
         let r = &self.r;
-        std::array::from_fn(|i| r[0][i] + theta * (r[1][i] + theta1 * (r[2][i] + theta * (r[3][i] + theta1 * r[4][i]))))
+        std::array::from_fn(|i| {
+            r[0][i] + theta * (r[1][i] + theta1 * (r[2][i] + theta * (r[3][i] + theta1 * r[4][i])))
+        })
     }
 }
 
 impl<const N: usize> Stages<N> {
     fn new() -> Self {
-        Stages { k2: [0.0; N], k3: [0.0; N], k4: [0.0; N], k5: [0.0; N], k6: [0.0; N], k7: [0.0; N], y_new: [0.0; N] }
+        Stages {
+            k2: [0.0; N],
+            k3: [0.0; N],
+            k4: [0.0; N],
+            k5: [0.0; N],
+            k6: [0.0; N],
+            k7: [0.0; N],
+            y_new: [0.0; N],
+        }
     }
 
     /// One trial step of size h; returns the scaled error norm (≤ 1 accepts).
@@ -253,25 +284,41 @@ impl<const N: usize> Stages<N> {
         f(t + C5 * h, &s, &mut self.k5);
         for i in 0..N {
             s[i] = y[i]
-                + h * (A61 * k1[i] + A62 * self.k2[i] + A63 * self.k3[i] + A64 * self.k4[i] + A65 * self.k5[i]);
+                + h * (A61 * k1[i]
+                    + A62 * self.k2[i]
+                    + A63 * self.k3[i]
+                    + A64 * self.k4[i]
+                    + A65 * self.k5[i]);
         }
         f(t + h, &s, &mut self.k6);
         for i in 0..N {
             self.y_new[i] = y[i]
-                + h * (A71 * k1[i] + A73 * self.k3[i] + A74 * self.k4[i] + A75 * self.k5[i] + A76 * self.k6[i]);
+                + h * (A71 * k1[i]
+                    + A73 * self.k3[i]
+                    + A74 * self.k4[i]
+                    + A75 * self.k5[i]
+                    + A76 * self.k6[i]);
         }
         f(t + h, &self.y_new, &mut self.k7);
         let mut sum = 0.0;
         for i in 0..N {
             let e = h
-                * (E1 * k1[i] + E3 * self.k3[i] + E4 * self.k4[i] + E5 * self.k5[i] + E6 * self.k6[i]
+                * (E1 * k1[i]
+                    + E3 * self.k3[i]
+                    + E4 * self.k4[i]
+                    + E5 * self.k5[i]
+                    + E6 * self.k6[i]
                     + E7 * self.k7[i]);
             let sc = tol.atol + tol.rtol * y[i].abs().max(self.y_new[i].abs());
             sum += (e / sc).powi(2);
         }
         let err = (sum / N as f64).sqrt();
         // NaN (an overflowed trial) must count as a failed step.
-        if err.is_nan() { f64::INFINITY } else { err }
+        if err.is_nan() {
+            f64::INFINITY
+        } else {
+            err
+        }
     }
 
     fn dense(&self, y: &[f64; N], k1: &[f64; N], h: f64) -> Dense<N> {
@@ -284,7 +331,11 @@ impl<const N: usize> Stages<N> {
             r[2][i] = bspl;
             r[3][i] = diff - h * self.k7[i] - bspl;
             r[4][i] = h
-                * (D1 * k1[i] + D3 * self.k3[i] + D4 * self.k4[i] + D5 * self.k5[i] + D6 * self.k6[i]
+                * (D1 * k1[i]
+                    + D3 * self.k3[i]
+                    + D4 * self.k4[i]
+                    + D5 * self.k5[i]
+                    + D6 * self.k6[i]
                     + D7 * self.k7[i]);
         }
         Dense { r }
@@ -295,16 +346,26 @@ impl<const N: usize> Stages<N> {
 mod tests {
     use super::*;
 
-    const TIGHT: Tolerances = Tolerances { rtol: 1e-10, atol: 1e-12 };
+    const TIGHT: Tolerances = Tolerances {
+        rtol: 1e-10,
+        atol: 1e-12,
+    };
 
     #[test]
     fn exponential_decay_is_exact_to_the_tolerance() {
         let samples: Vec<f64> = (0..=20).map(|k| k as f64 * 0.1).collect();
         let mut worst: f64 = 0.0;
-        let stats = integrate(|_, y: &[f64; 1], dy| dy[0] = -y[0], 0.0, [1.0], &samples, TIGHT, |_, t, y| {
-            worst = worst.max((y[0] - (-t).exp()).abs());
-            true
-        })
+        let stats = integrate(
+            |_, y: &[f64; 1], dy| dy[0] = -y[0],
+            0.0,
+            [1.0],
+            &samples,
+            TIGHT,
+            |_, t, y| {
+                worst = worst.max((y[0] - (-t).exp()).abs());
+                true
+            },
+        )
         .unwrap();
         assert!(worst < 1e-9, "max error {worst:e}");
         assert_eq!(stats.rhs_evals, 2 + 6 * (stats.steps + stats.rejected));
@@ -316,7 +377,10 @@ mod tests {
         let w = 3.0;
         let samples: Vec<f64> = (0..=1000).map(|k| k as f64 * 0.01).collect();
         let mut worst: f64 = 0.0;
-        let tol = Tolerances { rtol: 1e-8, atol: 1e-10 };
+        let tol = Tolerances {
+            rtol: 1e-8,
+            atol: 1e-10,
+        };
         let stats = integrate(
             |_, y: &[f64; 2], dy| {
                 dy[0] = y[1];
@@ -332,7 +396,10 @@ mod tests {
             },
         )
         .unwrap();
-        assert!(stats.steps < 1000, "steps should be larger than the sample spacing");
+        assert!(
+            stats.steps < 1000,
+            "steps should be larger than the sample spacing"
+        );
         assert!(worst < 1e-6, "max error {worst:e}");
     }
 
@@ -341,8 +408,21 @@ mod tests {
         // Halving the tolerance by 32 should cut the error by roughly the same order.
         let run = |rtol: f64| {
             let mut end = 0.0;
-            integrate(|t, y: &[f64; 1], dy| dy[0] = y[0] * t.cos(), 0.0, [1.0], &[0.0, 5.0],
-                Tolerances { rtol, atol: rtol * 1e-2 }, |_, _, y| { end = y[0]; true }).unwrap();
+            integrate(
+                |t, y: &[f64; 1], dy| dy[0] = y[0] * t.cos(),
+                0.0,
+                [1.0],
+                &[0.0, 5.0],
+                Tolerances {
+                    rtol,
+                    atol: rtol * 1e-2,
+                },
+                |_, _, y| {
+                    end = y[0];
+                    true
+                },
+            )
+            .unwrap();
             (end - 5f64.sin().exp()).abs()
         };
         let (coarse, fine) = (run(1e-5), run(1e-8));
@@ -352,14 +432,31 @@ mod tests {
     #[test]
     fn a_blow_up_fails_instead_of_returning_garbage() {
         // y' = y² from y = 1 explodes at t = 1.
-        let r = integrate(|_, y: &[f64; 1], dy| dy[0] = y[0] * y[0], 0.0, [1.0], &[0.0, 2.0], TIGHT, |_, _, _| true);
-        assert!(matches!(r, Err(Failure::StepTooSmall { t }) if (t - 1.0).abs() < 1e-3), "{r:?}");
+        let r = integrate(
+            |_, y: &[f64; 1], dy| dy[0] = y[0] * y[0],
+            0.0,
+            [1.0],
+            &[0.0, 2.0],
+            TIGHT,
+            |_, _, _| true,
+        );
+        assert!(
+            matches!(r, Err(Failure::StepTooSmall { t }) if (t - 1.0).abs() < 1e-3),
+            "{r:?}"
+        );
     }
 
     #[test]
     fn observer_can_stop_the_run() {
         let samples = [0.0, 0.5, 1.0];
-        let r = integrate(|_, _: &[f64; 1], dy| dy[0] = 1.0, 0.0, [0.0], &samples, TIGHT, |_, _, y| y[0] < 0.7);
+        let r = integrate(
+            |_, _: &[f64; 1], dy| dy[0] = 1.0,
+            0.0,
+            [0.0],
+            &samples,
+            TIGHT,
+            |_, _, y| y[0] < 0.7,
+        );
         assert!(matches!(r, Err(Failure::Rejected { t }) if t == 1.0));
     }
 }

@@ -21,10 +21,17 @@ impl ParamSpec {
     /// Refuses NaN, infinities and values outside `[min, max]`, naming the id.
     pub fn check(&self, value: f64) -> Result<f64> {
         if !value.is_finite() || value < self.min || value > self.max {
-            let unit = if self.unit.is_empty() { String::new() } else { format!(" {}", self.unit) };
+            let unit = if self.unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {}", self.unit)
+            };
             return Err(Error::new(
                 self.id,
-                format!("{value} is outside the allowed range [{}, {}]{unit}", self.min, self.max),
+                format!(
+                    "{value} is outside the allowed range [{}, {}]{unit}",
+                    self.min, self.max
+                ),
             ));
         }
         Ok(value)
@@ -146,9 +153,9 @@ pub fn parameters() -> impl Iterator<Item = &'static ParamSpec> {
 
 /// The row for `id`, or an error naming the unknown id.
 pub fn spec(id: &str) -> Result<&'static ParamSpec> {
-    parameters().find(|s| s.id == id).ok_or_else(|| {
-        Error::new(id, "no such parameter (`wheelrail params` lists them)")
-    })
+    parameters()
+        .find(|s| s.id == id)
+        .ok_or_else(|| Error::new(id, "no such parameter (`wheelrail params` lists them)"))
 }
 
 impl Params {
@@ -190,7 +197,8 @@ impl Params {
     /// **Decision (rail mass)**, SPEC §2: M_r = Area·ρ·dist unless set, so
     /// an uncertain sleeper distance moves the rail mass (Eq. 3.153).
     pub fn rail_mass(&self) -> f64 {
-        self.m_rail.unwrap_or(self.rail_area * self.density * self.sleeper_distance)
+        self.m_rail
+            .unwrap_or(self.rail_area * self.density * self.sleeper_distance)
     }
 
     /// **Decision (roughness σ)**, SPEC §9: σ_long is the RMS of the rail
@@ -202,8 +210,16 @@ impl Params {
     /// The initial state vector in the order of SPEC §1.
     pub fn initial_state(&self) -> [f64; 10] {
         [
-            self.init_z_b, self.init_dz_b, self.init_z_w, self.init_dz_w, self.init_z_r,
-            self.init_dz_r, self.init_y, self.init_dy, self.init_psi, self.init_dpsi,
+            self.init_z_b,
+            self.init_dz_b,
+            self.init_z_w,
+            self.init_dz_w,
+            self.init_z_r,
+            self.init_dz_r,
+            self.init_y,
+            self.init_dy,
+            self.init_psi,
+            self.init_dpsi,
         ]
     }
 }
@@ -233,10 +249,16 @@ mod tests {
         let mut p = Params::default();
         let e = p.set("m_wheel", -1.0).unwrap_err();
         assert_eq!(e.field, "m_wheel");
-        assert!(e.message.contains("-1") && e.message.contains("[1, 100000]"), "{e}");
+        assert!(
+            e.message.contains("-1") && e.message.contains("[1, 100000]"),
+            "{e}"
+        );
         assert_eq!(p.set("train_speed", f64::NAN).unwrap_err().field, "train_speed");
         assert_eq!(p.set("marr", f64::INFINITY).unwrap_err().field, "marr");
-        assert_eq!(p.set("no_such_parameter", 1.0).unwrap_err().field, "no_such_parameter");
+        assert_eq!(
+            p.set("no_such_parameter", 1.0).unwrap_err().field,
+            "no_such_parameter"
+        );
         assert_eq!(p, Params::default(), "a refused value must not be stored");
     }
 

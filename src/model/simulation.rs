@@ -25,14 +25,20 @@ impl SolverOptions {
     /// 14 400 steps against 17 400 here; 1e-3 sits on the explicit
     /// stability floor near 11 700) and have less margin (5e-4 already
     /// misses 1e-3 with the sleeper distance halved).
-    pub const DEFAULT: SolverOptions = SolverOptions { rtol: 1e-4, atol: 1e-7 };
+    pub const DEFAULT: SolverOptions = SolverOptions {
+        rtol: 1e-4,
+        atol: 1e-7,
+    };
 
     pub fn validate(&self) -> Result<()> {
         let check = |id: &str, v: f64| {
             if v.is_finite() && (1e-14..=1e-1).contains(&v) {
                 Ok(())
             } else {
-                Err(Error::new(id, format!("{v} is outside the allowed range [1e-14, 0.1]")))
+                Err(Error::new(
+                    id,
+                    format!("{v} is outside the allowed range [1e-14, 0.1]"),
+                ))
             }
         };
         check("rtol", self.rtol)?;
@@ -64,7 +70,11 @@ impl Trajectory {
     /// and rhs_evals: one buffer a web worker can transfer.
     pub fn to_flat(&self) -> Vec<f64> {
         let mut flat: Vec<f64> = self.series.iter().flatten().copied().collect();
-        flat.extend([self.stats.steps as f64, self.stats.rejected as f64, self.stats.rhs_evals as f64]);
+        flat.extend([
+            self.stats.steps as f64,
+            self.stats.rejected as f64,
+            self.stats.rhs_evals as f64,
+        ]);
         flat
     }
 
@@ -73,11 +83,21 @@ impl Trajectory {
         let n = t.len();
         let expected = n * Output::ALL.len() + 3;
         if flat.len() != expected {
-            return Err(Error::new("trajectory", format!("{} values, expected {expected} for {n} samples", flat.len())));
+            return Err(Error::new(
+                "trajectory",
+                format!("{} values, expected {expected} for {n} samples", flat.len()),
+            ));
         }
-        let series = flat[..n * Output::ALL.len()].chunks(n).map(<[f64]>::to_vec).collect();
+        let series = flat[..n * Output::ALL.len()]
+            .chunks(n)
+            .map(<[f64]>::to_vec)
+            .collect();
         let s = &flat[n * Output::ALL.len()..];
-        let stats = SolverStats { steps: s[0] as u64, rejected: s[1] as u64, rhs_evals: s[2] as u64 };
+        let stats = SolverStats {
+            steps: s[0] as u64,
+            rejected: s[1] as u64,
+            rhs_evals: s[2] as u64,
+        };
         Ok(Trajectory { t, series, stats })
     }
 }
@@ -99,7 +119,10 @@ pub fn simulate(model: &Model, options: &SolverOptions) -> Result<Trajectory> {
     let p = &model.params;
     let t = sample_times(p.t_end, p.sample_rate);
     let mut series = vec![vec![0.0; t.len()]; Output::ALL.len()];
-    let tol = Tolerances { rtol: options.rtol, atol: options.atol };
+    let tol = Tolerances {
+        rtol: options.rtol,
+        atol: options.atol,
+    };
     let mut bad_output = None;
     let outcome = integrate(
         |time, x, dx| derivatives(model, time, &State(*x), dx),
@@ -131,12 +154,21 @@ pub fn simulate(model: &Model, options: &SolverOptions) -> Result<Trajectory> {
 fn physical(x: &State) -> bool {
     let s = &x.0;
     s.iter().all(|v| v.is_finite())
-        && [x.z_b(), x.z_w(), x.z_r(), x.y()].iter().all(|v| v.abs() <= MAX_DISPLACEMENT)
+        && [x.z_b(), x.z_w(), x.z_r(), x.y()]
+            .iter()
+            .all(|v| v.abs() <= MAX_DISPLACEMENT)
         && x.psi().abs() <= MAX_YAW
 }
 
 /// Records every output of sample `k`; returns the first non-finite one.
-fn record(model: &Model, t: f64, x: &State, normal: Normal, series: &mut [Vec<f64>], k: usize) -> std::result::Result<(), Output> {
+fn record(
+    model: &Model,
+    t: f64,
+    x: &State,
+    normal: Normal,
+    series: &mut [Vec<f64>],
+    k: usize,
+) -> std::result::Result<(), Output> {
     let contact = evaluate(model, t, x, normal);
     let friction = coefficient_of_friction(
         &model.derived.cof,
@@ -146,7 +178,11 @@ fn record(model: &Model, t: f64, x: &State, normal: Normal, series: &mut [Vec<f6
             speed: model.params.train_speed,
             a: contact.ellipse.a,
             b: contact.ellipse.b,
-            a_over_b: if contact.ellipse.b > 0.0 { contact.ellipse.a / contact.ellipse.b * model.factors.a_over_b } else { 0.0 },
+            a_over_b: if contact.ellipse.b > 0.0 {
+                contact.ellipse.a / contact.ellipse.b * model.factors.a_over_b
+            } else {
+                0.0
+            },
             c11: contact.kalker.c11,
             c22: contact.kalker.c22,
             v_tan: contact.creepage.v_tan(),
@@ -155,7 +191,11 @@ fn record(model: &Model, t: f64, x: &State, normal: Normal, series: &mut [Vec<f6
             sigma_tan: model.derived.sigma_tan,
         },
     );
-    let sample = Sample { x, contact: &contact, friction: &friction };
+    let sample = Sample {
+        x,
+        contact: &contact,
+        friction: &friction,
+    };
     for &o in Output::ALL {
         let v = o.read(&sample);
         if !v.is_finite() {
@@ -168,12 +208,21 @@ fn record(model: &Model, t: f64, x: &State, normal: Normal, series: &mut [Vec<f6
 
 fn diverged(failure: Failure, bad_output: Option<Output>) -> Error {
     let why = match (failure, bad_output) {
-        (Failure::Rejected { t }, Some(o)) => format!("the output {} became non-finite at t = {t:.4} s", o.id()),
+        (Failure::Rejected { t }, Some(o)) => {
+            format!("the output {} became non-finite at t = {t:.4} s", o.id())
+        }
         (Failure::Rejected { t }, None) => {
             format!("the solution left the physical range at t = {t:.4} s (a displacement beyond 1 m or a yaw beyond 1 rad)")
         }
-        (Failure::StepTooSmall { t }, _) => format!("the step size collapsed at t = {t:.4} s (the solution is blowing up)"),
-        (Failure::TooManySteps { t }, _) => format!("the step budget ran out at t = {t:.4} s (the solution is blowing up)"),
+        (Failure::StepTooSmall { t }, _) => {
+            format!("the step size collapsed at t = {t:.4} s (the solution is blowing up)")
+        }
+        (Failure::TooManySteps { t }, _) => {
+            format!("the step budget ran out at t = {t:.4} s (the solution is blowing up)")
+        }
     };
-    Error::new("simulation", format!("{why}; these parameters make the model unstable"))
+    Error::new(
+        "simulation",
+        format!("{why}; these parameters make the model unstable"),
+    )
 }

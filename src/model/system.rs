@@ -24,18 +24,34 @@ pub struct ContactFactors {
 
 impl Default for ContactFactors {
     fn default() -> Self {
-        ContactFactors { a: 1.0, b: 1.0, a_over_b: 1.0, lateral: 1.0 }
+        ContactFactors {
+            a: 1.0,
+            b: 1.0,
+            a_over_b: 1.0,
+            lateral: 1.0,
+        }
     }
 }
 
 impl ContactFactors {
     fn validate(&self) -> Result<()> {
-        for (id, v) in [("a", self.a), ("b", self.b), ("a_over_b", self.a_over_b), ("lateral", self.lateral)] {
+        for (id, v) in [
+            ("a", self.a),
+            ("b", self.b),
+            ("a_over_b", self.a_over_b),
+            ("lateral", self.lateral),
+        ] {
             // `lateral` may flip the sign of y's effect only through δ ≥ 1,
             // which the study refuses; here any finite factor is a model.
             let positive = id == "lateral" || v > 0.0;
             if !v.is_finite() || !positive {
-                return Err(Error::new(id, format!("factor {v} must be finite{}", if positive { "" } else { " and > 0" })));
+                return Err(Error::new(
+                    id,
+                    format!(
+                        "factor {v} must be finite{}",
+                        if positive { "" } else { " and > 0" }
+                    ),
+                ));
             }
         }
         Ok(())
@@ -99,9 +115,20 @@ impl Model {
             compliance: 2.0 * (1.0 - p.poisson * p.poisson) / (PI * p.young),
             kalker: KalkerTable::for_poisson(p.poisson),
             sigma_tan: libm::hypot(sigma_long, p.sigma_lat),
-            cof: CofConstants { c1: p.c1, c2: p.c2, c3: p.c3, c4: p.c4, c5: p.c5, d: p.d },
+            cof: CofConstants {
+                c1: p.c1,
+                c2: p.c2,
+                c3: p.c3,
+                c4: p.c4,
+                c5: p.c5,
+                d: p.d,
+            },
         };
-        Ok(Model { params, factors, derived })
+        Ok(Model {
+            params,
+            factors,
+            derived,
+        })
     }
 
     /// The default case of the paper.

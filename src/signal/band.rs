@@ -52,9 +52,7 @@ pub fn band(spectra: &[Spectrum]) -> Result<SpectrumBand> {
             ));
         }
         let scale = first.freq.last().map_or(0.0, |f| f.abs());
-        if let Some(k) =
-            (0..n).find(|&k| (s.freq[k] - first.freq[k]).abs() > GRID_TOLERANCE * scale)
-        {
+        if let Some(k) = (0..n).find(|&k| (s.freq[k] - first.freq[k]).abs() > GRID_TOLERANCE * scale) {
             return Err(Error::new(
                 "spectra",
                 format!(
@@ -128,9 +126,7 @@ mod tests {
     #[test]
     fn quantiles_interpolate_between_order_statistics() {
         // 21 spectra whose single bin holds 0, 1, ..., 20 (shuffled).
-        let spectra: Vec<Spectrum> = (0..21)
-            .map(|i| spectrum(vec![((i * 8) % 21) as f64]))
-            .collect();
+        let spectra: Vec<Spectrum> = (0..21).map(|i| spectrum(vec![((i * 8) % 21) as f64])).collect();
         let b = band(&spectra).unwrap();
         assert!((b.mean[0] - 10.0).abs() < 1e-12);
         assert!((b.p05[0] - 1.0).abs() < 1e-12);

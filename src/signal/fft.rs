@@ -39,13 +39,7 @@ pub struct Spectrum {
 /// not increasing, not uniformly sampled), `t0`/`t1` (not finite, not
 /// ordered, outside the data) and `window` (fewer than
 /// [`MIN_WINDOW_SAMPLES`] samples inside `[t0, t1]`).
-pub fn amplitude_spectrum(
-    t: &[f64],
-    x: &[f64],
-    t0: f64,
-    t1: f64,
-    window: Window,
-) -> Result<Spectrum> {
+pub fn amplitude_spectrum(t: &[f64], x: &[f64], t0: f64, t1: f64, window: Window) -> Result<Spectrum> {
     let (start, end) = select_window(t, x, t0, t1)?;
     let times = &t[start..end];
     let segment = &x[start..end];
@@ -147,9 +141,7 @@ fn select_window(t: &[f64], x: &[f64], t0: f64, t1: f64) -> Result<(usize, usize
     if n < MIN_WINDOW_SAMPLES {
         return Err(Error::new(
             "window",
-            format!(
-                "[{t0}, {t1}] s holds {n} samples; need at least {MIN_WINDOW_SAMPLES} (widen t0..t1)"
-            ),
+            format!("[{t0}, {t1}] s holds {n} samples; need at least {MIN_WINDOW_SAMPLES} (widen t0..t1)"),
         ));
     }
     if let Some(i) = x[start..end].iter().position(|v| !v.is_finite()) {
@@ -229,16 +221,8 @@ mod tests {
         let t: Vec<f64> = (0..512).map(|i| i as f64 / 512.0).collect();
         let x = sines(&t, &[(40.0, 2e-6)], 3.0);
         let s = amplitude_spectrum(&t, &x, 0.0, t[511], Window::Rect).unwrap();
-        assert!(
-            (s.amplitude[40] - 2e-6).abs() < 1e-15,
-            "{}",
-            s.amplitude[40]
-        );
-        assert!(
-            s.amplitude[0] < 1e-14,
-            "mean removed: DC = {}",
-            s.amplitude[0]
-        );
+        assert!((s.amplitude[40] - 2e-6).abs() < 1e-15, "{}", s.amplitude[40]);
+        assert!(s.amplitude[0] < 1e-14, "mean removed: DC = {}", s.amplitude[0]);
         let leak: f64 = s
             .amplitude
             .iter()
@@ -254,11 +238,7 @@ mod tests {
         let t: Vec<f64> = (0..512).map(|i| i as f64 / 512.0).collect();
         let x = sines(&t, &[(40.0, 2e-6), (100.0, 5e-7)], 0.0);
         let s = amplitude_spectrum(&t, &x, 0.0, t[511], Window::Hann).unwrap();
-        assert!(
-            (s.amplitude[40] / 2e-6 - 1.0).abs() < 1e-9,
-            "{}",
-            s.amplitude[40]
-        );
+        assert!((s.amplitude[40] / 2e-6 - 1.0).abs() < 1e-9, "{}", s.amplitude[40]);
         assert!(
             (s.amplitude[100] / 5e-7 - 1.0).abs() < 1e-9,
             "{}",

@@ -55,10 +55,7 @@ pub fn find_peaks(spectrum: &Spectrum, k: usize) -> Vec<Peak> {
         .collect();
     candidates.sort_by(|&i, &j| a[j].total_cmp(&a[i]).then(i.cmp(&j)));
     candidates.truncate(k);
-    candidates
-        .into_iter()
-        .map(|i| refine(spectrum, i))
-        .collect()
+    candidates.into_iter().map(|i| refine(spectrum, i)).collect()
 }
 
 /// Gaussian (log-parabolic) interpolation around bin `i`.
@@ -118,11 +115,7 @@ mod tests {
         let expected = [(40.0, 2e-6), (100.0 / 3.0, 1e-6), (6.9, 5e-7)];
         for (p, &(f, a)) in peaks.iter().zip(&expected) {
             // Interpolation does far better than the one-bin (0.43 Hz) grid.
-            assert!(
-                (p.f - f).abs() < 0.1 * df,
-                "{} Hz vs {f} Hz (bin {df})",
-                p.f
-            );
+            assert!((p.f - f).abs() < 0.1 * df, "{} Hz vs {f} Hz (bin {df})", p.f);
             assert!(
                 (p.amplitude / a - 1.0).abs() < 0.03,
                 "{f} Hz: {} vs {a}",
@@ -134,10 +127,7 @@ mod tests {
     #[test]
     fn rect_line_on_a_bin_is_reported_on_the_bin() {
         let t: Vec<f64> = (0..512).map(|i| i as f64 / 512.0).collect();
-        let x: Vec<f64> = t
-            .iter()
-            .map(|&t| 3.0 * (2.0 * PI * 40.0 * t).cos())
-            .collect();
+        let x: Vec<f64> = t.iter().map(|&t| 3.0 * (2.0 * PI * 40.0 * t).cos()).collect();
         let s = amplitude_spectrum(&t, &x, 0.0, t[511], Window::Rect).unwrap();
         let peaks = find_peaks(&s, 5);
         assert!((peaks[0].f - 40.0).abs() < 1e-12);

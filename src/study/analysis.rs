@@ -76,13 +76,21 @@ pub fn response_matrix(runs: &[Trajectory], output: Output) -> Result<DMatrix<f6
 }
 
 /// Fits the surrogate of `output` (or the plan's output) and reports its statistics.
-pub fn analyse(plan: &StudyPlan, deterministic: &Trajectory, runs: &[Trajectory], output: Option<&str>) -> Result<PceReport> {
+pub fn analyse(
+    plan: &StudyPlan,
+    deterministic: &Trajectory,
+    runs: &[Trajectory],
+    output: Option<&str>,
+) -> Result<PceReport> {
     let output = match output {
         Some(id) => output_id(id, "output")?,
         None => plan.output(),
     };
     if runs.len() != plan.n_points() {
-        return Err(Error::new("runs", format!("{} runs for {} collocation points", runs.len(), plan.n_points())));
+        return Err(Error::new(
+            "runs",
+            format!("{} runs for {} collocation points", runs.len(), plan.n_points()),
+        ));
     }
     let y = response_matrix(runs, output)?;
     let colloc = plan.collocation();
@@ -94,9 +102,22 @@ pub fn analyse(plan: &StudyPlan, deterministic: &Trajectory, runs: &[Trajectory]
     let pdf = surrogate_pdf(
         basis,
         &coef,
-        &PdfOptions { bins: c.bins, samples: c.samples, range: c.range.map(|[lo, hi]| (lo, hi)), seed: c.seed },
+        &PdfOptions {
+            bins: c.bins,
+            samples: c.samples,
+            range: c.range.map(|[lo, hi]| (lo, hi)),
+            seed: c.seed,
+        },
     )?;
-    let PdfOverTime { edges, density, clipped, p05, p50, p95, samples_total } = pdf;
+    let PdfOverTime {
+        edges,
+        density,
+        clipped,
+        p05,
+        p50,
+        p95,
+        samples_total,
+    } = pdf;
     Ok(PceReport {
         t: deterministic.t.clone(),
         output: output.id().into(),
@@ -108,7 +129,12 @@ pub fn analyse(plan: &StudyPlan, deterministic: &Trajectory, runs: &[Trajectory]
         sobol_first: per_param(sobol_first(basis, &coef)),
         sobol_total: per_param(sobol_total(basis, &coef)),
         loo_error: loo_error(colloc, &y, &coef)?,
-        pdf: PdfReport { edges, density, clipped, samples: samples_total },
+        pdf: PdfReport {
+            edges,
+            density,
+            clipped,
+            samples: samples_total,
+        },
         collocation: CollocationReport {
             s: plan.basis_size(),
             q: plan.n_points(),

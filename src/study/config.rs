@@ -21,7 +21,12 @@ pub struct UncertainSpec {
 
 impl UncertainSpec {
     pub fn id(id: &str) -> Self {
-        UncertainSpec { id: id.to_string(), delta: None, alpha: None, beta: None }
+        UncertainSpec {
+            id: id.to_string(),
+            delta: None,
+            alpha: None,
+            beta: None,
+        }
     }
 }
 
@@ -39,7 +44,13 @@ pub struct FftConfig {
 
 impl Default for FftConfig {
     fn default() -> Self {
-        FftConfig { series: "z_r".into(), t0: None, t1: None, window: "hann".into(), peaks: 5 }
+        FftConfig {
+            series: "z_r".into(),
+            t0: None,
+            t1: None,
+            window: "hann".into(),
+            peaks: 5,
+        }
     }
 }
 
@@ -50,7 +61,11 @@ impl FftConfig {
     /// has a default spectrum.
     pub fn window(&self, t_end: f64) -> (f64, f64) {
         let t1 = self.t1.unwrap_or(PAPER_WINDOW.1.min(t_end));
-        let t0 = self.t0.unwrap_or(if t1 >= PAPER_WINDOW.1 { PAPER_WINDOW.0 } else { t1 * PAPER_WINDOW.0 / PAPER_WINDOW.1 });
+        let t0 = self.t0.unwrap_or(if t1 >= PAPER_WINDOW.1 {
+            PAPER_WINDOW.0
+        } else {
+            t1 * PAPER_WINDOW.0 / PAPER_WINDOW.1
+        });
         (t0, t1)
     }
 }
@@ -145,7 +160,14 @@ fn uncertain_list(f: &mut Fields) -> Result<Vec<UncertainSpec>> {
     let items = match f.take("uncertain") {
         None => return Ok(Vec::new()),
         // "marr,lateral" as the CLI writes it.
-        Some(Value::String(s)) => return Ok(s.split(',').map(str::trim).filter(|s| !s.is_empty()).map(UncertainSpec::id).collect()),
+        Some(Value::String(s)) => {
+            return Ok(s
+                .split(',')
+                .map(str::trim)
+                .filter(|s| !s.is_empty())
+                .map(UncertainSpec::id)
+                .collect())
+        }
         Some(Value::Array(items)) => items,
         Some(v) => return Err(f.wrong("uncertain", "a list of ids or {id, delta, alpha, beta}", &v)),
     };
@@ -156,12 +178,22 @@ fn uncertain_list(f: &mut Fields) -> Result<Vec<UncertainSpec>> {
             Value::String(id) => Ok(UncertainSpec::id(&id)),
             Value::Object(_) => {
                 let mut g = Fields::new(item, &format!("uncertain[{i}]."))?;
-                let id = g.string("id")?.ok_or_else(|| Error::new(g.name("id"), "missing"))?;
-                let spec = UncertainSpec { id, delta: g.f64("delta")?, alpha: g.f64("alpha")?, beta: g.f64("beta")? };
+                let id = g
+                    .string("id")?
+                    .ok_or_else(|| Error::new(g.name("id"), "missing"))?;
+                let spec = UncertainSpec {
+                    id,
+                    delta: g.f64("delta")?,
+                    alpha: g.f64("alpha")?,
+                    beta: g.f64("beta")?,
+                };
                 g.finish()?;
                 Ok(spec)
             }
-            v => Err(Error::new(format!("uncertain[{i}]"), format!("expected an id or an object, got {v}"))),
+            v => Err(Error::new(
+                format!("uncertain[{i}]"),
+                format!("expected an id or an object, got {v}"),
+            )),
         })
         .collect()
 }
@@ -182,7 +214,11 @@ fn set_map(f: &mut Fields) -> Result<BTreeMap<String, f64>> {
         None => Ok(BTreeMap::new()),
         Some(Value::Object(m)) => m
             .into_iter()
-            .map(|(k, v)| v.as_f64().map(|x| (k.clone(), x)).ok_or_else(|| Error::new(k, format!("expected a number, got {v}"))))
+            .map(|(k, v)| {
+                v.as_f64()
+                    .map(|x| (k.clone(), x))
+                    .ok_or_else(|| Error::new(k, format!("expected a number, got {v}")))
+            })
             .collect(),
         Some(v) => Err(f.wrong("set", "an object {id: value}", &v)),
     }
@@ -215,7 +251,11 @@ mod tests {
         assert_eq!(d.window(10.0), (1.7, 4.0));
         let (t0, t1) = d.window(2.0);
         assert!((t0 - 0.85).abs() < 1e-15 && t1 == 2.0);
-        let set = FftConfig { t0: Some(0.5), t1: Some(1.5), ..d };
+        let set = FftConfig {
+            t0: Some(0.5),
+            t1: Some(1.5),
+            ..d
+        };
         assert_eq!(set.window(4.0), (0.5, 1.5));
     }
 
@@ -225,12 +265,33 @@ mod tests {
         let c = StudyConfig::from_json(json!({"preset": "marr", "order": 3.0, "uncertain": "a,b"})).unwrap();
         assert_eq!(c.order, 3);
         assert_eq!(c.uncertain.len(), 2);
-        assert_eq!(StudyConfig::from_json(json!({"order": "four"})).unwrap_err().field, "order");
-        assert_eq!(StudyConfig::from_json(json!({"bins": -3})).unwrap_err().field, "bins");
-        assert_eq!(StudyConfig::from_json(json!({"colour": 1})).unwrap_err().field, "colour");
-        assert_eq!(StudyConfig::from_json(json!({"fft": {"t0": "x"}})).unwrap_err().field, "fft.t0");
+        assert_eq!(
+            StudyConfig::from_json(json!({"order": "four"}))
+                .unwrap_err()
+                .field,
+            "order"
+        );
+        assert_eq!(
+            StudyConfig::from_json(json!({"bins": -3})).unwrap_err().field,
+            "bins"
+        );
+        assert_eq!(
+            StudyConfig::from_json(json!({"colour": 1})).unwrap_err().field,
+            "colour"
+        );
+        assert_eq!(
+            StudyConfig::from_json(json!({"fft": {"t0": "x"}}))
+                .unwrap_err()
+                .field,
+            "fft.t0"
+        );
         let e = StudyConfig::from_json(json!({"uncertain": [{"id": "marr", "delta": "big"}]})).unwrap_err();
         assert_eq!(e.field, "uncertain[0].delta");
-        assert_eq!(StudyConfig::from_json(json!({"set": {"marr": "x"}})).unwrap_err().field, "marr");
+        assert_eq!(
+            StudyConfig::from_json(json!({"set": {"marr": "x"}}))
+                .unwrap_err()
+                .field,
+            "marr"
+        );
     }
 }

@@ -15,10 +15,20 @@ pub struct Fields {
 impl Fields {
     pub fn new(value: Value, prefix: &str) -> Result<Self> {
         match value {
-            Value::Object(map) => Ok(Fields { prefix: prefix.to_string(), map }),
-            Value::Null => Ok(Fields { prefix: prefix.to_string(), map: Map::new() }),
+            Value::Object(map) => Ok(Fields {
+                prefix: prefix.to_string(),
+                map,
+            }),
+            Value::Null => Ok(Fields {
+                prefix: prefix.to_string(),
+                map: Map::new(),
+            }),
             other => {
-                let field = if prefix.is_empty() { "config" } else { prefix.trim_end_matches('.') };
+                let field = if prefix.is_empty() {
+                    "config"
+                } else {
+                    prefix.trim_end_matches('.')
+                };
                 Err(Error::new(field, format!("expected an object, got {other}")))
             }
         }
@@ -36,14 +46,20 @@ impl Fields {
     pub fn f64(&mut self, key: &str) -> Result<Option<f64>> {
         match self.take(key) {
             None => Ok(None),
-            Some(v) => v.as_f64().filter(|x| x.is_finite()).map(Some).ok_or_else(|| self.wrong(key, "a finite number", &v)),
+            Some(v) => v
+                .as_f64()
+                .filter(|x| x.is_finite())
+                .map(Some)
+                .ok_or_else(|| self.wrong(key, "a finite number", &v)),
         }
     }
 
     pub fn usize(&mut self, key: &str) -> Result<Option<usize>> {
         match self.take(key) {
             None => Ok(None),
-            Some(v) => as_count(&v).map(Some).ok_or_else(|| self.wrong(key, "a whole number ≥ 0", &v)),
+            Some(v) => as_count(&v)
+                .map(Some)
+                .ok_or_else(|| self.wrong(key, "a whole number ≥ 0", &v)),
         }
     }
 
@@ -77,5 +93,7 @@ fn as_count(v: &Value) -> Option<usize> {
     if let Some(n) = v.as_u64() {
         return usize::try_from(n).ok();
     }
-    v.as_f64().filter(|x| *x >= 0.0 && x.fract() == 0.0 && *x < 9.0e15).map(|x| x as usize)
+    v.as_f64()
+        .filter(|x| *x >= 0.0 && x.fract() == 0.0 && *x < 9.0e15)
+        .map(|x| x as usize)
 }

@@ -45,7 +45,10 @@ pub struct McReport {
 /// `n` seeded random ζ, each coordinate from its input's Beta law.
 pub fn mc_points(plan: &StudyPlan, n: usize) -> Result<Vec<Vec<f64>>> {
     if !(2..=MAX_RUNS).contains(&n) {
-        return Err(Error::new("runs", format!("{n} is outside the allowed range [2, {MAX_RUNS}]")));
+        return Err(Error::new(
+            "runs",
+            format!("{n} is outside the allowed range [2, {MAX_RUNS}]"),
+        ));
     }
     let dims = plan.basis().dims();
     // A stream of its own, so the MC points never repeat the design's.
@@ -69,13 +72,23 @@ pub fn run_at(plan: &StudyPlan, zeta: &[f64]) -> Result<Trajectory> {
 }
 
 /// Compares direct runs at `points` with the surrogate fitted to `pce_runs`.
-pub fn compare_mc(plan: &StudyPlan, pce_runs: &[Trajectory], points: &[Vec<f64>], mc_runs: &[Trajectory], output: Option<&str>, edges: Option<(f64, f64)>) -> Result<McReport> {
+pub fn compare_mc(
+    plan: &StudyPlan,
+    pce_runs: &[Trajectory],
+    points: &[Vec<f64>],
+    mc_runs: &[Trajectory],
+    output: Option<&str>,
+    edges: Option<(f64, f64)>,
+) -> Result<McReport> {
     let output = match output {
         Some(id) => output_id(id, "output")?,
         None => plan.output(),
     };
     if points.len() != mc_runs.len() || mc_runs.is_empty() {
-        return Err(Error::new("runs", "one direct run per Monte Carlo point is needed"));
+        return Err(Error::new(
+            "runs",
+            "one direct run per Monte Carlo point is needed",
+        ));
     }
     let coef = plan.collocation().fit(&response_matrix(pce_runs, output)?)?;
     let direct = response_matrix(mc_runs, output)?;
@@ -91,18 +104,36 @@ pub fn compare_mc(plan: &StudyPlan, pce_runs: &[Trajectory], points: &[Vec<f64>]
     let surrogate = &psi * &coef;
     let n = points.len() as f64;
     let columns = direct.ncols();
-    let mut cmp = Comparison { wasserstein: Vec::with_capacity(columns), ks: Vec::with_capacity(columns), rmse: Vec::with_capacity(columns), pce_mean: Vec::new(), pce_std: Vec::new() };
+    let mut cmp = Comparison {
+        wasserstein: Vec::with_capacity(columns),
+        ks: Vec::with_capacity(columns),
+        rmse: Vec::with_capacity(columns),
+        pce_mean: Vec::new(),
+        pce_std: Vec::new(),
+    };
     for k in 0..columns {
-        let (d, s): (Vec<f64>, Vec<f64>) = (direct.column(k).iter().copied().collect(), surrogate.column(k).iter().copied().collect());
+        let (d, s): (Vec<f64>, Vec<f64>) = (
+            direct.column(k).iter().copied().collect(),
+            surrogate.column(k).iter().copied().collect(),
+        );
         cmp.wasserstein.push(wasserstein1(&d, &s));
         cmp.ks.push(ks_statistic(&d, &s));
-        cmp.rmse.push((d.iter().zip(&s).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / n).sqrt());
+        cmp.rmse
+            .push((d.iter().zip(&s).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / n).sqrt());
     }
     cmp.pce_mean = crate::uq::statistics::mean(&coef);
     cmp.pce_std = crate::uq::statistics::std(&coef);
     let c = plan.config();
     let range = edges.or(c.range.map(|[lo, hi]| (lo, hi)));
-    let pdf = empirical_pdf(&direct, &PdfOptions { bins: c.bins, samples: mc_runs.len(), range, seed: c.seed })?;
+    let pdf = empirical_pdf(
+        &direct,
+        &PdfOptions {
+            bins: c.bins,
+            samples: mc_runs.len(),
+            range,
+            seed: c.seed,
+        },
+    )?;
     let mean: Vec<f64> = (0..columns).map(|k| direct.column(k).mean()).collect();
     let std: Vec<f64> = (0..columns)
         .map(|k| {
@@ -116,15 +147,29 @@ pub fn compare_mc(plan: &StudyPlan, pce_runs: &[Trajectory], points: &[Vec<f64>]
         runs: mc_runs.len(),
         mean,
         std,
-        quantiles: Quantiles { p05: pdf.p05.clone(), p50: pdf.p50.clone(), p95: pdf.p95.clone() },
-        pdf: PdfReport { edges: pdf.edges, density: pdf.density, clipped: pdf.clipped, samples: pdf.samples_total },
+        quantiles: Quantiles {
+            p05: pdf.p05.clone(),
+            p50: pdf.p50.clone(),
+            p95: pdf.p95.clone(),
+        },
+        pdf: PdfReport {
+            edges: pdf.edges,
+            density: pdf.density,
+            clipped: pdf.clipped,
+            samples: pdf.samples_total,
+        },
         comparison: cmp,
         points: points.to_vec(),
     })
 }
 
 /// The whole check natively: `n` direct runs (in parallel) against the surrogate.
-pub fn monte_carlo(plan: &StudyPlan, pce_runs: &[Trajectory], n: usize, edges: Option<(f64, f64)>) -> Result<McReport> {
+pub fn monte_carlo(
+    plan: &StudyPlan,
+    pce_runs: &[Trajectory],
+    n: usize,
+    edges: Option<(f64, f64)>,
+) -> Result<McReport> {
     let points = mc_points(plan, n)?;
     #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
     let runs: Result<Vec<Trajectory>> = {

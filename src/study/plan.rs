@@ -3,16 +3,18 @@
 
 use super::config::StudyConfig;
 use super::presets::preset;
+use super::spectrum::parse_window;
 use super::uncertain::UncertainInput;
 use crate::error::{Error, Result};
-use super::spectrum::parse_window;
-use crate::model::{sample_times, simulate, ContactFactors, Model, Output, Params, SolverOptions, Trajectory};
+use crate::model::{
+    sample_times, simulate, ContactFactors, Model, Output, Params, SolverOptions, Trajectory,
+};
 use crate::signal::amplitude_spectrum;
-use crate::uq::pdf::PdfOptions;
 use crate::uq::basis::PceBasis;
 use crate::uq::design::{collocation_points, default_points, Scheme};
 use crate::uq::fit::Collocation;
 use crate::uq::jacobi::Jacobi;
+use crate::uq::pdf::PdfOptions;
 
 /// Largest basis a study may ask for: beyond it the design matrix and the
 /// runs stop being an interactive study.
@@ -38,11 +40,21 @@ impl StudyPlan {
         let output = output_id(&config.output, "output")?;
         let inputs = uncertain_inputs(&config, &base)?;
         if inputs.is_empty() {
-            return Err(Error::new("uncertain", "no uncertain parameter: give a preset or at least one id"));
+            return Err(Error::new(
+                "uncertain",
+                "no uncertain parameter: give a preset or at least one id",
+            ));
         }
         let collocation = design(&config, &inputs)?;
         check_reporting(&config, &base)?;
-        Ok(StudyPlan { config, base, inputs, options, output, collocation })
+        Ok(StudyPlan {
+            config,
+            base,
+            inputs,
+            options,
+            output,
+            collocation,
+        })
     }
 
     pub fn config(&self) -> &StudyConfig {
@@ -92,14 +104,20 @@ impl StudyPlan {
     /// Runs collocation point `i`.
     pub fn run_point(&self, i: usize) -> Result<Trajectory> {
         let zeta = self.points().get(i).ok_or_else(|| {
-            Error::new("point", format!("{i} is beyond the {} collocation points", self.n_points()))
+            Error::new(
+                "point",
+                format!("{i} is beyond the {} collocation points", self.n_points()),
+            )
         })?;
         simulate(&self.model_at(zeta)?, &self.options).map_err(|e| at_point(e, i, zeta))
     }
 
     /// The nominal run (every ζ = 0), drawn against the distribution.
     pub fn run_deterministic(&self) -> Result<Trajectory> {
-        simulate(&Model::new(self.base.clone(), ContactFactors::default())?, &self.options)
+        simulate(
+            &Model::new(self.base.clone(), ContactFactors::default())?,
+            &self.options,
+        )
     }
 }
 
@@ -121,8 +139,13 @@ pub fn run_all(plan: &StudyPlan) -> Result<Vec<Trajectory>> {
 /// The FFT window is checked by transforming a zero signal on the run's
 /// own sample times: the same code decides as will later, on real data.
 fn check_reporting(config: &StudyConfig, base: &Params) -> Result<()> {
-    PdfOptions { bins: config.bins, samples: config.samples, range: config.range.map(|[lo, hi]| (lo, hi)), seed: config.seed }
-        .validate()?;
+    PdfOptions {
+        bins: config.bins,
+        samples: config.samples,
+        range: config.range.map(|[lo, hi]| (lo, hi)),
+        seed: config.seed,
+    }
+    .validate()?;
     let fft = &config.fft;
     output_id(&fft.series, "series")?;
     let t = sample_times(base.t_end, base.sample_rate);
@@ -132,7 +155,10 @@ fn check_reporting(config: &StudyConfig, base: &Params) -> Result<()> {
 }
 
 fn at_point(e: Error, i: usize, zeta: &[f64]) -> Error {
-    Error::new(e.field, format!("{} (collocation point {i}, ζ = {zeta:.3?})", e.message))
+    Error::new(
+        e.field,
+        format!("{} (collocation point {i}, ζ = {zeta:.3?})", e.message),
+    )
 }
 
 fn base_params(config: &StudyConfig) -> Result<Params> {
@@ -145,13 +171,21 @@ fn base_params(config: &StudyConfig) -> Result<Params> {
 
 fn solver_options(config: &StudyConfig) -> Result<SolverOptions> {
     let d = SolverOptions::default();
-    let o = SolverOptions { rtol: config.rtol.unwrap_or(d.rtol), atol: config.atol.unwrap_or(d.atol) };
+    let o = SolverOptions {
+        rtol: config.rtol.unwrap_or(d.rtol),
+        atol: config.atol.unwrap_or(d.atol),
+    };
     o.validate()?;
     Ok(o)
 }
 
 pub(super) fn output_id(id: &str, field: &str) -> Result<Output> {
-    Output::from_id(id).ok_or_else(|| Error::new(field, format!("'{id}' is not an output id (e.g. mu_total, F_n, z_r)")))
+    Output::from_id(id).ok_or_else(|| {
+        Error::new(
+            field,
+            format!("'{id}' is not an output id (e.g. mu_total, F_n, z_r)"),
+        )
+    })
 }
 
 fn uncertain_inputs(config: &StudyConfig, base: &Params) -> Result<Vec<UncertainInput>> {
@@ -161,10 +195,16 @@ fn uncertain_inputs(config: &StudyConfig, base: &Params) -> Result<Vec<Uncertain
             Error::new("preset", format!("'{name}' is not one of the paper's cases (e.g. marr, a+b, marr+track_stiffness+sleeper_distance)"))
         })?;
         if !specs.is_empty() && specs.iter().map(|s| s.id.as_str()).ne(ids.iter().copied()) {
-            return Err(Error::new("preset", "give either a preset or uncertain ids, not both"));
+            return Err(Error::new(
+                "preset",
+                "give either a preset or uncertain ids, not both",
+            ));
         }
         if specs.is_empty() {
-            specs = ids.iter().map(|id| super::config::UncertainSpec::id(id)).collect();
+            specs = ids
+                .iter()
+                .map(|id| super::config::UncertainSpec::id(id))
+                .collect();
         }
     }
     let mut inputs: Vec<UncertainInput> = Vec::with_capacity(specs.len());
@@ -186,23 +226,54 @@ fn uncertain_inputs(config: &StudyConfig, base: &Params) -> Result<Vec<Uncertain
 
 fn design(config: &StudyConfig, inputs: &[UncertainInput]) -> Result<Collocation> {
     let scheme: Scheme = config.scheme.parse().map_err(|_| {
-        Error::new("scheme", format!("'{}' is not one of hammersley, halton, random, gauss", config.scheme))
+        Error::new(
+            "scheme",
+            format!(
+                "'{}' is not one of hammersley, halton, random, gauss",
+                config.scheme
+            ),
+        )
     })?;
-    let dims = inputs.iter().map(|i| Jacobi::new(i.alpha, i.beta)).collect::<Result<Vec<_>>>()?;
+    let dims = inputs
+        .iter()
+        .map(|i| Jacobi::new(i.alpha, i.beta))
+        .collect::<Result<Vec<_>>>()?;
     if config.order > 20 {
-        return Err(Error::new("order", format!("{} is outside the allowed range [0, 20]", config.order)));
+        return Err(Error::new(
+            "order",
+            format!("{} is outside the allowed range [0, 20]", config.order),
+        ));
     }
     let basis = PceBasis::new(dims.clone(), config.order)?;
     if basis.size() > MAX_BASIS {
-        return Err(Error::new("order", format!("order {} with {} parameters needs {} basis terms; at most {MAX_BASIS}", config.order, inputs.len(), basis.size())));
+        return Err(Error::new(
+            "order",
+            format!(
+                "order {} with {} parameters needs {} basis terms; at most {MAX_BASIS}",
+                config.order,
+                inputs.len(),
+                basis.size()
+            ),
+        ));
     }
-    let q = config.points.unwrap_or_else(|| default_points(inputs.len(), basis.size()));
+    let q = config
+        .points
+        .unwrap_or_else(|| default_points(inputs.len(), basis.size()));
     if q > MAX_POINTS {
-        return Err(Error::new("points", format!("{q} is outside the allowed range [S, {MAX_POINTS}]")));
+        return Err(Error::new(
+            "points",
+            format!("{q} is outside the allowed range [S, {MAX_POINTS}]"),
+        ));
     }
     let points = collocation_points(scheme, &dims, q, config.order, config.seed)?;
     if points.len() > MAX_POINTS {
-        return Err(Error::new("points", format!("the {scheme:?} design has {} points; at most {MAX_POINTS}", points.len())));
+        return Err(Error::new(
+            "points",
+            format!(
+                "the {scheme:?} design has {} points; at most {MAX_POINTS}",
+                points.len()
+            ),
+        ));
     }
     Collocation::new(basis, points)
 }

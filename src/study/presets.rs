@@ -11,9 +11,15 @@ pub const PRESETS: &[(&str, &[&str])] = &[
     ("marr+lateral", &["marr", "lateral"]),
     ("a+b", &["a", "b"]),
     ("marr+sleeper_distance", &["marr", "sleeper_distance"]),
-    ("track_stiffness+track_damping", &["track_stiffness", "track_damping"]),
+    (
+        "track_stiffness+track_damping",
+        &["track_stiffness", "track_damping"],
+    ),
     ("a+b+lateral", &["a", "b", "lateral"]),
-    ("marr+track_stiffness+sleeper_distance", &["marr", "track_stiffness", "sleeper_distance"]),
+    (
+        "marr+track_stiffness+sleeper_distance",
+        &["marr", "track_stiffness", "sleeper_distance"],
+    ),
 ];
 
 /// The uncertain ids of a preset, if the name is one.

@@ -44,24 +44,49 @@ fn spectrum_of(traj: &Trajectory, fft: &FftConfig) -> Result<Spectrum> {
 }
 
 pub(crate) fn parse_window(name: &str) -> Result<Window> {
-    name.parse().map_err(|_| crate::error::Error::new("window", format!("'{name}' is not one of hann, rect")))
+    name.parse()
+        .map_err(|_| crate::error::Error::new("window", format!("'{name}' is not one of hann, rect")))
 }
 
 /// The spectrum of the deterministic run and, given runs, their band.
-pub fn fft_report(fft: &FftConfig, deterministic: &Trajectory, runs: Option<&[Trajectory]>) -> Result<FftReport> {
+pub fn fft_report(
+    fft: &FftConfig,
+    deterministic: &Trajectory,
+    runs: Option<&[Trajectory]>,
+) -> Result<FftReport> {
     let det = spectrum_of(deterministic, fft)?;
-    let peaks = find_peaks(&det, fft.peaks).into_iter().map(|Peak { f, amplitude }| PeakReport { f, amplitude }).collect();
+    let peaks = find_peaks(&det, fft.peaks)
+        .into_iter()
+        .map(|Peak { f, amplitude }| PeakReport { f, amplitude })
+        .collect();
     let stochastic = match runs {
         Some(runs) if !runs.is_empty() => {
-            let spectra = runs.iter().map(|r| spectrum_of(r, fft)).collect::<Result<Vec<_>>>()?;
+            let spectra = runs
+                .iter()
+                .map(|r| spectrum_of(r, fft))
+                .collect::<Result<Vec<_>>>()?;
             let b = band(&spectra)?;
-            Some(StochasticSpectrum { mean: b.mean, p05: b.p05, p95: b.p95 })
+            Some(StochasticSpectrum {
+                mean: b.mean,
+                p05: b.p05,
+                p95: b.p95,
+            })
         }
         _ => None,
     };
     let unit = output_id(&fft.series, "series")?.unit().to_string();
     let (t0, t1) = fft.window(deterministic.t.last().copied().unwrap_or(0.0));
-    Ok(FftReport { series: fft.series.clone(), unit, t0, t1, window: fft.window.clone(), freq: det.freq, amplitude: det.amplitude, peaks, stochastic })
+    Ok(FftReport {
+        series: fft.series.clone(),
+        unit,
+        t0,
+        t1,
+        window: fft.window.clone(),
+        freq: det.freq,
+        amplitude: det.amplitude,
+        peaks,
+        stochastic,
+    })
 }
 
 /// The plan's FFT settings applied to its runs.

@@ -66,14 +66,27 @@ pub fn parameter_table() -> Vec<ParamRow> {
 }
 
 pub fn uncertain_table() -> Vec<UncertainRow> {
-    UNCERTAIN_QUANTITIES.iter().map(|&(id, meaning)| UncertainRow { id, meaning }).collect()
+    UNCERTAIN_QUANTITIES
+        .iter()
+        .map(|&(id, meaning)| UncertainRow { id, meaning })
+        .collect()
 }
 
 pub fn describe() -> Description {
     Description {
         params: parameter_table(),
         uncertain: uncertain_table(),
-        presets: PRESETS.iter().map(|&(name, uncertain)| PresetRow { name, uncertain }).collect(),
-        outputs: Output::ALL.iter().map(|&o| OutputRow { id: o.id(), unit: o.unit(), meaning: o.meaning() }).collect(),
+        presets: PRESETS
+            .iter()
+            .map(|&(name, uncertain)| PresetRow { name, uncertain })
+            .collect(),
+        outputs: Output::ALL
+            .iter()
+            .map(|&o| OutputRow {
+                id: o.id(),
+                unit: o.unit(),
+                meaning: o.meaning(),
+            })
+            .collect(),
     }
 }

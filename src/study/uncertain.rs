@@ -7,14 +7,26 @@ use crate::model::{ContactFactors, Params};
 
 /// The paper's uncertain quantities beyond plain parameters, with meaning.
 pub const UNCERTAIN_QUANTITIES: &[(&str, &str)] = &[
-    ("marr", "maximum amplitude of rail roughness r_max (σ_long follows it)"),
-    ("a_over_b", "ratio a/b, inside the CoF only (both a/b terms and T)"),
+    (
+        "marr",
+        "maximum amplitude of rail roughness r_max (σ_long follows it)",
+    ),
+    (
+        "a_over_b",
+        "ratio a/b, inside the CoF only (both a/b terms and T)",
+    ),
     ("a", "longitudinal semi-axis a, wherever used after Eq. 3.20"),
     ("b", "lateral semi-axis b, wherever used after Eq. 3.20"),
     ("lateral", "lateral displacement y used for the contact geometry"),
-    ("track_stiffness", "K_pad, K_sleeper and K_ballast, scaled together"),
+    (
+        "track_stiffness",
+        "K_pad, K_sleeper and K_ballast, scaled together",
+    ),
     ("track_damping", "C_pad, C_sleeper and C_ballast, scaled together"),
-    ("sleeper_distance", "sleeper distance: rail mass Area·ρ·dist and ω_t = 2πV/dist"),
+    (
+        "sleeper_distance",
+        "sleeper distance: rail mass Area·ρ·dist and ω_t = 2πV/dist",
+    ),
 ];
 
 /// Where an uncertain id acts.
@@ -56,9 +68,16 @@ fn target(id: &str) -> Result<Target> {
         "lateral" => Target::Factor(Factor::Lateral),
         "track_stiffness" => Target::Group(&["k_pad", "k_sleeper", "k_ballast"]),
         "track_damping" => Target::Group(&["c_pad", "c_sleeper", "c_ballast"]),
-        _ => Target::Parameter(spec(id).map_err(|_| {
-            Error::new("uncertain", format!("'{id}' is neither an uncertain quantity of the paper nor a parameter id"))
-        })?.id),
+        _ => Target::Parameter(
+            spec(id)
+                .map_err(|_| {
+                    Error::new(
+                        "uncertain",
+                        format!("'{id}' is neither an uncertain quantity of the paper nor a parameter id"),
+                    )
+                })?
+                .id,
+        ),
     })
 }
 
@@ -77,14 +96,23 @@ impl UncertainInput {
     pub fn new(id: &str, delta: f64, alpha: f64, beta: f64, base: &Params) -> Result<Self> {
         let target = target(id)?;
         if !delta.is_finite() || delta <= 0.0 || delta >= 1.0 {
-            return Err(Error::new("delta", format!("{delta} for '{id}' is outside (0, 1): p·(1 ± δ) must stay positive")));
+            return Err(Error::new(
+                "delta",
+                format!("{delta} for '{id}' is outside (0, 1): p·(1 ± δ) must stay positive"),
+            ));
         }
         for (name, v) in [("alpha", alpha), ("beta", beta)] {
             if !v.is_finite() || !(-0.9..=50.0).contains(&v) {
                 return Err(Error::new(name, format!("{v} for '{id}' is outside [-0.9, 50]")));
             }
         }
-        let input = UncertainInput { id: id.to_string(), delta, alpha, beta, target };
+        let input = UncertainInput {
+            id: id.to_string(),
+            delta,
+            alpha,
+            beta,
+            target,
+        };
         input.check_range(base)?;
         Ok(input)
     }
@@ -102,12 +130,21 @@ impl UncertainInput {
         for &pid in self.scaled_ids() {
             let nominal = base.get(pid)?;
             if nominal == 0.0 && self.scaled_ids().len() == 1 {
-                return Err(Error::new("uncertain", format!("'{pid}' is 0 here, so a relative spread would not change it")));
+                return Err(Error::new(
+                    "uncertain",
+                    format!("'{pid}' is 0 here, so a relative spread would not change it"),
+                ));
             }
             let s = spec(pid)?;
             for end in [1.0 - self.delta, 1.0 + self.delta] {
                 s.check(nominal * end).map_err(|e| {
-                    Error::new("delta", format!("{} for '{}' takes {pid} out of range ({})", self.delta, self.id, e.message))
+                    Error::new(
+                        "delta",
+                        format!(
+                            "{} for '{}' takes {pid} out of range ({})",
+                            self.delta, self.id, e.message
+                        ),
+                    )
                 })?;
             }
         }

@@ -30,10 +30,16 @@ impl PceBasis {
     /// One Jacobi family per uncertain dimension (n ≥ 1), total degree `order`.
     pub fn new(dims: Vec<Jacobi>, order: usize) -> Result<PceBasis> {
         if dims.is_empty() {
-            return Err(Error::new("uncertain", "no uncertain parameter given (need at least one)"));
+            return Err(Error::new(
+                "uncertain",
+                "no uncertain parameter given (need at least one)",
+            ));
         }
         if order > MAX_ORDER {
-            return Err(Error::new("order", format!("{order} is above the maximum {MAX_ORDER}")));
+            return Err(Error::new(
+                "order",
+                format!("{order} is above the maximum {MAX_ORDER}"),
+            ));
         }
         let n = dims.len();
         let size = basis_size(n, order);
@@ -85,7 +91,11 @@ impl PceBasis {
         if zeta.len() != self.n_dims() {
             return Err(Error::new(
                 "zeta",
-                format!("point has {} coordinates but the basis has {} dimensions", zeta.len(), self.n_dims()),
+                format!(
+                    "point has {} coordinates but the basis has {} dimensions",
+                    zeta.len(),
+                    self.n_dims()
+                ),
             ));
         }
         if let Some(z) = zeta.iter().find(|z| !z.is_finite()) {
@@ -94,7 +104,11 @@ impl PceBasis {
         if out.len() != self.size() {
             return Err(Error::new(
                 "out",
-                format!("output has length {} but the basis has {} terms", out.len(), self.size()),
+                format!(
+                    "output has length {} but the basis has {} terms",
+                    out.len(),
+                    self.size()
+                ),
             ));
         }
         self.evaluator().eval(zeta, out);

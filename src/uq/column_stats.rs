@@ -150,7 +150,11 @@ impl ColumnStats {
             let c: u32 = total[first..first + self.per_bin].iter().sum();
             // Division per bin, not a multiply by 1/inside: shares like 3/10
             // come out as exactly the doubles one expects.
-            *d = if inside == 0 { 0.0 } else { c as f64 / inside as f64 };
+            *d = if inside == 0 {
+                0.0
+            } else {
+                c as f64 / inside as f64
+            };
         }
         let quantiles = self.quantiles(col);
         ColumnResult {
@@ -350,7 +354,9 @@ mod tests {
         let mut x = seed;
         (0..n)
             .map(|_| {
-                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 (x >> 11) as f64 / (1u64 << 53) as f64
             })
             .collect()
@@ -374,8 +380,17 @@ mod tests {
             want[(((x - lo) / (hi - lo) * bins as f64) as usize).min(bins - 1)] += 1;
         }
         for (got, c) in d.iter().zip(&want) {
-            let share = if inside.is_empty() { 0.0 } else { *c as f64 / inside.len() as f64 };
-            assert_eq!(*got, share, "n={} lo={lo} hi={hi} bins={bins} d={d:?} want={want:?}", v.len());
+            let share = if inside.is_empty() {
+                0.0
+            } else {
+                *c as f64 / inside.len() as f64
+            };
+            assert_eq!(
+                *got,
+                share,
+                "n={} lo={lo} hi={hi} bins={bins} d={d:?} want={want:?}",
+                v.len()
+            );
         }
         // Reusing the scratch must not leak state between columns.
         let mut d2 = vec![0.0; bins];
@@ -391,8 +406,11 @@ mod tests {
             check(&v, 0.2, 0.7, 7);
             check(&v, 0.2, 0.7, 1000);
             check(&v, 5.0, 6.0, 3); // everything below
-            // Heavy tail and clusters: most values in one sub-bucket.
-            let w: Vec<f64> = v.iter().map(|x| if *x < 0.9 { 0.3 + x * 1e-9 } else { 7.0 * x }).collect();
+                                    // Heavy tail and clusters: most values in one sub-bucket.
+            let w: Vec<f64> = v
+                .iter()
+                .map(|x| if *x < 0.9 { 0.3 + x * 1e-9 } else { 7.0 * x })
+                .collect();
             check(&w, 0.0, 1.0, 10);
             // Ties and sorted input.
             let mut t: Vec<f64> = v.iter().map(|x| (x * 5.0).floor() + 0.25).collect();

@@ -58,7 +58,12 @@ impl FromStr for Scheme {
         Scheme::ALL
             .into_iter()
             .find(|sc| sc.id().eq_ignore_ascii_case(s.trim()))
-            .ok_or_else(|| Error::new("scheme", format!("'{s}' is not one of hammersley, halton, random, gauss")))
+            .ok_or_else(|| {
+                Error::new(
+                    "scheme",
+                    format!("'{s}' is not one of hammersley, halton, random, gauss"),
+                )
+            })
     }
 }
 
@@ -78,16 +83,28 @@ pub fn default_points(n_dims: usize, size: usize) -> usize {
 /// ignores it (its count is (order + 1)^n). `order` matters only for Gauss,
 /// `seed` only for Random. Whether Q ≥ S is checked by
 /// [`crate::uq::fit::Collocation::new`], which sees the basis.
-pub fn collocation_points(scheme: Scheme, dims: &[Jacobi], q: usize, order: usize, seed: u64) -> Result<Vec<Vec<f64>>> {
+pub fn collocation_points(
+    scheme: Scheme,
+    dims: &[Jacobi],
+    q: usize,
+    order: usize,
+    seed: u64,
+) -> Result<Vec<Vec<f64>>> {
     let n = dims.len();
     if n == 0 {
-        return Err(Error::new("uncertain", "no uncertain parameter given (need at least one)"));
+        return Err(Error::new(
+            "uncertain",
+            "no uncertain parameter given (need at least one)",
+        ));
     }
     if scheme == Scheme::Gauss {
         return gauss_tensor(dims, order);
     }
     if q == 0 || q > MAX_POINTS {
-        return Err(Error::new("points", format!("{q} is outside the allowed range 1..={MAX_POINTS}")));
+        return Err(Error::new(
+            "points",
+            format!("{q} is outside the allowed range 1..={MAX_POINTS}"),
+        ));
     }
     let mut pts = Vec::with_capacity(q);
     match scheme {
@@ -141,7 +158,10 @@ pub(crate) fn random_zeta(rng: &mut Pcg64, dims: &[Jacobi], out: &mut [f64]) {
 
 fn gauss_tensor(dims: &[Jacobi], order: usize) -> Result<Vec<Vec<f64>>> {
     if order > MAX_ORDER {
-        return Err(Error::new("order", format!("{order} is above the maximum {MAX_ORDER}")));
+        return Err(Error::new(
+            "order",
+            format!("{order} is above the maximum {MAX_ORDER}"),
+        ));
     }
     let m = order + 1;
     let count = (0..dims.len()).try_fold(1usize, |acc, _| acc.checked_mul(m).filter(|&c| c <= MAX_POINTS));
@@ -212,7 +232,9 @@ mod tests {
 
     /// ζ = 2u − 1 exactly for the uniform family, so u is recoverable.
     fn u_of(pts: &[Vec<f64>]) -> Vec<Vec<f64>> {
-        pts.iter().map(|p| p.iter().map(|z| 0.5 * (z + 1.0)).collect()).collect()
+        pts.iter()
+            .map(|p| p.iter().map(|z| 0.5 * (z + 1.0)).collect())
+            .collect()
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
@@ -229,7 +251,11 @@ mod tests {
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     fn halton_first_points_by_hand() {
         let u = u_of(&collocation_points(Scheme::Halton, &uniform(3), 3, 4, 0).unwrap());
-        let want = [[0.5, 1.0 / 3.0, 0.2], [0.25, 2.0 / 3.0, 0.4], [0.75, 1.0 / 9.0, 0.6]];
+        let want = [
+            [0.5, 1.0 / 3.0, 0.2],
+            [0.25, 2.0 / 3.0, 0.4],
+            [0.75, 1.0 / 9.0, 0.6],
+        ];
         for (got, want) in u.iter().zip(&want) {
             for (g, w) in got.iter().zip(want) {
                 assert!((g - w).abs() < 1e-15, "{got:?} vs {want:?}");
@@ -295,13 +321,36 @@ mod tests {
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     fn refusals_name_the_field() {
-        assert_eq!(collocation_points(Scheme::Halton, &[], 5, 2, 0).unwrap_err().field, "uncertain");
-        assert_eq!(collocation_points(Scheme::Halton, &uniform(1), 0, 2, 0).unwrap_err().field, "points");
-        assert_eq!(collocation_points(Scheme::Gauss, &uniform(8), 0, 9, 0).unwrap_err().field, "points");
-        assert_eq!(collocation_points(Scheme::Gauss, &uniform(1), 0, 99, 0).unwrap_err().field, "order");
+        assert_eq!(
+            collocation_points(Scheme::Halton, &[], 5, 2, 0)
+                .unwrap_err()
+                .field,
+            "uncertain"
+        );
+        assert_eq!(
+            collocation_points(Scheme::Halton, &uniform(1), 0, 2, 0)
+                .unwrap_err()
+                .field,
+            "points"
+        );
+        assert_eq!(
+            collocation_points(Scheme::Gauss, &uniform(8), 0, 9, 0)
+                .unwrap_err()
+                .field,
+            "points"
+        );
+        assert_eq!(
+            collocation_points(Scheme::Gauss, &uniform(1), 0, 99, 0)
+                .unwrap_err()
+                .field,
+            "order"
+        );
         assert_eq!("Gauss".parse::<Scheme>().unwrap(), Scheme::Gauss);
         assert_eq!("sobol".parse::<Scheme>().unwrap_err().field, "scheme");
-        assert_eq!(serde_json::to_string(&Scheme::Hammersley).unwrap(), "\"hammersley\"");
+        assert_eq!(
+            serde_json::to_string(&Scheme::Hammersley).unwrap(),
+            "\"hammersley\""
+        );
         assert_eq!(default_points(1, 5), 15);
         assert_eq!(default_points(3, 35), 70);
     }

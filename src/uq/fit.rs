@@ -57,12 +57,18 @@ impl Collocation {
             if p.len() != n {
                 return Err(Error::new(
                     "points",
-                    format!("point {i} has {} coordinates but there are {n} uncertain parameters", p.len()),
+                    format!(
+                        "point {i} has {} coordinates but there are {n} uncertain parameters",
+                        p.len()
+                    ),
                 ));
             }
             // A hair of tolerance for points computed as 2x − 1 in floating point.
             if let Some(z) = p.iter().find(|z| z.is_nan() || z.abs() > 1.0 + 1e-12) {
-                return Err(Error::new("points", format!("point {i} has coordinate {z}, outside [-1, 1]")));
+                return Err(Error::new(
+                    "points",
+                    format!("point {i} has coordinate {z}, outside [-1, 1]"),
+                ));
             }
         }
         let design = basis.matrix(&points);
@@ -84,7 +90,10 @@ impl Collocation {
             ));
         }
         let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
-            return Err(Error::new("points", "the SVD of the design matrix returned no singular vectors"));
+            return Err(Error::new(
+                "points",
+                "the SVD of the design matrix returned no singular vectors",
+            ));
         };
         // A⁺ = V Σ⁻¹ Uᵀ: scale the rows of Uᵀ, then one product.
         let mut ut_scaled = u.transpose();
@@ -146,7 +155,11 @@ impl Collocation {
         if y.nrows() != self.n_points() {
             return Err(Error::new(
                 "points",
-                format!("the output matrix has {} rows but the design has {} points", y.nrows(), self.n_points()),
+                format!(
+                    "the output matrix has {} rows but the design has {} points",
+                    y.nrows(),
+                    self.n_points()
+                ),
             ));
         }
         if let Some(pos) = y.iter().position(|v| !v.is_finite()) {
@@ -168,7 +181,11 @@ mod tests {
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     fn reproduces_any_polynomial_of_degree_p_exactly() {
-        let dims = vec![Jacobi::new(1.0, 1.0).unwrap(), Jacobi::new(2.0, 0.5).unwrap(), Jacobi::uniform()];
+        let dims = vec![
+            Jacobi::new(1.0, 1.0).unwrap(),
+            Jacobi::new(2.0, 0.5).unwrap(),
+            Jacobi::uniform(),
+        ];
         let basis = PceBasis::new(dims.clone(), 4).unwrap();
         let pts = collocation_points(Scheme::Hammersley, &dims, 70, 4, 0).unwrap();
         let col = Collocation::new(basis.clone(), pts.clone()).unwrap();
@@ -177,7 +194,8 @@ mod tests {
         let f = |z: &[f64], t: usize| {
             let (x, y, w) = (z[0], z[1], z[2]);
             let s = 1.0 + t as f64;
-            0.7 - 1.3 * x + 2.0 * x * y * w + s * y.powi(4) - 0.4 * x * x * w * w + 3.0 * w.powi(3) * x - s * y * y
+            0.7 - 1.3 * x + 2.0 * x * y * w + s * y.powi(4) - 0.4 * x * x * w * w + 3.0 * w.powi(3) * x
+                - s * y * y
         };
         let y = DMatrix::from_fn(70, 2, |i, t| f(&pts[i], t));
         let c = col.fit(&y).unwrap();
@@ -215,10 +233,20 @@ mod tests {
         let line: Vec<Vec<f64>> = (0..20).map(|i| vec![i as f64 / 20.0 - 0.5; 2]).collect();
         assert_eq!(Collocation::new(basis.clone(), line).unwrap_err().field, "points");
         let outside = vec![vec![0.0, 1.5]; 10];
-        assert_eq!(Collocation::new(basis.clone(), outside).unwrap_err().field, "points");
+        assert_eq!(
+            Collocation::new(basis.clone(), outside).unwrap_err().field,
+            "points"
+        );
         let short = vec![vec![0.0]; 10];
-        assert_eq!(Collocation::new(basis.clone(), short).unwrap_err().field, "points");
-        let ok = Collocation::new(basis, collocation_points(Scheme::Halton, &dims, 12, 2, 0).unwrap()).unwrap();
+        assert_eq!(
+            Collocation::new(basis.clone(), short).unwrap_err().field,
+            "points"
+        );
+        let ok = Collocation::new(
+            basis,
+            collocation_points(Scheme::Halton, &dims, 12, 2, 0).unwrap(),
+        )
+        .unwrap();
         assert_eq!(ok.fit(&DMatrix::zeros(11, 3)).unwrap_err().field, "points");
         let mut y = DMatrix::zeros(12, 3);
         y[(4, 2)] = f64::NAN;

@@ -195,7 +195,9 @@ fn check_exponent(field: &str, v: f64) -> Result<()> {
     if !(v.is_finite() && v > -1.0 && v <= MAX_EXPONENT) {
         return Err(Error::new(
             field,
-            format!("{v} is outside the allowed range (-1, {MAX_EXPONENT}] (the Beta density must be integrable)"),
+            format!(
+                "{v} is outside the allowed range (-1, {MAX_EXPONENT}] (the Beta density must be integrable)"
+            ),
         ));
     }
     Ok(())
@@ -303,7 +305,11 @@ mod tests {
     /// Also returns Σ|terms|: the alternating sum loses digits, so the tolerance scales with it.
     fn beta_moment(alpha: f64, beta: f64, m: usize) -> (f64, f64) {
         let (a, b) = (beta + 1.0, alpha + 1.0);
-        let raw = |r: usize| (0..r).map(|i| (a + i as f64) / (a + b + i as f64)).product::<f64>();
+        let raw = |r: usize| {
+            (0..r)
+                .map(|i| (a + i as f64) / (a + b + i as f64))
+                .product::<f64>()
+        };
         let mut binom = 1.0;
         let (mut sum, mut scale) = (0.0, 0.0);
         for r in 0..=m {
@@ -366,7 +372,10 @@ mod tests {
                 for m in 0..2 * n {
                     let q: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(m as i32)).sum();
                     let (exact, scale) = beta_moment(al, be, m);
-                    assert!((q - exact).abs() < 1e-14 * scale.max(1.0), "α={al} β={be} n={n} m={m}: {q} vs {exact}");
+                    assert!(
+                        (q - exact).abs() < 1e-14 * scale.max(1.0),
+                        "α={al} β={be} n={n} m={m}: {q} vs {exact}"
+                    );
                 }
             }
         }
@@ -407,7 +416,10 @@ mod tests {
                 j.eval_all(12, x, &mut psi);
                 for (n, v) in psi.iter().enumerate() {
                     let want = classical_orthonormal(al, be, n, x);
-                    assert!((v - want).abs() < 1e-10 * want.abs().max(1.0), "α={al} β={be} n={n} x={x}: {v} vs {want}");
+                    assert!(
+                        (v - want).abs() < 1e-10 * want.abs().max(1.0),
+                        "α={al} β={be} n={n} x={x}: {v} vs {want}"
+                    );
                 }
             }
         }
@@ -464,7 +476,10 @@ mod tests {
         // Lower tail: the cubic holds to the precision ζ can carry near −1.
         for u in [1e-8, 1e-5, 0.999_99] {
             let x = 0.5 * (beta22_inverse_cdf(u) + 1.0);
-            assert!((x * x * (3.0 - 2.0 * x) - u).abs() < 1e-12 * u.min(1.0 - u), "u={u}");
+            assert!(
+                (x * x * (3.0 - 2.0 * x) - u).abs() < 1e-12 * u.min(1.0 - u),
+                "u={u}"
+            );
         }
         assert!(beta22_inverse_cdf(0.5).abs() < 1e-15);
     }

@@ -3,12 +3,12 @@
 //! Pure math over ζ ∈ [−1, 1]^n with a Jacobi(α, β) family per dimension; it
 //! knows nothing of the wheel–rail model.
 
-pub mod jacobi;
-pub mod multi_index;
 pub mod basis;
+mod column_stats;
+pub mod compare;
 pub mod design;
 pub mod fit;
-pub mod statistics;
-mod column_stats;
+pub mod jacobi;
+pub mod multi_index;
 pub mod pdf;
-pub mod compare;
+pub mod statistics;

@@ -15,8 +15,8 @@
 //! resolved to round-off of (x − lo)·bins/(hi − lo).
 
 use super::basis::{BasisEvaluator, PceBasis};
-use super::design::random_zeta;
 use super::column_stats::{k_smallest, ColumnStats, Smallest, Tails};
+use super::design::random_zeta;
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DMatrixViewMut};
 use rand::SeedableRng;
@@ -120,12 +120,19 @@ pub fn empirical_pdf(samples: &DMatrix<f64>, opts: &PdfOptions) -> Result<PdfOve
     if samples.nrows() == 0 || samples.ncols() == 0 {
         return Err(Error::new(
             "samples",
-            format!("the sample matrix is {}×{}; need at least one run and one time", samples.nrows(), samples.ncols()),
+            format!(
+                "the sample matrix is {}×{}; need at least one run and one time",
+                samples.nrows(),
+                samples.ncols()
+            ),
         ));
     }
     if let Some(pos) = samples.iter().position(|v| !v.is_finite()) {
         let (i, t) = (pos % samples.nrows(), pos / samples.nrows());
-        return Err(Error::new("samples", format!("value of run {i} at time index {t} is not finite")));
+        return Err(Error::new(
+            "samples",
+            format!("value of run {i} at time index {t} is not finite"),
+        ));
     }
     histogram_over_time(&Empirical { samples }, opts)
 }
@@ -138,7 +145,10 @@ impl PdfOptions {
         if !(MIN_SAMPLES..=MAX_SAMPLES).contains(&self.samples) {
             return Err(Error::new(
                 "samples",
-                format!("{} is outside the allowed range {MIN_SAMPLES}..={MAX_SAMPLES}", self.samples),
+                format!(
+                    "{} is outside the allowed range {MIN_SAMPLES}..={MAX_SAMPLES}",
+                    self.samples
+                ),
             ));
         }
         Ok(())
@@ -147,13 +157,20 @@ impl PdfOptions {
 
 fn check_bins_and_range(opts: &PdfOptions) -> Result<()> {
     if !(1..=MAX_BINS).contains(&opts.bins) {
-        return Err(Error::new("bins", format!("{} is outside the allowed range 1..={MAX_BINS}", opts.bins)));
+        return Err(Error::new(
+            "bins",
+            format!("{} is outside the allowed range 1..={MAX_BINS}", opts.bins),
+        ));
     }
     if let Some((lo, hi)) = opts.range {
         let width = hi - lo;
         // The sub-bucket scale (≤ 4096 / width) must be finite too.
-        if !(lo.is_finite() && hi.is_finite() && lo < hi && width.is_finite() && (4096.0 / width).is_finite()) {
-            return Err(Error::new("range", format!("[{lo}, {hi}] must be finite with lo < hi")));
+        if !(lo.is_finite() && hi.is_finite() && lo < hi && width.is_finite() && (4096.0 / width).is_finite())
+        {
+            return Err(Error::new(
+                "range",
+                format!("[{lo}, {hi}] must be finite with lo < hi"),
+            ));
         }
     }
     Ok(())
@@ -225,11 +242,19 @@ impl<'a> Surrogate<'a> {
     }
 
     /// Basis rows first..first+count into rows 0..count of m.
-    fn fill_basis_rows(&self, first: usize, count: usize, m: &mut DMatrix<f64>, scratch: &mut BlockScratch<'a>) {
+    fn fill_basis_rows(
+        &self,
+        first: usize,
+        count: usize,
+        m: &mut DMatrix<f64>,
+        scratch: &mut BlockScratch<'a>,
+    ) {
         let d = self.basis.n_dims();
         for r in 0..count {
             let i = first + r;
-            scratch.evaluator.eval(&self.zeta[i * d..(i + 1) * d], &mut scratch.row);
+            scratch
+                .evaluator
+                .eval(&self.zeta[i * d..(i + 1) * d], &mut scratch.row);
             for (j, v) in scratch.row.iter().enumerate() {
                 m[(r, j)] = *v;
             }
@@ -321,17 +346,31 @@ fn run_pieces<W: Send, T: Send>(
 ) -> Result<Vec<(W, Vec<T>)>> {
     use rayon::prelude::*;
     let per = starts.len().div_ceil(rayon::current_num_threads()).max(1);
-    starts.par_chunks(per).map(|piece| run_piece(piece, &init, &f)).collect()
+    starts
+        .par_chunks(per)
+        .map(|piece| run_piece(piece, &init, &f))
+        .collect()
 }
 
 #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
-fn run_pieces<W, T>(starts: &[usize], init: impl Fn() -> W, f: impl Fn(&mut W, usize) -> Result<T>) -> Result<Vec<(W, Vec<T>)>> {
+fn run_pieces<W, T>(
+    starts: &[usize],
+    init: impl Fn() -> W,
+    f: impl Fn(&mut W, usize) -> Result<T>,
+) -> Result<Vec<(W, Vec<T>)>> {
     Ok(vec![run_piece(starts, &init, &f)?])
 }
 
-fn run_piece<W, T>(piece: &[usize], init: &impl Fn() -> W, f: &impl Fn(&mut W, usize) -> Result<T>) -> Result<(W, Vec<T>)> {
+fn run_piece<W, T>(
+    piece: &[usize],
+    init: &impl Fn() -> W,
+    f: &impl Fn(&mut W, usize) -> Result<T>,
+) -> Result<(W, Vec<T>)> {
     let mut w = init();
-    let results = piece.iter().map(|&t0| f(&mut w, t0)).collect::<Result<Vec<T>>>()?;
+    let results = piece
+        .iter()
+        .map(|&t0| f(&mut w, t0))
+        .collect::<Result<Vec<T>>>()?;
     Ok((w, results))
 }
 
@@ -378,7 +417,13 @@ fn histogram_over_time<S: ColumnSource>(src: &S, opts: &PdfOptions) -> Result<Pd
     })?;
     let mut out = PdfOverTime {
         edges: (0..=bins)
-            .map(|b| if b == bins { hi } else { lo + (hi - lo) * b as f64 / bins as f64 })
+            .map(|b| {
+                if b == bins {
+                    hi
+                } else {
+                    lo + (hi - lo) * b as f64 / bins as f64
+                }
+            })
             .collect(),
         density: Vec::with_capacity(t_len),
         clipped: 0,
@@ -400,7 +445,10 @@ fn histogram_over_time<S: ColumnSource>(src: &S, opts: &PdfOptions) -> Result<Pd
 }
 
 fn non_finite_samples() -> Error {
-    Error::new("coefficients", "the surrogate overflowed: a sampled value is not finite")
+    Error::new(
+        "coefficients",
+        "the surrogate overflowed: a sampled value is not finite",
+    )
 }
 
 /// The pooled RANGE_QUANTILES over all times, exact, widened if degenerate.
@@ -440,7 +488,12 @@ fn pooled_range<S: ColumnSource>(src: &S) -> Result<(f64, f64)> {
 
 /// The k_lo smallest and the k_hi largest (negated) values of the first
 /// `rows` samples over all times, each ascending.
-fn scan_tails<S: ColumnSource>(src: &S, tc_max: usize, rows: usize, (k_lo, k_hi): (usize, usize)) -> Result<(Vec<f64>, Vec<f64>)> {
+fn scan_tails<S: ColumnSource>(
+    src: &S,
+    tc_max: usize,
+    rows: usize,
+    (k_lo, k_hi): (usize, usize),
+) -> Result<(Vec<f64>, Vec<f64>)> {
     let t_len = src.n_times();
     // Chunks in a scrambled order (a golden-ratio stride): a keeper's
     // cutoff then sees the whole run early and tightens to the pooled tail
@@ -534,7 +587,9 @@ mod tests {
         let mut x = seed;
         (0..n)
             .map(|_| {
-                x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
                 ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.3).powi(3)
             })
             .collect()
@@ -567,7 +622,9 @@ mod tests {
         // 400 runs × 900 times (more than one chunk), spiky like μ.
         let (n, t) = (400, 900);
         let v = lcg_values(n * t, 5);
-        let s = DMatrix::from_fn(n, t, |i, k| v[k * n + i] + if (i + k) % 300 == 0 { 7.0 } else { 0.0 });
+        let s = DMatrix::from_fn(n, t, |i, k| {
+            v[k * n + i] + if (i + k) % 300 == 0 { 7.0 } else { 0.0 }
+        });
         let p = empirical_pdf(&s, &PdfOptions::default()).unwrap();
         let all: Vec<f64> = s.iter().copied().collect();
         assert_eq!(p.edges[0], quantile_sorted(&all, 0.005));
@@ -593,10 +650,34 @@ mod tests {
         let d = PdfOptions::default();
         assert_eq!(bad(PdfOptions { bins: 0, ..d }), "bins");
         assert_eq!(bad(PdfOptions { bins: 1001, ..d }), "bins");
-        assert_eq!(bad(PdfOptions { range: Some((1.0, 1.0)), ..d }), "range");
-        assert_eq!(bad(PdfOptions { range: Some((0.0, f64::INFINITY)), ..d }), "range");
-        assert_eq!(bad(PdfOptions { range: Some((f64::NAN, 1.0)), ..d }), "range");
-        assert_eq!(bad(PdfOptions { range: Some((-f64::MAX, f64::MAX)), ..d }), "range");
+        assert_eq!(
+            bad(PdfOptions {
+                range: Some((1.0, 1.0)),
+                ..d
+            }),
+            "range"
+        );
+        assert_eq!(
+            bad(PdfOptions {
+                range: Some((0.0, f64::INFINITY)),
+                ..d
+            }),
+            "range"
+        );
+        assert_eq!(
+            bad(PdfOptions {
+                range: Some((f64::NAN, 1.0)),
+                ..d
+            }),
+            "range"
+        );
+        assert_eq!(
+            bad(PdfOptions {
+                range: Some((-f64::MAX, f64::MAX)),
+                ..d
+            }),
+            "range"
+        );
         let mut s2 = s.clone();
         s2[(3, 1)] = f64::NAN;
         assert_eq!(empirical_pdf(&s2, &d).unwrap_err().field, "samples");
@@ -604,8 +685,19 @@ mod tests {
         let c = DMatrix::from_element(3, 4, 0.1);
         let e = |o: PdfOptions| surrogate_pdf(&basis, &c, &o).unwrap_err().field;
         assert_eq!(e(PdfOptions { samples: 9, ..d }), "samples");
-        assert_eq!(e(PdfOptions { samples: 1_000_001, ..d }), "samples");
-        assert_eq!(surrogate_pdf(&basis, &DMatrix::zeros(2, 4), &d).unwrap_err().field, "coefficients");
+        assert_eq!(
+            e(PdfOptions {
+                samples: 1_000_001,
+                ..d
+            }),
+            "samples"
+        );
+        assert_eq!(
+            surrogate_pdf(&basis, &DMatrix::zeros(2, 4), &d)
+                .unwrap_err()
+                .field,
+            "coefficients"
+        );
     }
 
     /// A cheap analytic model: the surrogate's PDF against a direct Monte
@@ -630,9 +722,20 @@ mod tests {
         let sur = surrogate_pdf(&basis, &coef, &opts).unwrap();
         let mc_pts = collocation_points(Scheme::Random, &dims, 20_000, 0, 99).unwrap();
         let mc = DMatrix::from_fn(mc_pts.len(), t_len, |i, t| model(&mc_pts[i], t));
-        let emp = empirical_pdf(&mc, &PdfOptions { range: Some((sur.edges[0], sur.edges[10])), ..opts }).unwrap();
+        let emp = empirical_pdf(
+            &mc,
+            &PdfOptions {
+                range: Some((sur.edges[0], sur.edges[10])),
+                ..opts
+            },
+        )
+        .unwrap();
         for t in 0..t_len {
-            let l1: f64 = sur.density[t].iter().zip(&emp.density[t]).map(|(a, b)| (a - b).abs()).sum();
+            let l1: f64 = sur.density[t]
+                .iter()
+                .zip(&emp.density[t])
+                .map(|(a, b)| (a - b).abs())
+                .sum();
             assert!(l1 < 0.05, "t={t}: L1 distance of histograms {l1}");
             assert!((sur.p50[t] - emp.p50[t]).abs() < 0.02);
         }

@@ -22,7 +22,9 @@ pub fn mean(coef: &DMatrix<f64>) -> Vec<f64> {
 
 /// Var[Y(t)] = Σ_{j≥1} c_j(t)².
 pub fn variance(coef: &DMatrix<f64>) -> Vec<f64> {
-    coef.column_iter().map(|c| c.iter().skip(1).map(|v| v * v).sum()).collect()
+    coef.column_iter()
+        .map(|c| c.iter().skip(1).map(|v| v * v).sum())
+        .collect()
 }
 
 /// The standard deviation over time.
@@ -51,7 +53,13 @@ pub fn sobol_indices(basis: &PceBasis, coef: &DMatrix<f64>) -> (Vec<Vec<f64>>, V
     // Per term: the dimensions it involves, and whether it involves only one.
     let involved: Vec<Vec<usize>> = basis.indices()[..terms]
         .iter()
-        .map(|a| a.iter().enumerate().filter(|(_, &d)| d > 0).map(|(k, _)| k).collect())
+        .map(|a| {
+            a.iter()
+                .enumerate()
+                .filter(|(_, &d)| d > 0)
+                .map(|(k, _)| k)
+                .collect()
+        })
         .collect();
     let mut first = vec![vec![0.0; t_len]; n];
     let mut total = vec![vec![0.0; t_len]; n];
@@ -169,7 +177,13 @@ mod tests {
     use crate::uq::design::{collocation_points, Scheme};
     use crate::uq::jacobi::Jacobi;
 
-    fn fit_fn(dims: &[Jacobi], order: usize, scheme: Scheme, q: usize, f: impl Fn(&[f64]) -> f64) -> (PceBasis, DMatrix<f64>) {
+    fn fit_fn(
+        dims: &[Jacobi],
+        order: usize,
+        scheme: Scheme,
+        q: usize,
+        f: impl Fn(&[f64]) -> f64,
+    ) -> (PceBasis, DMatrix<f64>) {
         let basis = PceBasis::new(dims.to_vec(), order).unwrap();
         let pts = collocation_points(scheme, dims, q, order, 1).unwrap();
         let y = DMatrix::from_fn(pts.len(), 1, |i, _| f(&pts[i]));
@@ -212,7 +226,11 @@ mod tests {
         let dims = vec![Jacobi::uniform(); 2];
         let (basis, c) = fit_fn(&dims, 2, Scheme::Halton, 12, |_| 3.5);
         let (s1, st) = sobol_indices(&basis, &c);
-        assert!(s1.iter().chain(&st).flatten().all(|&v| v.is_finite() && v.abs() < 1e-12));
+        assert!(s1
+            .iter()
+            .chain(&st)
+            .flatten()
+            .all(|&v| v.is_finite() && v.abs() < 1e-12));
         let z = DMatrix::<f64>::zeros(6, 4);
         assert!(sobol_first(&basis, &z).iter().flatten().all(|&v| v == 0.0));
         assert_eq!(mean(&z), vec![0.0; 4]);
@@ -248,7 +266,10 @@ mod tests {
             (st[2][0], v13 / v, 0.2437),
         ];
         for (got, exact, printed) in checks {
-            assert!((exact - printed).abs() < 1e-4, "closed form {exact} vs literature {printed}");
+            assert!(
+                (exact - printed).abs() < 1e-4,
+                "closed form {exact} vs literature {printed}"
+            );
             assert!((got - exact).abs() < 2e-4, "PCE {got} vs {exact}");
         }
     }
@@ -267,7 +288,12 @@ mod tests {
         for t in 0..3 {
             let mut sum = 0.0;
             for i in 0..12 {
-                let rest: Vec<Vec<f64>> = pts.iter().enumerate().filter(|(k, _)| *k != i).map(|(_, p)| p.clone()).collect();
+                let rest: Vec<Vec<f64>> = pts
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, _)| *k != i)
+                    .map(|(_, p)| p.clone())
+                    .collect();
                 let yr = DMatrix::from_fn(11, 1, |r, _| f(&rest[r], t));
                 let ci = Collocation::new(basis.clone(), rest).unwrap().fit(&yr).unwrap();
                 basis.eval(&pts[i], &mut psi).unwrap();
@@ -299,6 +325,9 @@ mod tests {
         let y = DMatrix::from_fn(9, 1, |i, _| 1.0 + pts[i][0] - pts[i][0].powi(2));
         let c = col.fit(&y).unwrap();
         assert!(loo_error(&col, &y, &c).unwrap()[0] < 1e-20);
-        assert_eq!(loo_error(&col, &y, &DMatrix::zeros(2, 1)).unwrap_err().field, "coefficients");
+        assert_eq!(
+            loo_error(&col, &y, &DMatrix::zeros(2, 1)).unwrap_err().field,
+            "coefficients"
+        );
     }
 }

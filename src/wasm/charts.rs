@@ -28,7 +28,10 @@ fn style(dpr: f64) -> charts::Style {
 }
 
 fn bad(what: &str) -> Error {
-    Error::new("charts", format!("not chart data from the same engine build ({what})"))
+    Error::new(
+        "charts",
+        format!("not chart data from the same engine build ({what})"),
+    )
 }
 
 struct Writer(Vec<f64>);
@@ -62,7 +65,11 @@ impl Reader<'_> {
     }
     fn vec(&mut self) -> Result<Vec<f64>> {
         let n = self.len()?;
-        let v = self.data.get(self.at..self.at + n).ok_or_else(|| bad("too short"))?.to_vec();
+        let v = self
+            .data
+            .get(self.at..self.at + n)
+            .ok_or_else(|| bad("too short"))?
+            .to_vec();
         self.at += n;
         Ok(v)
     }
@@ -122,13 +129,26 @@ impl ChartData {
     pub fn pack(&self) -> (String, Vec<f64>) {
         let size = 16 * self.t.len() + self.density.iter().map(|r| r.len() + 1).sum::<usize>() + 64;
         let mut w = Writer(Vec::with_capacity(size));
-        for v in [&self.t, &self.deterministic, &self.mean, &self.std, &self.loo, &self.edges] {
+        for v in [
+            &self.t,
+            &self.deterministic,
+            &self.mean,
+            &self.std,
+            &self.loo,
+            &self.edges,
+        ] {
             w.vec(v);
         }
         w.rows(&self.density);
         w.rows(&self.first);
         w.rows(&self.total);
-        for v in [&self.freq, &self.amplitude, &self.fft_mean, &self.fft_p05, &self.fft_p95] {
+        for v in [
+            &self.freq,
+            &self.amplitude,
+            &self.fft_mean,
+            &self.fft_p05,
+            &self.fft_p95,
+        ] {
             w.vec(v);
         }
         (serde_json::to_string(&self.meta).unwrap_or_default(), w.0)
@@ -156,7 +176,9 @@ impl ChartData {
         };
         r.end()?;
         let n = c.t.len();
-        if [&c.deterministic, &c.mean, &c.std, &c.loo].iter().any(|v| v.len() != n)
+        if [&c.deterministic, &c.mean, &c.std, &c.loo]
+            .iter()
+            .any(|v| v.len() != n)
             || c.density.len() != n
             || c.first.len() != c.meta.names.len()
             || c.total.len() != c.meta.names.len()
@@ -223,15 +245,38 @@ impl ChartData {
     pub fn draw_sobol<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64) -> Result<()> {
         charts::sobol::draw(
             area,
-            &charts::sobol::SobolChart { t: &self.t, names: &self.meta.names, first: &self.first, total: &self.total, style: style(dpr) },
+            &charts::sobol::SobolChart {
+                t: &self.t,
+                names: &self.meta.names,
+                first: &self.first,
+                total: &self.total,
+                style: style(dpr),
+            },
         )
         .map_err(|m| Error::new("sobol-plot", m))
     }
 
-    pub fn draw_loo<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64, threshold: f64) -> Result<()> {
-        let threshold = if threshold.is_finite() && threshold > 0.0 { threshold } else { crate::study::LOO_WARNING };
-        charts::loo::draw(area, &charts::loo::LooChart { t: &self.t, loo: &self.loo, threshold, style: style(dpr) })
-            .map_err(|m| Error::new("loo-plot", m))
+    pub fn draw_loo<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        dpr: f64,
+        threshold: f64,
+    ) -> Result<()> {
+        let threshold = if threshold.is_finite() && threshold > 0.0 {
+            threshold
+        } else {
+            crate::study::LOO_WARNING
+        };
+        charts::loo::draw(
+            area,
+            &charts::loo::LooChart {
+                t: &self.t,
+                loo: &self.loo,
+                threshold,
+                style: style(dpr),
+            },
+        )
+        .map_err(|m| Error::new("loo-plot", m))
     }
 }
 
@@ -259,7 +304,15 @@ pub struct McChart {
 impl McChart {
     pub fn pack(&self) -> (String, Vec<f64>) {
         let mut w = Writer(Vec::with_capacity(7 * (self.t.len() + 1)));
-        for v in [&self.t, &self.mean, &self.p05, &self.p95, &self.mc_mean, &self.mc_p05, &self.mc_p95] {
+        for v in [
+            &self.t,
+            &self.mean,
+            &self.p05,
+            &self.p95,
+            &self.mc_mean,
+            &self.mc_p05,
+            &self.mc_p95,
+        ] {
             w.vec(v);
         }
         (serde_json::to_string(&self.meta).unwrap_or_default(), w.0)
@@ -268,7 +321,16 @@ impl McChart {
     pub fn unpack(meta: &str, data: &[f64]) -> Result<McChart> {
         let meta: McMeta = serde_json::from_str(meta).map_err(|e| bad(&e.to_string()))?;
         let mut r = Reader { data, at: 0 };
-        let c = McChart { meta, t: r.vec()?, mean: r.vec()?, p05: r.vec()?, p95: r.vec()?, mc_mean: r.vec()?, mc_p05: r.vec()?, mc_p95: r.vec()? };
+        let c = McChart {
+            meta,
+            t: r.vec()?,
+            mean: r.vec()?,
+            p05: r.vec()?,
+            p95: r.vec()?,
+            mc_mean: r.vec()?,
+            mc_p05: r.vec()?,
+            mc_p95: r.vec()?,
+        };
         r.end()?;
         Ok(c)
     }
@@ -278,24 +340,58 @@ impl McChart {
     }
 }
 
-fn draw_mc<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, dpr: f64, c: &McChart) -> std::result::Result<(), String> {
-    let k = if dpr.is_finite() && dpr > 0.0 { dpr.clamp(0.25, 8.0) } else { 1.0 };
+fn draw_mc<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    dpr: f64,
+    c: &McChart,
+) -> std::result::Result<(), String> {
+    let k = if dpr.is_finite() && dpr > 0.0 {
+        dpr.clamp(0.25, 8.0)
+    } else {
+        1.0
+    };
     let px = |x: f64| (x * k).round().max(1.0) as u32;
     let t = &c.t;
     let e = |x: DrawingAreaErrorKind<DB::ErrorType>| x.to_string();
     area.fill(&WHITE).map_err(e)?;
-    if t.len() < 2 || [&c.mean, &c.p05, &c.p95, &c.mc_mean, &c.mc_p05, &c.mc_p95].iter().any(|v| v.len() != t.len()) {
+    if t.len() < 2
+        || [&c.mean, &c.p05, &c.p95, &c.mc_mean, &c.mc_p05, &c.mc_p95]
+            .iter()
+            .any(|v| v.len() != t.len())
+    {
         return Ok(());
     }
-    let all = c.p05.iter().chain(&c.p95).chain(&c.mc_p05).chain(&c.mc_p95).copied().filter(|x| x.is_finite());
-    let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
-    let (lo, hi) = if lo < hi { (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo)) } else if lo.is_finite() { (lo - 1.0, lo + 1.0) } else { (0.0, 1.0) };
-    let unit = if c.meta.unit.is_empty() || c.meta.unit == "-" { String::new() } else { format!(" [{}]", c.meta.unit) };
+    let all = c
+        .p05
+        .iter()
+        .chain(&c.p95)
+        .chain(&c.mc_p05)
+        .chain(&c.mc_p95)
+        .copied()
+        .filter(|x| x.is_finite());
+    let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x), b.max(x))
+    });
+    let (lo, hi) = if lo < hi {
+        (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
+    } else if lo.is_finite() {
+        (lo - 1.0, lo + 1.0)
+    } else {
+        (0.0, 1.0)
+    };
+    let unit = if c.meta.unit.is_empty() || c.meta.unit == "-" {
+        String::new()
+    } else {
+        format!(" [{}]", c.meta.unit)
+    };
     let mut chart = ChartBuilder::on(area)
         .margin(px(10.0))
         .x_label_area_size(px(40.0))
         .y_label_area_size(px(70.0))
-        .caption(format!("{}: surrogate vs {} direct runs", c.meta.label, c.meta.runs), ("sans-serif", px(15.0)))
+        .caption(
+            format!("{}: surrogate vs {} direct runs", c.meta.label, c.meta.runs),
+            ("sans-serif", px(15.0)),
+        )
         .build_cartesian_2d(t[0]..t[t.len() - 1], lo..hi)
         .map_err(e)?;
     chart
@@ -313,18 +409,36 @@ fn draw_mc<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, dpr: f64, c: &McCh
     let pce = charts::style::STOCHASTIC;
     let direct = charts::style::DETERMINISTIC;
     let w = px(1.6);
-    let band: Vec<(f64, f64)> = t.iter().zip(&c.p95).map(|(&a, &b)| (a, b)).chain(t.iter().zip(&c.p05).rev().map(|(&a, &b)| (a, b))).collect();
-    chart.draw_series(std::iter::once(Polygon::new(band, pce.mix(0.2)))).map_err(e)?;
+    let band: Vec<(f64, f64)> = t
+        .iter()
+        .zip(&c.p95)
+        .map(|(&a, &b)| (a, b))
+        .chain(t.iter().zip(&c.p05).rev().map(|(&a, &b)| (a, b)))
+        .collect();
     chart
-        .draw_series(LineSeries::new(t.iter().zip(&c.mean).map(|(&a, &b)| (a, b)), pce.stroke_width(w)))
+        .draw_series(std::iter::once(Polygon::new(band, pce.mix(0.2))))
+        .map_err(e)?;
+    chart
+        .draw_series(LineSeries::new(
+            t.iter().zip(&c.mean).map(|(&a, &b)| (a, b)),
+            pce.stroke_width(w),
+        ))
         .map_err(e)?
         .label("surrogate: mean, 5–95 % band")
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], pce.stroke_width(w)));
     for q in [&c.mc_p05, &c.mc_p95] {
-        chart.draw_series(LineSeries::new(t.iter().zip(q.iter()).map(|(&a, &b)| (a, b)), direct.stroke_width(px(1.0)))).map_err(e)?;
+        chart
+            .draw_series(LineSeries::new(
+                t.iter().zip(q.iter()).map(|(&a, &b)| (a, b)),
+                direct.stroke_width(px(1.0)),
+            ))
+            .map_err(e)?;
     }
     chart
-        .draw_series(LineSeries::new(t.iter().zip(&c.mc_mean).map(|(&a, &b)| (a, b)), direct.stroke_width(w)))
+        .draw_series(LineSeries::new(
+            t.iter().zip(&c.mc_mean).map(|(&a, &b)| (a, b)),
+            direct.stroke_width(w),
+        ))
         .map_err(e)?
         .label("direct runs: mean, 5 % and 95 %")
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], direct.stroke_width(w)));

@@ -9,7 +9,10 @@ use crate::study::StudyConfig;
 
 pub fn config_from_js(v: JsValue) -> Result<StudyConfig, Error> {
     if v.is_undefined() || v.is_null() || !v.is_object() || js_sys::Array::is_array(&v) {
-        return Err(Error::new("config", "expected an object with the pce options, e.g. {preset: \"marr\"}"));
+        return Err(Error::new(
+            "config",
+            "expected an object with the pce options, e.g. {preset: \"marr\"}",
+        ));
     }
     // JSON has no NaN or ±Infinity (they would turn into null = "use the default"): refuse them by name.
     if let Some(path) = non_finite(&v, String::new(), 0) {
@@ -35,7 +38,11 @@ fn non_finite(v: &JsValue, path: String, depth: usize) -> Option<String> {
     (0..entries.length()).find_map(|i| {
         let kv = js_sys::Array::from(&entries.get(i));
         let key = kv.get(0).as_string().unwrap_or_default();
-        let p = if path.is_empty() { key } else { format!("{path}.{key}") };
+        let p = if path.is_empty() {
+            key
+        } else {
+            format!("{path}.{key}")
+        };
         non_finite(&kv.get(1), p, depth + 1)
     })
 }

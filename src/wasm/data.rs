@@ -27,7 +27,12 @@ pub struct Describe {
 
 /// The study's own table (what `wheelrail params` prints) plus the defaults.
 pub fn describe() -> Describe {
-    Describe { table: study::describe(), defaults: StudyConfig::default(), loo_warning: study::LOO_WARNING, max_mc_runs: study::MAX_RUNS }
+    Describe {
+        table: study::describe(),
+        defaults: StudyConfig::default(),
+        loo_warning: study::LOO_WARNING,
+        max_mc_runs: study::MAX_RUNS,
+    }
 }
 
 // ------------------------------------------------------------------ helpers
@@ -78,7 +83,13 @@ pub struct Fitted {
 }
 
 impl Fitted {
-    pub fn new(plan: &StudyPlan, config: &StudyConfig, output: Output, det: &Trajectory, runs: &[Trajectory]) -> Result<Fitted> {
+    pub fn new(
+        plan: &StudyPlan,
+        config: &StudyConfig,
+        output: Output,
+        det: &Trajectory,
+        runs: &[Trajectory],
+    ) -> Result<Fitted> {
         let report = study::analyse(plan, det, runs, Some(output.id()))?;
         let fft = study::plan_fft(plan, det, runs)?;
         let (loo_max, loo_max_t) = report
@@ -86,7 +97,13 @@ impl Fitted {
             .iter()
             .zip(&report.t)
             .filter(|(e, _)| e.is_finite())
-            .fold((f64::NAN, f64::NAN), |(m, mt), (&e, &t)| if m.is_nan() || e > m { (e, t) } else { (m, mt) });
+            .fold((f64::NAN, f64::NAN), |(m, mt), (&e, &t)| {
+                if m.is_nan() || e > m {
+                    (e, t)
+                } else {
+                    (m, mt)
+                }
+            });
         let summary = Summary {
             s: plan.basis_size(),
             q: plan.n_points(),
@@ -105,7 +122,13 @@ impl Fitted {
             parameters: plan.parameter_ids(),
         };
         let charts = chart_data(output, &report, &fft);
-        Ok(Fitted { report, fft, summary, output, charts })
+        Ok(Fitted {
+            report,
+            fft,
+            summary,
+            output,
+            charts,
+        })
     }
 
     pub fn stats_csv(&self) -> String {
@@ -161,7 +184,10 @@ impl Fitted {
 fn chart_data(output: Output, r: &PceReport, f: &FftReport) -> ChartData {
     let names: Vec<String> = r.sobol_first.keys().cloned().collect();
     let first = names.iter().map(|n| r.sobol_first[n].clone()).collect();
-    let total = names.iter().map(|n| r.sobol_total.get(n).cloned().unwrap_or_default()).collect();
+    let total = names
+        .iter()
+        .map(|n| r.sobol_total.get(n).cloned().unwrap_or_default())
+        .collect();
     let st = f.stochastic.as_ref();
     ChartData {
         meta: ChartMeta {
@@ -206,7 +232,13 @@ pub struct Provisional {
 
 impl Provisional {
     pub fn new(config: StudyConfig, output: Output, n_points: usize) -> Provisional {
-        Provisional { config, output, t: Vec::new(), deterministic: None, rows: vec![None; n_points] }
+        Provisional {
+            config,
+            output,
+            t: Vec::new(),
+            deterministic: None,
+            rows: vec![None; n_points],
+        }
     }
 
     pub fn output(&self) -> Output {
@@ -220,7 +252,10 @@ impl Provisional {
 
     pub fn add(&mut self, i: usize, t: &[f64], row: &[f64]) -> Result<()> {
         let q = self.rows.len();
-        let slot = self.rows.get_mut(i).ok_or_else(|| Error::new("point", format!("{i} is out of range 0..{q}")))?;
+        let slot = self
+            .rows
+            .get_mut(i)
+            .ok_or_else(|| Error::new("point", format!("{i} is out of range 0..{q}")))?;
         if self.t.is_empty() {
             self.t = t.to_vec();
         }
@@ -237,7 +272,11 @@ impl Provisional {
     /// the runs shown.
     pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64) -> Result<usize> {
         let got: Vec<&Vec<f64>> = self.rows.iter().flatten().collect();
-        let rows: Vec<&Vec<f64>> = if got.is_empty() { self.deterministic.iter().collect() } else { got.clone() };
+        let rows: Vec<&Vec<f64>> = if got.is_empty() {
+            self.deterministic.iter().collect()
+        } else {
+            got.clone()
+        };
         let Some(first) = rows.first() else { return Ok(0) };
         let n_t = first.len();
         if rows.iter().any(|r| r.len() != n_t) || self.t.len() != n_t {
@@ -245,7 +284,12 @@ impl Provisional {
         }
         let y = DMatrix::from_fn(rows.len(), n_t, |i, k| rows[i][k]);
         let c = &self.config;
-        let opts = PdfOptions { bins: c.bins, samples: c.samples, range: c.range.map(|[a, b]| (a, b)), seed: c.seed };
+        let opts = PdfOptions {
+            bins: c.bins,
+            samples: c.samples,
+            range: c.range.map(|[a, b]| (a, b)),
+            seed: c.seed,
+        };
         let pdf = empirical_pdf(&y, &opts)?;
         let label = format!("{} (provisional: {} runs)", output_label(self.output), got.len());
         charts::heatmap::draw(
@@ -263,7 +307,9 @@ impl Provisional {
             },
         )
         .map_err(|m| Error::new("pdf-heatmap", m))?;
-        Ok(got.len().max(usize::from(self.deterministic.is_some() && got.is_empty())))
+        Ok(got
+            .len()
+            .max(usize::from(self.deterministic.is_some() && got.is_empty())))
     }
 }
 
@@ -272,7 +318,9 @@ impl Provisional {
 /// Direct simulation `k` of a Monte Carlo check of `runs` samples (the
 /// study's seeded points, so every worker computes the same ζ).
 pub fn run_mc_sample(plan: &StudyPlan, points: &[Vec<f64>], k: usize) -> Result<Trajectory> {
-    let zeta = points.get(k).ok_or_else(|| Error::new("runs", format!("sample {k} is beyond the {} runs", points.len())))?;
+    let zeta = points
+        .get(k)
+        .ok_or_else(|| Error::new("runs", format!("sample {k} is beyond the {} runs", points.len())))?;
     study::run_at(plan, zeta)
 }
 
@@ -303,7 +351,12 @@ fn max_abs_diff(a: &[f64], b: &[f64]) -> Option<f64> {
 }
 
 fn max_of(a: &[f64]) -> Option<f64> {
-    finite(a.iter().copied().filter(|x| x.is_finite()).fold(f64::NEG_INFINITY, f64::max))
+    finite(
+        a.iter()
+            .copied()
+            .filter(|x| x.is_finite())
+            .fold(f64::NEG_INFINITY, f64::max),
+    )
 }
 
 /// A trajectory that holds only `output` (the other series empty).
@@ -311,30 +364,66 @@ pub fn only(output: Output, tr: Trajectory) -> Trajectory {
     let mut series: Vec<Vec<f64>> = vec![Vec::new(); tr.series.len()];
     let mut tr = tr;
     series[output as usize] = std::mem::take(&mut tr.series[output as usize]);
-    Trajectory { t: tr.t, series, stats: tr.stats }
+    Trajectory {
+        t: tr.t,
+        series,
+        stats: tr.stats,
+    }
 }
 
 impl McData {
     pub fn new(plan: &StudyPlan, n: usize) -> Result<McData> {
         let points = study::mc_points(plan, n)?;
-        Ok(McData { runs: vec![None; points.len()], points, report: None, chart: None })
+        Ok(McData {
+            runs: vec![None; points.len()],
+            points,
+            report: None,
+            chart: None,
+        })
     }
 
     pub fn add(&mut self, k: usize, tr: Trajectory) -> Result<()> {
         let n = self.runs.len();
-        let slot = self.runs.get_mut(k).ok_or_else(|| Error::new("runs", format!("sample {k} is beyond the {n} runs")))?;
+        let slot = self
+            .runs
+            .get_mut(k)
+            .ok_or_else(|| Error::new("runs", format!("sample {k} is beyond the {n} runs")))?;
         *slot = Some(tr);
         Ok(())
     }
 
-    pub fn finish(&mut self, plan: &StudyPlan, pce_runs: &[Trajectory], fitted: &Fitted) -> Result<McComparison> {
+    pub fn finish(
+        &mut self,
+        plan: &StudyPlan,
+        pce_runs: &[Trajectory],
+        fitted: &Fitted,
+    ) -> Result<McComparison> {
         let missing = self.runs.iter().filter(|r| r.is_none()).count();
         if missing > 0 {
-            return Err(Error::new("runs", format!("{missing} of {} Monte Carlo runs have not arrived", self.runs.len())));
+            return Err(Error::new(
+                "runs",
+                format!(
+                    "{missing} of {} Monte Carlo runs have not arrived",
+                    self.runs.len()
+                ),
+            ));
         }
         let runs: Vec<Trajectory> = self.runs.iter().flatten().cloned().collect();
-        let edges = fitted.report.pdf.edges.first().zip(fitted.report.pdf.edges.last()).map(|(&a, &b)| (a, b));
-        let rep = study::compare_mc(plan, pce_runs, &self.points, &runs, Some(fitted.output.id()), edges)?;
+        let edges = fitted
+            .report
+            .pdf
+            .edges
+            .first()
+            .zip(fitted.report.pdf.edges.last())
+            .map(|(&a, &b)| (a, b));
+        let rep = study::compare_mc(
+            plan,
+            pce_runs,
+            &self.points,
+            &runs,
+            Some(fitted.output.id()),
+            edges,
+        )?;
         let r = &fitted.report;
         let spread = r.std.iter().copied().fold(0.0, f64::max);
         let mean_diff = max_abs_diff(&rep.mean, &r.mean);
@@ -348,7 +437,11 @@ impl McData {
             rmse_max: max_of(&rep.comparison.rmse),
         };
         self.chart = Some(McChart {
-            meta: McMeta { label: output_label(fitted.output), unit: r.unit.clone(), runs: rep.runs },
+            meta: McMeta {
+                label: output_label(fitted.output),
+                unit: r.unit.clone(),
+                runs: rep.runs,
+            },
             t: r.t.clone(),
             mean: r.mean.clone(),
             p05: r.quantiles.p05.clone(),
@@ -366,6 +459,8 @@ impl McData {
     }
 
     pub fn chart(&self) -> Result<&McChart> {
-        self.chart.as_ref().ok_or_else(|| Error::new("runs", "the Monte Carlo check has not finished"))
+        self.chart
+            .as_ref()
+            .ok_or_else(|| Error::new("runs", "the Monte Carlo check has not finished"))
     }
 }

@@ -42,7 +42,8 @@ type JsResult<T> = Result<T, JsValue>;
 
 fn to_js<T: Serialize + ?Sized>(v: &T) -> JsResult<JsValue> {
     let ser = serde_wasm_bindgen::Serializer::json_compatible();
-    v.serialize(&ser).map_err(|e| js_err(Error::new("result", e.to_string())))
+    v.serialize(&ser)
+        .map_err(|e| js_err(Error::new("result", e.to_string())))
 }
 
 #[wasm_bindgen(start)]
@@ -88,7 +89,10 @@ pub struct Study {
 fn output_of(id: &str) -> Result<Output, Error> {
     Output::from_id(id).ok_or_else(|| {
         let all: Vec<&str> = Output::ALL.iter().map(|o| o.id()).collect();
-        Error::new("output", format!("{id:?} is not an output; one of {}", all.join(", ")))
+        Error::new(
+            "output",
+            format!("{id:?} is not an output; one of {}", all.join(", ")),
+        )
     })
 }
 
@@ -103,7 +107,12 @@ fn encode(tr: &Trajectory) -> Float64Array {
 }
 
 fn decode(field: &str, flat: &[f64]) -> Result<Trajectory, Error> {
-    let bad = || Error::new(field, "not a trajectory from Study.runPoint (wrong length or header)");
+    let bad = || {
+        Error::new(
+            field,
+            "not a trajectory from Study.runPoint (wrong length or header)",
+        )
+    };
     let n = *flat.first().ok_or_else(bad)?;
     if !(n.is_finite() && n >= 1.0 && n.fract() == 0.0 && (n as usize) < flat.len()) {
         return Err(bad());
@@ -115,9 +124,18 @@ fn decode(field: &str, flat: &[f64]) -> Result<Trajectory, Error> {
 
 /// The sample times and one output of an encoded trajectory, without decoding the rest.
 fn output_row<'a>(field: &str, flat: &'a [f64], output: Output) -> Result<(&'a [f64], &'a [f64]), Error> {
-    let bad = || Error::new(field, "not a trajectory from Study.runPoint (wrong length or header)");
+    let bad = || {
+        Error::new(
+            field,
+            "not a trajectory from Study.runPoint (wrong length or header)",
+        )
+    };
     let n = *flat.first().ok_or_else(bad)?;
-    if !(n.is_finite() && n >= 1.0 && n.fract() == 0.0 && flat.len() == 1 + n as usize * (1 + Output::ALL.len()) + 3) {
+    if !(n.is_finite()
+        && n >= 1.0
+        && n.fract() == 0.0
+        && flat.len() == 1 + n as usize * (1 + Output::ALL.len()) + 3)
+    {
         return Err(bad());
     }
     let n = n as usize;
@@ -125,11 +143,21 @@ fn output_row<'a>(field: &str, flat: &'a [f64], output: Output) -> Result<(&'a [
     Ok((&flat[1..=n], &flat[at..at + n]))
 }
 
-fn canvas_area(canvas: HtmlCanvasElement) -> Result<DrawingArea<CanvasBackend, plotters::coord::Shift>, Error> {
+fn canvas_area(
+    canvas: HtmlCanvasElement,
+) -> Result<DrawingArea<CanvasBackend, plotters::coord::Shift>, Error> {
     if canvas.width() < 2 || canvas.height() < 2 {
-        return Err(Error::new("canvas", format!("{}x{} pixels is too small to draw on", canvas.width(), canvas.height())));
+        return Err(Error::new(
+            "canvas",
+            format!(
+                "{}x{} pixels is too small to draw on",
+                canvas.width(),
+                canvas.height()
+            ),
+        ));
     }
-    let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| Error::new("canvas", "no 2d context"))?;
+    let backend =
+        CanvasBackend::with_canvas_object(canvas).ok_or_else(|| Error::new("canvas", "no 2d context"))?;
     Ok(backend.into_drawing_area())
 }
 
@@ -143,7 +171,18 @@ impl Study {
         let plan = StudyPlan::new(cfg.clone()).map_err(js_err)?;
         let q = plan.n_points();
         let provisional = Provisional::new(cfg.clone(), output, q);
-        Ok(Study { plan, config: cfg, output, deterministic: None, points: vec![None; q], received: 0, fitted: None, mc: None, mc_points: None, provisional })
+        Ok(Study {
+            plan,
+            config: cfg,
+            output,
+            deterministic: None,
+            points: vec![None; q],
+            received: 0,
+            fitted: None,
+            mc: None,
+            mc_points: None,
+            provisional,
+        })
     }
 
     #[wasm_bindgen(getter, js_name = nPoints)]
@@ -176,7 +215,10 @@ impl Study {
     #[wasm_bindgen(js_name = runPoint)]
     pub fn run_point(&self, i: usize) -> JsResult<Float64Array> {
         if i >= self.plan.n_points() {
-            return Err(js_err(Error::new("point", format!("{i} is out of range 0..{}", self.plan.n_points()))));
+            return Err(js_err(Error::new(
+                "point",
+                format!("{i} is out of range 0..{}", self.plan.n_points()),
+            )));
         }
         self.plan.run_point(i).map(|t| encode(&t)).map_err(js_err)
     }
@@ -199,7 +241,10 @@ impl Study {
     #[wasm_bindgen(js_name = addPoint)]
     pub fn add_point(&mut self, i: usize, flat: &[f64]) -> JsResult<()> {
         let q = self.points.len();
-        let slot = self.points.get_mut(i).ok_or_else(|| js_err(Error::new("point", format!("{i} is out of range 0..{q}"))))?;
+        let slot = self
+            .points
+            .get_mut(i)
+            .ok_or_else(|| js_err(Error::new("point", format!("{i} is out of range 0..{q}"))))?;
         let tr = decode("point", flat).map_err(js_err)?;
         if slot.replace(tr).is_none() {
             self.received += 1;
@@ -251,10 +296,18 @@ impl Study {
     }
 
     fn fit_output(&mut self, output: Output) -> JsResult<JsValue> {
-        let det = self.deterministic.as_ref().ok_or_else(|| js_err(Error::new("deterministic", "the deterministic run has not arrived")))?;
+        let det = self.deterministic.as_ref().ok_or_else(|| {
+            js_err(Error::new(
+                "deterministic",
+                "the deterministic run has not arrived",
+            ))
+        })?;
         let missing = self.points.iter().filter(|p| p.is_none()).count();
         if missing > 0 {
-            return Err(js_err(Error::new("points", format!("{missing} of {} runs have not arrived", self.points.len()))));
+            return Err(js_err(Error::new(
+                "points",
+                format!("{missing} of {} runs have not arrived", self.points.len()),
+            )));
         }
         let trajs: Vec<Trajectory> = self.points.iter().flatten().cloned().collect();
         let fitted = Fitted::new(&self.plan, &self.config, output, det, &trajs).map_err(js_err)?;
@@ -268,7 +321,12 @@ impl Study {
     }
 
     fn fitted(&self) -> JsResult<&Fitted> {
-        self.fitted.as_ref().ok_or_else(|| js_err(Error::new("fit", "no fit yet: call fit() after every run has arrived")))
+        self.fitted.as_ref().ok_or_else(|| {
+            js_err(Error::new(
+                "fit",
+                "no fit yet: call fit() after every run has arrived",
+            ))
+        })
     }
 
     #[wasm_bindgen(js_name = drawHeatmap)]
@@ -294,7 +352,10 @@ impl Study {
     #[wasm_bindgen(js_name = drawLoo)]
     pub fn draw_loo(&self, canvas: HtmlCanvasElement, dpr: f64, threshold: f64) -> JsResult<()> {
         let area = canvas_area(canvas).map_err(js_err)?;
-        self.fitted()?.charts.draw_loo(&area, dpr, threshold).map_err(js_err)
+        self.fitted()?
+            .charts
+            .draw_loo(&area, dpr, threshold)
+            .map_err(js_err)
     }
 
     /// What the charts draw, `{meta, data}` (a JSON string and a Float64Array
@@ -308,7 +369,10 @@ impl Study {
     /// The Monte Carlo chart's numbers, `{meta, data}`, after `finishMonteCarlo`.
     #[wasm_bindgen(js_name = mcChartData)]
     pub fn mc_chart_data(&self) -> JsResult<JsValue> {
-        let mc = self.mc.as_ref().ok_or_else(|| js_err(Error::new("runs", "no Monte Carlo run yet")))?;
+        let mc = self
+            .mc
+            .as_ref()
+            .ok_or_else(|| js_err(Error::new("runs", "no Monte Carlo run yet")))?;
         let (meta, data) = mc.chart().map_err(js_err)?.pack();
         packed(&meta, &data)
     }
@@ -351,7 +415,9 @@ impl Study {
             self.mc_points = Some(pts);
         }
         let pts = self.mc_points.as_deref().unwrap_or_default();
-        data::run_mc_sample(&self.plan, pts, k).map(|t| encode(&t)).map_err(js_err)
+        data::run_mc_sample(&self.plan, pts, k)
+            .map(|t| encode(&t))
+            .map_err(js_err)
     }
 
     /// Like `runMonteCarlo`, but returns only the study's output,
@@ -375,7 +441,10 @@ impl Study {
     #[wasm_bindgen(js_name = startMonteCarlo)]
     pub fn start_monte_carlo(&mut self, runs: f64) -> JsResult<()> {
         if !(runs.is_finite() && runs.fract() == 0.0 && (2.0..=100_000.0).contains(&runs)) {
-            return Err(js_err(Error::new("runs", format!("{runs} is not a whole number of runs in 2..=100000"))));
+            return Err(js_err(Error::new(
+                "runs",
+                format!("{runs} is not a whole number of runs in 2..=100000"),
+            )));
         }
         self.fitted()?;
         self.mc = Some(McData::new(&self.plan, runs as usize).map_err(js_err)?);
@@ -384,14 +453,23 @@ impl Study {
     #[wasm_bindgen(js_name = addMonteCarlo)]
     pub fn add_monte_carlo(&mut self, k: usize, flat: &[f64]) -> JsResult<()> {
         let tr = decode_mc(self.output, flat).map_err(js_err)?;
-        let mc = self.mc.as_mut().ok_or_else(|| js_err(Error::new("runs", "call startMonteCarlo first")))?;
+        let mc = self
+            .mc
+            .as_mut()
+            .ok_or_else(|| js_err(Error::new("runs", "call startMonteCarlo first")))?;
         mc.add(k, data::only(self.output, tr)).map_err(js_err)
     }
     /// Compares the Monte Carlo statistics with the surrogate's; returns the figures.
     #[wasm_bindgen(js_name = finishMonteCarlo)]
     pub fn finish_monte_carlo(&mut self) -> JsResult<JsValue> {
-        let fitted = self.fitted.as_ref().ok_or_else(|| js_err(Error::new("fit", "no fit yet")))?;
-        let mc = self.mc.as_mut().ok_or_else(|| js_err(Error::new("runs", "call startMonteCarlo first")))?;
+        let fitted = self
+            .fitted
+            .as_ref()
+            .ok_or_else(|| js_err(Error::new("fit", "no fit yet")))?;
+        let mc = self
+            .mc
+            .as_mut()
+            .ok_or_else(|| js_err(Error::new("runs", "call startMonteCarlo first")))?;
         let runs: Vec<Trajectory> = self.points.iter().flatten().cloned().collect();
         let cmp = mc.finish(&self.plan, &runs, fitted).map_err(js_err)?;
         to_js(&cmp)
@@ -399,7 +477,10 @@ impl Study {
     #[wasm_bindgen(js_name = drawMonteCarlo)]
     pub fn draw_monte_carlo(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
         let area = canvas_area(canvas).map_err(js_err)?;
-        let mc = self.mc.as_ref().ok_or_else(|| js_err(Error::new("runs", "no Monte Carlo run yet")))?;
+        let mc = self
+            .mc
+            .as_ref()
+            .ok_or_else(|| js_err(Error::new("runs", "no Monte Carlo run yet")))?;
         mc.chart().and_then(|c| c.draw(&area, dpr)).map_err(js_err)
     }
 }
@@ -418,7 +499,11 @@ fn decode_mc(output: Output, flat: &[f64]) -> Result<Trajectory, Error> {
         let n = n as usize;
         let mut series = vec![Vec::new(); Output::ALL.len()];
         series[output as usize] = flat[1 + n..].to_vec();
-        return Ok(Trajectory { t: flat[1..=n].to_vec(), series, stats: Default::default() });
+        return Ok(Trajectory {
+            t: flat[1..=n].to_vec(),
+            series,
+            stats: Default::default(),
+        });
     }
     decode("runs", flat)
 }
@@ -435,7 +520,10 @@ pub struct Charts {
 impl Charts {
     #[wasm_bindgen(constructor)]
     pub fn new(meta: &str, data: &[f64]) -> JsResult<Charts> {
-        Ok(Charts { data: ChartData::unpack(meta, data).map_err(js_err)?, mc: None })
+        Ok(Charts {
+            data: ChartData::unpack(meta, data).map_err(js_err)?,
+            mc: None,
+        })
     }
     /// The Monte Carlo chart's numbers (`mcChartData()`), or clears them with null/undefined.
     #[wasm_bindgen(js_name = setMonteCarlo)]
@@ -452,28 +540,41 @@ impl Charts {
     }
     #[wasm_bindgen(js_name = drawHeatmap)]
     pub fn draw_heatmap(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
-        self.data.draw_heatmap(&canvas_area(canvas).map_err(js_err)?, dpr).map_err(js_err)
+        self.data
+            .draw_heatmap(&canvas_area(canvas).map_err(js_err)?, dpr)
+            .map_err(js_err)
     }
     #[wasm_bindgen(js_name = drawSeries)]
     pub fn draw_series(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
-        self.data.draw_series(&canvas_area(canvas).map_err(js_err)?, dpr).map_err(js_err)
+        self.data
+            .draw_series(&canvas_area(canvas).map_err(js_err)?, dpr)
+            .map_err(js_err)
     }
     #[wasm_bindgen(js_name = drawFft)]
     pub fn draw_fft(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
-        self.data.draw_fft(&canvas_area(canvas).map_err(js_err)?, dpr).map_err(js_err)
+        self.data
+            .draw_fft(&canvas_area(canvas).map_err(js_err)?, dpr)
+            .map_err(js_err)
     }
     #[wasm_bindgen(js_name = drawSobol)]
     pub fn draw_sobol(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
-        self.data.draw_sobol(&canvas_area(canvas).map_err(js_err)?, dpr).map_err(js_err)
+        self.data
+            .draw_sobol(&canvas_area(canvas).map_err(js_err)?, dpr)
+            .map_err(js_err)
     }
     #[wasm_bindgen(js_name = drawLoo)]
     pub fn draw_loo(&self, canvas: HtmlCanvasElement, dpr: f64, threshold: f64) -> JsResult<()> {
-        self.data.draw_loo(&canvas_area(canvas).map_err(js_err)?, dpr, threshold).map_err(js_err)
+        self.data
+            .draw_loo(&canvas_area(canvas).map_err(js_err)?, dpr, threshold)
+            .map_err(js_err)
     }
     #[wasm_bindgen(js_name = drawMonteCarlo)]
     pub fn draw_monte_carlo(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
-        let mc = self.mc.as_ref().ok_or_else(|| js_err(Error::new("runs", "no Monte Carlo run yet")))?;
-        mc.draw(&canvas_area(canvas).map_err(js_err)?, dpr).map_err(js_err)
+        let mc = self
+            .mc
+            .as_ref()
+            .ok_or_else(|| js_err(Error::new("runs", "no Monte Carlo run yet")))?;
+        mc.draw(&canvas_area(canvas).map_err(js_err)?, dpr)
+            .map_err(js_err)
     }
 }
-
