@@ -336,31 +336,7 @@ pub(crate) fn k_smallest(mut candidates: Vec<f64>, k: usize) -> Option<Vec<f64>>
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// numpy-style quantile by full sort, the reference.
-    fn quantile_sorted(v: &[f64], q: f64) -> f64 {
-        let mut s = v.to_vec();
-        s.sort_by(f64::total_cmp);
-        let h = (s.len() - 1) as f64 * q;
-        let i = h.floor() as usize;
-        if i + 1 < s.len() {
-            s[i] + (h - i as f64) * (s[i + 1] - s[i])
-        } else {
-            s[i]
-        }
-    }
-
-    fn lcg(n: usize, seed: u64) -> Vec<f64> {
-        let mut x = seed;
-        (0..n)
-            .map(|_| {
-                x = x
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (x >> 11) as f64 / (1u64 << 53) as f64
-            })
-            .collect()
-    }
+    use crate::uq::test_support::{lcg, quantile_sorted};
 
     /// Histogram by direct bin arithmetic and quantiles by sorting, against
     /// ColumnStats, for one column and one range.

@@ -12,3 +12,6 @@ pub mod jacobi;
 pub mod multi_index;
 pub mod pdf;
 pub mod statistics;
+
+#[cfg(test)]
+mod test_support;

@@ -569,30 +569,11 @@ mod tests {
     use crate::uq::design::{collocation_points, Scheme};
     use crate::uq::fit::Collocation;
     use crate::uq::jacobi::Jacobi;
+    use crate::uq::test_support::{lcg, quantile_sorted};
 
-    /// numpy-style quantile by full sort, the reference.
-    fn quantile_sorted(v: &[f64], q: f64) -> f64 {
-        let mut s = v.to_vec();
-        s.sort_by(f64::total_cmp);
-        let h = (s.len() - 1) as f64 * q;
-        let i = h.floor() as usize;
-        if i + 1 < s.len() {
-            s[i] + (h - i as f64) * (s[i + 1] - s[i])
-        } else {
-            s[i]
-        }
-    }
-
+    /// Skewed test values: LCG uniforms shifted and cubed.
     fn lcg_values(n: usize, seed: u64) -> Vec<f64> {
-        let mut x = seed;
-        (0..n)
-            .map(|_| {
-                x = x
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                ((x >> 11) as f64 / (1u64 << 53) as f64 - 0.3).powi(3)
-            })
-            .collect()
+        lcg(n, seed).into_iter().map(|u| (u - 0.3).powi(3)).collect()
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
