@@ -12,8 +12,12 @@ CARGO ?= cargo
 
 .PHONY: run test test-native bench lint cli-default
 
+# On a fresh machine the page's build tools (wasm target, wasm-bindgen CLI,
+# wasm-opt from npm) are installed first; the browser is only for tests.
 run:
-	@if [ -f www/index.html ] && [ -f mk/web.mk ]; then $(MAKE) --no-print-directory web-serve PORT=$(PORT); \
+	@if [ -f www/index.html ] && [ -f mk/web.mk ]; then \
+	  WEB_TOOLS_NO_BROWSER=1 $(MAKE) --no-print-directory web-tools && \
+	  $(MAKE) --no-print-directory web-serve PORT=$(PORT); \
 	else $(MAKE) --no-print-directory cli-default; fi
 
 cli-default:
