@@ -37,7 +37,7 @@ fn main() {
         dx[3]
     });
     time("roughness", |t| roughness(20e-6, 40.0, 3.0 + t));
-    time("rail_radius", |y| rail_radius(y));
+    time("rail_radius", rail_radius);
     time("hertz_stiffness", |y| hertz_stiffness(2.1e11, 0.46 - y, 7.259));
     time("contact_ellipse", |y| {
         contact_ellipse(7848.0 + y, 0.46, 7.259, y, c).a

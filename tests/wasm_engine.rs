@@ -334,6 +334,8 @@ fn marr_preset_report_matches_native() {
     let Some(d) = report_diffs(serde_json::json!({"preset": "marr"}), "pce_marr") else {
         return;
     };
+    // `!(x <= tol)` on purpose: a NaN difference must count as over.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     let over: Vec<&(String, Diff)> = d
         .iter()
         .filter(|(what, x)| match what.as_str() {

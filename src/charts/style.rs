@@ -559,6 +559,19 @@ pub(crate) fn clip_y(points: &[(f64, f64)], lo: f64, hi: f64) -> Vec<Vec<(f64, f
     pieces
 }
 
+/// The points (x_k, y_k) of a curve.
+pub(crate) fn curve(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
+    x.iter().copied().zip(y.iter().copied()).collect()
+}
+
+/// The closed outline of the band between `lo` and `hi` over `x`: along
+/// the top, then back along the bottom.
+pub(crate) fn band_outline(x: &[f64], lo: &[f64], hi: &[f64]) -> Vec<(f64, f64)> {
+    let mut outline = curve(x, hi);
+    outline.extend(x.iter().copied().zip(lo.iter().copied()).rev());
+    outline
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -596,17 +609,4 @@ mod tests {
         assert_eq!(pieces[2].len(), 2);
         assert!(clip_y(&[], 0.0, 1.0).is_empty());
     }
-}
-
-/// The points (x_k, y_k) of a curve.
-pub(crate) fn curve(x: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
-    x.iter().copied().zip(y.iter().copied()).collect()
-}
-
-/// The closed outline of the band between `lo` and `hi` over `x`: along
-/// the top, then back along the bottom.
-pub(crate) fn band_outline(x: &[f64], lo: &[f64], hi: &[f64]) -> Vec<(f64, f64)> {
-    let mut outline = curve(x, hi);
-    outline.extend(x.iter().copied().zip(lo.iter().copied()).rev());
-    outline
 }
