@@ -5,9 +5,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::style::{
-    band_outline, check_finite, check_len, curve, draw_dashed, draw_message, err, extent, linear_chart,
-    padded, split_legend, style_mesh, tick_count, y_area_for, AxisFormat, LegendEntry, Mark, Style,
-    DETERMINISTIC, STOCHASTIC,
+    band_outline, check_finite, check_len, curve, draw_dashed, draw_linear_axes, draw_message, err, extent,
+    linear_chart, padded, split_legend, tick_count, y_area_for, AxisFormat, LegendEntry, LinearAxis, Mark,
+    Style, DETERMINISTIC, STOCHASTIC,
 };
 
 /// The data of the time-series chart.
@@ -111,18 +111,20 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SeriesCha
     }
     let body = split_legend(area, &legend, style, y_area as i32, width as i32)?;
     let mut ctx = linear_chart(&body, style, y_area, x_range, y_range)?;
-    let x_label = |v: &f64| x_fmt.label(*v);
-    let y_label = |v: &f64| y_fmt.label(*v);
-    let mut mesh = ctx.configure_mesh();
-    style_mesh(&mut mesh, style, true);
-    mesh.x_labels(x_ticks)
-        .y_labels(y_ticks)
-        .x_label_formatter(&x_label)
-        .y_label_formatter(&y_label)
-        .x_desc(x_fmt.describe("time", "s"))
-        .y_desc(y_fmt.describe(chart.label, chart.unit))
-        .draw()
-        .map_err(err)?;
+    draw_linear_axes(
+        &mut ctx,
+        style,
+        LinearAxis {
+            ticks: x_ticks,
+            format: &x_fmt,
+            title: x_fmt.describe("time", "s").into(),
+        },
+        LinearAxis {
+            ticks: y_ticks,
+            format: &y_fmt,
+            title: y_fmt.describe(chart.label, chart.unit).into(),
+        },
+    )?;
 
     let plot = ctx.plotting_area();
     let t = chart.t;

@@ -440,6 +440,34 @@ pub(crate) fn linear_chart<'a, DB: DrawingBackend>(
         .map_err(err)
 }
 
+/// A linear axis of a chart: how many ticks, how they print, its title.
+pub(crate) struct LinearAxis<'f> {
+    pub ticks: usize,
+    pub format: &'f AxisFormat,
+    pub title: String,
+}
+
+/// Grid, ticks and axis titles of a linear chart, styled alike in every chart.
+pub(crate) fn draw_linear_axes<DB: DrawingBackend>(
+    ctx: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    style: &Style,
+    x: LinearAxis,
+    y: LinearAxis,
+) -> Result<(), String> {
+    let x_label = |v: &f64| x.format.label(*v);
+    let y_label = |v: &f64| y.format.label(*v);
+    let mut mesh = ctx.configure_mesh();
+    style_mesh(&mut mesh, style, true);
+    mesh.x_labels(x.ticks)
+        .y_labels(y.ticks)
+        .x_label_formatter(&x_label)
+        .y_label_formatter(&y_label)
+        .x_desc(x.title)
+        .y_desc(y.title)
+        .draw()
+        .map_err(err)
+}
+
 /// Tick values a linear axis over `[lo, hi]` will show (for measuring labels).
 pub(crate) fn sample_ticks(lo: f64, hi: f64, max_ticks: usize) -> Vec<f64> {
     let step = tick_step(hi - lo, max_ticks);
