@@ -117,12 +117,12 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SeriesCha
         LinearAxis {
             ticks: x_ticks,
             format: &x_fmt,
-            title: x_fmt.describe("time", "s").into(),
+            title: x_fmt.describe("time", "s"),
         },
         LinearAxis {
             ticks: y_ticks,
             format: &y_fmt,
-            title: y_fmt.describe(chart.label, chart.unit).into(),
+            title: y_fmt.describe(chart.label, chart.unit),
         },
     )?;
 

@@ -93,7 +93,7 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SobolChar
         LinearAxis {
             ticks: x_ticks,
             format: &x_fmt,
-            title: x_fmt.describe("time", "s").into(),
+            title: x_fmt.describe("time", "s"),
         },
         LinearAxis {
             ticks: y_ticks,

@@ -135,12 +135,12 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SpectrumC
         LinearAxis {
             ticks: x_ticks,
             format: &x_fmt,
-            title: x_fmt.describe("frequency", "Hz").into(),
+            title: x_fmt.describe("frequency", "Hz"),
         },
         LinearAxis {
             ticks: y_ticks,
             format: &y_fmt,
-            title: y_fmt.describe(chart.label, chart.unit).into(),
+            title: y_fmt.describe(chart.label, chart.unit),
         },
     )?;
 
