@@ -435,7 +435,9 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     $('heatmap-note').className = 'note provisional';
   };
   fitter.call('begin', { job, config }).catch(fail);
-  const sims = pool.run(config, tasks, (task, flat) => {
+  const runMs = []; // each simulation's own time in its worker
+  const sims = pool.run(config, tasks, (task, flat, ms) => {
+    runMs.push(ms);
     // keep the chosen output here (a copy), then hand the whole run to the fit worker (no copy)
     if (task.kind === 'det') study.noteDeterministic(flat);
     else study.notePoint(task.i, flat);
@@ -465,8 +467,10 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   };
   running.job = job;
   let reply;
+  let simulationsDone = null;
   try {
     await Promise.race([sims, stop.promise]);
+    simulationsDone = performance.now() - t0;
     // every run is in: the whole provisional picture while the fit worker fits
     setStatus(`Fitting the surrogate to ${total} runs…`);
     provisional();
@@ -513,6 +517,9 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   const elapsed = performance.now() - t0;
   summary.elapsed_ms = elapsed;
   summary.first_picture_ms = firstPicture;
+  // where the time went: all simulations in (wall clock), and one simulation's mean time in its worker
+  summary.simulations_ms = simulationsDone;
+  summary.run_mean_ms = runMs.reduce((a, b) => a + b, 0) / runMs.length;
   summary.workers = pool.size;
   lastRun.summary = summary;
   showSummary(summary);
@@ -604,6 +611,7 @@ async function runMonteCarlo() {
   running = { cancel: () => (pool.cancelJob(simsJob), fail(abortError())) };
   const mine = running;
   let reply;
+  let simulationsDone = null;
   try {
     await Promise.race([sims, stop.promise]);
     setStatus(`Monte Carlo: comparing ${N} direct runs with the surrogate…`);

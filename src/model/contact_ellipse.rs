@@ -1,6 +1,7 @@
 //! The Hertzian contact ellipse: semi-axes from the normal force and the
 //! curvatures (SPEC.md section 6, Eq. 3.20–3.25, Table 3.2).
 
+use super::cube_root::cbrt;
 use std::f64::consts::PI;
 
 /// Semi-axes of the contact ellipse: a longitudinal, b lateral (m).
@@ -25,14 +26,13 @@ const _: () = assert!(C_M == 1.0 + 7.0 * 0.05 && C_N == 4.0 * 0.05);
 
 /// Hertz coefficients (m, n) at the curvature angle θ (rad), Eq. 3.24.
 pub fn hertz_coefficients(theta: f64) -> (f64, f64) {
-    coefficients_at(theta, libm::cos(theta))
+    coefficients_at(theta, libm::cos(theta), libm::sin(theta))
 }
 
-/// Eq. 3.24 from θ and cos θ. This runs in every right-hand side, so the
-/// trigonometry is shared: tan(θ − π/2) = −cos θ / sin θ, and both powers
-/// of θ come from one logarithm.
-fn coefficients_at(theta: f64, cos_theta: f64) -> (f64, f64) {
-    let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+/// Eq. 3.24 from θ, cos θ and sin θ. This runs in every right-hand side, so
+/// the trigonometry is shared: tan(θ − π/2) = −cos θ / sin θ, and both
+/// powers of θ come from one logarithm.
+fn coefficients_at(theta: f64, cos_theta: f64, sin_theta: f64) -> (f64, f64) {
     let t = -cos_theta / sin_theta;
     // θ^C_N and θ^C_M share one log and one exp: with w = θ^0.05,
     // θ^0.2 = w⁴ and θ^1.35 = θ·w⁷ (checked against C_N, C_M above).
@@ -73,8 +73,12 @@ pub fn contact_ellipse(f_n: f64, r_w: f64, r_r: f64, psi: f64, compliance: f64) 
     }
     let k3 = 0.5 * (1.0 / r_w + 1.0 / r_r);
     let cos_theta = curvature_cosine(r_w, r_r, psi);
-    let (m, n) = coefficients_at(libm::acos(cos_theta), cos_theta);
-    let scale = libm::cbrt(3.0 * PI * f_n * compliance / (4.0 * k3));
+    // θ = acos(cos θ), taken as atan2(sin θ, cos θ) from the sin θ that
+    // Eq. 3.24 needs anyway: libm's acos takes a square root in software
+    // in wasm (its sqrt intrinsic needs nightly there), atan2 takes none.
+    let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+    let (m, n) = coefficients_at(libm::atan2(sin_theta, cos_theta), cos_theta, sin_theta);
+    let scale = cbrt(3.0 * PI * f_n * compliance / (4.0 * k3));
     let (l1, l2) = (m * scale, n * scale);
     let (short, long) = (l1.min(l2), l1.max(l2));
     if r_r >= r_w {

@@ -6,10 +6,11 @@ use std::f64::consts::TAU;
 /// The phase 2π·f·t reduced to [−π, π] before the trigonometry: after 4 s
 /// the raw argument is ~1000 rad, and libm's reduction of large arguments
 /// was a tenth of the right-hand side's cost. Subtracting whole cycles is
-/// exact, so this is sin(ωt) to the same rounding.
+/// exact, so this is sin(ωt) to the same rounding. (Ties to even, not
+/// away: one instruction in wasm, where `round` is a library call.)
 fn phase(frequency: f64, t: f64) -> f64 {
     let cycles = frequency * t;
-    TAU * (cycles - cycles.round())
+    TAU * (cycles - cycles.round_ties_even())
 }
 
 /// Rail roughness r(t) = r_max·sin(ω_r t) with ω_r = 2π·`frequency`,

@@ -27,8 +27,22 @@ const GAMMA_HALF: [(f64, f64); 21] = [
     (0.9990, 0.2058),
 ];
 
+/// Slope of Γ/2 over each of the 20 segments of Table 3.3.
+const SLOPES: [f64; 20] = {
+    let mut s = [0.0; 20];
+    let mut i = 0;
+    while i < 20 {
+        let ((x0, y0), (x1, y1)) = (GAMMA_HALF[i], GAMMA_HALF[i + 1]);
+        s[i] = (y1 - y0) / (x1 - x0);
+        i += 1;
+    }
+    s
+};
+
 /// Γ/2 by linear interpolation in |cos θ|, clamped outside the table
-/// (SPEC §5).
+/// (SPEC §5). It runs in every right-hand side: the segment is found by a
+/// fixed five-step search without branches to mispredict, and the slopes
+/// are precomputed, so no division is left.
 pub fn gamma_half(cos_theta: f64) -> f64 {
     let x = cos_theta.abs();
     let (first, last) = (GAMMA_HALF[0], GAMMA_HALF[GAMMA_HALF.len() - 1]);
@@ -38,9 +52,16 @@ pub fn gamma_half(cos_theta: f64) -> f64 {
     if x >= last.0 {
         return last.1;
     }
-    let i = GAMMA_HALF.partition_point(|&(c, _)| c <= x);
-    let ((x0, y0), (x1, y1)) = (GAMMA_HALF[i - 1], GAMMA_HALF[i]);
-    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+    // The last knot at or below x: segment i runs from knot i to i + 1.
+    let mut i = 0;
+    for step in [16, 8, 4, 2, 1] {
+        let j = i + step;
+        if j < SLOPES.len() && GAMMA_HALF[j].0 <= x {
+            i = j;
+        }
+    }
+    let (x0, y0) = GAMMA_HALF[i];
+    y0 + SLOPES[i] * (x - x0)
 }
 
 /// Effective radius R_o: 1/R_o = ½(1/R_w + 1/R_r).
@@ -90,6 +111,16 @@ mod tests {
         assert_eq!(gamma_half(-0.4781), 0.9436);
         assert!((gamma_half(0.5 * (0.8446 + 0.8900)) - 0.5 * (0.7503 + 0.6949)).abs() < 1e-12);
         assert_eq!(gamma_half(1.0), 0.2058);
+        // Every knot exactly, and every midpoint, against the table itself.
+        for w in GAMMA_HALF.windows(2) {
+            let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+            assert_eq!(gamma_half(x0), y0);
+            let mid = gamma_half(0.5 * (x0 + x1));
+            assert!(
+                (mid - 0.5 * (y0 + y1)).abs() < 1e-12,
+                "between {x0} and {x1}: {mid}"
+            );
+        }
     }
 
     #[test]

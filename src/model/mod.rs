@@ -10,11 +10,13 @@
 //! platform's (`f64::sin` is glibc's natively and Rust's port in wasm):
 //! with one implementation everywhere, the same parameters give the same
 //! trajectory, bit for bit, natively and in the browser. sqrt is exact
-//! under IEEE 754 and stays the inherent method.
+//! under IEEE 754 and stays the inherent method. The one exception is the
+//! cube root ([`cube_root`]), for speed, with the same guarantee.
 
 pub mod contact;
 pub mod contact_ellipse;
 pub mod creep;
+pub mod cube_root;
 pub mod equations;
 pub mod excitation;
 pub mod friction;

@@ -58,6 +58,7 @@ try {
   console.log(`  marr preset, 15 runs + fit                ${median(marr.map((s) => s.elapsed_ms)).toFixed(0)} ms median of 3 (${ms(marr.map((s) => s.elapsed_ms))})   (target < 300 ms)`);
   console.log(`  marr+track_stiffness+sleeper_distance, 70 runs + fit on ${w} workers: ${ms(three.map((s) => s.elapsed_ms))} ms   (target < 1500 ms)`);
   console.log(`    of which fit ${ms(three.map((s) => s.fit_ms))} ms, drawing ${ms(three.map((s) => s.draw_ms))} ms; marr fit ${ms(marr.map((s) => s.fit_ms))} ms`);
+  console.log(`    simulations all in after ${ms(three.map((s) => s.simulations_ms))} ms (one run ${ms(three.map((s) => s.run_mean_ms))} ms in its worker); marr ${ms(marr.map((s) => s.simulations_ms))} ms (one run ${ms(marr.map((s) => s.run_mean_ms))} ms)`);
   console.log(`    first heatmap after Run                 ${ms(three.map((s) => s.first_picture_ms))} ms   (target < 150 ms)`);
   console.log(`  main thread's longest task during a run   marr ${ms(marr.map((s) => s.longest_task_ms))} ms; 70 runs ${ms(three.map((s) => s.longest_task_ms))} ms (tasks > 50 ms: ${ms(three.map((s) => s.long_tasks))})`);
   console.log(`  wheelrail_bg.wasm                         ${(wasm.length / 1024).toFixed(0)} KiB raw, ${(gz / 1024).toFixed(0)} KiB gzipped   (target < 600 KB gzipped)`);
