@@ -319,7 +319,8 @@ fn uniform_marr_report_is_bit_identical_to_native() {
 /// products run matrixmultiply's FMA kernels, which it picks at run time;
 /// wasm has none). Measured on 2026-12-13, relative to each series' largest
 /// magnitude: mean 2.2e-12, std 7.0e-12, p05 8.1e-12, p50 7.9e-12,
-/// p95 6.2e-12, PDF edges 4.0e-11 (the pooled quantiles of 10⁷ samples), and
+/// p95 6.2e-12, PDF edges 4.0e-11 (then the pooled quantiles of 10⁷ samples,
+/// now of 10⁶), and
 /// the LOO error 4.4e-9 (a ratio over a residual variance that nearly
 /// vanishes at some times). The bounds are those figures rounded up to the
 /// next power of ten; cond(A) may differ by a few ulps.

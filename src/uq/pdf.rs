@@ -39,9 +39,13 @@ const CHUNK_VALUES: usize = 1 << 18;
 const PHI_CACHE_ENTRIES: usize = 1 << 22;
 const SAMPLE_BLOCK: usize = 1024;
 /// At most this many pooled values decide the default range; beyond it only
-/// the first ⌊POOL_VALUES / T⌋ samples (i.i.d., so an unbiased subset) count,
-/// which keeps each tail buffer below ~1.5 MB.
-const POOL_VALUES: usize = 1 << 24;
+/// the first ⌊POOL_VALUES / T⌋ samples (i.i.d., so an unbiased subset) count.
+/// 2²⁰ is about 500 of the default 5000 samples at each of 2101 times: the
+/// range is a display choice, and a million values pin its 0.5 % tails to
+/// well under a bin, while the pass that finds them then costs a tenth of
+/// the histogram pass instead of as much again (measured in wasm: the marr
+/// fit 125 → 85 ms).
+const POOL_VALUES: usize = 1 << 20;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PdfOptions {
@@ -50,8 +54,8 @@ pub struct PdfOptions {
     /// Surrogate samples N per time, 10..=1 000 000 (ignored by [`empirical_pdf`]).
     pub samples: usize,
     /// Value range (lo < hi, finite); `None` = the 0.5–99.5 % quantiles of
-    /// all samples over all times, pooled (of at most 2²⁴ values: beyond
-    /// that, of the first ⌊2²⁴/T⌋ samples), widened if they coincide.
+    /// all samples over all times, pooled (of at most 2²⁰ values: beyond
+    /// that, of the first ⌊2²⁰/T⌋ samples), widened if they coincide.
     pub range: Option<(f64, f64)>,
     /// Seed of the input samples (ignored by [`empirical_pdf`]).
     pub seed: u64,
@@ -738,6 +742,39 @@ mod tests {
             // And surrogate_pdf used exactly those samples.
             assert!((sur.p50[t] - quantile_sorted(&a, 0.5)).abs() < 1e-12);
         }
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn default_range_of_many_values_pools_the_first_samples() {
+        // 3000 samples × 700 times is above POOL_VALUES: the range is the
+        // pooled quantiles of the first ⌊2²⁰/700⌋ = 1497 samples, exactly.
+        let dims = vec![Jacobi::uniform()];
+        let basis = PceBasis::new(dims.clone(), 3).unwrap();
+        let (n, t_len) = (3000, 700);
+        let coef = DMatrix::from_fn(4, t_len, |j, t| ((j + 1) as f64 * (t as f64 * 0.01 + 1.0)).sin());
+        let opts = PdfOptions {
+            samples: n,
+            seed: 5,
+            ..PdfOptions::default()
+        };
+        let sur = surrogate_pdf(&basis, &coef, &opts).unwrap();
+        let pts = collocation_points(Scheme::Random, &dims, n, 0, 5).unwrap();
+        let vals = basis.matrix(&pts) * &coef;
+        let rows = POOL_VALUES / t_len;
+        assert!(rows < n);
+        let pooled: Vec<f64> = (0..t_len)
+            .flat_map(|t| (0..rows).map(move |i| (i, t)))
+            .map(|(i, t)| vals[(i, t)])
+            .collect();
+        assert_eq!(sur.edges[0], quantile_sorted(&pooled, RANGE_QUANTILES.0));
+        assert_eq!(sur.edges[10], quantile_sorted(&pooled, RANGE_QUANTILES.1));
+        // The histograms still count every sample.
+        let outside = vals
+            .iter()
+            .filter(|&&x| x < sur.edges[0] || x > sur.edges[10])
+            .count();
+        assert_eq!(sur.clipped, outside);
+        assert_eq!(sur.samples_total, n * t_len);
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
