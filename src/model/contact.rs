@@ -3,13 +3,13 @@
 //! algorithm (Figure 3.14, steps 1–6). Both the equations of motion and the
 //! recorded outputs read it, so the two can never disagree.
 
-use super::contact_ellipse::{contact_ellipse, Ellipse};
+use super::contact_ellipse::{ellipse, Ellipse};
 use super::creep::{
     contact_forces, creep_forces, creepage, ContactForces, CreepForces, Creepage, Kinematics,
 };
 use super::excitation::{roughness, TrackSupport};
-use super::geometry::{rail_radius, wheel_radius};
-use super::hertz::{hertz_stiffness, normal_force, static_approach};
+use super::geometry::{rail_radius, wheel_radius, Curvatures};
+use super::hertz::{normal_force, static_approach, stiffness};
 use super::kalker::KalkerCoefficients;
 use super::state::State;
 use super::system::Model;
@@ -54,7 +54,8 @@ pub fn evaluate(model: &Model, t: f64, x: &State, normal: Normal) -> Contact {
     let r_w = wheel_radius(p.wheel_radius, y_contact, d.tan_conicity);
     let r_r = rail_radius(y_contact);
     // Step 2: Hertzian stiffness and normal force.
-    let k_h = hertz_stiffness(d.e_prime, r_w, r_r);
+    let curvatures = Curvatures::new(r_w, r_r);
+    let k_h = stiffness(d.e_prime, &curvatures);
     let (h_o, f_n) = match normal {
         Normal::Dynamic => {
             let h = x.z_w() - x.z_r() + r;
@@ -66,7 +67,7 @@ pub fn evaluate(model: &Model, t: f64, x: &State, normal: Normal) -> Contact {
         }
     };
     // Step 3: ellipse (then the uncertain factors, SPEC §11) and creepage.
-    let hertz = contact_ellipse(f_n, r_w, r_r, x.psi(), d.compliance);
+    let hertz = ellipse(f_n, &curvatures, x.psi(), d.compliance);
     let ellipse = Ellipse {
         a: hertz.a * f.a,
         b: hertz.b * f.b,

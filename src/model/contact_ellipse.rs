@@ -2,6 +2,7 @@
 //! curvatures (SPEC.md section 6, Eq. 3.20–3.25, Table 3.2).
 
 use super::cube_root::cbrt;
+use super::geometry::Curvatures;
 use std::f64::consts::PI;
 
 /// Semi-axes of the contact ellipse: a longitudinal, b lateral (m).
@@ -45,20 +46,20 @@ fn coefficients_at(theta: f64, cos_theta: f64, sin_theta: f64) -> (f64, f64) {
 }
 
 /// cos θ = K4/K3 of Eq. 3.25 for a conical wheel on a straight rail,
-/// yawed by ψ; clamped to [0, 1] against rounding (K4 ≤ K3 always).
-fn curvature_cosine(r_w: f64, r_r: f64, psi: f64) -> f64 {
-    let (kw, kr) = (1.0 / r_w, 1.0 / r_r);
-    let k3 = 0.5 * (kw + kr);
-    let k4 = 0.5
-        * (kw * kw + kr * kr - 2.0 * kw * kr * libm::cos(2.0 * psi))
-            .max(0.0)
-            .sqrt();
-    (k4 / k3).clamp(0.0, 1.0)
+/// yawed by ψ, with K3 = ½(1/R_w + 1/R_r) and
+/// K4 = ½√((1/R_w)² + (1/R_r)² − 2 cos 2ψ/(R_w R_r)); clamped to [0, 1]
+/// against rounding (K4 ≤ K3 always).
+fn curvature_cosine(k: &Curvatures, psi: f64) -> f64 {
+    let (kw, kr) = (k.wheel, k.rail);
+    let twice_k4 = (kw * kw + kr * kr - 2.0 * kw * kr * libm::cos(2.0 * psi))
+        .max(0.0)
+        .sqrt();
+    (twice_k4 * k.inv_sum).clamp(0.0, 1.0)
 }
 
 /// The curvature angle θ = acos(K4/K3) of Eq. 3.25.
 pub fn curvature_angle(r_w: f64, r_r: f64, psi: f64) -> f64 {
-    libm::acos(curvature_cosine(r_w, r_r, psi))
+    libm::acos(curvature_cosine(&Curvatures::new(r_w, r_r), psi))
 }
 
 /// Semi-axes for the normal force `f_n`, with `compliance` = K1 + K2 of
@@ -68,20 +69,25 @@ pub fn curvature_angle(r_w: f64, r_r: f64, psi: f64) -> f64 {
 /// Figure 3.7, not its later shortcut "L1 is always a": when R_r ≥ R_w the
 /// lateral axis is the longer one.
 pub fn contact_ellipse(f_n: f64, r_w: f64, r_r: f64, psi: f64, compliance: f64) -> Ellipse {
+    ellipse(f_n, &Curvatures::new(r_w, r_r), psi, compliance)
+}
+
+/// [`contact_ellipse`] from the curvatures the contact has already taken.
+pub fn ellipse(f_n: f64, k: &Curvatures, psi: f64, compliance: f64) -> Ellipse {
     if f_n <= 0.0 {
         return Ellipse::default();
     }
-    let k3 = 0.5 * (1.0 / r_w + 1.0 / r_r);
-    let cos_theta = curvature_cosine(r_w, r_r, psi);
+    let cos_theta = curvature_cosine(k, psi);
     // θ = acos(cos θ), taken as atan2(sin θ, cos θ) from the sin θ that
     // Eq. 3.24 needs anyway: libm's acos takes a square root in software
     // in wasm (its sqrt intrinsic needs nightly there), atan2 takes none.
     let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
     let (m, n) = coefficients_at(libm::atan2(sin_theta, cos_theta), cos_theta, sin_theta);
-    let scale = cbrt(3.0 * PI * f_n * compliance / (4.0 * k3));
+    // (3π F (K1+K2) / (4 K3))^(1/3), with 1/(4 K3) = ½·inv_sum.
+    let scale = cbrt(1.5 * PI * f_n * compliance * k.inv_sum);
     let (l1, l2) = (m * scale, n * scale);
     let (short, long) = (l1.min(l2), l1.max(l2));
-    if r_r >= r_w {
+    if k.rail <= k.wheel {
         Ellipse { a: short, b: long }
     } else {
         Ellipse { a: long, b: short }

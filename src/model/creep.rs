@@ -52,10 +52,12 @@ pub fn creepage(k: &Kinematics) -> Creepage {
     let v_long_rail = v * k.rolling_radius / k.mean_radius;
     let v_long = v_long_wheel - v_long_rail;
     let v_lat = v_lat_wheel;
+    // Creepages are velocities over V: one division, three products.
+    let inv_v = 1.0 / v;
     Creepage {
-        long: v_long / v,
-        lat: v_lat / v,
-        spin: spin_wheel / v,
+        long: v_long * inv_v,
+        lat: v_lat * inv_v,
+        spin: spin_wheel * inv_v,
         v_long,
         v_lat,
     }

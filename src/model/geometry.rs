@@ -39,6 +39,31 @@ pub fn rail_radius(y: f64) -> f64 {
     s * s.sqrt() / curvature.abs()
 }
 
+/// The principal curvatures at the contact point, 1/R_w and 1/R_r, and
+/// the reciprocal of their sum. Hertz's stiffness and the contact ellipse
+/// both need them in every right-hand side; divisions are the dearest
+/// arithmetic there, so they are taken once per instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Curvatures {
+    /// 1/R_w.
+    pub wheel: f64,
+    /// 1/R_r.
+    pub rail: f64,
+    /// 1/(1/R_w + 1/R_r) = R_o/2.
+    pub inv_sum: f64,
+}
+
+impl Curvatures {
+    pub fn new(r_w: f64, r_r: f64) -> Self {
+        let (wheel, rail) = (1.0 / r_w, 1.0 / r_r);
+        Curvatures {
+            wheel,
+            rail,
+            inv_sum: 1.0 / (wheel + rail),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

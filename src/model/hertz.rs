@@ -1,6 +1,8 @@
 //! Normal contact: the nonlinear Hertzian stiffness and the normal force
 //! (SPEC.md section 5, Eq. 3.26–3.30, Table 3.3).
 
+use super::geometry::Curvatures;
+
 /// Table 3.3: |cos θ| against Γ/2 (the two halves of the printed table are
 /// mirror images, so one column of |cos θ| serves both).
 const GAMMA_HALF: [(f64, f64); 21] = [
@@ -66,17 +68,22 @@ pub fn gamma_half(cos_theta: f64) -> f64 {
 
 /// Effective radius R_o: 1/R_o = ½(1/R_w + 1/R_r).
 pub fn effective_radius(r_w: f64, r_r: f64) -> f64 {
-    2.0 / (1.0 / r_w + 1.0 / r_r)
+    2.0 * Curvatures::new(r_w, r_r).inv_sum
+}
+
+/// K_H for wheel radius `r_w` and rail radius `r_r`; see [`stiffness`].
+pub fn hertz_stiffness(e_prime: f64, r_w: f64, r_r: f64) -> f64 {
+    stiffness(e_prime, &Curvatures::new(r_w, r_r))
 }
 
 /// K_H = (2E'√R_o / 3)·(Γ/2)^(−1/2), with cos θ = −(R_o/2)(1/R_w − 1/R_r).
 ///
 /// **Decision (K_H exponent)**, SPEC §5: the printed formula lost the
 /// exponent of Γ/2; −1/2 reproduces the paper's 1.54484e11 N/m within 0.5 %.
-pub fn hertz_stiffness(e_prime: f64, r_w: f64, r_r: f64) -> f64 {
-    let r_o = effective_radius(r_w, r_r);
-    let cos_theta = -0.5 * r_o * (1.0 / r_w - 1.0 / r_r);
-    2.0 * e_prime * r_o.sqrt() / 3.0 / gamma_half(cos_theta).sqrt()
+pub fn stiffness(e_prime: f64, k: &Curvatures) -> f64 {
+    let r_o = 2.0 * k.inv_sum;
+    let cos_theta = -(k.wheel - k.rail) * k.inv_sum;
+    (2.0 / 3.0) * e_prime * (r_o / gamma_half(cos_theta)).sqrt()
 }
 
 /// Hertz's force law F_n = K_H·h_o^{3/2}; zero once contact is lost (h_o ≤ 0).

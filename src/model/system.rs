@@ -69,7 +69,12 @@ pub struct Model {
 /// Constants derived from the parameters once per run.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Derived {
-    pub rail_mass: f64,
+    /// 1/M_b, 1/M_w, 1/M_r (the derived m_rail) and 1/J_w: the equations of motion multiply by
+    /// them instead of dividing in every right-hand side.
+    pub inv_m_body: f64,
+    pub inv_m_wheel: f64,
+    pub inv_m_rail: f64,
+    pub inv_j_wheel: f64,
     /// Roughness frequency V/γ in Hz (ω_r = 2πV/γ).
     pub roughness_frequency: f64,
     pub track: Track,
@@ -95,7 +100,10 @@ impl Model {
         let conicity = p.conicity.to_radians();
         let sigma_long = p.sigma_long_in_use();
         let derived = Derived {
-            rail_mass: p.rail_mass(),
+            inv_m_body: 1.0 / p.m_body,
+            inv_m_wheel: 1.0 / p.m_wheel,
+            inv_m_rail: 1.0 / p.rail_mass(),
+            inv_j_wheel: 1.0 / p.j_wheel,
             roughness_frequency: p.train_speed / p.wavelength,
             track: Track {
                 k_pad: p.k_pad,
