@@ -1,8 +1,12 @@
 //! Every paper preset on the real model, and what SPEC.md §12 says of the
 //! surrogate's quality.
 
+use serde_json::json;
 use wheelrail::model::Output;
-use wheelrail::study::{analyse, run_all, StudyConfig, StudyPlan, PRESETS};
+use wheelrail::study::{
+    analyse, analyse_with_pdf, pdf_inputs, pdf_part, run_all, StudyConfig, StudyPlan, PRESETS,
+};
+use wheelrail::uq::pdf::PdfOverTime;
 
 fn study(preset: &str, samples: usize) -> (StudyPlan, wheelrail::study::PceReport) {
     let plan = StudyPlan::new(StudyConfig {
@@ -162,4 +166,50 @@ fn reporting_settings_are_refused_before_any_run() {
         };
         assert_eq!(StudyPlan::new(config).unwrap_err().field, field);
     }
+}
+
+#[test]
+fn the_pdf_in_parts_joins_to_the_whole_analysis() {
+    // What the page does with its workers: range and blocks from the fit
+    // worker, one part per block elsewhere, joined; the report must be the
+    // one `analyse` gives, bit for bit.
+    let cfg = StudyConfig::from_json(json!({"preset": "marr", "set": {"t_end": 0.5}})).unwrap();
+    let plan = StudyPlan::new(cfg).unwrap();
+    let det = plan.run_deterministic().unwrap();
+    let runs = run_all(&plan).unwrap();
+    for output in [None, Some("F_n")] {
+        let whole = analyse(&plan, &det, &runs, output).unwrap();
+        let inputs = pdf_inputs(&plan, &runs, output, 2).unwrap();
+        assert_eq!(inputs.blocks.len(), 2, "two workers' worth of time chunks");
+        let parts = inputs
+            .blocks
+            .iter()
+            .map(|&(t0, tc)| {
+                pdf_part(&plan, &inputs.coef.columns(t0, tc).into_owned(), inputs.range).unwrap()
+            })
+            .collect();
+        let joined = PdfOverTime::join(parts).unwrap();
+        let split = analyse_with_pdf(&plan, &det, &runs, output, joined).unwrap();
+        assert_eq!(
+            serde_json::to_string(&split).unwrap(),
+            serde_json::to_string(&whole).unwrap()
+        );
+    }
+    // A PDF of the wrong length is refused by name.
+    let short = pdf_part(
+        &plan,
+        &pdf_inputs(&plan, &runs, None, 1)
+            .unwrap()
+            .coef
+            .columns(0, 3)
+            .into_owned(),
+        (0.0, 1.0),
+    )
+    .unwrap();
+    assert_eq!(
+        analyse_with_pdf(&plan, &det, &runs, None, short)
+            .unwrap_err()
+            .field,
+        "pdf"
+    );
 }

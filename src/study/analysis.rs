@@ -5,7 +5,8 @@
 use super::plan::{output_id, StudyPlan};
 use crate::error::{Error, Result};
 use crate::model::{Output, Trajectory};
-use crate::uq::pdf::{surrogate_pdf, PdfOptions, PdfOverTime};
+use crate::uq::basis::PceBasis;
+use crate::uq::pdf::{surrogate_pdf, surrogate_range, time_blocks, PdfOptions, PdfOverTime};
 use crate::uq::statistics::{loo_error, mean, sobol_first, sobol_total, std};
 use nalgebra::DMatrix;
 use serde::Serialize;
@@ -82,6 +83,68 @@ pub fn analyse(
     runs: &[Trajectory],
     output: Option<&str>,
 ) -> Result<PceReport> {
+    report(plan, deterministic, runs, output, surrogate_pdf)
+}
+
+/// [`analyse`] with a PDF computed elsewhere: in parts, from [`pdf_inputs`]
+/// and [`pdf_part`], joined ([`PdfOverTime::join`]). The page spreads the
+/// parts over its workers; the result is the same as `analyse`'s.
+pub fn analyse_with_pdf(
+    plan: &StudyPlan,
+    deterministic: &Trajectory,
+    runs: &[Trajectory],
+    output: Option<&str>,
+    pdf: PdfOverTime,
+) -> Result<PceReport> {
+    let t_len = deterministic.t.len();
+    if pdf.density.len() != t_len || pdf.p50.len() != t_len {
+        return Err(Error::new(
+            "pdf",
+            format!("{} times in the PDF, {t_len} in the runs", pdf.density.len()),
+        ));
+    }
+    report(plan, deterministic, runs, output, |_, _, _| Ok(pdf))
+}
+
+/// What the parts of the PDF of `output` need: the coefficients (S × T),
+/// the value range and the blocks of times, `parts` of them at most.
+pub struct PdfInputs {
+    pub coef: DMatrix<f64>,
+    pub range: (f64, f64),
+    pub blocks: Vec<(usize, usize)>,
+}
+
+pub fn pdf_inputs(
+    plan: &StudyPlan,
+    runs: &[Trajectory],
+    output: Option<&str>,
+    parts: usize,
+) -> Result<PdfInputs> {
+    let (_, _, coef) = fit(plan, runs, output)?;
+    let opts = plan.config().pdf_options();
+    Ok(PdfInputs {
+        range: surrogate_range(plan.basis(), &coef, &opts)?,
+        blocks: time_blocks(plan.basis(), &opts, coef.ncols(), parts),
+        coef,
+    })
+}
+
+/// One part of the PDF: the times whose coefficients are `coef` (S × tc),
+/// over `range` from [`pdf_inputs`].
+pub fn pdf_part(plan: &StudyPlan, coef: &DMatrix<f64>, range: (f64, f64)) -> Result<PdfOverTime> {
+    let opts = PdfOptions {
+        range: Some(range),
+        ..plan.config().pdf_options()
+    };
+    surrogate_pdf(plan.basis(), coef, &opts)
+}
+
+/// The output, its response matrix over the runs and its coefficients.
+fn fit(
+    plan: &StudyPlan,
+    runs: &[Trajectory],
+    output: Option<&str>,
+) -> Result<(Output, DMatrix<f64>, DMatrix<f64>)> {
     let output = match output {
         Some(id) => output_id(id, "output")?,
         None => plan.output(),
@@ -93,22 +156,23 @@ pub fn analyse(
         ));
     }
     let y = response_matrix(runs, output)?;
+    let coef = plan.collocation().fit(&y)?;
+    Ok((output, y, coef))
+}
+
+fn report(
+    plan: &StudyPlan,
+    deterministic: &Trajectory,
+    runs: &[Trajectory],
+    output: Option<&str>,
+    pdf: impl FnOnce(&PceBasis, &DMatrix<f64>, &PdfOptions) -> Result<PdfOverTime>,
+) -> Result<PceReport> {
+    let (output, y, coef) = fit(plan, runs, output)?;
     let colloc = plan.collocation();
-    let coef = colloc.fit(&y)?;
     let basis = plan.basis();
     let ids = plan.parameter_ids();
     let per_param = |rows: Vec<Vec<f64>>| ids.iter().cloned().zip(rows).collect::<BTreeMap<_, _>>();
     let c = plan.config();
-    let pdf = surrogate_pdf(
-        basis,
-        &coef,
-        &PdfOptions {
-            bins: c.bins,
-            samples: c.samples,
-            range: c.range.map(|[lo, hi]| (lo, hi)),
-            seed: c.seed,
-        },
-    )?;
     let PdfOverTime {
         edges,
         density,
@@ -117,7 +181,7 @@ pub fn analyse(
         p50,
         p95,
         samples_total,
-    } = pdf;
+    } = pdf(basis, &coef, &c.pdf_options())?;
     Ok(PceReport {
         t: deterministic.t.clone(),
         output: output.id().into(),

@@ -3,6 +3,7 @@
 
 use super::fields::Fields;
 use crate::error::{Error, Result};
+use crate::uq::pdf::PdfOptions;
 use serde::Serialize;
 use serde_json::Value;
 use std::collections::BTreeMap;
@@ -126,6 +127,16 @@ impl Default for StudyConfig {
 }
 
 impl StudyConfig {
+    /// The PDF settings: bins, samples, range (None = the default) and seed.
+    pub fn pdf_options(&self) -> PdfOptions {
+        PdfOptions {
+            bins: self.bins,
+            samples: self.samples,
+            range: self.range.map(|[lo, hi]| (lo, hi)),
+            seed: self.seed,
+        }
+    }
+
     /// Reads a config from JSON; every missing field takes its default and
     /// every error names its field.
     pub fn from_json(value: Value) -> Result<StudyConfig> {

@@ -15,7 +15,9 @@ mod spectrum;
 mod table;
 mod uncertain;
 
-pub use analysis::{analyse, response_matrix, PceReport, LOO_WARNING};
+pub use analysis::{
+    analyse, analyse_with_pdf, pdf_inputs, pdf_part, response_matrix, PceReport, PdfInputs, LOO_WARNING,
+};
 pub use config::{FftConfig, StudyConfig, UncertainSpec};
 pub use monte_carlo::{compare_mc, mc_points, monte_carlo, run_at, Comparison, McReport, MAX_RUNS};
 pub use plan::{run_all, StudyPlan};

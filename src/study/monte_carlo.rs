@@ -123,15 +123,13 @@ pub fn compare_mc(
     }
     cmp.pce_mean = crate::uq::statistics::mean(&coef);
     cmp.pce_std = crate::uq::statistics::std(&coef);
-    let c = plan.config();
-    let range = edges.or(c.range.map(|[lo, hi]| (lo, hi)));
+    let c = plan.config().pdf_options();
     let pdf = empirical_pdf(
         &direct,
         &PdfOptions {
-            bins: c.bins,
             samples: mc_runs.len(),
-            range,
-            seed: c.seed,
+            range: edges.or(c.range),
+            ..c
         },
     )?;
     let mean: Vec<f64> = (0..columns).map(|k| direct.column(k).mean()).collect();

@@ -14,7 +14,6 @@ use crate::uq::basis::PceBasis;
 use crate::uq::design::{collocation_points, default_points, Scheme};
 use crate::uq::fit::Collocation;
 use crate::uq::jacobi::Jacobi;
-use crate::uq::pdf::PdfOptions;
 
 /// Largest basis a study may ask for: beyond it the design matrix and the
 /// runs stop being an interactive study.
@@ -139,13 +138,7 @@ pub fn run_all(plan: &StudyPlan) -> Result<Vec<Trajectory>> {
 /// The FFT window is checked by transforming a zero signal on the run's
 /// own sample times: the same code decides as will later, on real data.
 fn check_reporting(config: &StudyConfig, base: &Params) -> Result<()> {
-    PdfOptions {
-        bins: config.bins,
-        samples: config.samples,
-        range: config.range.map(|[lo, hi]| (lo, hi)),
-        seed: config.seed,
-    }
-    .validate()?;
+    config.pdf_options().validate()?;
     let fft = &config.fft;
     output_id(&fft.series, "series")?;
     let t = sample_times(base.t_end, base.sample_rate);

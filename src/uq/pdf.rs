@@ -98,23 +98,82 @@ pub struct PdfOverTime {
 /// `collocation_points(Scheme::Random, basis.dims(), N, _, seed)`, so a Monte
 /// Carlo check can run the model at exactly the same points.
 pub fn surrogate_pdf(basis: &PceBasis, coef: &DMatrix<f64>, opts: &PdfOptions) -> Result<PdfOverTime> {
+    let src = checked_surrogate(basis, coef, opts)?;
+    let range = match opts.range {
+        Some(r) => r,
+        None => pooled_range(&src)?,
+    };
+    histogram_over_time(&src, range, opts.bins)
+}
+
+/// The value range [`surrogate_pdf`] uses: `opts.range`, or the pooled
+/// quantiles of the surrogate's samples over all times of `coef`.
+///
+/// With it, the PDF can be computed in parts, one per block of
+/// [`time_blocks`]: `surrogate_pdf` of `coef.columns(t0, tc)` with this
+/// range, then [`PdfOverTime::join`]. The parts see the same input samples
+/// (same seed) and the same matrix products, so the joined result is the
+/// whole one, bit for bit; the page spreads the parts over its workers.
+pub fn surrogate_range(basis: &PceBasis, coef: &DMatrix<f64>, opts: &PdfOptions) -> Result<(f64, f64)> {
+    match opts.range {
+        Some(r) => {
+            opts.validate()?;
+            Ok(r)
+        }
+        None => pooled_range(&checked_surrogate(basis, coef, opts)?),
+    }
+}
+
+/// `parts` (≥ 1) blocks of consecutive times `(t0, tc)` covering 0..t_len,
+/// as even as whole chunks of the histogram pass allow (a block boundary
+/// inside a chunk would change the shape of that chunk's matrix product,
+/// and with it the rounding). Fewer blocks when there are fewer chunks.
+pub fn time_blocks(basis: &PceBasis, opts: &PdfOptions, t_len: usize, parts: usize) -> Vec<(usize, usize)> {
+    let tc = (surrogate_chunk_values(opts.samples.max(1), basis.size()) / opts.samples.max(1))
+        .clamp(1, t_len.max(1));
+    let chunks = t_len.div_ceil(tc);
+    let parts = parts.clamp(1, chunks.max(1));
+    (0..parts)
+        .map(|k| (k * chunks / parts * tc, (k + 1) * chunks / parts * tc))
+        .map(|(a, b)| (a, b.min(t_len) - a))
+        .filter(|&(_, tc)| tc > 0)
+        .collect()
+}
+
+fn checked_surrogate<'a>(
+    basis: &'a PceBasis,
+    coef: &'a DMatrix<f64>,
+    opts: &PdfOptions,
+) -> Result<Surrogate<'a>> {
     opts.validate()?;
-    if coef.nrows() != basis.size() || coef.ncols() == 0 {
-        return Err(Error::new(
-            "coefficients",
-            format!(
-                "coefficients are {}×{} but the basis has {} terms (and at least one time is needed)",
-                coef.nrows(),
-                coef.ncols(),
-                basis.size()
-            ),
-        ));
+    check_coefficients(basis, coef)?;
+    Ok(Surrogate::new(basis, coef, opts.samples, opts.seed))
+}
+
+impl PdfOverTime {
+    /// Blocks of consecutive times, in time order, with the same edges, as
+    /// one result.
+    pub fn join(parts: Vec<PdfOverTime>) -> Result<PdfOverTime> {
+        let mut parts = parts.into_iter();
+        let mut out = parts
+            .next()
+            .ok_or_else(|| Error::new("pdf", "no parts to join"))?;
+        for p in parts {
+            if p.edges != out.edges {
+                return Err(Error::new(
+                    "pdf",
+                    "parts with different bin edges cannot be joined",
+                ));
+            }
+            out.density.extend(p.density);
+            out.clipped += p.clipped;
+            out.p05.extend(p.p05);
+            out.p50.extend(p.p50);
+            out.p95.extend(p.p95);
+            out.samples_total += p.samples_total;
+        }
+        Ok(out)
     }
-    if coef.iter().any(|c| !c.is_finite()) {
-        return Err(Error::new("coefficients", "a coefficient is not finite"));
-    }
-    let src = Surrogate::new(basis, coef, opts.samples, opts.seed);
-    histogram_over_time(&src, opts)
 }
 
 /// The same picture from given samples (N × T, row i = one run over time),
@@ -138,7 +197,12 @@ pub fn empirical_pdf(samples: &DMatrix<f64>, opts: &PdfOptions) -> Result<PdfOve
             format!("value of run {i} at time index {t} is not finite"),
         ));
     }
-    histogram_over_time(&Empirical { samples }, opts)
+    let src = Empirical { samples };
+    let range = match opts.range {
+        Some(r) => r,
+        None => pooled_range(&src)?,
+    };
+    histogram_over_time(&src, range, opts.bins)
 }
 
 impl PdfOptions {
@@ -157,6 +221,24 @@ impl PdfOptions {
         }
         Ok(())
     }
+}
+
+fn check_coefficients(basis: &PceBasis, coef: &DMatrix<f64>) -> Result<()> {
+    if coef.nrows() != basis.size() || coef.ncols() == 0 {
+        return Err(Error::new(
+            "coefficients",
+            format!(
+                "coefficients are {}×{} but the basis has {} terms (and at least one time is needed)",
+                coef.nrows(),
+                coef.ncols(),
+                basis.size()
+            ),
+        ));
+    }
+    if coef.iter().any(|c| !c.is_finite()) {
+        return Err(Error::new("coefficients", "a coefficient is not finite"));
+    }
+    Ok(())
 }
 
 fn check_bins_and_range(opts: &PdfOptions) -> Result<()> {
@@ -196,6 +278,17 @@ trait ColumnSource: Sync {
     }
 }
 
+/// Values per chunk of the surrogate's histogram pass. Without the cached
+/// basis every chunk re-evaluates it; larger chunks (16 MB) amortise that
+/// over more times.
+fn surrogate_chunk_values(n: usize, s: usize) -> usize {
+    if n * s <= PHI_CACHE_ENTRIES {
+        CHUNK_VALUES
+    } else {
+        CHUNK_VALUES * 8
+    }
+}
+
 struct Surrogate<'a> {
     basis: &'a PceBasis,
     coef: &'a DMatrix<f64>,
@@ -228,7 +321,7 @@ impl<'a> Surrogate<'a> {
             zeta,
             phi: None,
         };
-        if n * s <= PHI_CACHE_ENTRIES {
+        if surrogate_chunk_values(n, s) == CHUNK_VALUES {
             let mut phi = DMatrix::zeros(n, s);
             let mut scratch = src.block_scratch(0);
             src.fill_basis_rows(0, n, &mut phi, &mut scratch);
@@ -282,13 +375,7 @@ impl<'a> ColumnSource for Surrogate<'a> {
     }
 
     fn chunk_values(&self) -> usize {
-        // Without the cached basis every chunk re-evaluates it; larger
-        // chunks (16 MB) amortise that over more times.
-        if self.phi.is_some() {
-            CHUNK_VALUES
-        } else {
-            CHUNK_VALUES * 8
-        }
+        surrogate_chunk_values(self.n, self.basis.size())
     }
 
     fn fill(&self, t0: usize, tc: usize, rows: usize, out: &mut [f64], scratch: &mut Self::Scratch) {
@@ -385,13 +472,8 @@ struct ChunkStats {
     clipped: usize,
 }
 
-fn histogram_over_time<S: ColumnSource>(src: &S, opts: &PdfOptions) -> Result<PdfOverTime> {
+fn histogram_over_time<S: ColumnSource>(src: &S, (lo, hi): (f64, f64), bins: usize) -> Result<PdfOverTime> {
     let (n, t_len) = (src.n_samples(), src.n_times());
-    let (lo, hi) = match opts.range {
-        Some(r) => r,
-        None => pooled_range(src)?,
-    };
-    let bins = opts.bins;
     let tc_max = (src.chunk_values() / n).clamp(1, t_len);
     let starts: Vec<usize> = (0..t_len).step_by(tc_max).collect();
     let init = || {
@@ -775,6 +857,55 @@ mod tests {
             .count();
         assert_eq!(sur.clipped, outside);
         assert_eq!(sur.samples_total, n * t_len);
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn parts_over_blocks_of_times_join_to_the_whole() {
+        let dims = vec![Jacobi::new(1.0, 1.0).unwrap(), Jacobi::uniform()];
+        let basis = PceBasis::new(dims, 3).unwrap();
+        let t_len = 700;
+        let coef = DMatrix::from_fn(basis.size(), t_len, |j, t| {
+            ((j * 7 + t) as f64 * 0.013).cos() / (1 + j) as f64
+        });
+        let opts = PdfOptions {
+            samples: 2000,
+            seed: 9,
+            ..PdfOptions::default()
+        };
+        let whole = surrogate_pdf(&basis, &coef, &opts).unwrap();
+        let range = surrogate_range(&basis, &coef, &opts).unwrap();
+        assert_eq!(range, (whole.edges[0], whole.edges[10]));
+        let with_range = PdfOptions {
+            range: Some(range),
+            ..opts
+        };
+        // 2000 samples: chunks of 131 times, 6 of them (the last one 45).
+        assert_eq!(time_blocks(&basis, &opts, t_len, 2), [(0, 393), (393, 307)]);
+        assert_eq!(
+            time_blocks(&basis, &opts, t_len, 4),
+            [(0, 131), (131, 262), (393, 131), (524, 176)]
+        );
+        assert_eq!(time_blocks(&basis, &opts, t_len, 9).len(), 6);
+        assert_eq!(time_blocks(&basis, &opts, 3, 2), [(0, 3)]);
+        for parts in [1, 2, 3, 6] {
+            let blocks = time_blocks(&basis, &opts, t_len, parts);
+            let pdfs = blocks
+                .iter()
+                .map(|&(t0, tc)| {
+                    surrogate_pdf(&basis, &coef.columns(t0, tc).into_owned(), &with_range).unwrap()
+                })
+                .collect();
+            assert_eq!(PdfOverTime::join(pdfs).unwrap(), whole, "{parts} parts");
+        }
+        // Parts over different ranges do not join.
+        let other = PdfOptions {
+            range: Some((range.0, range.1 * 2.0)),
+            ..opts
+        };
+        let a = surrogate_pdf(&basis, &coef.columns(0, 5).into_owned(), &with_range).unwrap();
+        let b = surrogate_pdf(&basis, &coef.columns(5, 5).into_owned(), &other).unwrap();
+        assert_eq!(PdfOverTime::join(vec![a, b]).unwrap_err().field, "pdf");
+        assert_eq!(PdfOverTime::join(vec![]).unwrap_err().field, "pdf");
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]

@@ -12,7 +12,7 @@ use crate::charts;
 use crate::error::{Error, Result};
 use crate::model::{Output, Trajectory};
 use crate::study::{self, FftReport, PceReport, StudyConfig, StudyPlan};
-use crate::uq::pdf::{empirical_pdf, PdfOptions};
+use crate::uq::pdf::empirical_pdf;
 
 // ------------------------------------------------------------------ describe
 
@@ -283,14 +283,7 @@ impl Provisional {
             return Err(Error::new("points", "trajectories of different lengths"));
         }
         let y = DMatrix::from_fn(rows.len(), n_t, |i, k| rows[i][k]);
-        let c = &self.config;
-        let opts = PdfOptions {
-            bins: c.bins,
-            samples: c.samples,
-            range: c.range.map(|[a, b]| (a, b)),
-            seed: c.seed,
-        };
-        let pdf = empirical_pdf(&y, &opts)?;
+        let pdf = empirical_pdf(&y, &self.config.pdf_options())?;
         let label = format!("{} (provisional: {} runs)", output_label(self.output), got.len());
         charts::heatmap::draw(
             area,
