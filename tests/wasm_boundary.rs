@@ -207,6 +207,46 @@ mod js_only {
         assert!(message(Charts::new(&meta, &[1e300]).err().unwrap()).starts_with("charts"));
     }
 
+    /// The page's fit: pdfInputs in the fit worker, pdfPart in other
+    /// workers' Studies of the same config, finishFit; the same report and
+    /// chart data as `fit` in one piece. Broken parts are refused by name.
+    #[wasm_bindgen_test]
+    fn a_fit_spread_over_workers_equals_the_fit_in_one_piece() {
+        let whole = marr_fitted();
+        let mut spread = marr_fitted();
+        let worker = Study::new(js_sys::JSON::parse(r#"{"preset": "marr"}"#).unwrap()).expect("marr");
+        for output in [None, Some("F_n".to_string())] {
+            let mut one = marr_fitted();
+            if let Some(o) = &output {
+                one.refit(o).unwrap();
+            }
+            let inputs = spread.pdf_inputs(output.clone(), 2).unwrap();
+            let rows = get(&inputs, "rows").as_f64().unwrap() as usize;
+            let (lo, hi) = (get(&inputs, "lo").as_f64().unwrap(), get(&inputs, "hi").as_f64().unwrap());
+            let coef = js_sys::Float64Array::from(get(&inputs, "coef")).to_vec();
+            let blocks: Vec<(usize, usize)> = serde_wasm_bindgen::from_value(get(&inputs, "blocks")).unwrap();
+            assert_eq!((rows, blocks.len()), (5, 2));
+            let mut parts = Vec::new();
+            for (t0, tc) in blocks {
+                let part = worker.pdf_part(&coef[t0 * rows..(t0 + tc) * rows], rows, lo, hi).unwrap();
+                parts.extend(part.to_vec());
+            }
+            spread.finish_fit(output.clone(), &parts).unwrap();
+            let json = |s: &Study| js_sys::JSON::stringify(&s.report().unwrap()).unwrap();
+            assert_eq!(json(&spread), json(&one), "{output:?}");
+            let data = |s: &Study| js_sys::Float64Array::from(get(&s.chart_data().unwrap(), "data")).to_vec();
+            assert_eq!(data(&spread), data(&one));
+            if output.is_none() {
+                assert_eq!(json(&spread), json(&whole));
+            }
+        }
+        assert!(message(spread.finish_fit(None, &[1.0, 2.0]).err().unwrap()).starts_with("pdf"));
+        assert!(message(spread.finish_fit(None, &[]).err().unwrap()).starts_with("pdf"));
+        assert!(message(worker.pdf_part(&[1.0, 2.0, 3.0], 2, 0.0, 1.0).err().unwrap()).starts_with("coefficients"));
+        assert!(message(worker.pdf_part(&[1.0; 10], 5, 1.0, 0.0).err().unwrap()).starts_with("range"));
+        assert!(message(spread.pdf_inputs(Some("nothing".into()), 2).err().unwrap()).starts_with("output"));
+    }
+
     /// The main thread keeps only the chosen output for the provisional picture.
     #[wasm_bindgen_test]
     fn noted_runs_feed_the_provisional_picture_only() {

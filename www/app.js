@@ -377,6 +377,26 @@ async function runState(s) {
   return runConfig(toConfig(st), { viewState: st });
 }
 
+/** Fits `output` (undefined: the config's) of run `job` in the fit worker, with the PDF, the bulk
+ *  of a fit, spread over the pool's (idle) workers by blocks of times; resolves to the fit worker's
+ *  {summary, charts}, the same numbers a fit in one piece gives. `onPoolJob(id)` learns the pool's
+ *  job, so that Cancel can stop it; `stop` (a stopper) aborts the waiting. */
+async function fitSpread(job, config, output, stop, onPoolJob = () => {}) {
+  const t0 = performance.now();
+  const race = (p) => Promise.race([p, stop.promise]);
+  const { rows, lo, hi, blocks, coef } = await race(fitter.call('pdf-inputs', { job, output, parts: pool.size }));
+  const tasks = blocks.map(([first, count], i) => ({ kind: 'pdf', i, rows, lo, hi, coef: coef.slice(first * rows, (first + count) * rows) }));
+  const parts = new Array(tasks.length);
+  const done = pool.run(config, tasks, (task, flat) => (parts[task.i] = flat));
+  onPoolJob(pool.job);
+  await race(done);
+  const all = new Float64Array(parts.reduce((n, p) => n + p.length, 0));
+  parts.reduce((at, p) => (all.set(p, at), at + p.length), 0);
+  const reply = await race(fitter.call('finish', { job, output, parts: all }, [all.buffer]));
+  reply.summary.fit_ms = performance.now() - t0;
+  return reply;
+}
+
 /** Runs one study; resolves to the SPEC section 15 summary or rejects with the engine's Error.
  *  The pool runs the simulations; each trajectory goes on (transferred) to the fit worker, and
  *  its chosen output stays here for the provisional heatmap; the fit worker fits and sends back
@@ -453,10 +473,10 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
       else setTimeout(provisional, 120);
     }
   });
-  const simsJob = pool.job;
+  let poolJob = pool.job; // the simulations, then the fit's PDF parts
   running = {
     cancel: () => {
-      pool.cancelJob(simsJob); // rejects `sims` with an AbortError while the simulations run
+      pool.cancelJob(poolJob); // rejects `sims` (or the PDF parts) with an AbortError
       fail(abortError()); // and stops waiting for the fit, if it is under way (the worker's result is dropped)
     },
   };
@@ -474,10 +494,10 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     // every run is in: the whole provisional picture while the fit worker fits
     setStatus(`Fitting the surrogate to ${total} runs…`);
     provisional();
-    reply = await Promise.race([fitter.call('fit', { job }), stop.promise]);
+    reply = await fitSpread(job, config, undefined, stop, (id) => (poolJob = id));
   } catch (err) {
     cleanUp();
-    pool.cancelJob(simsJob); // a failed fit or a forwarding error: stop the simulations too
+    pool.cancelJob(poolJob); // a failed fit or a forwarding error: stop the simulations too
     fitter.call('drop', { job }).catch(() => {});
     if (running) throw err; // a newer run or check took over the page: leave its status alone
     $('cancel').disabled = true;
@@ -545,14 +565,14 @@ function showSummary(s) {
   $('heatmap-note').className = 'note';
 }
 
-/** Another output of the same runs: the fit worker refits, this thread redraws. */
+/** Another output of the same runs: refit (fit worker and pool), this thread redraws. */
 async function refitOutput(output) {
   const run = lastRun;
   clearError();
   if (!held(run)) return;
   setStatus(`Fitting ${output} to the same runs…`);
   try {
-    const reply = await fitter.call('refit', { job: run.job, output });
+    const reply = await fitSpread(run.job, run.config, output, stopper());
     if (lastRun !== run || running) return; // a newer run took over meanwhile
     const charts = chartsOf(reply);
     run.charts.free();
@@ -567,6 +587,7 @@ async function refitOutput(output) {
     showSummary(run.summary);
     setStatus(`Done: refitted for ${output} in ${(reply.summary.fit_ms / 1000).toFixed(2)} s.`);
   } catch (err) {
+    if (err.name === 'AbortError') return; // a new run took the pool over: it has the page now
     if (lastRun === run) showError(err.message, fieldOf(err.message));
     throw err;
   }

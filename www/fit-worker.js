@@ -1,6 +1,8 @@
 // The fit worker: a module Web Worker that holds the trajectories of a study,
-// fits the surrogate (fit, refit for another output, the Monte Carlo
-// comparison, the exports) and posts back only what the charts draw
+// fits the surrogate (for the run's output or another one; the PDF, the bulk
+// of a fit, is computed in blocks of times by the pool's workers: see
+// fitSpread in app.js), the Monte Carlo comparison and the exports, and
+// posts back only what the charts draw
 // (`Study.chartData()`: a small JSON meta and one transferred Float64Array),
 // so the main thread never blocks on the fit and only draws.
 //
@@ -41,18 +43,16 @@ const ops = {
   point({ job, i, flat }) {
     get(job).addPoint(i, flat);
   },
-  fit({ job }) {
-    const s = get(job);
-    const t0 = performance.now();
-    const summary = s.fit();
-    summary.fit_ms = performance.now() - t0;
-    return fitted(s, summary);
+  // a fit spread over the pool: the coefficients and what each PDF part needs, then the parts back
+  'pdf-inputs'({ job, output, parts }) {
+    const inputs = get(job).pdfInputs(output, parts);
+    return { value: inputs, transfer: [inputs.coef.buffer] };
   },
-  refit({ job, output }) {
+  finish({ job, output, parts }) {
     const s = get(job);
     const t0 = performance.now();
-    const summary = s.refit(output);
-    summary.fit_ms = performance.now() - t0;
+    const summary = s.finishFit(output, parts);
+    summary.finish_ms = performance.now() - t0;
     return fitted(s, summary);
   },
   keep({ job }) {

@@ -1,6 +1,7 @@
 // A module Web Worker: instantiates the engine, builds the same (deterministic)
 // study plan from the config as every other worker, and runs the tasks it is
-// given one by one, posting each trajectory back as a transferred Float64Array.
+// given one by one, posting each result back as a transferred Float64Array:
+// a trajectory, or (once the runs are in) a block of times of the fit's PDF.
 // Cancel = the page terminates this worker and starts a fresh one.
 import init, { Study } from './pkg/wheelrail.js';
 
@@ -32,6 +33,7 @@ self.onmessage = async (ev) => {
       if (task.kind === 'det') flat = study.runDeterministic();
       else if (task.kind === 'point') flat = study.runPoint(task.i);
       else if (task.kind === 'mc') flat = study.runMonteCarloSeries(task.i); // only the checked output
+      else if (task.kind === 'pdf') flat = study.pdfPart(task.coef, task.rows, task.lo, task.hi); // a block of times of a fit's PDF
       else throw new Error(`task: unknown kind ${task.kind}`);
       self.postMessage({ job, task, flat, ms: performance.now() - t0 }, [flat.buffer]);
     }

@@ -12,7 +12,7 @@ use crate::charts;
 use crate::error::{Error, Result};
 use crate::model::{Output, Trajectory};
 use crate::study::{self, FftReport, PceReport, StudyConfig, StudyPlan};
-use crate::uq::pdf::empirical_pdf;
+use crate::uq::pdf::{empirical_pdf, PdfOverTime};
 
 // ------------------------------------------------------------------ describe
 
@@ -83,14 +83,20 @@ pub struct Fitted {
 }
 
 impl Fitted {
+    /// The fit of `output`, with its PDF computed here, or given (joined
+    /// from parts the pool's workers computed).
     pub fn new(
         plan: &StudyPlan,
         config: &StudyConfig,
         output: Output,
         det: &Trajectory,
         runs: &[Trajectory],
+        pdf: Option<PdfOverTime>,
     ) -> Result<Fitted> {
-        let report = study::analyse(plan, det, runs, Some(output.id()))?;
+        let report = match pdf {
+            None => study::analyse(plan, det, runs, Some(output.id()))?,
+            Some(pdf) => study::analyse_with_pdf(plan, det, runs, Some(output.id()), pdf)?,
+        };
         let fft = study::plan_fft(plan, det, runs)?;
         let (loo_max, loo_max_t) = report
             .loo_error
@@ -456,4 +462,53 @@ impl McData {
             .as_ref()
             .ok_or_else(|| Error::new("runs", "the Monte Carlo check has not finished"))
     }
+}
+
+/// A part of the PDF as one Float64Array for postMessage:
+/// `[bins, tc, clipped, samples_total, edges (bins + 1), density (tc × bins),
+/// p05 (tc), p50 (tc), p95 (tc)]`. Parts go back to back into
+/// [`unpack_pdf_parts`].
+pub fn pack_pdf_part(p: &PdfOverTime) -> Vec<f64> {
+    let (bins, tc) = (p.edges.len() - 1, p.density.len());
+    let mut v = Vec::with_capacity(4 + bins + 1 + tc * (bins + 3));
+    v.extend([bins as f64, tc as f64, p.clipped as f64, p.samples_total as f64]);
+    v.extend(&p.edges);
+    v.extend(p.density.iter().flatten());
+    v.extend(p.p05.iter().chain(&p.p50).chain(&p.p95));
+    v
+}
+
+/// Parts from [`pack_pdf_part`], back to back in time order, joined.
+pub fn unpack_pdf_parts(flat: &[f64]) -> Result<PdfOverTime> {
+    let bad = || Error::new("pdf", "not PDF parts from Study.pdfPart (wrong length or header)");
+    let count = |x: f64| (x.is_finite() && x >= 0.0 && x.fract() == 0.0).then_some(x as usize);
+    let mut parts = Vec::new();
+    let mut rest = flat;
+    while !rest.is_empty() {
+        let [bins, tc, clipped, total] = match rest.get(..4) {
+            Some(h) => [h[0], h[1], h[2], h[3]].map(count),
+            None => return Err(bad()),
+        };
+        let (Some(bins), Some(tc), Some(clipped), Some(total)) = (bins, tc, clipped, total) else {
+            return Err(bad());
+        };
+        let len = 4 + bins + 1 + tc * (bins + 3);
+        if bins == 0 || rest.len() < len {
+            return Err(bad());
+        }
+        let body = &rest[4..len];
+        let (edges, body) = body.split_at(bins + 1);
+        let (density, q) = body.split_at(tc * bins);
+        parts.push(PdfOverTime {
+            edges: edges.to_vec(),
+            density: density.chunks(bins).map(<[f64]>::to_vec).collect(),
+            clipped,
+            p05: q[..tc].to_vec(),
+            p50: q[tc..2 * tc].to_vec(),
+            p95: q[2 * tc..].to_vec(),
+            samples_total: total,
+        });
+        rest = &rest[len..];
+    }
+    PdfOverTime::join(parts)
 }

@@ -29,6 +29,7 @@ use web_sys::HtmlCanvasElement;
 use crate::error::Error;
 use crate::model::{Output, Trajectory};
 use crate::study::{self, StudyConfig, StudyPlan};
+use crate::uq::pdf::PdfOverTime;
 
 use charts::{ChartData, McChart};
 use data::{Fitted, McData, Provisional};
@@ -295,13 +296,62 @@ impl Study {
         self.fit_output(output)
     }
 
-    fn fit_output(&mut self, output: Output) -> JsResult<JsValue> {
-        let det = self.deterministic.as_ref().ok_or_else(|| {
-            js_err(Error::new(
-                "deterministic",
-                "the deterministic run has not arrived",
-            ))
-        })?;
+    /// The first step of a fit spread over workers: the coefficients of
+    /// `output` (or the config's) and what each part of its PDF needs,
+    /// `{rows, lo, hi, blocks: [[t0, tc], …], coef: Float64Array}` (coef
+    /// column-major, S × T). `parts`: how many workers can take one.
+    #[wasm_bindgen(js_name = pdfInputs)]
+    pub fn pdf_inputs(&self, output: Option<String>, parts: usize) -> JsResult<JsValue> {
+        let output = self.output_or_chosen(output.as_deref()).map_err(js_err)?;
+        let trajs = self.all_runs()?;
+        let inputs = study::pdf_inputs(&self.plan, &trajs, Some(output.id()), parts).map_err(js_err)?;
+        let o = js_sys::Object::new();
+        js_sys::Reflect::set(&o, &"rows".into(), &inputs.coef.nrows().into())?;
+        js_sys::Reflect::set(&o, &"lo".into(), &inputs.range.0.into())?;
+        js_sys::Reflect::set(&o, &"hi".into(), &inputs.range.1.into())?;
+        js_sys::Reflect::set(&o, &"blocks".into(), &to_js(&inputs.blocks)?)?;
+        js_sys::Reflect::set(
+            &o,
+            &"coef".into(),
+            &Float64Array::from(inputs.coef.as_slice()).into(),
+        )?;
+        Ok(o.into())
+    }
+
+    /// One part of the PDF (any worker with this config's Study): the times
+    /// whose coefficients are `coef` (column-major, `rows` × tc), over
+    /// [lo, hi] from `pdfInputs`. For `finishFit`.
+    #[wasm_bindgen(js_name = pdfPart)]
+    pub fn pdf_part(&self, coef: &[f64], rows: usize, lo: f64, hi: f64) -> JsResult<Float64Array> {
+        if rows == 0 || coef.is_empty() || coef.len() % rows != 0 {
+            return Err(js_err(Error::new(
+                "coefficients",
+                format!(
+                    "{} values are not a whole number of columns of {rows}",
+                    coef.len()
+                ),
+            )));
+        }
+        let c = nalgebra::DMatrix::from_column_slice(rows, coef.len() / rows, coef);
+        let part = study::pdf_part(&self.plan, &c, (lo, hi)).map_err(js_err)?;
+        Ok(Float64Array::from(data::pack_pdf_part(&part).as_slice()))
+    }
+
+    /// The fit of `output` with its PDF from `pdfPart`s (back to back, in
+    /// time order): the same summary as `fit`/`refit`, the same result.
+    #[wasm_bindgen(js_name = finishFit)]
+    pub fn finish_fit(&mut self, output: Option<String>, parts: &[f64]) -> JsResult<JsValue> {
+        let output = self.output_or_chosen(output.as_deref()).map_err(js_err)?;
+        let pdf = data::unpack_pdf_parts(parts).map_err(js_err)?;
+        self.fit_with(output, Some(pdf))
+    }
+
+    fn output_or_chosen(&self, id: Option<&str>) -> Result<Output, Error> {
+        id.map_or(Ok(self.output), output_of)
+    }
+
+    /// Every run, once all have arrived.
+    fn all_runs(&self) -> JsResult<Vec<Trajectory>> {
         let missing = self.points.iter().filter(|p| p.is_none()).count();
         if missing > 0 {
             return Err(js_err(Error::new(
@@ -309,8 +359,22 @@ impl Study {
                 format!("{missing} of {} runs have not arrived", self.points.len()),
             )));
         }
-        let trajs: Vec<Trajectory> = self.points.iter().flatten().cloned().collect();
-        let fitted = Fitted::new(&self.plan, &self.config, output, det, &trajs).map_err(js_err)?;
+        Ok(self.points.iter().flatten().cloned().collect())
+    }
+
+    fn fit_output(&mut self, output: Output) -> JsResult<JsValue> {
+        self.fit_with(output, None)
+    }
+
+    fn fit_with(&mut self, output: Output, pdf: Option<PdfOverTime>) -> JsResult<JsValue> {
+        let det = self.deterministic.as_ref().ok_or_else(|| {
+            js_err(Error::new(
+                "deterministic",
+                "the deterministic run has not arrived",
+            ))
+        })?;
+        let trajs = self.all_runs()?;
+        let fitted = Fitted::new(&self.plan, &self.config, output, det, &trajs, pdf).map_err(js_err)?;
         let summary = fitted.summary.clone();
         self.output = output;
         self.config.output = output.id().to_string();

@@ -329,8 +329,8 @@ test('an engine failure in the fit worker is reported, and the next run gets a f
   const page = await openPage(env.context);
   // a fit worker whose first fit traps, as a panic in the engine would
   const src = fs.readFileSync(path.join(www, 'fit-worker.js'), 'utf8').replace(
-    '  fit({ job }) {',
-    "  fit({ job }) {\n    if (!self.__trapped) { self.__trapped = true; throw new WebAssembly.RuntimeError('unreachable'); }",
+    "  'pdf-inputs'({ job, output, parts }) {",
+    "  'pdf-inputs'({ job, output, parts }) {\n    if (!self.__trapped) { self.__trapped = true; throw new WebAssembly.RuntimeError('unreachable'); }",
   );
   assert.ok(src.includes('__trapped'), 'patched the fit worker');
   let served = 0; // the first fit worker gets the patched script, its replacement the real one
