@@ -30,7 +30,10 @@ cli-default:
 test: test-native
 	@if [ -f mk/web.mk ]; then $(MAKE) --no-print-directory web-tools && $(MAKE) --no-print-directory web-test; fi
 
+# The native CLI's fixtures first: tests/wasm_engine.rs also runs natively and
+# reads them when present, so ones left by an older engine would fail it.
 test-native:
+	@if [ -f mk/web.mk ]; then $(MAKE) --no-print-directory web-fixtures; fi
 	$(CARGO) test --all-targets
 
 bench:
