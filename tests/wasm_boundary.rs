@@ -222,13 +222,18 @@ mod js_only {
             }
             let inputs = spread.pdf_inputs(output.clone(), 2).unwrap();
             let rows = get(&inputs, "rows").as_f64().unwrap() as usize;
-            let (lo, hi) = (get(&inputs, "lo").as_f64().unwrap(), get(&inputs, "hi").as_f64().unwrap());
+            let (lo, hi) = (
+                get(&inputs, "lo").as_f64().unwrap(),
+                get(&inputs, "hi").as_f64().unwrap(),
+            );
             let coef = js_sys::Float64Array::from(get(&inputs, "coef")).to_vec();
             let blocks: Vec<(usize, usize)> = serde_wasm_bindgen::from_value(get(&inputs, "blocks")).unwrap();
             assert_eq!((rows, blocks.len()), (5, 2));
             let mut parts = Vec::new();
             for (t0, tc) in blocks {
-                let part = worker.pdf_part(&coef[t0 * rows..(t0 + tc) * rows], rows, lo, hi).unwrap();
+                let part = worker
+                    .pdf_part(&coef[t0 * rows..(t0 + tc) * rows], rows, lo, hi)
+                    .unwrap();
                 parts.extend(part.to_vec());
             }
             spread.finish_fit(output.clone(), &parts).unwrap();
@@ -242,7 +247,10 @@ mod js_only {
         }
         assert!(message(spread.finish_fit(None, &[1.0, 2.0]).err().unwrap()).starts_with("pdf"));
         assert!(message(spread.finish_fit(None, &[]).err().unwrap()).starts_with("pdf"));
-        assert!(message(worker.pdf_part(&[1.0, 2.0, 3.0], 2, 0.0, 1.0).err().unwrap()).starts_with("coefficients"));
+        assert!(
+            message(worker.pdf_part(&[1.0, 2.0, 3.0], 2, 0.0, 1.0).err().unwrap())
+                .starts_with("coefficients")
+        );
         assert!(message(worker.pdf_part(&[1.0; 10], 5, 1.0, 0.0).err().unwrap()).starts_with("range"));
         assert!(message(spread.pdf_inputs(Some("nothing".into()), 2).err().unwrap()).starts_with("output"));
     }
