@@ -243,7 +243,12 @@ function wireEvents() {
     updateBasisInfo();
   });
   $('output').addEventListener('change', () => {
-    // another output of the same runs: refit (in the fit worker) and redraw without simulating again
+    // another output of the same runs: refit (fit worker and pool) and redraw without simulating
+    // again; a refit still under way gives way to this one
+    if (running && running.refit) {
+      running.cancel();
+      running = null;
+    }
     if (lastRun && !running) refitOutput($('output').value).catch(() => {});
   });
   $('mc-run').addEventListener('click', () => runMonteCarlo().catch(() => {}));
@@ -392,7 +397,8 @@ async function fitSpread(job, config, output, stop, onPoolJob = () => {}) {
   await race(done);
   const all = new Float64Array(parts.reduce((n, p) => n + p.length, 0));
   parts.reduce((at, p) => (all.set(p, at), at + p.length), 0);
-  const reply = await race(fitter.call('finish', { job, output, parts: all }, [all.buffer]));
+  // not raced: once sent, the fit worker holds the new fit, so the page must take it too
+  const reply = await fitter.call('finish', { job, output, parts: all }, [all.buffer]);
   reply.summary.fit_ms = performance.now() - t0;
   return reply;
 }
@@ -565,21 +571,45 @@ function showSummary(s) {
   $('heatmap-note').className = 'note';
 }
 
-/** Another output of the same runs: refit (fit worker and pool), this thread redraws. */
+/** Another output of the same runs: refit (fit worker and pool), this thread redraws. It holds
+ *  the pool, so it is a running job: Cancel (or a new run, or another output) stops it. */
 async function refitOutput(output) {
   const run = lastRun;
   clearError();
   if (!held(run)) return;
+  const stop = stopper();
+  let poolJob = null;
+  const mine = {
+    refit: true,
+    cancel: () => {
+      if (poolJob !== null) pool.cancelJob(poolJob);
+      stop.stop(abortError());
+    },
+  };
+  running = mine;
+  $('cancel').disabled = false;
+  $('mc-run').disabled = true;
+  const release = () => {
+    if (running !== mine) return false; // something newer has the page
+    running = null;
+    $('cancel').disabled = true;
+    $('mc-run').disabled = false;
+    return true;
+  };
   setStatus(`Fitting ${output} to the same runs…`);
   try {
-    const reply = await fitSpread(run.job, run.config, output, stopper());
-    if (lastRun !== run || running) return; // a newer run took over meanwhile
+    const reply = await fitSpread(run.job, run.config, output, stop, (id) => (poolJob = id));
+    const ours = release();
+    if (lastRun !== run) return; // a newer run replaced it meanwhile
+    // the fit worker now holds this fit, so the run's data follows; the view only if it is still ours
     const charts = chartsOf(reply);
     run.charts.free();
     run.charts = charts;
     Object.assign(run.summary, reply.summary);
-    state = normalize({ ...state, output });
     run.config = { ...run.config, output };
+    if (!ours && running) return;
+    state = normalize({ ...state, output });
+    $('output').value = output;
     syncUrl();
     $('mc-plot').hidden = true; // the check compared the previous output
     $('mc-result').textContent = '';
@@ -587,13 +617,20 @@ async function refitOutput(output) {
     showSummary(run.summary);
     setStatus(`Done: refitted for ${output} in ${(reply.summary.fit_ms / 1000).toFixed(2)} s.`);
   } catch (err) {
-    if (err.name === 'AbortError') return; // a new run took the pool over: it has the page now
+    const mineStill = release();
+    if (err.name === 'AbortError') {
+      // cancelled by the user: the charts still show the previous output, and so does the control
+      if (mineStill) {
+        $('output').value = state.output;
+        setStatus(`Cancelled the refit for ${output}; the charts show ${state.output}.`);
+      }
+      return;
+    }
     if (lastRun === run) showError(err.message, fieldOf(err.message));
     throw err;
   }
 }
 
-// ---------------------------------------------------------------- Monte Carlo
 async function runMonteCarlo() {
   if (!lastRun || running) return;
   const N = Number($('mc-runs').value);
@@ -632,7 +669,6 @@ async function runMonteCarlo() {
   running = { cancel: () => (pool.cancelJob(simsJob), fail(abortError())) };
   const mine = running;
   let reply;
-  let simulationsDone = null;
   try {
     await Promise.race([sims, stop.promise]);
     setStatus(`Monte Carlo: comparing ${N} direct runs with the surrogate…`);

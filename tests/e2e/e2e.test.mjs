@@ -286,6 +286,32 @@ test('Cancel during the fit stops at once; refit on another output works after i
   await page.close();
 });
 
+test('a refit can be cancelled, or replaced by choosing another output, and the page stays consistent', async () => {
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  await waitDone(page);
+  // many samples, so that a refit takes long enough to interrupt
+  await page.evaluate(() => window.wheelrail.run({ preset: 'marr', samples: 200000 }));
+  await page.selectOption('#output', 'F_n');
+  await page.waitForFunction(() => /^Fitting F_n/.test(document.getElementById('status').textContent));
+  assert.equal(await page.isDisabled('#cancel'), false, 'Cancel is live during a refit');
+  assert.equal(await page.isDisabled('#mc-run'), true, 'no Monte Carlo check while a refit holds the workers');
+  await page.click('#cancel');
+  await page.waitForFunction(() => /^(Cancelled the refit|Done: refitted)/.test(document.getElementById('status').textContent));
+  const st = await page.evaluate(() => window.wheelrail.getState());
+  assert.equal(await page.inputValue('#output'), st.output, 'the control shows what the charts show');
+  // a second choice while a refit runs replaces it; the last choice wins
+  await page.selectOption('#output', 'a');
+  await page.waitForFunction(() => /^Fitting a /.test(document.getElementById('status').textContent));
+  await page.selectOption('#output', 'b');
+  await page.waitForFunction(() => /^Done: refitted for b /.test(document.getElementById('status').textContent), null, { timeout: 60000 });
+  assert.equal((await page.evaluate(() => window.wheelrail.getState())).output, 'b');
+  assert.equal(await page.isDisabled('#mc-run'), false);
+  await assertChartsDrawn(page);
+  noErrors(page);
+  await page.close();
+});
+
 test('the explanation panel links to the specification, which renders with section anchors or says where it lives', async () => {
   const fs = await import('node:fs');
   const { www } = await import('./lib.mjs');
