@@ -66,17 +66,13 @@ pub fn gamma_half(cos_theta: f64) -> f64 {
     y0 + SLOPES[i] * (x - x0)
 }
 
-/// Effective radius R_o: 1/R_o = ½(1/R_w + 1/R_r).
-pub fn effective_radius(r_w: f64, r_r: f64) -> f64 {
-    2.0 * Curvatures::new(r_w, r_r).inv_sum
-}
-
 /// K_H for wheel radius `r_w` and rail radius `r_r`; see [`stiffness`].
 pub fn hertz_stiffness(e_prime: f64, r_w: f64, r_r: f64) -> f64 {
     stiffness(e_prime, &Curvatures::new(r_w, r_r))
 }
 
-/// K_H = (2E'√R_o / 3)·(Γ/2)^(−1/2), with cos θ = −(R_o/2)(1/R_w − 1/R_r).
+/// K_H = (2E'√R_o / 3)·(Γ/2)^(−1/2), with the effective radius 1/R_o = ½(1/R_w + 1/R_r)
+/// and cos θ = −(R_o/2)(1/R_w − 1/R_r).
 ///
 /// **Decision (K_H exponent)**, SPEC §5: the printed formula lost the
 /// exponent of Γ/2; −1/2 reproduces the paper's 1.54484e11 N/m within 0.5 %.

@@ -287,13 +287,13 @@ impl Study {
     /// `{S, Q, cond, output, mean_last, std_last, loo_max, loo_max_t, clipped, samples, samples_total}`.
     pub fn fit(&mut self) -> JsResult<JsValue> {
         let output = self.output;
-        self.fit_output(output)
+        self.fit_with(output, None)
     }
 
     /// Fits again for another output of the same runs (no simulation).
     pub fn refit(&mut self, output: &str) -> JsResult<JsValue> {
         let output = output_of(output).map_err(js_err)?;
-        self.fit_output(output)
+        self.fit_with(output, None)
     }
 
     /// The first step of a fit spread over workers: the coefficients of
@@ -360,10 +360,6 @@ impl Study {
             )));
         }
         Ok(self.points.iter().flatten().cloned().collect())
-    }
-
-    fn fit_output(&mut self, output: Output) -> JsResult<JsValue> {
-        self.fit_with(output, None)
     }
 
     fn fit_with(&mut self, output: Output, pdf: Option<PdfOverTime>) -> JsResult<JsValue> {
