@@ -127,6 +127,7 @@ fn heatmap_draws_realistic_study() {
             label: "μ_total",
             unit: "-",
             style: Style { scale },
+            cells_as_image: false,
         };
         let svg = render(name, w, h, |a| heatmap::draw(a, &chart)).unwrap();
         assert!(
@@ -222,6 +223,7 @@ fn heatmap_draw_calls_are_bounded_by_pixels_not_samples() {
         label: "μ_total",
         unit: "-",
         style: Style::default(),
+        cells_as_image: false,
     };
     let backend = std::rc::Rc::new(std::cell::RefCell::new(Counter::default()));
     {
@@ -235,6 +237,150 @@ fn heatmap_draw_calls_are_bounded_by_pixels_not_samples() {
         "{:?}",
         c.texts
     );
+}
+
+/// A backend that keeps pixels: filled rectangles as the canvas's fillRect
+/// does ([x0, x1) × [y0, y1)), images blitted as they are; lines and text
+/// are left out (both ways of drawing the heatmap draw them alike).
+struct Pixels {
+    rgb: Vec<u8>,
+    blits: usize,
+    rects: usize,
+}
+
+impl Pixels {
+    fn new() -> Self {
+        Pixels {
+            rgb: vec![0; 3 * (W * H) as usize],
+            blits: 0,
+            rects: 0,
+        }
+    }
+    fn put(&mut self, (x, y): BackendCoord, rgb: [u8; 3]) {
+        if (0..W as i32).contains(&x) && (0..H as i32).contains(&y) {
+            let at = 3 * (y as usize * W as usize + x as usize);
+            self.rgb[at..at + 3].copy_from_slice(&rgb);
+        }
+    }
+}
+
+impl DrawingBackend for Pixels {
+    type ErrorType = NoError;
+    fn get_size(&self) -> (u32, u32) {
+        (W, H)
+    }
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<NoError>> {
+        Ok(())
+    }
+    fn present(&mut self) -> Result<(), DrawingErrorKind<NoError>> {
+        Ok(())
+    }
+    fn draw_pixel(&mut self, at: BackendCoord, c: BackendColor) -> Result<(), DrawingErrorKind<NoError>> {
+        let (r, g, b) = c.rgb;
+        self.put(at, [r, g, b]);
+        Ok(())
+    }
+    fn draw_line<S: BackendStyle>(
+        &mut self,
+        _: BackendCoord,
+        _: BackendCoord,
+        _: &S,
+    ) -> Result<(), DrawingErrorKind<NoError>> {
+        Ok(())
+    }
+    fn draw_rect<S: BackendStyle>(
+        &mut self,
+        a: BackendCoord,
+        b: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<NoError>> {
+        if fill {
+            self.rects += 1;
+            let (r, g, bl) = style.color().rgb;
+            for y in a.1..b.1 {
+                for x in a.0..b.0 {
+                    self.put((x, y), [r, g, bl]);
+                }
+            }
+        }
+        Ok(())
+    }
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        _: I,
+        _: &S,
+    ) -> Result<(), DrawingErrorKind<NoError>> {
+        Ok(())
+    }
+    fn draw_text<S: BackendTextStyle>(
+        &mut self,
+        _: &str,
+        _: &S,
+        _: BackendCoord,
+    ) -> Result<(), DrawingErrorKind<NoError>> {
+        Ok(())
+    }
+    fn blit_bitmap(
+        &mut self,
+        (x0, y0): BackendCoord,
+        (w, h): (u32, u32),
+        src: &[u8],
+    ) -> Result<(), DrawingErrorKind<NoError>> {
+        self.blits += 1;
+        for y in 0..h as i32 {
+            for x in 0..w as i32 {
+                let at = 3 * (y as usize * w as usize + x as usize);
+                self.put((x0 + x, y0 + y), [src[at], src[at + 1], src[at + 2]]);
+            }
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn heatmap_cells_as_one_image_paint_the_same_pixels_as_rectangles() {
+    let t = times();
+    let det = mu_deterministic(&t);
+    let e = edges(0.14, 0.36, 10);
+    let density = mu_density(&t, &det, &e);
+    let draw = |as_image: bool| {
+        let chart = Heatmap {
+            t: &t,
+            edges: &e,
+            density: &density,
+            deterministic: Some(&det),
+            clipped: 0,
+            samples: 1000,
+            label: "μ_total",
+            unit: "-",
+            style: Style::default(),
+            cells_as_image: as_image,
+        };
+        let backend = std::rc::Rc::new(std::cell::RefCell::new(Pixels::new()));
+        {
+            let area = plotters::drawing::DrawingArea::from(&backend);
+            heatmap::draw(&area, &chart).unwrap();
+        }
+        std::rc::Rc::try_unwrap(backend).ok().unwrap().into_inner()
+    };
+    let (rects, image) = (draw(false), draw(true));
+    assert_eq!(rects.blits, 0);
+    assert_eq!(image.blits, 1);
+    // the cells' hundreds of rectangles are gone: what is left is the
+    // background and the colour bar's 96 steps
+    assert!(rects.rects > 500, "{} rectangles", rects.rects);
+    assert!(image.rects <= 100, "{} rectangles", image.rects);
+    let differ = rects
+        .rgb
+        .chunks(3)
+        .zip(image.rgb.chunks(3))
+        .filter(|(a, b)| a != b)
+        .count();
+    assert_eq!(differ, 0, "{differ} pixels differ");
+    // and the cells are there: the brightest colour covers some pixels
+    let RGBColor(r, g, b) = wheelrail::charts::colormap::viridis(1.0);
+    assert!(image.rgb.chunks(3).any(|p| p == [r, g, b]));
 }
 
 /// A rail-displacement-like series: the paper's three lines over a settling transient.
@@ -411,6 +557,7 @@ fn degenerate_inputs_do_not_panic() {
         label: "μ",
         unit: "",
         style: Style::default(),
+        cells_as_image: false,
     };
     assert!(draw("d_hm_empty", &|a| heatmap::draw(a, &hm))
         .unwrap()

@@ -1,7 +1,10 @@
 //! The μ–t probability heatmap: where the output's probability lies over time.
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
+use plotters::element::{Drawable, PointCollection};
 use plotters::prelude::*;
+use plotters_backend::{BackendCoord, DrawingErrorKind};
 
 use super::colormap::viridis;
 use super::style::{
@@ -34,6 +37,13 @@ pub struct Heatmap<'a> {
     /// Its unit (empty for none), e.g. `-` or `m`.
     pub unit: &'a str,
     pub style: Style,
+    /// Paint the cells into one image of the plot's pixels and hand it to
+    /// the backend's `blit_bitmap`, instead of one rectangle per cell. Only
+    /// for backends whose blit is one call (the page's canvas: a
+    /// `putImageData` in place of thousands of `fillRect`s, each of which
+    /// parses a CSS colour string); plotters' default blit and SVG's draw
+    /// pixel by pixel. The pixels are the same either way.
+    pub cells_as_image: bool,
 }
 
 /// Draws the heatmap on `area`: one cell per (time, bin) coloured by its
@@ -139,6 +149,7 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &Heatmap) 
     // All-zero densities (every sample clipped) still get a valid colour scale.
     let p_scale = if p_max > 0.0 { p_max } else { 1.0 };
     let plot = ctx.plotting_area();
+    let mut cells = Cells::new(plot, chart.cells_as_image);
     for col in &columns {
         let mut b = 0;
         while b < n_bins {
@@ -148,14 +159,11 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &Heatmap) 
                 end += 1;
             }
             // Upper-left corner first: SVG refuses negative heights.
-            let cell = Rectangle::new(
-                [(col.x0, chart.edges[end]), (col.x1, chart.edges[b])],
-                color.filled(),
-            );
-            plot.draw(&cell).map_err(err)?;
+            cells.fill([(col.x0, chart.edges[end]), (col.x1, chart.edges[b])], color)?;
             b = end;
         }
     }
+    cells.finish()?;
 
     if let Some(det) = chart.deterministic {
         let points: Vec<(f64, f64)> = chart.t.iter().copied().zip(det.iter().copied()).collect();
@@ -166,6 +174,107 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &Heatmap) 
     }
 
     draw_colour_bar(&bar, style, p_max, top, x_area, bar_w)
+}
+
+type Plot<DB> = DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Where the cells go: one rectangle each, or an RGB image of the plot's
+/// pixels (white where no cell lands) blitted once at the end.
+struct Cells<'p, DB: DrawingBackend> {
+    plot: &'p Plot<DB>,
+    image: Option<CellImage>,
+}
+
+impl<'p, DB: DrawingBackend> Cells<'p, DB> {
+    fn new(plot: &'p Plot<DB>, as_image: bool) -> Self {
+        let image = as_image.then(|| {
+            let (xs, ys) = plot.get_pixel_range();
+            let (w, h) = (
+                (xs.end - xs.start).max(0) as u32,
+                (ys.end - ys.start).max(0) as u32,
+            );
+            CellImage {
+                origin: (xs.start, ys.start),
+                size: (w, h),
+                rgb: vec![0xff; 3 * w as usize * h as usize],
+            }
+        });
+        Cells { plot, image }
+    }
+
+    /// The cell between two corners in data coordinates, upper left first.
+    fn fill(&mut self, corners: [(f64, f64); 2], color: RGBColor) -> Result<(), String> {
+        match &mut self.image {
+            None => self
+                .plot
+                .draw(&Rectangle::new(corners, color.filled()))
+                .map_err(err),
+            Some(image) => {
+                // The pixels a filled rectangle covers: [x0, x1) × [y0, y1)
+                // between the corners' backend coordinates.
+                let a = self.plot.map_coordinate(&corners[0]);
+                let b = self.plot.map_coordinate(&corners[1]);
+                image.fill((a.0.min(b.0), a.1.min(b.1)), (a.0.max(b.0), a.1.max(b.1)), color);
+                Ok(())
+            }
+        }
+    }
+
+    fn finish(self) -> Result<(), String> {
+        match self.image {
+            Some(image) if image.size.0 > 0 && image.size.1 > 0 => {
+                self.plot.strip_coord_spec().draw(&image).map_err(err)
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+/// An RGB image (3 bytes a pixel, rows top down) at a backend position.
+struct CellImage {
+    origin: (i32, i32),
+    size: (u32, u32),
+    rgb: Vec<u8>,
+}
+
+impl CellImage {
+    /// Backend pixels [x0, x1) × [y0, y1), clipped to the image.
+    fn fill(&mut self, (x0, y0): (i32, i32), (x1, y1): (i32, i32), color: RGBColor) {
+        let (w, h) = (self.size.0 as i32, self.size.1 as i32);
+        let clip = |v: i32, origin: i32, len: i32| (v - origin).clamp(0, len) as usize;
+        let (c0, c1) = (clip(x0, self.origin.0, w), clip(x1, self.origin.0, w));
+        let (r0, r1) = (clip(y0, self.origin.1, h), clip(y1, self.origin.1, h));
+        let RGBColor(r, g, b) = color;
+        for row in r0..r1 {
+            let line = &mut self.rgb[3 * row * w as usize..3 * (row + 1) * w as usize];
+            for px in line[3 * c0..3 * c1].chunks_exact_mut(3) {
+                px.copy_from_slice(&[r, g, b]);
+            }
+        }
+    }
+}
+
+impl<'a> PointCollection<'a, (i32, i32)> for &'a CellImage {
+    type Point = (i32, i32);
+    type IntoIter = std::iter::Once<(i32, i32)>;
+    fn point_iter(self) -> Self::IntoIter {
+        // drawn on a Shift area whose origin is the image's
+        std::iter::once((0, 0))
+    }
+}
+
+impl<DB: DrawingBackend> Drawable<DB> for CellImage {
+    fn draw<I: Iterator<Item = BackendCoord>>(
+        &self,
+        mut at: I,
+        backend: &mut DB,
+        _: (u32, u32),
+    ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
+        match at.next() {
+            Some(pos) => backend.blit_bitmap(pos, self.size, &self.rgb),
+            None => Ok(()),
+        }
+    }
 }
 
 fn validate(chart: &Heatmap, n_t: usize, n_bins: usize) -> Result<(), String> {

@@ -201,6 +201,7 @@ impl ChartData {
                 label: &self.meta.label,
                 unit: &self.meta.unit,
                 style: style(dpr),
+                cells_as_image: true, // the page's Canvas blits in one call
             },
         )
         .map_err(|m| Error::new("pdf-heatmap", m))

@@ -303,6 +303,7 @@ impl Provisional {
                 label: &label,
                 unit: self.output.unit(),
                 style: charts::Style { scale: dpr },
+                cells_as_image: true, // the page's Canvas blits in one call
             },
         )
         .map_err(|m| Error::new("pdf-heatmap", m))?;

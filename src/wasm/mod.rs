@@ -15,13 +15,13 @@
 //! message is the crate error's `"{field}: {message}"`. Nothing here unwraps
 //! on input; `console_error_panic_hook` reports any bug that still panics.
 
+mod canvas;
 pub mod charts;
 mod config;
 mod data;
 
 use js_sys::Float64Array;
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
@@ -31,6 +31,7 @@ use crate::model::{Output, Trajectory};
 use crate::study::{self, StudyConfig, StudyPlan};
 use crate::uq::pdf::PdfOverTime;
 
+use canvas::Canvas;
 use charts::{ChartData, McChart};
 use data::{Fitted, McData, Provisional};
 
@@ -144,9 +145,7 @@ fn output_row<'a>(field: &str, flat: &'a [f64], output: Output) -> Result<(&'a [
     Ok((&flat[1..=n], &flat[at..at + n]))
 }
 
-fn canvas_area(
-    canvas: HtmlCanvasElement,
-) -> Result<DrawingArea<CanvasBackend, plotters::coord::Shift>, Error> {
+fn canvas_area(canvas: HtmlCanvasElement) -> Result<DrawingArea<Canvas, plotters::coord::Shift>, Error> {
     if canvas.width() < 2 || canvas.height() < 2 {
         return Err(Error::new(
             "canvas",
@@ -157,8 +156,7 @@ fn canvas_area(
             ),
         ));
     }
-    let backend =
-        CanvasBackend::with_canvas_object(canvas).ok_or_else(|| Error::new("canvas", "no 2d context"))?;
+    let backend = Canvas::new(canvas).ok_or_else(|| Error::new("canvas", "no 2d context"))?;
     Ok(backend.into_drawing_area())
 }
 

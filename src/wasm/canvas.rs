@@ -1,0 +1,164 @@
+//! The page's canvas as a plotters backend: plotters-canvas's, with an image
+//! blit of its own.
+//!
+//! plotters-canvas leaves `blit_bitmap` to plotters' default, which draws an
+//! image pixel by pixel, a `fillRect` each. Here an image is one
+//! `putImageData`, so the heatmap paints its cells into an image
+//! ([`crate::charts::Heatmap::cells_as_image`]) rather than issuing a
+//! `fillRect` per cell, each behind a CSS colour string that the browser
+//! parses again (thousands per draw, and the page redraws the heatmap as
+//! runs arrive). Text is measured with the canvas too (see
+//! `estimate_text_size`). Everything else is delegated.
+
+use plotters_backend::{
+    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend, DrawingErrorKind,
+};
+use plotters_canvas::CanvasBackend;
+use wasm_bindgen::{Clamped, JsCast};
+use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
+
+pub struct Canvas {
+    inner: CanvasBackend,
+    context: CanvasRenderingContext2d,
+}
+
+impl Canvas {
+    /// None without a 2-D context (the same one plotters-canvas draws on:
+    /// `getContext('2d')` returns one object per canvas).
+    pub fn new(canvas: HtmlCanvasElement) -> Option<Self> {
+        let context = canvas.get_context("2d").ok()??.dyn_into().ok()?;
+        let inner = CanvasBackend::with_canvas_object(canvas)?;
+        Some(Canvas { inner, context })
+    }
+}
+
+/// A drawing failure: plotters-canvas's, or one of the blit's JS calls
+/// (plotters-canvas's own error type is private to it).
+#[derive(Debug)]
+pub struct CanvasFailure(String);
+
+impl std::fmt::Display for CanvasFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for CanvasFailure {}
+
+type Drawn<T = ()> = Result<T, DrawingErrorKind<CanvasFailure>>;
+
+fn lift<T, E: std::error::Error + Send + Sync>(r: Result<T, DrawingErrorKind<E>>) -> Drawn<T> {
+    r.map_err(|e| match e {
+        DrawingErrorKind::DrawingError(e) => DrawingErrorKind::DrawingError(CanvasFailure(e.to_string())),
+        DrawingErrorKind::FontError(f) => DrawingErrorKind::FontError(f),
+    })
+}
+
+fn js_error(e: wasm_bindgen::JsValue) -> DrawingErrorKind<CanvasFailure> {
+    DrawingErrorKind::DrawingError(CanvasFailure(format!("{e:?}")))
+}
+
+/// The CSS font plotters-canvas draws text in (its `draw_text`).
+fn css_font<S: BackendTextStyle>(style: &S) -> String {
+    format!(
+        "{} {}px {}",
+        style.style().as_str(),
+        style.size(),
+        style.family().as_str()
+    )
+}
+
+impl DrawingBackend for Canvas {
+    type ErrorType = CanvasFailure;
+
+    fn get_size(&self) -> (u32, u32) {
+        self.inner.get_size()
+    }
+
+    fn ensure_prepared(&mut self) -> Drawn {
+        lift(self.inner.ensure_prepared())
+    }
+
+    fn present(&mut self) -> Drawn {
+        lift(self.inner.present())
+    }
+
+    fn draw_pixel(&mut self, point: BackendCoord, color: BackendColor) -> Drawn {
+        lift(self.inner.draw_pixel(point, color))
+    }
+
+    fn draw_line<S: BackendStyle>(&mut self, from: BackendCoord, to: BackendCoord, style: &S) -> Drawn {
+        lift(self.inner.draw_line(from, to, style))
+    }
+
+    fn draw_rect<S: BackendStyle>(
+        &mut self,
+        upper_left: BackendCoord,
+        bottom_right: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Drawn {
+        lift(self.inner.draw_rect(upper_left, bottom_right, style, fill))
+    }
+
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Drawn {
+        lift(self.inner.draw_path(path, style))
+    }
+
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vert: I,
+        style: &S,
+    ) -> Drawn {
+        lift(self.inner.fill_polygon(vert, style))
+    }
+
+    fn draw_circle<S: BackendStyle>(
+        &mut self,
+        center: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Drawn {
+        lift(self.inner.draw_circle(center, radius, style, fill))
+    }
+
+    fn draw_text<S: BackendTextStyle>(&mut self, text: &str, style: &S, pos: BackendCoord) -> Drawn {
+        lift(self.inner.draw_text(text, style, pos))
+    }
+
+    /// The text's unrotated box, as plotters' default gives it (its web
+    /// font code lays out a `<span>` in the document and reads its
+    /// offsetWidth/Height), but from the canvas's `measureText`: the span
+    /// forces a layout of the whole page for every label measured, dozens
+    /// per chart, which cost more than the drawing itself. Height: the
+    /// font's ascent + descent, what a span's line box holds.
+    fn estimate_text_size<S: BackendTextStyle>(&self, text: &str, style: &S) -> Drawn<(u32, u32)> {
+        self.context.set_font(&css_font(style));
+        let m = self.context.measure_text(text).map_err(js_error)?;
+        let h = m.font_bounding_box_ascent() + m.font_bounding_box_descent();
+        Ok((m.width().round().max(0.0) as u32, h.round().max(0.0) as u32))
+    }
+
+    /// `src` is RGB, 3 bytes a pixel, rows top down (plotters' convention);
+    /// the canvas wants RGBA. putImageData ignores the context's transform
+    /// and clip, which plotters-canvas never sets: backend coordinates are
+    /// the canvas's pixels.
+    fn blit_bitmap(&mut self, pos: BackendCoord, (w, h): (u32, u32), src: &[u8]) -> Drawn {
+        if w == 0 || h == 0 || src.len() < 3 * w as usize * h as usize {
+            return Ok(());
+        }
+        let mut rgba = Vec::with_capacity(4 * w as usize * h as usize);
+        for px in src.chunks_exact(3).take(w as usize * h as usize) {
+            rgba.extend_from_slice(&[px[0], px[1], px[2], 0xff]);
+        }
+        let image = ImageData::new_with_u8_clamped_array_and_sh(Clamped(&rgba), w, h).map_err(js_error)?;
+        self.context
+            .put_image_data(&image, f64::from(pos.0), f64::from(pos.1))
+            .map_err(js_error)
+    }
+}
