@@ -11,6 +11,8 @@ import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig, b
 const $ = (id) => document.getElementById(id);
 const CHARTS = ['pdf-heatmap', 'time-series', 'fft-plot', 'sobol-plot', 'loo-plot'];
 const PAPER_UNCERTAIN = ['marr', 'a_over_b', 'a', 'b', 'lateral', 'track_stiffness', 'track_damping', 'sleeper_distance'];
+// The run's progress bar and status are updated at most this often (ms): 10 Hz reads as smooth.
+const PROGRESS_MS = 100;
 let LOO_WARN = 0.05; // replaced by the engine's study::LOO_WARNING
 
 let info = null; // engine.describe()
@@ -390,16 +392,20 @@ async function fitSpread(job, config, output, stop, onPoolJob = () => {}) {
   const t0 = performance.now();
   const race = (p) => Promise.race([p, stop.promise]);
   const { rows, lo, hi, blocks, coef } = await race(fitter.call('pdf-inputs', { job, output, parts: pool.size }));
+  const t1 = performance.now();
   const tasks = blocks.map(([first, count], i) => ({ kind: 'pdf', i, rows, lo, hi, coef: coef.slice(first * rows, (first + count) * rows) }));
   const parts = new Array(tasks.length);
   const done = pool.run(config, tasks, (task, flat) => (parts[task.i] = flat));
   onPoolJob(pool.job);
   await race(done);
+  const t2 = performance.now();
   const all = new Float64Array(parts.reduce((n, p) => n + p.length, 0));
   parts.reduce((at, p) => (all.set(p, at), at + p.length), 0);
   // not raced: once sent, the fit worker holds the new fit, so the page must take it too
   const reply = await fitter.call('finish', { job, output, parts: all }, [all.buffer]);
   reply.summary.fit_ms = performance.now() - t0;
+  reply.summary.inputs_ms = t1 - t0;
+  reply.summary.parts_ms = t2 - t1;
   return reply;
 }
 
@@ -433,6 +439,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   let done = 0;
   let firstPicture = null;
   let drawScheduled = false;
+  let progressAt = -Infinity;
   let over = false;
   const stop = stopper();
   const fail = (err) => stop.stop(err);
@@ -469,10 +476,15 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     else study.notePoint(task.i, flat);
     fitter.call(task.kind === 'det' ? 'det' : 'point', { job, i: task.i, flat }, [flat.buffer]).catch(fail);
     done += 1;
-    $('progress').value = done;
-    const el_ = performance.now() - t0;
-    const eta = (el_ / done) * (total - done);
-    setStatus(`${done} of ${total} simulations · ${(el_ / 1000).toFixed(1)} s · ETA ${(eta / 1000).toFixed(1)} s`);
+    // progress at most every PROGRESS_MS: each update costs the page a frame (layout, paint,
+    // commit), and the frames compete with the workers for the cores
+    const now = performance.now();
+    if (now - progressAt >= PROGRESS_MS || done === total) {
+      progressAt = now;
+      $('progress').value = done;
+      const eta = ((now - t0) / done) * (total - done);
+      setStatus(`${done} of ${total} simulations · ${((now - t0) / 1000).toFixed(1)} s · ETA ${(eta / 1000).toFixed(1)} s`);
+    }
     if (!drawScheduled && done < total) {
       drawScheduled = true;
       if (firstPicture === null) provisional();
@@ -497,10 +509,12 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   try {
     await Promise.race([sims, stop.promise]);
     simulationsDone = performance.now() - t0;
-    // every run is in: the whole provisional picture while the fit worker fits
+    // every run is in: the fit starts (its request is posted before fitSpread's first await),
+    // and this thread draws the whole provisional picture while the fit worker fits
     setStatus(`Fitting the surrogate to ${total} runs…`);
+    const fitting = fitSpread(job, config, undefined, stop, (id) => (poolJob = id));
     provisional();
-    reply = await fitSpread(job, config, undefined, stop, (id) => (poolJob = id));
+    reply = await fitting;
   } catch (err) {
     cleanUp();
     pool.cancelJob(poolJob); // a failed fit or a forwarding error: stop the simulations too

@@ -19,6 +19,12 @@ const SUB_BUCKETS: usize = 1024;
 /// sub-bucket would otherwise serialise on one counter's store-to-load latency.
 const LANES: usize = 2; // the counting loop below is written for two
 const NO_LIST: u8 = u8::MAX;
+/// Columns up to this many values skip the sub-bucket counts: clearing and
+/// summing the ~2000 counters would cost more than the values themselves
+/// (the page's provisional heatmap has one value per run, Q + 1 of them),
+/// so bins are counted directly from the slots and the quantiles read off
+/// a sorted copy. Same slots, same order statistics: the same results.
+const DIRECT_MAX: usize = 64;
 
 pub(crate) struct ColumnStats {
     n: usize,
@@ -44,6 +50,9 @@ pub(crate) struct ColumnStats {
     list_of_slot: Box<[u8; 1 << 16]>,
     lists: Vec<Vec<f64>>,
     found: Vec<f64>,
+    /// n ≤ DIRECT_MAX: bins from slots, quantiles from `sorted`.
+    direct: bool,
+    sorted: Vec<f64>,
 }
 
 pub(crate) struct ColumnResult {
@@ -85,6 +94,8 @@ impl ColumnStats {
             lists: vec![Vec::new(); ranks.len()],
             found: vec![0.0; ranks.len()],
             ranks,
+            direct: n <= DIRECT_MAX,
+            sorted: Vec::with_capacity(n.min(DIRECT_MAX)),
         }
     }
 
@@ -124,6 +135,9 @@ impl ColumnStats {
                 quantiles: [f64::NAN; 3],
             };
         }
+        if self.direct {
+            return self.eval_direct(col, density);
+        }
         // Pass 2: counts, in LANES independent arrays.
         self.counts.fill(0);
         {
@@ -160,6 +174,35 @@ impl ColumnStats {
         ColumnResult {
             outside,
             finite,
+            quantiles,
+        }
+    }
+
+    /// A short column (see DIRECT_MAX), after pass 1 set its slots.
+    fn eval_direct(&mut self, col: &[f64], density: &mut [f64]) -> ColumnResult {
+        let top = self.subs as u32 + 1;
+        density.fill(0.0);
+        let mut outside = 0;
+        for &s in &self.slots {
+            if s == 0 || s == top {
+                outside += 1;
+            } else {
+                density[(s as usize - 1) / self.per_bin] += 1.0;
+            }
+        }
+        let inside = self.n - outside;
+        for d in density.iter_mut() {
+            // as in eval: count / inside, a division per bin
+            *d = if inside == 0 { 0.0 } else { *d / inside as f64 };
+        }
+        self.sorted.clear();
+        self.sorted.extend_from_slice(col);
+        self.sorted.sort_unstable_by(f64::total_cmp);
+        let sorted = &self.sorted;
+        let quantiles = self.lower.map(|(i, f)| interpolate(sorted, i, f));
+        ColumnResult {
+            outside,
+            finite: true,
             quantiles,
         }
     }
@@ -206,15 +249,22 @@ impl ColumnStats {
             self.list_of_slot[s] = NO_LIST;
         }
         let value = |rank: usize| self.found[self.ranks.iter().position(|&x| x == rank).unwrap_or(0)];
-        self.lower.map(|(i, f)| {
-            let a = value(i);
-            if f > 0.0 && i + 1 < self.n {
-                a + f * (value(i + 1) - a)
-            } else {
-                a
-            }
-        })
+        self.lower.map(|(i, f)| quantile_between(value(i), || value(i + 1), f, i + 1 < self.n))
     }
+}
+
+/// Type 7: the lower order statistic a, moved a fraction f towards the next
+/// one when there is one.
+fn quantile_between(a: f64, next: impl Fn() -> f64, f: f64, has_next: bool) -> f64 {
+    if f > 0.0 && has_next {
+        a + f * (next() - a)
+    } else {
+        a
+    }
+}
+
+fn interpolate(sorted: &[f64], i: usize, f: f64) -> f64 {
+    quantile_between(sorted[i], || sorted[i + 1], f, i + 1 < sorted.len())
 }
 
 /// x is neither NaN nor ±∞, as one multiplication and one comparison that
@@ -396,6 +446,31 @@ mod tests {
             check(&vec![0.25; n], 0.0, 1.0, 10);
         }
         check(&[-f64::MAX, f64::MAX, 0.1, 1.1], 0.0, 1.0, 10);
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn short_columns_counted_directly_agree_with_the_sub_buckets() {
+        // values on and next to every sub-bucket edge, where rounding decides
+        let (lo, hi, bins) = (0.1, 0.9, 10);
+        let mut edge_values = Vec::new();
+        for k in 0..=SUB_BUCKETS {
+            let e = lo + (hi - lo) * k as f64 / SUB_BUCKETS as f64;
+            // e > 0: the neighbouring doubles are one unit of the bits away
+            edge_values.extend([f64::from_bits(e.to_bits() - 1), e, f64::from_bits(e.to_bits() + 1)]);
+        }
+        edge_values.extend([lo - 1.0, hi + 1.0, lo, hi]);
+        for (c, col) in edge_values.chunks(DIRECT_MAX).enumerate() {
+            let eval = |direct: bool| {
+                let mut cs = ColumnStats::new(col.len(), lo, hi, bins, [0.05, 0.5, 0.95]);
+                assert!(cs.direct);
+                cs.direct = direct;
+                let mut d = vec![0.0; bins];
+                let r = cs.eval(col, &mut d);
+                (d, r.outside, r.quantiles)
+            };
+            assert_eq!(eval(true), eval(false), "chunk {c}");
+        }
+        assert!(!ColumnStats::new(DIRECT_MAX + 1, lo, hi, bins, [0.5; 3]).direct);
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
