@@ -509,12 +509,13 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   try {
     await Promise.race([sims, stop.promise]);
     simulationsDone = performance.now() - t0;
-    // every run is in: the fit starts (its request is posted before fitSpread's first await),
-    // and this thread draws the whole provisional picture while the fit worker fits
+    // every run is in: the fit starts, and once its PDF parts are out on the pool (not before:
+    // their dispatch waits on this thread) this thread draws the whole provisional picture
     setStatus(`Fitting the surrogate to ${total} runs…`);
-    const fitting = fitSpread(job, config, undefined, stop, (id) => (poolJob = id));
-    provisional();
-    reply = await fitting;
+    reply = await fitSpread(job, config, undefined, stop, (id) => {
+      poolJob = id;
+      provisional();
+    });
   } catch (err) {
     cleanUp();
     pool.cancelJob(poolJob); // a failed fit or a forwarding error: stop the simulations too

@@ -152,9 +152,9 @@ impl DrawingBackend for Canvas {
         if w == 0 || h == 0 || src.len() < 3 * w as usize * h as usize {
             return Ok(());
         }
-        let mut rgba = Vec::with_capacity(4 * w as usize * h as usize);
-        for px in src.chunks_exact(3).take(w as usize * h as usize) {
-            rgba.extend_from_slice(&[px[0], px[1], px[2], 0xff]);
+        let mut rgba = vec![0xff; 4 * w as usize * h as usize];
+        for (to, from) in rgba.chunks_exact_mut(4).zip(src.chunks_exact(3)) {
+            to[..3].copy_from_slice(from);
         }
         let image = ImageData::new_with_u8_clamped_array_and_sh(Clamped(&rgba), w, h).map_err(js_error)?;
         self.context
