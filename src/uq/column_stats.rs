@@ -249,7 +249,8 @@ impl ColumnStats {
             self.list_of_slot[s] = NO_LIST;
         }
         let value = |rank: usize| self.found[self.ranks.iter().position(|&x| x == rank).unwrap_or(0)];
-        self.lower.map(|(i, f)| quantile_between(value(i), || value(i + 1), f, i + 1 < self.n))
+        self.lower
+            .map(|(i, f)| quantile_between(value(i), || value(i + 1), f, i + 1 < self.n))
     }
 }
 
@@ -456,7 +457,11 @@ mod tests {
         for k in 0..=SUB_BUCKETS {
             let e = lo + (hi - lo) * k as f64 / SUB_BUCKETS as f64;
             // e > 0: the neighbouring doubles are one unit of the bits away
-            edge_values.extend([f64::from_bits(e.to_bits() - 1), e, f64::from_bits(e.to_bits() + 1)]);
+            edge_values.extend([
+                f64::from_bits(e.to_bits() - 1),
+                e,
+                f64::from_bits(e.to_bits() + 1),
+            ]);
         }
         edge_values.extend([lo - 1.0, hi + 1.0, lo, hi]);
         for (c, col) in edge_values.chunks(DIRECT_MAX).enumerate() {
