@@ -13,6 +13,10 @@ const CHARTS = ['pdf-heatmap', 'time-series', 'fft-plot', 'sobol-plot', 'loo-plo
 const PAPER_UNCERTAIN = ['marr', 'a_over_b', 'a', 'b', 'lateral', 'track_stiffness', 'track_damping', 'sleeper_distance'];
 // The run's progress bar and status are updated at most this often (ms): 10 Hz reads as smooth.
 const PROGRESS_MS = 100;
+// After the first provisional heatmap (drawn with the first run), redraws follow at most this
+// often (ms): each costs this thread ~10 ms and the page a frame, taken from the workers'
+// two cores (measured: 120 -> 250 ms took ~15 ms off the marr preset, ~30 ms off 70 runs).
+const PROVISIONAL_MS = 250;
 let LOO_WARN = 0.05; // replaced by the engine's study::LOO_WARNING
 
 let info = null; // engine.describe()
@@ -488,7 +492,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     if (!drawScheduled && done < total) {
       drawScheduled = true;
       if (firstPicture === null) provisional();
-      else setTimeout(provisional, 120);
+      else setTimeout(provisional, PROVISIONAL_MS);
     }
   });
   let poolJob = pool.job; // the simulations, then the fit's PDF parts
