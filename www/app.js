@@ -444,6 +444,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   let firstPicture = null;
   let drawScheduled = false;
   let progressAt = -Infinity;
+  let provisionalAt = -Infinity;
   let over = false;
   const stop = stopper();
   const fail = (err) => stop.stop(err);
@@ -467,7 +468,8 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     drawScheduled = false;
     if (over || study.noted === 0) return;
     const note = study.drawProvisional(heat, fit(heat));
-    if (firstPicture === null) firstPicture = performance.now() - t0;
+    provisionalAt = performance.now();
+    if (firstPicture === null) firstPicture = provisionalAt - t0;
     $('heatmap-note').textContent = `provisional: histogram of ${note} of ${total} runs so far`;
     $('heatmap-note').className = 'note provisional';
   };
@@ -514,11 +516,13 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     await Promise.race([sims, stop.promise]);
     simulationsDone = performance.now() - t0;
     // every run is in: the fit starts, and once its PDF parts are out on the pool (not before:
-    // their dispatch waits on this thread) this thread draws the whole provisional picture
+    // their dispatch waits on this thread) this thread draws the whole provisional picture,
+    // unless one was drawn within PROVISIONAL_MS (a short fit: the exact one is near, and the
+    // draw would slow the parts)
     setStatus(`Fitting the surrogate to ${total} runs…`);
     reply = await fitSpread(job, config, undefined, stop, (id) => {
       poolJob = id;
-      provisional();
+      if (performance.now() - provisionalAt >= PROVISIONAL_MS) provisional();
     });
   } catch (err) {
     cleanUp();

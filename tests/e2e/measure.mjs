@@ -2,7 +2,7 @@
 //   node tests/e2e/measure.mjs      (after make web-build; or: make web-measure)
 //   WHEELRAIL_WWW=/other/www node tests/e2e/measure.mjs   (another build, for before/after)
 // - interactive: navigation start -> window.wheelrail.ready resolved
-// - marr: wheelrail.run({preset: 'marr'}) elapsed_ms (first run after load, then the median of 3)
+// - marr: wheelrail.run({preset: 'marr'}) elapsed_ms, the median of 7 warm runs (the machine is noisy)
 // - three parameters: marr+track_stiffness+sleeper_distance (70 runs), elapsed and first heatmap
 // - the main thread's longest task during each run (PerformanceObserver 'longtask': tasks > 50 ms)
 // - the release .wasm, raw and gzipped
@@ -46,18 +46,19 @@ try {
       return s;
     }, config);
   const marr = [];
-  for (let k = 0; k < 3; k++) marr.push(await run({ preset: 'marr' }));
+  for (let k = 0; k < 7; k++) marr.push(await run({ preset: 'marr' }));
   const three = [];
-  for (let k = 0; k < 2; k++) three.push(await run({ preset: 'marr+track_stiffness+sleeper_distance' }));
+  for (let k = 0; k < 3; k++) three.push(await run({ preset: 'marr+track_stiffness+sleeper_distance' }));
   const loadRun = await page.evaluate(() => performance.getEntriesByType('navigation')[0].duration);
   const w = three[0].workers;
   console.log(`wheelrail page figures (headless chromium, this machine: ${os.cpus().length} cores, load average ${os.loadavg().map((x) => x.toFixed(2)).join(' ')})`);
   console.log(`  serving ${www}`);
   console.log(`  page interactive (wheelrail.ready)        ${interactive.toFixed(0)} ms after navigation start   (target < 1000 ms)`);
   console.log(`  navigation (load event)                   ${loadRun.toFixed(0)} ms`);
-  console.log(`  marr preset, 15 runs + fit                ${median(marr.map((s) => s.elapsed_ms)).toFixed(0)} ms median of 3 (${ms(marr.map((s) => s.elapsed_ms))})   (target < 300 ms)`);
+  console.log(`  marr preset, 15 runs + fit                ${median(marr.map((s) => s.elapsed_ms)).toFixed(0)} ms median of ${marr.length} (${ms(marr.map((s) => s.elapsed_ms))})   (target < 300 ms)`);
   console.log(`  marr+track_stiffness+sleeper_distance, 70 runs + fit on ${w} workers: ${ms(three.map((s) => s.elapsed_ms))} ms   (target < 1500 ms)`);
   console.log(`    of which fit ${ms(three.map((s) => s.fit_ms))} ms, drawing ${ms(three.map((s) => s.draw_ms))} ms; marr fit ${ms(marr.map((s) => s.fit_ms))} ms`);
+  console.log(`    marr fit: inputs ${ms(marr.map((s) => s.inputs_ms))} ms, PDF parts on the pool ${ms(marr.map((s) => s.parts_ms))} ms, finish ${ms(marr.map((s) => s.finish_ms))} ms; drawing ${ms(marr.map((s) => s.draw_ms))} ms`);
   console.log(`    simulations all in after ${ms(three.map((s) => s.simulations_ms))} ms (one run ${ms(three.map((s) => s.run_mean_ms))} ms in its worker); marr ${ms(marr.map((s) => s.simulations_ms))} ms (one run ${ms(marr.map((s) => s.run_mean_ms))} ms)`);
   console.log(`    first heatmap after Run                 ${ms(three.map((s) => s.first_picture_ms))} ms   (target < 150 ms)`);
   console.log(`  main thread's longest task during a run   marr ${ms(marr.map((s) => s.longest_task_ms))} ms; 70 runs ${ms(three.map((s) => s.longest_task_ms))} ms (tasks > 50 ms: ${ms(three.map((s) => s.long_tasks))})`);
