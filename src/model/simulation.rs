@@ -52,8 +52,8 @@ impl Default for SolverOptions {
     }
 }
 
-/// Every output at every sample time.
-#[derive(Debug, Clone, PartialEq)]
+/// Every output at every sample time (the default: none yet).
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Trajectory {
     pub t: Vec<f64>,
     /// `series[o as usize][k]` is output `o` at `t[k]`.

@@ -78,7 +78,10 @@ pub struct Study {
     config: StudyConfig,
     output: Output,
     deterministic: Option<Trajectory>,
-    points: Vec<Option<Trajectory>>,
+    /// Run i once `arrived[i]` (before that, an empty trajectory): kept as
+    /// one slice, so the fit borrows the runs instead of copying ~10 MB.
+    points: Vec<Trajectory>,
+    arrived: Vec<bool>,
     received: usize,
     fitted: Option<Fitted>,
     mc: Option<McData>,
@@ -175,7 +178,8 @@ impl Study {
             config: cfg,
             output,
             deterministic: None,
-            points: vec![None; q],
+            points: vec![Trajectory::default(); q],
+            arrived: vec![false; q],
             received: 0,
             fitted: None,
             mc: None,
@@ -240,12 +244,11 @@ impl Study {
     #[wasm_bindgen(js_name = addPoint)]
     pub fn add_point(&mut self, i: usize, flat: &[f64]) -> JsResult<()> {
         let q = self.points.len();
-        let slot = self
-            .points
-            .get_mut(i)
-            .ok_or_else(|| js_err(Error::new("point", format!("{i} is out of range 0..{q}"))))?;
-        let tr = decode("point", flat).map_err(js_err)?;
-        if slot.replace(tr).is_none() {
+        if i >= q {
+            return Err(js_err(Error::new("point", format!("{i} is out of range 0..{q}"))));
+        }
+        self.points[i] = decode("point", flat).map_err(js_err)?;
+        if !std::mem::replace(&mut self.arrived[i], true) {
             self.received += 1;
         }
         Ok(())
@@ -302,7 +305,7 @@ impl Study {
     pub fn pdf_inputs(&self, output: Option<String>, parts: usize) -> JsResult<JsValue> {
         let output = self.output_or_chosen(output.as_deref()).map_err(js_err)?;
         let trajs = self.all_runs()?;
-        let inputs = study::pdf_inputs(&self.plan, &trajs, Some(output.id()), parts).map_err(js_err)?;
+        let inputs = study::pdf_inputs(&self.plan, trajs, Some(output.id()), parts).map_err(js_err)?;
         let o = js_sys::Object::new();
         js_sys::Reflect::set(&o, &"rows".into(), &inputs.coef.nrows().into())?;
         js_sys::Reflect::set(&o, &"lo".into(), &inputs.range.0.into())?;
@@ -349,15 +352,15 @@ impl Study {
     }
 
     /// Every run, once all have arrived.
-    fn all_runs(&self) -> JsResult<Vec<Trajectory>> {
-        let missing = self.points.iter().filter(|p| p.is_none()).count();
+    fn all_runs(&self) -> JsResult<&[Trajectory]> {
+        let missing = self.arrived.iter().filter(|a| !**a).count();
         if missing > 0 {
             return Err(js_err(Error::new(
                 "points",
                 format!("{missing} of {} runs have not arrived", self.points.len()),
             )));
         }
-        Ok(self.points.iter().flatten().cloned().collect())
+        Ok(&self.points)
     }
 
     fn fit_with(&mut self, output: Output, pdf: Option<PdfOverTime>) -> JsResult<JsValue> {
@@ -368,7 +371,7 @@ impl Study {
             ))
         })?;
         let trajs = self.all_runs()?;
-        let fitted = Fitted::new(&self.plan, &self.config, output, det, &trajs, pdf).map_err(js_err)?;
+        let fitted = Fitted::new(&self.plan, &self.config, output, det, trajs, pdf).map_err(js_err)?;
         let summary = fitted.summary.clone();
         self.output = output;
         self.config.output = output.id().to_string();
@@ -528,8 +531,7 @@ impl Study {
             .mc
             .as_mut()
             .ok_or_else(|| js_err(Error::new("runs", "call startMonteCarlo first")))?;
-        let runs: Vec<Trajectory> = self.points.iter().flatten().cloned().collect();
-        let cmp = mc.finish(&self.plan, &runs, fitted).map_err(js_err)?;
+        let cmp = mc.finish(&self.plan, &self.points, fitted).map_err(js_err)?;
         to_js(&cmp)
     }
     #[wasm_bindgen(js_name = drawMonteCarlo)]
