@@ -445,6 +445,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   let drawScheduled = false;
   let progressAt = -Infinity;
   let provisionalAt = -Infinity;
+  let provisionalTimer = null;
   let over = false;
   const stop = stopper();
   const fail = (err) => stop.stop(err);
@@ -494,7 +495,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     if (!drawScheduled && done < total) {
       drawScheduled = true;
       if (firstPicture === null) provisional();
-      else setTimeout(provisional, PROVISIONAL_MS);
+      else provisionalTimer = setTimeout(provisional, PROVISIONAL_MS);
     }
   });
   let poolJob = pool.job; // the simulations, then the fit's PDF parts
@@ -515,6 +516,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   try {
     await Promise.race([sims, stop.promise]);
     simulationsDone = performance.now() - t0;
+    clearTimeout(provisionalTimer); // the picture after the runs is decided below
     // every run is in: the fit starts, and once its PDF parts are out on the pool (not before:
     // their dispatch waits on this thread) this thread draws the whole provisional picture,
     // unless one was drawn within PROVISIONAL_MS (a short fit: the exact one is near, and the
