@@ -3,6 +3,7 @@
 
 use super::cube_root::cbrt;
 use super::geometry::Curvatures;
+use super::select::{larger, smaller};
 use std::f64::consts::PI;
 
 /// Semi-axes of the contact ellipse: a longitudinal, b lateral (m).
@@ -51,9 +52,7 @@ fn coefficients_at(theta: f64, cos_theta: f64, sin_theta: f64) -> (f64, f64) {
 /// against rounding (K4 ≤ K3 always).
 fn curvature_cosine(k: &Curvatures, psi: f64) -> f64 {
     let (kw, kr) = (k.wheel, k.rail);
-    let twice_k4 = (kw * kw + kr * kr - 2.0 * kw * kr * libm::cos(2.0 * psi))
-        .max(0.0)
-        .sqrt();
+    let twice_k4 = larger(kw * kw + kr * kr - 2.0 * kw * kr * libm::cos(2.0 * psi), 0.0).sqrt();
     (twice_k4 * k.inv_sum).clamp(0.0, 1.0)
 }
 
@@ -81,12 +80,12 @@ pub fn ellipse(f_n: f64, k: &Curvatures, psi: f64, compliance: f64) -> Ellipse {
     // θ = acos(cos θ), taken as atan2(sin θ, cos θ) from the sin θ that
     // Eq. 3.24 needs anyway: libm's acos takes a square root in software
     // in wasm (its sqrt intrinsic needs nightly there), atan2 takes none.
-    let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+    let sin_theta = larger(1.0 - cos_theta * cos_theta, 0.0).sqrt();
     let (m, n) = coefficients_at(libm::atan2(sin_theta, cos_theta), cos_theta, sin_theta);
     // (3π F (K1+K2) / (4 K3))^(1/3), with 1/(4 K3) = ½·inv_sum.
     let scale = cbrt(1.5 * PI * f_n * compliance * k.inv_sum);
     let (l1, l2) = (m * scale, n * scale);
-    let (short, long) = (l1.min(l2), l1.max(l2));
+    let (short, long) = (smaller(l1, l2), larger(l1, l2));
     if k.rail <= k.wheel {
         Ellipse { a: short, b: long }
     } else {

@@ -3,20 +3,48 @@
 
 use std::f64::consts::TAU;
 
-/// The phase 2π·f·t reduced to [−π, π] before the trigonometry: after 4 s
-/// the raw argument is ~1000 rad, and libm's reduction of large arguments
-/// was a tenth of the right-hand side's cost. Subtracting whole cycles is
-/// exact, so this is sin(ωt) to the same rounding. (Ties to even, not
-/// away: one instruction in wasm, where `round` is a library call.)
-fn phase(frequency: f64, t: f64) -> f64 {
+/// The phase 2π·f·t as a quarter turn q (mod 4) and a rest x ∈ [−π/4, π/4]:
+/// 2π·f·t = 2π·k + q·π/2 + x for a whole k. After 4 s the raw argument is
+/// ~1000 rad, and libm's reduction of large arguments was a tenth of the
+/// right-hand side's cost; even of arguments up to π it is a few per cent,
+/// while for |x| ≤ π/4 libm goes straight to its kernel. The fractional
+/// cycle u = f·t − round(f·t) ∈ [−½, ½] and its split u = q/4 + r are exact
+/// (Sterbenz), so x = 2π·r has one rounding: sin(ωt) to the same accuracy.
+/// (Ties to even, not away: one instruction in wasm, where `round` is a
+/// library call.)
+fn quarter_turns(frequency: f64, t: f64) -> (i32, f64) {
     let cycles = frequency * t;
-    TAU * (cycles - cycles.round_ties_even())
+    let u = cycles - cycles.round_ties_even();
+    let q = (4.0 * u).round_ties_even();
+    (q as i32, TAU * (u - 0.25 * q))
+}
+
+/// sin(2π·f·t).
+fn sin_turns(frequency: f64, t: f64) -> f64 {
+    let (q, x) = quarter_turns(frequency, t);
+    match q & 3 {
+        0 => libm::sin(x),
+        1 => libm::cos(x),
+        2 => -libm::sin(x),
+        _ => -libm::cos(x),
+    }
+}
+
+/// cos(2π·f·t).
+fn cos_turns(frequency: f64, t: f64) -> f64 {
+    let (q, x) = quarter_turns(frequency, t);
+    match q & 3 {
+        0 => libm::cos(x),
+        1 => -libm::sin(x),
+        2 => -libm::cos(x),
+        _ => libm::sin(x),
+    }
 }
 
 /// Rail roughness r(t) = r_max·sin(ω_r t) with ω_r = 2π·`frequency`,
 /// positive for an asperity.
 pub fn roughness(marr: f64, frequency: f64, t: f64) -> f64 {
-    marr * libm::sin(phase(frequency, t))
+    marr * sin_turns(frequency, t)
 }
 
 /// Track stiffness and damping under the wheel at time t.
@@ -45,7 +73,7 @@ impl Track {
     /// two (cosine in time); the ballast is always there. Springs and
     /// dampers act in parallel, so they add.
     pub fn support(&self, t: f64) -> TrackSupport {
-        let over_sleeper = 0.5 * (1.0 + libm::cos(phase(self.sleeper_frequency, t)));
+        let over_sleeper = 0.5 * (1.0 + cos_turns(self.sleeper_frequency, t));
         TrackSupport {
             stiffness: over_sleeper * (self.k_pad + self.k_sleeper) + self.k_ballast,
             damping: over_sleeper * (self.c_pad + self.c_sleeper) + self.c_ballast,
@@ -80,6 +108,27 @@ mod tests {
         let midway = track.support(0.5 * 0.6 / 20.0);
         assert!((midway.stiffness - 200e6).abs() < 1e-3);
         assert!((midway.damping - 245e3).abs() < 1e-6);
+    }
+
+    #[test]
+    fn quarter_turns_give_sin_and_cos_of_the_whole_phase() {
+        // Against libm on the direct argument, over many cycles and on every
+        // quarter-turn boundary (where q changes), to a few ulp of the argument.
+        let f = 40.0;
+        let mut ts: Vec<f64> = (0..20_000).map(|i| i as f64 * 1.37e-4).collect();
+        ts.extend((0..64).map(|k| k as f64 / (4.0 * f))); // u = k/4 exactly
+        ts.extend((0..64).map(|k| (k as f64 + 0.5) / (4.0 * f))); // x = ±π/4
+        for t in ts {
+            let arg = TAU * f * t;
+            let tol = 4.0 * arg.abs().max(1.0) * f64::EPSILON;
+            assert!((sin_turns(f, t) - libm::sin(arg)).abs() <= tol, "sin at t = {t}");
+            assert!((cos_turns(f, t) - libm::cos(arg)).abs() <= tol, "cos at t = {t}");
+        }
+        // Exact at the quarter turns themselves.
+        assert_eq!(sin_turns(f, 1.0 / (4.0 * f)), 1.0);
+        assert_eq!(cos_turns(f, 1.0 / (2.0 * f)), -1.0);
+        assert_eq!(sin_turns(f, 3.0 / (4.0 * f)), -1.0);
+        assert_eq!(cos_turns(f, 0.0), 1.0);
     }
 
     #[test]

@@ -12,6 +12,8 @@
 
 use serde::Serialize;
 
+use super::select::{larger, smaller};
+
 /// Relative and absolute error tolerances per step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerances {
@@ -121,14 +123,14 @@ pub fn integrate<const N: usize>(
         if stats.steps + stats.rejected >= MAX_STEPS {
             return Err(Failure::TooManySteps { t });
         }
-        h = h.min(t_end - t);
+        h = smaller(h, t_end - t);
         if h <= 1e-14 * t.abs().max(1.0) {
             return Err(Failure::StepTooSmall { t });
         }
         let err = stages.step(&mut f, t, &y, &k1, h, tol);
         stats.rhs_evals += 6;
         // err^(1/5 − 0.75β) with the previous error's β-weight (PI control).
-        let ln_err = libm::log(err.max(1e-300));
+        let ln_err = libm::log(larger(err, 1e-300));
         let fac11 = libm::exp((0.2 - BETA * 0.75) * ln_err);
         if err <= 1.0 {
             stats.steps += 1;
@@ -149,7 +151,7 @@ pub fn integrate<const N: usize>(
             if last_rejected {
                 h_new = h_new.min(h);
             }
-            ln_err_old = ln_err.max((1e-4f64).ln());
+            ln_err_old = larger(ln_err, (1e-4f64).ln());
             last_rejected = false;
             h = h_new;
         } else {
@@ -309,7 +311,7 @@ impl<const N: usize> Stages<N> {
                     + E5 * self.k5[i]
                     + E6 * self.k6[i]
                     + E7 * self.k7[i]);
-            let sc = tol.atol + tol.rtol * y[i].abs().max(self.y_new[i].abs());
+            let sc = tol.atol + tol.rtol * larger(y[i].abs(), self.y_new[i].abs());
             sum += (e / sc).powi(2);
         }
         let err = (sum / N as f64).sqrt();

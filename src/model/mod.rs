@@ -26,6 +26,7 @@ pub mod integrator;
 pub mod kalker;
 pub mod outputs;
 pub mod parameters;
+pub mod select;
 pub mod simulation;
 pub mod state;
 pub mod system;
