@@ -4,7 +4,7 @@
 use super::cube_root::cbrt;
 use super::geometry::Curvatures;
 use super::select::{larger, smaller};
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Semi-axes of the contact ellipse: a longitudinal, b lateral (m).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -77,11 +77,18 @@ pub fn ellipse(f_n: f64, k: &Curvatures, psi: f64, compliance: f64) -> Ellipse {
         return Ellipse::default();
     }
     let cos_theta = curvature_cosine(k, psi);
-    // θ = acos(cos θ), taken as atan2(sin θ, cos θ) from the sin θ that
+    // θ = acos(cos θ), taken as atan(sin θ / cos θ) from the sin θ that
     // Eq. 3.24 needs anyway: libm's acos takes a square root in software
-    // in wasm (its sqrt intrinsic needs nightly there), atan2 takes none.
+    // in wasm (its sqrt intrinsic needs nightly there), atan takes none.
+    // For cos θ > 0 this is what libm's atan2(sin θ, cos θ) returns, bit
+    // for bit, without its quadrant cases; cos θ = 0 is θ = π/2.
     let sin_theta = larger(1.0 - cos_theta * cos_theta, 0.0).sqrt();
-    let (m, n) = coefficients_at(libm::atan2(sin_theta, cos_theta), cos_theta, sin_theta);
+    let theta = if cos_theta > 0.0 {
+        libm::atan(sin_theta / cos_theta)
+    } else {
+        FRAC_PI_2
+    };
+    let (m, n) = coefficients_at(theta, cos_theta, sin_theta);
     // (3π F (K1+K2) / (4 K3))^(1/3), with 1/(4 K3) = ½·inv_sum.
     let scale = cbrt(1.5 * PI * f_n * compliance * k.inv_sum);
     let (l1, l2) = (m * scale, n * scale);
@@ -96,7 +103,6 @@ pub fn ellipse(f_n: f64, k: &Curvatures, psi: f64, compliance: f64) -> Ellipse {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::f64::consts::FRAC_PI_2;
 
     fn steel_compliance() -> f64 {
         2.0 * (1.0 - 0.3 * 0.3) / (PI * 2.1e11)
