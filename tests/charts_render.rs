@@ -145,13 +145,40 @@ fn heatmap_draws_realistic_study() {
     }
 }
 
-/// A backend that only counts what is drawn: shows the heatmap's draw calls
-/// stay bounded by the plot's pixels, whatever the number of time samples.
-#[derive(Default)]
-struct Counter {
+/// A backend that records what is drawn: how many rectangles, paths and
+/// images, every text, and the pixels of filled rectangles (as the canvas's
+/// fillRect fills them, [x0, x1) × [y0, y1)) and of images blitted as they
+/// are. Lines leave no pixels (the heatmap draws them alike either way).
+struct Recorder {
     rects: usize,
     paths: usize,
+    blits: usize,
     texts: Vec<String>,
+    rgb: Vec<u8>,
+}
+
+impl Recorder {
+    fn new() -> Self {
+        Recorder {
+            rects: 0,
+            paths: 0,
+            blits: 0,
+            texts: Vec::new(),
+            rgb: vec![0; 3 * (W * H) as usize],
+        }
+    }
+    fn put(&mut self, (x, y): BackendCoord, rgb: [u8; 3]) {
+        if (0..W as i32).contains(&x) && (0..H as i32).contains(&y) {
+            let at = 3 * (y as usize * W as usize + x as usize);
+            self.rgb[at..at + 3].copy_from_slice(&rgb);
+        }
+    }
+    /// Draws with `draw` on a fresh recorder and returns it.
+    fn record(draw: impl FnOnce(&DrawingArea<Recorder, plotters::coord::Shift>)) -> Recorder {
+        let backend = std::rc::Rc::new(std::cell::RefCell::new(Recorder::new()));
+        draw(&DrawingArea::from(&backend));
+        std::rc::Rc::try_unwrap(backend).ok().unwrap().into_inner()
+    }
 }
 
 #[derive(Debug)]
@@ -163,108 +190,7 @@ impl std::fmt::Display for NoError {
 }
 impl std::error::Error for NoError {}
 
-impl DrawingBackend for Counter {
-    type ErrorType = NoError;
-    fn get_size(&self) -> (u32, u32) {
-        (W, H)
-    }
-    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<NoError>> {
-        Ok(())
-    }
-    fn present(&mut self) -> Result<(), DrawingErrorKind<NoError>> {
-        Ok(())
-    }
-    fn draw_pixel(&mut self, _: BackendCoord, _: BackendColor) -> Result<(), DrawingErrorKind<NoError>> {
-        Ok(())
-    }
-    fn draw_rect<S: BackendStyle>(
-        &mut self,
-        _: BackendCoord,
-        _: BackendCoord,
-        _: &S,
-        _: bool,
-    ) -> Result<(), DrawingErrorKind<NoError>> {
-        self.rects += 1;
-        Ok(())
-    }
-    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
-        &mut self,
-        _: I,
-        _: &S,
-    ) -> Result<(), DrawingErrorKind<NoError>> {
-        self.paths += 1;
-        Ok(())
-    }
-    fn draw_text<S: BackendTextStyle>(
-        &mut self,
-        text: &str,
-        _: &S,
-        _: BackendCoord,
-    ) -> Result<(), DrawingErrorKind<NoError>> {
-        self.texts.push(text.to_string());
-        Ok(())
-    }
-}
-
-#[test]
-fn heatmap_draw_calls_are_bounded_by_pixels_not_samples() {
-    // 20001 time samples × 100 bins would be two million cells.
-    let t: Vec<f64> = (0..=20000).map(|i| i as f64 / 5000.0).collect();
-    let det = mu_deterministic(&t);
-    let e = edges(0.14, 0.36, 100);
-    let density = mu_density(&t, &det, &e);
-    let chart = Heatmap {
-        t: &t,
-        edges: &e,
-        density: &density,
-        deterministic: Some(&det),
-        clipped: 0,
-        samples: 1000,
-        label: "μ_total",
-        unit: "-",
-        style: Style::default(),
-        cells_as_image: false,
-    };
-    let backend = std::rc::Rc::new(std::cell::RefCell::new(Counter::default()));
-    {
-        let area = plotters::drawing::DrawingArea::from(&backend);
-        heatmap::draw(&area, &chart).unwrap();
-    }
-    let c = backend.borrow();
-    assert!(c.rects <= (W as usize) * 100, "{} rectangles", c.rects);
-    assert!(
-        c.texts.iter().any(|s| s == "0 of 1,000 samples outside range"),
-        "{:?}",
-        c.texts
-    );
-}
-
-/// A backend that keeps pixels: filled rectangles as the canvas's fillRect
-/// does ([x0, x1) × [y0, y1)), images blitted as they are; lines and text
-/// are left out (both ways of drawing the heatmap draw them alike).
-struct Pixels {
-    rgb: Vec<u8>,
-    blits: usize,
-    rects: usize,
-}
-
-impl Pixels {
-    fn new() -> Self {
-        Pixels {
-            rgb: vec![0; 3 * (W * H) as usize],
-            blits: 0,
-            rects: 0,
-        }
-    }
-    fn put(&mut self, (x, y): BackendCoord, rgb: [u8; 3]) {
-        if (0..W as i32).contains(&x) && (0..H as i32).contains(&y) {
-            let at = 3 * (y as usize * W as usize + x as usize);
-            self.rgb[at..at + 3].copy_from_slice(&rgb);
-        }
-    }
-}
-
-impl DrawingBackend for Pixels {
+impl DrawingBackend for Recorder {
     type ErrorType = NoError;
     fn get_size(&self) -> (u32, u32) {
         (W, H)
@@ -295,8 +221,8 @@ impl DrawingBackend for Pixels {
         style: &S,
         fill: bool,
     ) -> Result<(), DrawingErrorKind<NoError>> {
+        self.rects += 1;
         if fill {
-            self.rects += 1;
             let (r, g, bl) = style.color().rgb;
             for y in a.1..b.1 {
                 for x in a.0..b.0 {
@@ -311,14 +237,16 @@ impl DrawingBackend for Pixels {
         _: I,
         _: &S,
     ) -> Result<(), DrawingErrorKind<NoError>> {
+        self.paths += 1;
         Ok(())
     }
     fn draw_text<S: BackendTextStyle>(
         &mut self,
-        _: &str,
+        text: &str,
         _: &S,
         _: BackendCoord,
     ) -> Result<(), DrawingErrorKind<NoError>> {
+        self.texts.push(text.to_string());
         Ok(())
     }
     fn blit_bitmap(
@@ -336,6 +264,34 @@ impl DrawingBackend for Pixels {
         }
         Ok(())
     }
+}
+
+#[test]
+fn heatmap_draw_calls_are_bounded_by_pixels_not_samples() {
+    // 20001 time samples × 100 bins would be two million cells.
+    let t: Vec<f64> = (0..=20000).map(|i| i as f64 / 5000.0).collect();
+    let det = mu_deterministic(&t);
+    let e = edges(0.14, 0.36, 100);
+    let density = mu_density(&t, &det, &e);
+    let chart = Heatmap {
+        t: &t,
+        edges: &e,
+        density: &density,
+        deterministic: Some(&det),
+        clipped: 0,
+        samples: 1000,
+        label: "μ_total",
+        unit: "-",
+        style: Style::default(),
+        cells_as_image: false,
+    };
+    let c = Recorder::record(|area| heatmap::draw(area, &chart).unwrap());
+    assert!(c.rects <= (W as usize) * 100, "{} rectangles", c.rects);
+    assert!(
+        c.texts.iter().any(|s| s == "0 of 1,000 samples outside range"),
+        "{:?}",
+        c.texts
+    );
 }
 
 #[test]
@@ -357,12 +313,7 @@ fn heatmap_cells_as_one_image_paint_the_same_pixels_as_rectangles() {
             style: Style::default(),
             cells_as_image: as_image,
         };
-        let backend = std::rc::Rc::new(std::cell::RefCell::new(Pixels::new()));
-        {
-            let area = plotters::drawing::DrawingArea::from(&backend);
-            heatmap::draw(&area, &chart).unwrap();
-        }
-        std::rc::Rc::try_unwrap(backend).ok().unwrap().into_inner()
+        Recorder::record(|area| heatmap::draw(area, &chart).unwrap())
     };
     let (rects, image) = (draw(false), draw(true));
     assert_eq!(rects.blits, 0);

@@ -19,9 +19,8 @@ fn quarter_turns(frequency: f64, t: f64) -> (i32, f64) {
     (q as i32, TAU * (u - 0.25 * q))
 }
 
-/// sin(2π·f·t).
-fn sin_turns(frequency: f64, t: f64) -> f64 {
-    let (q, x) = quarter_turns(frequency, t);
+/// sin(q·π/2 + x).
+fn sin_quarters(q: i32, x: f64) -> f64 {
     match q & 3 {
         0 => libm::sin(x),
         1 => libm::cos(x),
@@ -30,15 +29,16 @@ fn sin_turns(frequency: f64, t: f64) -> f64 {
     }
 }
 
-/// cos(2π·f·t).
+/// sin(2π·f·t).
+fn sin_turns(frequency: f64, t: f64) -> f64 {
+    let (q, x) = quarter_turns(frequency, t);
+    sin_quarters(q, x)
+}
+
+/// cos(2π·f·t) = sin(2π·f·t + π/2): one quarter turn on.
 fn cos_turns(frequency: f64, t: f64) -> f64 {
     let (q, x) = quarter_turns(frequency, t);
-    match q & 3 {
-        0 => libm::cos(x),
-        1 => -libm::sin(x),
-        2 => -libm::cos(x),
-        _ => libm::sin(x),
-    }
+    sin_quarters(q + 1, x)
 }
 
 /// Rail roughness r(t) = r_max·sin(ω_r t) with ω_r = 2π·`frequency`,

@@ -124,7 +124,7 @@ pub fn integrate<const N: usize>(
             return Err(Failure::TooManySteps { t });
         }
         h = smaller(h, t_end - t);
-        if h <= 1e-14 * t.abs().max(1.0) {
+        if h <= 1e-14 * larger(t.abs(), 1.0) {
             return Err(Failure::StepTooSmall { t });
         }
         let err = stages.step(&mut f, t, &y, &k1, h, tol);
@@ -153,7 +153,7 @@ pub fn integrate<const N: usize>(
             let fac = (fac11 / libm::exp(BETA * ln_err_old) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
             let mut h_new = h / fac;
             if last_rejected {
-                h_new = h_new.min(h);
+                h_new = smaller(h_new, h);
             }
             ln_err_old = larger(ln_err, (1e-4f64).ln());
             last_rejected = false;
@@ -162,7 +162,7 @@ pub fn integrate<const N: usize>(
             stats.rejected += 1;
             // A non-finite error (the trial state overflowed) shrinks hard.
             let shrink = if err.is_finite() {
-                (fac11 / SAFETY).min(1.0 / FAC_MIN)
+                smaller(fac11 / SAFETY, 1.0 / FAC_MIN)
             } else {
                 10.0
             };

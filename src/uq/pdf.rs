@@ -99,11 +99,7 @@ pub struct PdfOverTime {
 /// Carlo check can run the model at exactly the same points.
 pub fn surrogate_pdf(basis: &PceBasis, coef: &DMatrix<f64>, opts: &PdfOptions) -> Result<PdfOverTime> {
     let src = checked_surrogate(basis, coef, opts)?;
-    let range = match opts.range {
-        Some(r) => r,
-        None => pooled_range(&src)?,
-    };
-    histogram_over_time(&src, range, opts.bins)
+    histogram_over_time(&src, range_or_pooled(&src, opts.range)?, opts.bins)
 }
 
 /// The value range [`surrogate_pdf`] uses: `opts.range`, or the pooled
@@ -198,11 +194,7 @@ pub fn empirical_pdf(samples: &DMatrix<f64>, opts: &PdfOptions) -> Result<PdfOve
         ));
     }
     let src = Empirical { samples };
-    let range = match opts.range {
-        Some(r) => r,
-        None => pooled_range(&src)?,
-    };
-    histogram_over_time(&src, range, opts.bins)
+    histogram_over_time(&src, range_or_pooled(&src, opts.range)?, opts.bins)
 }
 
 impl PdfOptions {
@@ -535,6 +527,14 @@ fn non_finite_samples() -> Error {
         "coefficients",
         "the surrogate overflowed: a sampled value is not finite",
     )
+}
+
+/// The given range, or else the pooled one.
+fn range_or_pooled<S: ColumnSource>(src: &S, range: Option<(f64, f64)>) -> Result<(f64, f64)> {
+    match range {
+        Some(r) => Ok(r),
+        None => pooled_range(src),
+    }
 }
 
 /// The pooled RANGE_QUANTILES over all times, exact, widened if degenerate.
