@@ -169,19 +169,25 @@ function readControls() {
 }
 
 function writeControls(s) {
-  $('preset').value = presets[s.preset] ? s.preset : '';
+  // only what differs is written: each write of a form control's value makes Chrome's autofill
+  // agent re-scan the form (a forced layout, ~13 ms measured), and a run through the API writes
+  // the whole view state while the simulations are starting
+  const put = (elem, key, v) => {
+    if (elem[key] !== v) elem[key] = v;
+  };
+  put($('preset'), 'value', presets[s.preset] ? s.preset : '');
   const on = new Map(s.uncertain.map((u) => [u.id, u]));
   for (const r of rows()) {
     const u = on.get(r.dataset.param);
-    r.querySelector('[data-role=on]').checked = !!u;
+    put(r.querySelector('[data-role=on]'), 'checked', !!u);
     r.classList.toggle('on', !!u);
     if (u) {
-      r.querySelector('[data-role=delta]').value = u.delta;
-      r.querySelector('[data-role=alpha]').value = u.alpha;
-      if (r.closest('details')) r.closest('details').open = true;
+      put(r.querySelector('[data-role=delta]'), 'value', String(u.delta));
+      put(r.querySelector('[data-role=alpha]'), 'value', String(u.alpha));
+      if (r.closest('details')) put(r.closest('details'), 'open', true);
     }
   }
-  const setv = (id, v) => ($(id).value = v === null || v === undefined ? '' : v);
+  const setv = (id, v) => put($(id), 'value', v === null || v === undefined ? '' : String(v));
   setv('order', s.order);
   setv('points', s.points);
   setv('scheme', s.scheme);
@@ -212,7 +218,9 @@ function updateBasisInfo() {
 
 function syncUrl() {
   const url = location.pathname + toQuery(state) + location.hash;
-  history.replaceState(null, '', url);
+  // a replaceState costs the browser a navigation-entry update and a redraw of its own UI
+  // (~15 ms of CPU measured, mostly outside this thread), so an unchanged URL is left alone
+  if (url !== location.pathname + location.search + location.hash) history.replaceState(null, '', url);
 }
 
 function wireEvents() {
@@ -430,10 +438,9 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     setStatus('Not run: fix the highlighted setting.');
     throw e;
   }
-  // the view follows the run: controls and URL
+  // the view follows the run: the controls now, the URL when the run ends (see cleanUp)
   state = viewState ? normalize(viewState) : normalize({ ...fromConfig(config, presets), embed: state.embed });
   if (fromApi) writeControls(state);
-  syncUrl();
 
   const job = ++jobs;
   const gen = fitter.generation;
@@ -483,6 +490,13 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     else study.notePoint(task.i, flat);
     fitter.call(task.kind === 'det' ? 'det' : 'point', { job, i: task.i, flat }, [flat.buffer]).catch(fail);
     done += 1;
+    // the picture before the progress text: drawing reads the canvas's size, which after a text
+    // change would force a layout first
+    if (!drawScheduled && done < total) {
+      drawScheduled = true;
+      if (firstPicture === null) provisional();
+      else provisionalTimer = setTimeout(provisional, PROVISIONAL_MS);
+    }
     // progress at most every PROGRESS_MS: each update costs the page a frame (layout, paint,
     // commit), and the frames compete with the workers for the cores
     const now = performance.now();
@@ -491,11 +505,6 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
       $('progress').value = done;
       const eta = ((now - t0) / done) * (total - done);
       setStatus(`${done} of ${total} simulations · ${((now - t0) / 1000).toFixed(1)} s · ETA ${(eta / 1000).toFixed(1)} s`);
-    }
-    if (!drawScheduled && done < total) {
-      drawScheduled = true;
-      if (firstPicture === null) provisional();
-      else provisionalTimer = setTimeout(provisional, PROVISIONAL_MS);
     }
   });
   let poolJob = pool.job; // the simulations, then the fit's PDF parts
@@ -509,6 +518,9 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     over = true;
     if (running && running.job === job) running = null;
     study.free();
+    // the URL is written once the runs are over: its browser-side cost would otherwise be taken
+    // from the simulations' cores at their start
+    syncUrl();
   };
   running.job = job;
   let reply;
