@@ -11,7 +11,12 @@
 //! - [`Smallest`]: the k smallest of a stream, for the pooled tails that set
 //!   the default range.
 //!
+//! A column already in order (most times of a 1-D surrogate, whose samples
+//! come sorted by ζ) skips the counting: see `monotone`.
+//!
 //! Quantiles are exact: the same doubles a full sort gives.
+
+mod monotone;
 
 /// Sub-buckets across the histogram range (bins × per-bin, ≤ this).
 const SUB_BUCKETS: usize = 1024;
@@ -53,6 +58,40 @@ pub(crate) struct ColumnStats {
     /// n ≤ DIRECT_MAX: bins from slots, quantiles from `sorted`.
     direct: bool,
     sorted: Vec<f64>,
+    /// Columns the monotone path took (see `monotone`).
+    pub(crate) monotone_columns: usize,
+}
+
+/// The slot of a value: 0 below lo, 1..=subs the sub-buckets of [lo, hi],
+/// subs + 1 above hi. Monotone non-decreasing in x, so slot order is value
+/// order; every path that counts uses this one function.
+#[derive(Clone, Copy)]
+struct SlotMap {
+    lo: f64,
+    hi: f64,
+    scale: f64,
+    subs: f64,
+    top: f64,
+}
+
+impl SlotMap {
+    #[inline(always)]
+    fn slot(&self, x: f64) -> u32 {
+        // Selects, not branches or f64::min/max: they vectorise. g + 1
+        // shifts "below lo" to (−∞, 1) so that truncation after clamping to
+        // [0, subs + 1] yields 0 = below, 1..=subs = sub-buckets, subs + 1 =
+        // above. For x in [lo, hi], g ∈ [1, subs]; x = hi and round-up land
+        // in the last sub-bucket; NaN ends at subs.
+        let g = (x - self.lo) * self.scale + 1.0;
+        let g = if g < self.subs { g } else { self.subs };
+        let g = if x < self.lo { 0.0 } else { g };
+        let g = if x > self.hi { self.top } else { g };
+        // SAFETY: every path above leaves g in [0, subs + 1] and not NaN
+        // (NaN x fails `g < subs`, ±∞ x are caught by the range tests),
+        // and subs + 1 < 2³¹, so the truncation is representable in i32
+        // (i32, not u32: SSE2 converts doubles to i32 in one instruction).
+        unsafe { g.to_int_unchecked::<i32>() as u32 }
+    }
 }
 
 pub(crate) struct ColumnResult {
@@ -96,6 +135,17 @@ impl ColumnStats {
             ranks,
             direct: n <= DIRECT_MAX,
             sorted: Vec::with_capacity(n.min(DIRECT_MAX)),
+            monotone_columns: 0,
+        }
+    }
+
+    fn slot_map(&self) -> SlotMap {
+        SlotMap {
+            lo: self.lo,
+            hi: self.hi,
+            scale: self.scale,
+            subs: self.subs as f64,
+            top: self.top,
         }
     }
 
@@ -106,27 +156,18 @@ impl ColumnStats {
     pub(crate) fn eval(&mut self, col: &[f64], density: &mut [f64]) -> ColumnResult {
         debug_assert_eq!(col.len(), self.n);
         debug_assert_eq!(density.len(), self.bins);
+        if !self.direct {
+            if let Some(r) = self.eval_monotone(col, density) {
+                return r;
+            }
+        }
         let w = self.subs + 2;
-        // Pass 1, vectorisable: every value's slot. g + 1 shifts "below lo"
-        // to (−∞, 1) so that truncation after clamping to [0, subs + 1]
-        // yields 0 = below, 1..=subs = sub-buckets, subs + 1 = above; the
-        // slot is monotone non-decreasing in x, so slot order is value order.
-        let (lo, hi, scale, subs, top) = (self.lo, self.hi, self.scale, self.subs as f64, self.top);
+        // Pass 1, vectorisable: every value's slot (see SlotMap).
+        let map = self.slot_map();
         let mut finite = true;
         for (s, &x) in self.slots.iter_mut().zip(col) {
             finite &= is_finite_fast(x);
-            // Selects, not branches or f64::min/max: they vectorise. For x in
-            // [lo, hi], g ∈ [1, subs]; x = hi and round-up land in the last
-            // sub-bucket; NaN ends at subs (and clears `finite`).
-            let g = (x - lo) * scale + 1.0;
-            let g = if g < subs { g } else { subs };
-            let g = if x < lo { 0.0 } else { g };
-            let g = if x > hi { top } else { g };
-            // SAFETY: every path above leaves g in [0, subs + 1] and not NaN
-            // (NaN x fails `g < subs`, ±∞ x are caught by the range tests),
-            // and subs + 1 < 2³¹, so the truncation is representable in i32
-            // (i32, not u32: SSE2 converts doubles to i32 in one instruction).
-            *s = unsafe { g.to_int_unchecked::<i32>() } as u32;
+            *s = map.slot(x);
         }
         if !finite {
             return ColumnResult {

@@ -262,7 +262,8 @@ trait ColumnSource: Sync {
     fn n_samples(&self) -> usize;
     fn n_times(&self) -> usize;
     /// Values of the first `rows` samples at times t0..t0+tc into `out`,
-    /// column-major rows × tc (one contiguous column per time).
+    /// column-major rows × tc (one contiguous column per time). With rows =
+    /// n_samples, all samples in an order of the source's choosing.
     fn fill(&self, t0: usize, tc: usize, rows: usize, out: &mut [f64], scratch: &mut Self::Scratch);
     /// Values per chunk buffer.
     fn chunk_values(&self) -> usize {
@@ -289,6 +290,13 @@ struct Surrogate<'a> {
     zeta: Vec<f64>,
     /// Ψ(ζ_i) as rows (N × S), when small enough to keep.
     phi: Option<DMatrix<f64>>,
+    /// With one input: `phi`'s rows in ascending ζ, for whole columns. The
+    /// histogram and the quantiles do not depend on the order of the
+    /// samples, and in this order the surrogate's values mostly come out
+    /// sorted (a polynomial in ζ turns at most p − 1 times, and at most
+    /// times of the paper's cases not at all), which `column_stats` then
+    /// reads off without counting: the marr fit's PDF 3× faster in wasm.
+    phi_by_zeta: Option<DMatrix<f64>>,
 }
 
 /// Without a cached basis matrix: one block of its rows, refilled per chunk.
@@ -312,11 +320,17 @@ impl<'a> Surrogate<'a> {
             n,
             zeta,
             phi: None,
+            phi_by_zeta: None,
         };
         if surrogate_chunk_values(n, s) == CHUNK_VALUES {
             let mut phi = DMatrix::zeros(n, s);
             let mut scratch = src.block_scratch(0);
             src.fill_basis_rows(0, n, &mut phi, &mut scratch);
+            if d == 1 {
+                let mut order: Vec<usize> = (0..n).collect();
+                order.sort_by(|&i, &j| src.zeta[i].total_cmp(&src.zeta[j]));
+                src.phi_by_zeta = Some(phi.select_rows(order.iter()));
+            }
             src.phi = Some(phi);
         }
         src
@@ -373,7 +387,13 @@ impl<'a> ColumnSource for Surrogate<'a> {
     fn fill(&self, t0: usize, tc: usize, rows: usize, out: &mut [f64], scratch: &mut Self::Scratch) {
         let c = self.coef.columns(t0, tc);
         let mut out = DMatrixViewMut::from_slice(out, rows, tc);
-        match (&self.phi, scratch) {
+        // whole columns in ζ order when there is one; a prefix (the pooled
+        // range's subset) always in draw order, the i.i.d. order
+        let phi = match &self.phi_by_zeta {
+            Some(sorted) if rows == self.n => Some(sorted),
+            _ => self.phi.as_ref(),
+        };
+        match (phi, scratch) {
             (Some(phi), _) => out.gemm(1.0, &phi.rows(0, rows), &c, 0.0),
             (None, Some(s)) => {
                 let mut block = std::mem::take(&mut s.block);
@@ -660,6 +680,49 @@ mod tests {
     /// Skewed test values: LCG uniforms shifted and cubed.
     fn lcg_values(n: usize, seed: u64) -> Vec<f64> {
         lcg(n, seed).into_iter().map(|u| (u - 0.3).powi(3)).collect()
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn one_input_sorted_by_zeta_gives_the_results_of_the_draw_order() {
+        // Polynomials that at some times run one way and at others turn
+        // inside [−1, 1] (c2 large against c1), so both paths are taken.
+        let basis = PceBasis::new(vec![Jacobi::new(1.0, 1.0).unwrap()], 4).unwrap();
+        let t_len = 60;
+        let coef = DMatrix::from_fn(5, t_len, |j, t| {
+            let t = t as f64;
+            [
+                0.3 + 0.01 * t,
+                (0.3 * t).cos(),
+                0.3 * (0.2 * t).sin(),
+                0.05,
+                -0.02,
+            ][j]
+        });
+        let opts = PdfOptions {
+            samples: 3000,
+            ..PdfOptions::default()
+        };
+        let got = surrogate_pdf(&basis, &coef, &opts).unwrap();
+        // the same values in draw order (no column monotone), through the counting path
+        let src = Surrogate::new(&basis, &coef, opts.samples, opts.seed);
+        let mut drawn = DMatrix::zeros(opts.samples, t_len);
+        drawn.gemm(1.0, src.phi.as_ref().unwrap(), &coef, 0.0);
+        let want = empirical_pdf(&drawn, &opts).unwrap();
+        assert_eq!(got, want);
+        // and the sorted order did make some columns, not all, monotone
+        let mut sorted = DMatrix::zeros(opts.samples, t_len);
+        sorted.gemm(1.0, src.phi_by_zeta.as_ref().unwrap(), &coef, 0.0);
+        let (lo, hi) = (got.edges[0], got.edges[opts.bins]);
+        let mut stats = ColumnStats::new(opts.samples, lo, hi, opts.bins, [0.05, 0.5, 0.95]);
+        let mut d = vec![0.0; opts.bins];
+        for col in sorted.column_iter() {
+            stats.eval(col.as_slice(), &mut d);
+        }
+        assert!(
+            (10..t_len - 10).contains(&stats.monotone_columns),
+            "{} of {t_len} columns monotone",
+            stats.monotone_columns
+        );
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
