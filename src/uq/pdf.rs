@@ -98,7 +98,7 @@ pub struct PdfOverTime {
 /// `collocation_points(Scheme::Random, basis.dims(), N, _, seed)`, so a Monte
 /// Carlo check can run the model at exactly the same points.
 pub fn surrogate_pdf(basis: &PceBasis, coef: &DMatrix<f64>, opts: &PdfOptions) -> Result<PdfOverTime> {
-    let src = checked_surrogate(basis, coef, opts)?;
+    let src = checked_surrogate(basis, coef, opts, true)?;
     histogram_over_time(&src, range_or_pooled(&src, opts.range)?, opts.bins)
 }
 
@@ -116,7 +116,8 @@ pub fn surrogate_range(basis: &PceBasis, coef: &DMatrix<f64>, opts: &PdfOptions)
             opts.validate()?;
             Ok(r)
         }
-        None => pooled_range(&checked_surrogate(basis, coef, opts)?),
+        // the pooled range reads a prefix in draw order only: no sorted copy
+        None => pooled_range(&checked_surrogate(basis, coef, opts, false)?),
     }
 }
 
@@ -140,10 +141,11 @@ fn checked_surrogate<'a>(
     basis: &'a PceBasis,
     coef: &'a DMatrix<f64>,
     opts: &PdfOptions,
+    by_zeta: bool,
 ) -> Result<Surrogate<'a>> {
     opts.validate()?;
     check_coefficients(basis, coef)?;
-    Ok(Surrogate::new(basis, coef, opts.samples, opts.seed))
+    Ok(Surrogate::new(basis, coef, opts.samples, opts.seed, by_zeta))
 }
 
 impl PdfOverTime {
@@ -307,7 +309,9 @@ struct BlockScratch<'a> {
 }
 
 impl<'a> Surrogate<'a> {
-    fn new(basis: &'a PceBasis, coef: &'a DMatrix<f64>, n: usize, seed: u64) -> Self {
+    /// `by_zeta`: also keep the basis rows in ascending ζ (one input only),
+    /// for a histogram pass.
+    fn new(basis: &'a PceBasis, coef: &'a DMatrix<f64>, n: usize, seed: u64, by_zeta: bool) -> Self {
         let (d, s) = (basis.n_dims(), basis.size());
         let mut rng = Pcg64::seed_from_u64(seed);
         let mut zeta = vec![0.0; n * d];
@@ -326,7 +330,7 @@ impl<'a> Surrogate<'a> {
             let mut phi = DMatrix::zeros(n, s);
             let mut scratch = src.block_scratch(0);
             src.fill_basis_rows(0, n, &mut phi, &mut scratch);
-            if d == 1 {
+            if d == 1 && by_zeta {
                 let mut order: Vec<usize> = (0..n).collect();
                 order.sort_by(|&i, &j| src.zeta[i].total_cmp(&src.zeta[j]));
                 src.phi_by_zeta = Some(phi.select_rows(order.iter()));
@@ -704,7 +708,7 @@ mod tests {
         };
         let got = surrogate_pdf(&basis, &coef, &opts).unwrap();
         // the same values in draw order (no column monotone), through the counting path
-        let src = Surrogate::new(&basis, &coef, opts.samples, opts.seed);
+        let src = Surrogate::new(&basis, &coef, opts.samples, opts.seed, true);
         let mut drawn = DMatrix::zeros(opts.samples, t_len);
         drawn.gemm(1.0, src.phi.as_ref().unwrap(), &coef, 0.0);
         let want = empirical_pdf(&drawn, &opts).unwrap();
