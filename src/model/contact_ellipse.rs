@@ -4,6 +4,7 @@
 use super::cube_root::cbrt;
 use super::geometry::Curvatures;
 use super::select::{larger, smaller};
+use super::twentieth_root::twentieth_root;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Semi-axes of the contact ellipse: a longitudinal, b lateral (m).
@@ -33,12 +34,12 @@ pub fn hertz_coefficients(theta: f64) -> (f64, f64) {
 
 /// Eq. 3.24 from θ, cos θ and sin θ. This runs in every right-hand side, so
 /// the trigonometry is shared: tan(θ − π/2) = −cos θ / sin θ, and both
-/// powers of θ come from one logarithm.
+/// powers of θ come from one twentieth root.
 fn coefficients_at(theta: f64, cos_theta: f64, sin_theta: f64) -> (f64, f64) {
     let t = -cos_theta / sin_theta;
-    // θ^C_N and θ^C_M share one log and one exp: with w = θ^0.05,
-    // θ^0.2 = w⁴ and θ^1.35 = θ·w⁷ (checked against C_N, C_M above).
-    let w = libm::exp(0.05 * libm::log(theta));
+    // θ^C_N and θ^C_M share one power: with w = θ^0.05, θ^0.2 = w⁴ and
+    // θ^1.35 = θ·w⁷ (checked against C_N, C_M above).
+    let w = twentieth_root(theta);
     let w2 = w * w;
     let w4 = w2 * w2;
     let m = A_M * t + B_M / (theta * w4 * w2 * w) + D_M;

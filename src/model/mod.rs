@@ -10,8 +10,9 @@
 //! platform's (`f64::sin` is glibc's natively and Rust's port in wasm):
 //! with one implementation everywhere, the same parameters give the same
 //! trajectory, bit for bit, natively and in the browser. sqrt is exact
-//! under IEEE 754 and stays the inherent method. The one exception is the
-//! cube root ([`cube_root`]), for speed, with the same guarantee.
+//! under IEEE 754 and stays the inherent method. The exceptions are the
+//! cube root ([`cube_root`]) and the twentieth root of the Hertz
+//! coefficients ([`twentieth_root`]), for speed, with the same guarantee.
 
 pub mod contact;
 pub mod contact_ellipse;
@@ -30,6 +31,7 @@ pub mod select;
 pub mod simulation;
 pub mod state;
 pub mod system;
+pub mod twentieth_root;
 
 pub use integrator::SolverStats;
 pub use outputs::Output;

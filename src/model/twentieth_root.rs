@@ -1,0 +1,163 @@
+//! x^(1/20): the one fractional power of the contact ellipse's Hertz
+//! coefficients (Table 3.2 needs θ^0.2 and θ^1.35, both built from θ^0.05),
+//! which runs in every right-hand side.
+//!
+//! Written by hand rather than as libm's `exp(0.05·log θ)`: those two
+//! calls were 15 % of a simulation in wasm (`node --cpu-prof`; with the
+//! power stubbed out a marr run took 18.1 ms instead of 21.2). A fixed
+//! exponent needs neither general routine: with x = 2^e·m, m ∈ [1, 2), and
+//! m = m₀(1 + u) where m₀ = 1 + j/64 holds the top six bits of m,
+//!
+//!   x^(1/20) = 2^⌊e/20⌋ · (2^(e mod 20)·m₀)^(1/20) · (1 + u)^(1/20),
+//!
+//! the middle factor from a table of 20 × 64 values (libm's `pow`, once),
+//! and the last from its binomial series in 0 ≤ u < 1/64, whose terms
+//! beyond u⁸ are below 10⁻¹⁸. Only IEEE 754 additions, multiplications
+//! and table reads: the same bits natively and in wasm, which the model's
+//! determinism needs. Within 2 ulp of the exact root on (0, π/2], 3 over all
+//! doubles (tested against libm's `pow`, itself within 1 ulp).
+
+use std::sync::LazyLock;
+
+/// Bits of m that pick the table column (m₀ = 1 + j/64).
+const COLUMN_BITS: u32 = 6;
+const COLUMNS: usize = 1 << COLUMN_BITS;
+const MANTISSA: u64 = (1 << 52) - 1;
+const ONE: u64 = 1023 << 52;
+
+/// (2^r·(1 + j/64))^(1/20) for r = 0..20, j = 0..64.
+static TABLE: LazyLock<Box<[[f64; COLUMNS]; 20]>> = LazyLock::new(|| {
+    let mut t = Box::new([[0.0; COLUMNS]; 20]);
+    for (r, row) in t.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            *v = libm::pow(libm::ldexp(1.0 + j as f64 / COLUMNS as f64, r as i32), 0.05);
+        }
+    }
+    t
+});
+
+/// 1/m₀ for each column.
+const INV_M0: [f64; COLUMNS] = {
+    let mut inv = [0.0; COLUMNS];
+    let mut j = 0;
+    while j < COLUMNS {
+        inv[j] = 1.0 / (1.0 + j as f64 / COLUMNS as f64);
+        j += 1;
+    }
+    inv
+};
+
+/// Binomial coefficients C(1/20, k) for k = 1..=8.
+const SERIES: [f64; 8] = {
+    let mut c = [0.0; 8];
+    let mut prev = 1.0;
+    let mut k = 1;
+    while k <= 8 {
+        prev = prev * (0.05 - (k - 1) as f64) / k as f64;
+        c[k - 1] = prev;
+        k += 1;
+    }
+    c
+};
+
+/// x^(1/20). Zero, subnormal, negative, infinite and NaN x take libm's
+/// route (exp(log x / 20)), which the right-hand side never needs.
+pub fn twentieth_root(x: f64) -> f64 {
+    let bits = x.to_bits();
+    // the biased exponent, with the sign bit above it: 1..=2046 is a
+    // positive normal double
+    let biased = (bits >> 52) as i32;
+    if !(1..=2046).contains(&biased) {
+        return libm::exp(0.05 * libm::log(x));
+    }
+    let e = biased - 1023;
+    let j = ((bits & MANTISSA) >> (52 - COLUMN_BITS)) as usize;
+    let m = f64::from_bits((bits & MANTISSA) | ONE);
+    let m0 = f64::from_bits((bits & MANTISSA & !((1 << (52 - COLUMN_BITS)) - 1)) | ONE);
+    // m − m₀ is exact (the low mantissa bits); u ∈ [0, 1/64)
+    let u = (m - m0) * INV_M0[j];
+    let [c1, c2, c3, c4, c5, c6, c7, c8] = SERIES;
+    let tail = u * (c1 + u * (c2 + u * (c3 + u * (c4 + u * (c5 + u * (c6 + u * (c7 + u * c8)))))));
+    let (q, r) = (e.div_euclid(20), e.rem_euclid(20) as usize);
+    // 2^q, exact: q ∈ [−52, 51] for a normal x
+    let scale = f64::from_bits(((q + 1023) as u64) << 52);
+    let row = &TABLE[r % 20];
+    scale * (row[j % COLUMNS] * (1.0 + tail))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Reproducible uniforms in [0, 1) (Knuth's 64-bit LCG).
+    fn uniforms(n: usize, mut x: u64) -> impl Iterator<Item = f64> {
+        (0..n).map(move |_| {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        })
+    }
+
+    fn ulps(a: f64, b: f64) -> u64 {
+        (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
+    }
+
+    #[test]
+    fn close_to_the_exact_root() {
+        let mut worst = 0;
+        // the right-hand side's θ (0.49–0.65 in the paper's cases), its whole
+        // range (0, π/2], and doubles far beyond it
+        // The double 0.05 is 1/20 + δ: pow(x, 0.05) is x^(1/20)·x^δ, which
+        // is more than an ulp off once |ln x| is in the hundreds, so the
+        // reference takes x^δ ≈ 1 + δ·ln x back out.
+        const DELTA: f64 = 2.7755575615628914e-18;
+        let exact = |x: f64| {
+            let p = libm::pow(x, 0.05);
+            p - p * (DELTA * libm::log(x))
+        };
+        // (the reference itself is within about 1 ulp)
+        let check = |x: f64, worst: &mut u64| {
+            let d = ulps(twentieth_root(x), exact(x));
+            *worst = (*worst).max(d);
+            assert!(d <= 3, "x = {x:e}: {} ulp", d);
+        };
+        for u in uniforms(200_000, 5) {
+            check(0.4 + 0.3 * u, &mut worst);
+            check(1e-9 + std::f64::consts::FRAC_PI_2 * u, &mut worst);
+        }
+        eprintln!("worst on (0, π/2]: {worst} ulp");
+        assert!(worst <= 2);
+        for u in uniforms(200_000, 6) {
+            check(libm::exp(1400.0 * (u - 0.5)), &mut worst);
+        }
+        // every column edge and its neighbours, in several binades
+        for e in [-60, -1, 0, 1, 19, 20, 21] {
+            for j in 0..=COLUMNS {
+                let x = libm::ldexp(1.0 + j as f64 / COLUMNS as f64, e);
+                for b in [x.to_bits() - 1, x.to_bits(), x.to_bits() + 1] {
+                    check(f64::from_bits(b), &mut worst);
+                }
+            }
+        }
+        eprintln!("worst overall: {worst} ulp");
+    }
+
+    #[test]
+    fn exact_where_the_power_is() {
+        assert_eq!(twentieth_root(1.0), 1.0);
+        assert_eq!(twentieth_root(1048576.0), 2.0); // 2^20
+        assert_eq!(twentieth_root(libm::ldexp(1.0, -40)), 0.25);
+    }
+
+    #[test]
+    fn outside_the_normal_range_it_is_libm() {
+        for x in [0.0, -0.0, 5e-324, 1e-310, -1.0, f64::INFINITY, f64::NAN] {
+            let (a, b) = (twentieth_root(x), libm::exp(0.05 * libm::log(x)));
+            assert!(
+                a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                "x = {x:e}"
+            );
+        }
+    }
+}
