@@ -5,6 +5,8 @@
 #   make web-serve   build, then serve www/ on http://127.0.0.1:$(PORT)/ (PORT=8080 by default)
 #   make web-test    wasm-bindgen tests on node (against native fixtures) + browser end-to-end tests
 #   make web-measure print the page's speed and size figures (headless chromium)
+#   make web-compare OLD=dir [NEW=www]   the page's speed of two builds side by side, as ratios
+#                    (each dir a www/ with its pkg/; OLD is e.g. a copy of www/ built at main)
 
 PORT ?= 8080
 WEB_CARGO ?= cargo
@@ -28,7 +30,7 @@ WEB_WASM_TESTS:= $(patsubst tests/%.rs,--test %,$(wildcard tests/wasm_*.rs))
 # spec.html shows the copy in www/ (git-ignored), or says where it lives.
 WEB_SPEC      ?= ../shared/SPEC.md
 
-.PHONY: web-tools web-build web-serve web-test web-test-wasm web-test-e2e web-fixtures web-measure
+.PHONY: web-tools web-build web-serve web-test web-test-wasm web-test-e2e web-fixtures web-measure web-compare
 
 web-tools:
 	bash scripts/install-web-tools.sh
@@ -65,3 +67,9 @@ web-test: web-test-wasm web-test-e2e
 
 web-measure: web-build
 	$(WEB_NODE) tests/e2e/measure.mjs
+
+NEW ?= www
+web-compare: web-build
+	@test -n "$(OLD)" || { echo "web-compare: set OLD=<a www/ directory with a built pkg/>"; exit 2; }
+	$(WEB_NODE) scripts/compare-wasm.mjs $(OLD)/pkg $(NEW)/pkg
+	$(WEB_NODE) tests/e2e/compare.mjs $(OLD) $(NEW)
