@@ -10,14 +10,13 @@
 //!
 //!   x^(1/20) = 2^⌊e/20⌋ · (2^(e mod 20)·m₀)^(1/20) · (1 + u)^(1/20),
 //!
-//! the middle factor from a table of 20 × 64 values (libm's `pow`, once),
-//! and the last from its binomial series in 0 ≤ u < 1/64, whose terms
-//! beyond u⁸ are below 10⁻¹⁸. Only IEEE 754 additions, multiplications
-//! and table reads: the same bits natively and in wasm, which the model's
-//! determinism needs. Within 2 ulp of the exact root on (0, π/2], 3 over all
-//! doubles (tested against libm's `pow`, itself within 1 ulp).
-
-use std::sync::LazyLock;
+//! the middle factor from a table of 20 × 64 values that the compiler
+//! computes (bisection on w²⁰, within an ulp), and the last from its
+//! binomial series in 0 ≤ u < 1/64, whose terms beyond u⁸ are below
+//! 10⁻¹⁸. Only IEEE 754 additions, multiplications and table reads: the
+//! same bits natively and in wasm, which the model's determinism needs.
+//! Within 2 ulp of the exact root (tested against libm's `pow`, itself
+//! within 1 ulp, for the double 0.05 = 1/20 + 2.8·10⁻¹⁸).
 
 /// Bits of m that pick the table column (m₀ = 1 + j/64).
 const COLUMN_BITS: u32 = 6;
@@ -25,16 +24,51 @@ const COLUMNS: usize = 1 << COLUMN_BITS;
 const MANTISSA: u64 = (1 << 52) - 1;
 const ONE: u64 = 1023 << 52;
 
-/// (2^r·(1 + j/64))^(1/20) for r = 0..20, j = 0..64.
-static TABLE: LazyLock<Box<[[f64; COLUMNS]; 20]>> = LazyLock::new(|| {
-    let mut t = Box::new([[0.0; COLUMNS]; 20]);
-    for (r, row) in t.iter_mut().enumerate() {
-        for (j, v) in row.iter_mut().enumerate() {
-            *v = libm::pow(libm::ldexp(1.0 + j as f64 / COLUMNS as f64, r as i32), 0.05);
+/// w²⁰ by squaring (five roundings: within 3 ulp).
+const fn pow20(w: f64) -> f64 {
+    let w2 = w * w;
+    let w4 = w2 * w2;
+    let w16 = (w4 * w4) * (w4 * w4);
+    w16 * w4
+}
+
+/// a^(1/20) for a ∈ [1, 2²⁰), by bisection on [1, 2] down to adjacent
+/// doubles, then the nearer of the two: within about an ulp (the 3 ulp of
+/// pow20 shrink twenty-fold in the root). Evaluated by the compiler.
+const fn root20(a: f64) -> f64 {
+    let (mut lo, mut hi) = (1.0f64, 2.0f64);
+    let mut k = 0;
+    while k < 64 {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
         }
+        if pow20(mid) < a {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        k += 1;
+    }
+    let (dl, dh) = (a - pow20(lo), pow20(hi) - a);
+    if dl <= dh {
+        lo
+    } else {
+        hi
+    }
+}
+
+/// (2^r·(1 + j/64))^(1/20) at index 64·r + j, for r = 0..20, j = 0..64.
+static TABLE: [f64; 20 * COLUMNS] = {
+    let mut t = [0.0; 20 * COLUMNS];
+    let mut i = 0;
+    while i < t.len() {
+        let (r, j) = (i / COLUMNS, i % COLUMNS);
+        t[i] = root20((1u64 << r) as f64 * (1.0 + j as f64 / COLUMNS as f64));
+        i += 1;
     }
     t
-});
+};
 
 /// 1/m₀ for each column.
 const INV_M0: [f64; COLUMNS] = {
@@ -78,11 +112,11 @@ pub fn twentieth_root(x: f64) -> f64 {
     let u = (m - m0) * INV_M0[j];
     let [c1, c2, c3, c4, c5, c6, c7, c8] = SERIES;
     let tail = u * (c1 + u * (c2 + u * (c3 + u * (c4 + u * (c5 + u * (c6 + u * (c7 + u * c8)))))));
-    let (q, r) = (e.div_euclid(20), e.rem_euclid(20) as usize);
+    let q = e.div_euclid(20);
+    let r = (e - 20 * q) as usize;
     // 2^q, exact: q ∈ [−52, 51] for a normal x
     let scale = f64::from_bits(((q + 1023) as u64) << 52);
-    let row = &TABLE[r % 20];
-    scale * (row[j % COLUMNS] * (1.0 + tail))
+    scale * (TABLE[r * COLUMNS + j] * (1.0 + tail))
 }
 
 #[cfg(test)]
@@ -105,9 +139,6 @@ mod tests {
 
     #[test]
     fn close_to_the_exact_root() {
-        let mut worst = 0;
-        // the right-hand side's θ (0.49–0.65 in the paper's cases), its whole
-        // range (0, π/2], and doubles far beyond it
         // The double 0.05 is 1/20 + δ: pow(x, 0.05) is x^(1/20)·x^δ, which
         // is more than an ulp off once |ln x| is in the hundreds, so the
         // reference takes x^δ ≈ 1 + δ·ln x back out.
@@ -116,31 +147,38 @@ mod tests {
             let p = libm::pow(x, 0.05);
             p - p * (DELTA * libm::log(x))
         };
-        // (the reference itself is within about 1 ulp)
-        let check = |x: f64, worst: &mut u64| {
+        let check = |x: f64| {
             let d = ulps(twentieth_root(x), exact(x));
-            *worst = (*worst).max(d);
-            assert!(d <= 3, "x = {x:e}: {} ulp", d);
+            assert!(d <= 2, "x = {x:e}: {d} ulp");
         };
+        // the right-hand side's θ (0.49–0.65 in the paper's cases), its whole
+        // range (0, π/2], and doubles far beyond it
         for u in uniforms(200_000, 5) {
-            check(0.4 + 0.3 * u, &mut worst);
-            check(1e-9 + std::f64::consts::FRAC_PI_2 * u, &mut worst);
+            check(0.4 + 0.3 * u);
+            check(1e-9 + std::f64::consts::FRAC_PI_2 * u);
         }
-        eprintln!("worst on (0, π/2]: {worst} ulp");
-        assert!(worst <= 2);
         for u in uniforms(200_000, 6) {
-            check(libm::exp(1400.0 * (u - 0.5)), &mut worst);
+            check(libm::exp(1400.0 * (u - 0.5)));
         }
         // every column edge and its neighbours, in several binades
         for e in [-60, -1, 0, 1, 19, 20, 21] {
             for j in 0..=COLUMNS {
                 let x = libm::ldexp(1.0 + j as f64 / COLUMNS as f64, e);
                 for b in [x.to_bits() - 1, x.to_bits(), x.to_bits() + 1] {
-                    check(f64::from_bits(b), &mut worst);
+                    check(f64::from_bits(b));
                 }
             }
         }
-        eprintln!("worst overall: {worst} ulp");
+    }
+
+    #[test]
+    fn the_table_is_within_an_ulp() {
+        for (i, &v) in TABLE.iter().enumerate() {
+            let a = (1u64 << (i / COLUMNS)) as f64 * (1.0 + (i % COLUMNS) as f64 / COLUMNS as f64);
+            let p = libm::pow(a, 0.05);
+            let exact = p - p * (2.7755575615628914e-18 * libm::log(a));
+            assert!(ulps(v, exact) <= 1, "entry {i}: {v} against {exact}");
+        }
     }
 
     #[test]
