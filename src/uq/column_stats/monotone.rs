@@ -1,8 +1,8 @@
 //! Columns that arrive sorted: a 1-D surrogate's samples are taken in
 //! ascending ζ (see `pdf::Surrogate`), so at most times the surrogate's
 //! values run one way and the column is already in order. Then the order
-//! statistics are read off by position and each bin's count is two binary
-//! searches on the slots: no pass over the values is left but the one test
+//! statistics are read off by position and each bin edge is found by a
+//! binary search on the slots: no pass over the values is left but the one test
 //! that finds the column monotone. That test stops at the first value out
 //! of line, so a column in no order (more inputs, or a time where the
 //! polynomial turns) costs a few comparisons before the general path.
