@@ -294,10 +294,11 @@ struct Surrogate<'a> {
     phi: Option<DMatrix<f64>>,
     /// With one input: `phi`'s rows in ascending ζ, for whole columns. The
     /// histogram and the quantiles do not depend on the order of the
-    /// samples, and in this order the surrogate's values mostly come out
-    /// sorted (a polynomial in ζ turns at most p − 1 times, and at most
-    /// times of the paper's cases not at all), which `column_stats` then
-    /// reads off without counting: the marr fit's PDF 3× faster in wasm.
+    /// samples, and in this order the surrogate's values often come out
+    /// sorted (a polynomial in ζ turns at most p − 1 times; for μ_total
+    /// not at all at every time of the marr case, at 83 % of a_over_b's),
+    /// which `column_stats` then reads off without counting: a part of the
+    /// marr fit's PDF 38 → 18.5 ms in wasm.
     phi_by_zeta: Option<DMatrix<f64>>,
 }
 
