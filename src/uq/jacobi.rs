@@ -124,6 +124,16 @@ impl Jacobi {
             return 1.0;
         }
         let x = 0.5 * (zeta + 1.0);
+        if zeta > 0.0 {
+            // The upper half through its tail: 1 − X is Beta(α + 1, β + 1),
+            // and 1 − ζ is exact there, while (ζ + 1)/2 rounds the last bits
+            // of a ζ near 1 away (ζ = 1 − 2⁻⁵³ gives x = 1), which with
+            // α near −1, where a real share of the mass lies that close to
+            // 1, made the CDF read 1 too early.
+            if let Ok(tail) = Beta::new(self.alpha + 1.0, self.beta + 1.0) {
+                return (1.0 - tail.cdf(0.5 * (1.0 - zeta))).clamp(0.0, 1.0);
+            }
+        }
         match self.beta_distribution() {
             Some(d) => d.cdf(x).clamp(0.0, 1.0),
             None => x,
@@ -150,7 +160,7 @@ impl Jacobi {
         if self.alpha == 1.0 && self.beta == 1.0 {
             return beta22_inverse_cdf(u);
         }
-        match self.beta_distribution() {
+        let z = match self.beta_distribution() {
             Some(d) => {
                 let x = d.inverse_cdf(u);
                 if x.is_finite() {
@@ -160,6 +170,36 @@ impl Jacobi {
                 }
             }
             None => 2.0 * u - 1.0,
+        };
+        if self.alpha.min(self.beta) < 0.0 {
+            self.bracketed(z, u)
+        } else {
+            z
+        }
+    }
+
+    /// `z` if the CDF at its neighbouring doubles brackets u, else the ζ
+    /// bisection finds. statrs's Beta quantile loses its accuracy where an
+    /// exponent below 0 piles the mass up within a few doubles of an end
+    /// (measured: u off by up to 1 %, e.g. α = 42.9, β = −0.885, u = 0.034;
+    /// never with both exponents ≥ 0), so such inputs are checked, at two
+    /// CDF evaluations each.
+    fn bracketed(&self, z: f64, u: f64) -> f64 {
+        let brackets = |z: f64| self.cdf(z.next_down().max(-1.0)) <= u && u <= self.cdf(z.next_up().min(1.0));
+        if brackets(z) {
+            return z;
+        }
+        let (mut lo, mut hi) = (-1.0f64, 1.0f64);
+        loop {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                return hi;
+            }
+            if self.cdf(mid) < u {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
         }
     }
 
@@ -463,6 +503,53 @@ mod tests {
         assert!(j.inverse_cdf(0.5) > 0.0);
         assert_eq!(j.inverse_cdf(0.0), -1.0);
         assert_eq!(j.inverse_cdf(1.0), 1.0);
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn cdf_keeps_its_tails_next_to_both_ends() {
+        // β = 0: X = (1 + ζ)/2 is Beta(1, α + 1), F = 1 − ((1 − ζ)/2)^(α+1);
+        // α = 0: Beta(β + 1, 1), F = ((1 + ζ)/2)^(β+1). With an exponent near
+        // −1 a real share of the mass lies within an ulp of the end (a case
+        // proptest found: α = −0.8994, ζ = 1 − 2⁻⁵³ read F = 1, not 0.977).
+        for e in [-0.899445509839262, -0.5, 0.0, 2.0] {
+            let upper = Jacobi::new(e, 0.0).unwrap();
+            let lower = Jacobi::new(0.0, e).unwrap();
+            for d in [f64::EPSILON / 2.0, 1e-12, 1e-6, 0.1, 0.7] {
+                // the distance to the end that ζ really has (exact: Sterbenz)
+                let (z_up, z_low) = (1.0 - d, -1.0 + d);
+                let tail = |d: f64| libm::pow(0.5 * d, e + 1.0);
+                // 1 − F(ζ) is good to ~1e-16 absolute: the bound is relative
+                // for tail shares above 1e-4, 1e-16 absolute below
+                let (got, want) = (1.0 - upper.cdf(z_up), tail(1.0 - z_up));
+                assert!(
+                    (got - want).abs() <= 1e-12 * want.max(1e-4),
+                    "α={e} d={d}: {got} vs {want}"
+                );
+                let (got, want) = (lower.cdf(z_low), tail(z_low + 1.0));
+                assert!((got - want).abs() <= 1e-12 * want, "β={e} d={d}: {got} vs {want}");
+            }
+        }
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn quantiles_next_to_an_end_are_bracketed_by_the_cdf() {
+        // cases where statrs's quantile was off by up to 1 % in u (found by
+        // a stress of the property test below in tests/uq_proptest.rs)
+        for (al, be, u) in [
+            (-0.899445509839262, 0.0, 0.9904758453610798),
+            (42.87235003358239, -0.8850041736053436, 0.0336124927963799),
+            (-0.8052505452895975, 40.85358717989294, 0.9998559378116737),
+            (-0.8994722868857434, 17.68972203684239, 0.9543734021970317),
+            (-0.5, -0.897430773868915, 0.027535980904745405),
+        ] {
+            let j = Jacobi::new(al, be).unwrap();
+            let z = j.inverse_cdf(u);
+            let (below, above) = (j.cdf(z.next_down().max(-1.0)), j.cdf(z.next_up().min(1.0)));
+            assert!(
+                below <= u && u <= above,
+                "α={al} β={be} u={u}: z={z}, cdf {below}..{above}"
+            );
+        }
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
