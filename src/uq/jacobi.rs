@@ -23,6 +23,11 @@ use statrs::distribution::{Beta, ContinuousCDF};
 /// Beta routines are untested there.
 pub const MAX_EXPONENT: f64 = 1000.0;
 
+/// How far in u a quantile from statrs may miss the CDF's bracket before it
+/// is bisected again: its ordinary error is far below, the misses it makes
+/// next to an end far above (1e-3 to 1e-2).
+const QUANTILE_SLACK: f64 = 1e-9;
+
 /// A Jacobi family (α, β). Fields are private so that every value in use has
 /// passed [`Jacobi::new`]'s checks; read them with [`Jacobi::alpha`] and
 /// [`Jacobi::beta`].
@@ -183,9 +188,14 @@ impl Jacobi {
     /// exponent below 0 piles the mass up within a few doubles of an end
     /// (measured: u off by up to 1 %, e.g. α = 42.9, β = −0.885, u = 0.034;
     /// never with both exponents ≥ 0), so such inputs are checked, at two
-    /// CDF evaluations each.
+    /// CDF evaluations each. The check allows statrs's ordinary error
+    /// (QUANTILE_SLACK in u): demanding the exact bracket sent 2079 of 5000
+    /// quantiles of α = β = −0.5 to bisection, 33 ms instead of 6.
     fn bracketed(&self, z: f64, u: f64) -> f64 {
-        let brackets = |z: f64| self.cdf(z.next_down().max(-1.0)) <= u && u <= self.cdf(z.next_up().min(1.0));
+        let brackets = |z: f64| {
+            self.cdf(z.next_down().max(-1.0)) - QUANTILE_SLACK <= u
+                && u <= self.cdf(z.next_up().min(1.0)) + QUANTILE_SLACK
+        };
         if brackets(z) {
             return z;
         }
