@@ -53,6 +53,23 @@ fn edges(lo: f64, hi: f64, bins: usize) -> Vec<f64> {
         .collect()
 }
 
+/// The μ_total heatmap the tests draw: 1000 samples, none clipped, cells as
+/// rectangles; a test changes what it needs with `..`.
+fn mu_heatmap<'a>(t: &'a [f64], det: &'a [f64], e: &'a [f64], density: &'a [Vec<f64>]) -> Heatmap<'a> {
+    Heatmap {
+        t,
+        edges: e,
+        density,
+        deterministic: Some(det),
+        clipped: 0,
+        samples: 1000,
+        label: "μ_total",
+        unit: "-",
+        style: Style::default(),
+        cells_as_image: false,
+    }
+}
+
 /// Renders with `draw` into an SVG string (and into $CHARTS_OUT/name.svg).
 fn render<F>(name: &str, w: u32, h: u32, draw: F) -> Result<String, String>
 where
@@ -118,16 +135,10 @@ fn heatmap_draws_realistic_study() {
     let density = mu_density(&t, &det, &e);
     for (name, scale, w, h) in [("heatmap", 1.0, W, H), ("heatmap_2x", 2.0, 2 * W, 2 * H)] {
         let chart = Heatmap {
-            t: &t,
-            edges: &e,
-            density: &density,
-            deterministic: Some(&det),
             clipped: 1234,
             samples: 5000 * 2101,
-            label: "μ_total",
-            unit: "-",
             style: Style { scale },
-            cells_as_image: false,
+            ..mu_heatmap(&t, &det, &e, &density)
         };
         let svg = render(name, w, h, |a| heatmap::draw(a, &chart)).unwrap();
         assert!(
@@ -273,18 +284,7 @@ fn heatmap_draw_calls_are_bounded_by_pixels_not_samples() {
     let det = mu_deterministic(&t);
     let e = edges(0.14, 0.36, 100);
     let density = mu_density(&t, &det, &e);
-    let chart = Heatmap {
-        t: &t,
-        edges: &e,
-        density: &density,
-        deterministic: Some(&det),
-        clipped: 0,
-        samples: 1000,
-        label: "μ_total",
-        unit: "-",
-        style: Style::default(),
-        cells_as_image: false,
-    };
+    let chart = mu_heatmap(&t, &det, &e, &density);
     let c = Recorder::record(|area| heatmap::draw(area, &chart).unwrap());
     assert!(c.rects <= (W as usize) * 100, "{} rectangles", c.rects);
     assert!(
@@ -302,16 +302,8 @@ fn heatmap_cells_as_one_image_paint_the_same_pixels_as_rectangles() {
     let density = mu_density(&t, &det, &e);
     let draw = |as_image: bool| {
         let chart = Heatmap {
-            t: &t,
-            edges: &e,
-            density: &density,
-            deterministic: Some(&det),
-            clipped: 0,
-            samples: 1000,
-            label: "μ_total",
-            unit: "-",
-            style: Style::default(),
             cells_as_image: as_image,
+            ..mu_heatmap(&t, &det, &e, &density)
         };
         Recorder::record(|area| heatmap::draw(area, &chart).unwrap())
     };
