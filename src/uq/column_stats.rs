@@ -505,6 +505,12 @@ mod tests {
             ]);
         }
         edge_values.extend([lo - 1.0, hi + 1.0, lo, hi]);
+        // in no order, so that without `direct` the sub-bucket counting (not
+        // the monotone path) gives the other side
+        let keys = lcg(edge_values.len(), 11);
+        let mut order: Vec<usize> = (0..edge_values.len()).collect();
+        order.sort_by(|&a, &b| keys[a].total_cmp(&keys[b]));
+        let edge_values: Vec<f64> = order.iter().map(|&i| edge_values[i]).collect();
         for (c, col) in edge_values.chunks(DIRECT_MAX).enumerate() {
             let eval = |direct: bool| {
                 let mut cs = ColumnStats::new(col.len(), lo, hi, bins, [0.05, 0.5, 0.95]);
@@ -512,6 +518,7 @@ mod tests {
                 cs.direct = direct;
                 let mut d = vec![0.0; bins];
                 let r = cs.eval(col, &mut d);
+                assert_eq!(cs.monotone_columns, 0, "chunk {c} is in order");
                 (d, r.outside, r.quantiles)
             };
             assert_eq!(eval(true), eval(false), "chunk {c}");
