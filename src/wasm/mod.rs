@@ -82,7 +82,6 @@ pub struct Study {
     /// one slice, so the fit borrows the runs instead of copying ~10 MB.
     points: Vec<Trajectory>,
     arrived: Vec<bool>,
-    received: usize,
     fitted: Option<Fitted>,
     mc: Option<McData>,
     /// The Monte Carlo ζ of `config.runs` samples (workers), computed once.
@@ -180,7 +179,6 @@ impl Study {
             deterministic: None,
             points: vec![Trajectory::default(); q],
             arrived: vec![false; q],
-            received: 0,
             fitted: None,
             mc: None,
             mc_points: None,
@@ -203,7 +201,7 @@ impl Study {
     /// Trajectories received so far (collocation points and the deterministic run).
     #[wasm_bindgen(getter)]
     pub fn received(&self) -> usize {
-        self.received
+        self.arrived.iter().filter(|&&a| a).count() + usize::from(self.deterministic.is_some())
     }
     #[wasm_bindgen(js_name = parameterIds)]
     pub fn parameter_ids(&self) -> Vec<String> {
@@ -234,10 +232,7 @@ impl Study {
 
     #[wasm_bindgen(js_name = addDeterministic)]
     pub fn add_deterministic(&mut self, flat: &[f64]) -> JsResult<()> {
-        let tr = decode("deterministic", flat).map_err(js_err)?;
-        if self.deterministic.replace(tr).is_none() {
-            self.received += 1;
-        }
+        self.deterministic = Some(decode("deterministic", flat).map_err(js_err)?);
         Ok(())
     }
 
@@ -248,9 +243,7 @@ impl Study {
             return Err(js_err(Error::new("point", format!("{i} is out of range 0..{q}"))));
         }
         self.points[i] = decode("point", flat).map_err(js_err)?;
-        if !std::mem::replace(&mut self.arrived[i], true) {
-            self.received += 1;
-        }
+        self.arrived[i] = true;
         Ok(())
     }
 
