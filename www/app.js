@@ -164,6 +164,11 @@ function readControls() {
     range: lo === null && hi === null ? null : [lo, hi],
     output: $('output').value,
     fft: { series: $('fft-series').value, t0: n('t0'), t1: n('t1'), window: $('window').value },
+    // no controls of their own yet: carried from the view state (URL, setState)
+    set: state.set,
+    adaptive: state.adaptive,
+    target_error: state.target_error,
+    max_runs: state.max_runs,
     embed: state.embed,
   });
 }

@@ -3,8 +3,11 @@
 //
 // URL (query string), e.g.
 //   ?preset=marr&u=marr:0.5:1&order=4&scheme=hammersley&seed=1&bins=10&samples=5000
-//    &output=mu_total&fft=z_r&t0=1.7&t1=4&window=hann[&points=30][&range=0,1][&embed=1]
+//    &output=mu_total&fft=z_r&t0=1.7&t1=4&window=hann[&points=30][&range=0,1]
+//    [&set=train_speed:30,marr:4e-05][&adaptive=1&target_error=0.05&max_runs=1000][&embed=1]
 // u = uncertain parameters, comma separated, each id:delta:alpha (alpha = beta).
+// set = model parameters away from their defaults, comma separated, each id:value (sorted by id).
+// adaptive, target_error, max_runs: the adaptive study; carried only when adaptive is on.
 
 export const DEFAULTS = Object.freeze({
   preset: 'marr',
@@ -18,6 +21,10 @@ export const DEFAULTS = Object.freeze({
   range: null,
   output: 'mu_total',
   fft: { series: 'z_r', t0: 1.7, t1: 4, window: 'hann' },
+  set: {},
+  adaptive: false,
+  target_error: 0.05,
+  max_runs: 1000,
   embed: false,
 });
 
@@ -33,6 +40,8 @@ export function normalize(partial = {}) {
   const d = clone(DEFAULTS);
   const s = { ...d, ...partial };
   s.fft = { ...d.fft, ...(partial.fft || {}) };
+  s.set = { ...(partial.set || {}) };
+  s.adaptive = !!s.adaptive;
   s.uncertain = (partial.uncertain ?? d.uncertain).map((u) =>
     typeof u === 'string' ? { id: u, delta: 0.5, alpha: 1 } : { id: u.id, delta: u.delta ?? 0.5, alpha: u.alpha ?? u.beta ?? 1 },
   );
@@ -59,6 +68,13 @@ export function toQuery(state) {
   q.set('t0', s.fft.t0);
   q.set('t1', s.fft.t1);
   q.set('window', s.fft.window);
+  const set = Object.keys(s.set).sort();
+  if (set.length) q.set('set', set.map((id) => `${id}:${s.set[id]}`).join(','));
+  if (s.adaptive) {
+    q.set('adaptive', '1');
+    q.set('target_error', s.target_error);
+    q.set('max_runs', s.max_runs);
+  }
   if (s.embed) q.set('embed', '1');
   return '?' + q.toString().replace(/%2C/gi, ',').replace(/%3A/gi, ':');
 }
@@ -66,7 +82,7 @@ export function toQuery(state) {
 /** Parse a query string; returns null when it carries no view state. */
 export function fromQuery(search) {
   const q = new URLSearchParams(search);
-  const keys = ['preset', 'u', 'order', 'points', 'scheme', 'seed', 'bins', 'samples', 'range', 'output', 'fft', 't0', 't1', 'window'];
+  const keys = ['preset', 'u', 'order', 'points', 'scheme', 'seed', 'bins', 'samples', 'range', 'output', 'fft', 't0', 't1', 'window', 'set', 'adaptive', 'target_error', 'max_runs'];
   const has = keys.some((k) => q.has(k));
   const p = {};
   if (q.has('embed')) p.embed = q.get('embed') !== '0';
@@ -95,6 +111,15 @@ export function fromQuery(search) {
   if (q.has('t1')) fft.t1 = num(q.get('t1'));
   if (q.has('window')) fft.window = q.get('window');
   if (Object.keys(fft).length) p.fft = fft;
+  if (q.has('set')) {
+    p.set = {};
+    for (const tok of q.get('set').split(',').filter(Boolean)) {
+      const at = tok.lastIndexOf(':');
+      p.set[at < 0 ? tok : tok.slice(0, at)] = at < 0 ? null : num(tok.slice(at + 1));
+    }
+  }
+  if (q.has('adaptive')) p.adaptive = q.get('adaptive') !== '0';
+  for (const k of ['target_error', 'max_runs']) if (q.has(k)) p[k] = num(q.get(k));
   return { partial: p, hasView: true };
 }
 
@@ -113,6 +138,12 @@ export function toConfig(state) {
   };
   if (s.points !== null && s.points !== undefined) c.points = s.points;
   if (s.range) c.range = s.range;
+  if (Object.keys(s.set).length) c.set = { ...s.set };
+  if (s.adaptive) {
+    c.adaptive = true;
+    c.target_error = s.target_error;
+    c.max_runs = s.max_runs;
+  }
   return c;
 }
 
@@ -134,8 +165,9 @@ export function fromConfig(config, presets) {
     );
     if (!config.preset) p.preset = '';
   }
-  for (const k of ['order', 'points', 'scheme', 'seed', 'bins', 'samples', 'range', 'output']) if (k in config) p[k] = config[k];
+  for (const k of ['order', 'points', 'scheme', 'seed', 'bins', 'samples', 'range', 'output', 'adaptive', 'target_error', 'max_runs']) if (k in config) p[k] = config[k];
   if (config.fft) p.fft = { ...config.fft };
+  if (config.set && typeof config.set === 'object') p.set = { ...config.set };
   return p;
 }
 
