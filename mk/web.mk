@@ -61,7 +61,7 @@ web-test-wasm: web-fixtures
 	  $(WEB_CARGO) test --release --target wasm32-unknown-unknown $(WEB_CARGO_ARGS) $(WEB_WASM_TESTS)
 
 web-test-e2e: web-build
-	cd tests/e2e && $(WEB_NODE) --test --test-concurrency=1 e2e.test.mjs
+	cd tests/e2e && $(WEB_NODE) --test --test-concurrency=1 *.test.mjs
 
 web-test: web-test-wasm web-test-e2e
 
