@@ -1,16 +1,16 @@
-// The page: controls <-> view state <-> URL, a worker pool that runs the
-// collocation points, a fit worker that fits the surrogate, and the charts
-// (drawn in Rust into the canvases: the one job the main thread keeps, since
-// plotters-canvas measures text through the document), and window.wheelrail
-// (SPEC section 15).
-import init, * as engine from './pkg/wheelrail.js';
-import { Pool } from './pool.js';
-import { Fitter } from './fit.js';
-import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig, basisSize, defaultPoints } from './state.js';
+// The simulator page: the view state (www/state.js) <-> controls (controls.js) <-> URL, the study
+// runner (runner.js: pool + fit worker), the charts (charts.js), the Monte Carlo check, the
+// downloads (exports.js) and window.wheelrail (api.js). Drawing stays on this thread, the one job
+// it keeps, since plotters-canvas measures text through the document.
+import { engine, loadEngine, startWorkers } from './engine.js';
+import { $, fmt, fitCanvas, abortError, stopper, fieldOf } from './dom.js';
+import { installApi } from './api.js';
+import { buildControls, readControls, writeControls, updateBasisInfo, matchPreset, setStatus, showError, clearError } from './controls.js';
+import { startStudy, fitSpread, nextJob } from './runner.js';
+import { chartsOf, drawSimulator, drawChart, SIMULATOR_CANVASES } from './charts.js';
+import { download, setDownloads } from './exports.js';
+import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig } from './state.js';
 
-const $ = (id) => document.getElementById(id);
-const CHARTS = ['pdf-heatmap', 'time-series', 'fft-plot', 'sobol-plot', 'loo-plot'];
-const PAPER_UNCERTAIN = ['marr', 'a_over_b', 'a', 'b', 'lateral', 'track_stiffness', 'track_damping', 'sleeper_distance'];
 // The run's progress bar and status are updated at most this often (ms): 10 Hz reads as smooth.
 const PROGRESS_MS = 100;
 // After the first provisional heatmap (drawn with the first run), redraws follow at most this
@@ -19,206 +19,46 @@ const PROGRESS_MS = 100;
 const PROVISIONAL_MS = 250;
 let LOO_WARN = 0.05; // replaced by the engine's study::LOO_WARNING
 
-let info = null; // engine.describe()
 let presets = {}; // name -> [ids]
 let pool = null;
 let fitter = null; // the fit worker (www/fit-worker.js)
 let state = normalize(DEFAULTS);
 let lastRun = null; // { job, charts, config, summary, mc } of the last finished run (its data lives in the fit worker)
 let running = null; // { cancel } while a run (simulations and fit) or a Monte Carlo check is in flight
-let jobs = 0; // run ids shared with the fit worker
 
 // ---------------------------------------------------------------- public API
-let resolveReady, rejectReady;
-const ready = new Promise((res, rej) => {
-  resolveReady = res;
-  rejectReady = rej;
-});
-ready.catch(() => {});
-window.wheelrail = {
-  ready,
-  /** Runs a study (config: the CLI's pce option names) through the page; resolves to a summary. */
-  run: (config) => ready.then(() => runConfig(config, { fromApi: true })),
+const api = installApi({
+  run: (config) => runConfig(config, { fromApi: true }),
   getState: () => clone(state),
-  /** Sets the view state (controls and URL) and shows it (runs the study). */
-  setState: (s) => ready.then(() => setState(s)),
+  setState: (s) => setState(s),
   cancel: () => cancel(),
-};
+});
 
 // ---------------------------------------------------------------- start
 main().catch((err) => {
   showError(`The engine could not start: ${err.message || err}`);
   setStatus('Engine failed to load.');
-  rejectReady(err);
+  api.reject(err);
 });
-
-/** The engine compiled once; the workers get the compiled module and only instantiate it. */
-async function compileEngine() {
-  const url = new URL('./pkg/wheelrail_bg.wasm', import.meta.url);
-  try {
-    return await WebAssembly.compileStreaming(fetch(url));
-  } catch {
-    // a host that serves .wasm without application/wasm: compile from the bytes
-    return WebAssembly.compile(await (await fetch(url)).arrayBuffer());
-  }
-}
 
 async function main() {
   const t0 = performance.now();
-  const module = await compileEngine();
-  await init({ module_or_path: module });
-  info = engine.describe();
-  presets = Object.fromEntries(info.presets.map((p) => [p.name, p.uncertain]));
-  if (Number.isFinite(info.loo_warning)) LOO_WARN = info.loo_warning;
-  buildControls();
+  const loaded = await loadEngine();
+  presets = loaded.presets;
+  if (Number.isFinite(loaded.info.loo_warning)) LOO_WARN = loaded.info.loo_warning;
+  buildControls(loaded.info);
   const q = fromQuery(location.search);
   state = normalize({ ...q.partial, ...(q.hasView ? q.partial : {}) });
   document.body.classList.toggle('embed', state.embed);
-  writeControls(state);
-  const cores = navigator.hardwareConcurrency || 2;
-  pool = new Pool(Math.min(Math.max(cores, 1), 8), module);
-  fitter = new Fitter(module);
+  writeControls(state, presets);
+  ({ pool, fitter } = startWorkers(loaded.module));
   wireEvents();
   window.wheelrail.startup_ms = performance.now() - t0;
   window.wheelrail.interactive_at_ms = performance.now(); // since navigation start
   setStatus('Ready.');
-  resolveReady();
+  api.resolve();
   // A first picture (or the view the link describes) without a click.
   runState(state).catch(() => {});
-}
-
-// ---------------------------------------------------------------- controls
-function el(tag, attrs = {}, ...kids) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(attrs)) {
-    if (k === 'class') e.className = v;
-    else if (k === 'text') e.textContent = v;
-    else if (v !== undefined && v !== null && v !== false) e.setAttribute(k, v === true ? '' : v);
-  }
-  for (const kid of kids) e.append(kid);
-  return e;
-}
-
-function paramRow(p) {
-  const id = p.id;
-  const row = el('div', { class: 'uparam', 'data-param': id });
-  const cb = el('input', { type: 'checkbox', id: `u-${id}`, 'data-role': 'on' });
-  const name = el('label', { for: `u-${id}`, class: 'name' });
-  id.split('_').forEach((part, k, all) => {
-    name.append(part + (k < all.length - 1 ? '_' : ''));
-    if (k < all.length - 1) name.append(el('wbr'));
-  });
-  name.append(el('small', { text: p.meaning || '', title: p.meaning || '' }));
-  row.title = p.meaning || '';
-  const d = el('div', { class: 'sub' }, el('label', { for: `d-${id}`, text: 'δ' }));
-  d.append(el('input', { type: 'number', id: `d-${id}`, min: '0', max: '0.99', step: '0.05', value: '0.5', inputmode: 'decimal', 'aria-label': `δ (relative spread) of ${id}`, 'data-role': 'delta' }));
-  const a = el('div', { class: 'sub' }, el('label', { for: `a-${id}`, text: 'α = β' }));
-  a.append(el('input', { type: 'number', id: `a-${id}`, min: '-0.9', step: '0.5', value: '1', inputmode: 'decimal', 'aria-label': `α = β (Beta shape) of ${id}`, 'data-role': 'alpha' }));
-  row.append(cb, name, d, a);
-  return row;
-}
-
-function buildControls() {
-  const sel = $('preset');
-  for (const p of info.presets) sel.append(el('option', { value: p.name, text: p.name }));
-  const known = new Map(info.uncertain.map((u) => [u.id, u]));
-  const first = PAPER_UNCERTAIN.filter((id) => known.has(id)).concat(info.uncertain.map((u) => u.id).filter((id) => !PAPER_UNCERTAIN.includes(id)));
-  for (const id of first) $('uncertain').append(paramRow(known.get(id)));
-  for (const p of info.params) {
-    if (known.has(p.id) || p.default === null || p.default === undefined) continue;
-    $('uncertain-more').append(paramRow({ id: p.id, symbol: p.symbol, meaning: `${p.meaning}${p.unit ? ` [${p.unit}]` : ''}` }));
-  }
-  for (const target of [$('output'), $('fft-series')]) {
-    for (const o of info.outputs) target.append(el('option', { value: o.id, text: o.unit ? `${o.id} [${o.unit}]` : o.id, title: o.meaning || '' }));
-  }
-}
-
-function rows() {
-  return [...document.querySelectorAll('.uparam')];
-}
-
-/** The state the controls describe. Empty numbers become NaN so the engine names the field. */
-function readControls() {
-  const n = (id) => {
-    const v = $(id).value.trim();
-    return v === '' ? null : Number(v);
-  };
-  const uncertain = rows()
-    .filter((r) => r.querySelector('[data-role=on]').checked)
-    .map((r) => ({
-      id: r.dataset.param,
-      delta: Number(r.querySelector('[data-role=delta]').value || NaN),
-      alpha: Number(r.querySelector('[data-role=alpha]').value || NaN),
-    }));
-  const lo = n('range-lo');
-  const hi = n('range-hi');
-  return normalize({
-    preset: $('preset').value,
-    uncertain,
-    order: n('order'),
-    points: n('points'),
-    scheme: $('scheme').value,
-    seed: n('seed'),
-    bins: n('bins'),
-    samples: n('samples'),
-    range: lo === null && hi === null ? null : [lo, hi],
-    output: $('output').value,
-    fft: { series: $('fft-series').value, t0: n('t0'), t1: n('t1'), window: $('window').value },
-    // no controls of their own yet: carried from the view state (URL, setState)
-    set: state.set,
-    adaptive: state.adaptive,
-    target_error: state.target_error,
-    max_runs: state.max_runs,
-    embed: state.embed,
-  });
-}
-
-function writeControls(s) {
-  // only what differs is written: each write of a form control's value makes Chrome's autofill
-  // agent re-scan the form (a forced layout, ~13 ms measured), and a run through the API writes
-  // the whole view state while the simulations are starting
-  const put = (elem, key, v) => {
-    if (elem[key] !== v) elem[key] = v;
-  };
-  put($('preset'), 'value', presets[s.preset] ? s.preset : '');
-  const on = new Map(s.uncertain.map((u) => [u.id, u]));
-  for (const r of rows()) {
-    const u = on.get(r.dataset.param);
-    put(r.querySelector('[data-role=on]'), 'checked', !!u);
-    r.classList.toggle('on', !!u);
-    if (u) {
-      put(r.querySelector('[data-role=delta]'), 'value', String(u.delta));
-      put(r.querySelector('[data-role=alpha]'), 'value', String(u.alpha));
-      if (r.closest('details')) put(r.closest('details'), 'open', true);
-    }
-  }
-  const setv = (id, v) => put($(id), 'value', v === null || v === undefined ? '' : String(v));
-  setv('order', s.order);
-  setv('points', s.points);
-  setv('scheme', s.scheme);
-  setv('seed', s.seed);
-  setv('bins', s.bins);
-  setv('samples', s.samples);
-  setv('range-lo', s.range ? s.range[0] : null);
-  setv('range-hi', s.range ? s.range[1] : null);
-  setv('output', s.output);
-  setv('fft-series', s.fft.series);
-  setv('t0', s.fft.t0);
-  setv('t1', s.fft.t1);
-  setv('window', s.fft.window);
-  updateBasisInfo();
-}
-
-function updateBasisInfo() {
-  const n = rows().filter((r) => r.querySelector('[data-role=on]').checked).length;
-  const p = Number($('order').value) || 0;
-  const S = basisSize(n, p);
-  const qv = $('points').value.trim();
-  const Q = qv === '' ? defaultPoints(n, p, $('scheme').value) : Number(qv);
-  $('basis-size').textContent = S;
-  $('points-used').textContent = Number.isFinite(Q) ? Q : '?';
-  $('points').placeholder = `auto (${defaultPoints(n, p, $('scheme').value)})`;
-  $('points-warning').hidden = !(Number.isFinite(Q) && Q < S);
 }
 
 function syncUrl() {
@@ -232,7 +72,7 @@ function wireEvents() {
   const form = $('controls');
   form.addEventListener('submit', (e) => {
     e.preventDefault();
-    runState(readControls()).catch(() => {});
+    runState(readControls(state)).catch(() => {});
     // on a phone the settings are below the charts: show what the Run does (or the setting at fault)
     if (window.matchMedia('(max-width: 899px)').matches && !state.embed) {
       const target = $('error').hidden ? $('charts') : document.querySelector('[aria-invalid=true]') || $('error');
@@ -243,20 +83,16 @@ function wireEvents() {
   $('preset').addEventListener('change', () => {
     const ids = presets[$('preset').value];
     if (!ids) return;
-    const cur = readControls();
+    const cur = readControls(state);
     const keep = new Map(cur.uncertain.map((u) => [u.id, u]));
-    writeControls({ ...cur, preset: $('preset').value, uncertain: ids.map((id) => keep.get(id) || { id, delta: 0.5, alpha: 1 }) });
+    writeControls({ ...cur, preset: $('preset').value, uncertain: ids.map((id) => keep.get(id) || { id, delta: 0.5, alpha: 1 }) }, presets);
   });
   form.addEventListener('input', (e) => {
     const row = e.target.closest('.uparam');
     if (row) {
       row.classList.toggle('on', row.querySelector('[data-role=on]').checked);
-      if (e.target.dataset.role === 'on') {
-        // a hand-made selection is no longer the preset unless it matches one
-        const ids = rows().filter((r) => r.querySelector('[data-role=on]').checked).map((r) => r.dataset.param);
-        const match = Object.entries(presets).find(([, p]) => p.length === ids.length && p.every((x) => ids.includes(x)));
-        $('preset').value = match ? match[0] : '';
-      }
+      // a hand-made selection is no longer the preset unless it matches one
+      if (e.target.dataset.role === 'on') matchPreset(presets);
     }
     e.target.removeAttribute('aria-invalid');
     updateBasisInfo();
@@ -271,7 +107,7 @@ function wireEvents() {
     if (lastRun && !running) refitOutput($('output').value).catch(() => {});
   });
   $('mc-run').addEventListener('click', () => runMonteCarlo().catch(() => {}));
-  document.querySelectorAll('[data-download]').forEach((b) => b.addEventListener('click', () => download(b.dataset.download)));
+  document.querySelectorAll('[data-download]').forEach((b) => b.addEventListener('click', () => downloadKind(b.dataset.download)));
   $('copy-link').addEventListener('click', async () => {
     try {
       await navigator.clipboard.writeText(location.href);
@@ -290,60 +126,9 @@ function wireEvents() {
   });
 }
 
-// ---------------------------------------------------------------- status
-function setStatus(text) {
-  $('status').textContent = text;
-}
-function showError(msg, field) {
-  const box = $('error');
-  box.textContent = msg;
-  box.hidden = false;
-  document.querySelectorAll('[aria-invalid]').forEach((x) => x.removeAttribute('aria-invalid'));
-  const ctl = field && controlFor(field);
-  if (ctl) {
-    ctl.setAttribute('aria-invalid', 'true');
-    ctl.setAttribute('aria-describedby', 'error');
-  }
-}
-function clearError() {
-  $('error').hidden = true;
-  $('error').textContent = '';
-  document.querySelectorAll('[aria-invalid]').forEach((x) => x.removeAttribute('aria-invalid'));
-}
-function controlFor(field) {
-  const f = String(field).replace(/^(fft|config)\./, '');
-  const direct = { order: 'order', points: 'points', scheme: 'scheme', seed: 'seed', bins: 'bins', samples: 'samples', range: 'range-lo', output: 'output', series: 'fft-series', t0: 't0', t1: 't1', window: 'window', preset: 'preset', uncertain: 'uncertain' };
-  if (direct[f]) return $(direct[f]);
-  const m = f.match(/^([A-Za-z0-9_]+)(?:\.(delta|alpha|beta))?$/);
-  if (m && $(`u-${m[1]}`)) return $(m[2] ? `${m[2] === 'delta' ? 'd' : 'a'}-${m[1]}` : `d-${m[1]}`);
-  return null;
-}
-const fieldOf = (msg) => (String(msg).match(/^([A-Za-z0-9_.\[\]]+):/) || [])[1];
-function fmt(x, digits = 4) {
-  if (x === null || x === undefined || Number.isNaN(x)) return '–';
-  const a = Math.abs(x);
-  return a !== 0 && (a < 1e-3 || a >= 1e5) ? x.toExponential(2) : Number(x.toPrecision(digits)).toString();
-}
-
-// ---------------------------------------------------------------- canvases
-/** Sizes a canvas's bitmap to its CSS box × devicePixelRatio (crisp on high-DPI screens). */
-function fit(canvas) {
-  const dpr = window.devicePixelRatio || 1;
-  const w = Math.max(1, Math.round(canvas.clientWidth * dpr));
-  const h = Math.max(1, Math.round(canvas.clientHeight * dpr));
-  if (canvas.width !== w) canvas.width = w;
-  if (canvas.height !== h) canvas.height = h;
-  return dpr;
-}
-
-/** Draws every chart from a Charts object (the numbers the fit worker sent). */
+// ---------------------------------------------------------------- charts
 function drawAll(charts) {
-  charts.drawHeatmap($('pdf-heatmap'), fit($('pdf-heatmap')));
-  charts.drawSeries($('time-series'), fit($('time-series')));
-  charts.drawFft($('fft-plot'), fit($('fft-plot')));
-  charts.drawSobol($('sobol-plot'), fit($('sobol-plot')));
-  charts.drawLoo($('loo-plot'), fit($('loo-plot')), LOO_WARN);
-  if (charts.hasMonteCarlo && !$('mc-plot').hidden) charts.drawMonteCarlo($('mc-plot'), fit($('mc-plot')));
+  drawSimulator(charts, LOO_WARN, { mc: !$('mc-plot').hidden });
 }
 
 function redraw() {
@@ -364,25 +149,6 @@ function held(run) {
   return false;
 }
 
-/** The fit worker's {summary, charts: {meta, data}} as a Charts object to draw from. */
-function chartsOf(reply) {
-  return new engine.Charts(reply.charts.meta, reply.charts.data);
-}
-
-function abortError() {
-  const e = new Error('cancelled');
-  e.name = 'AbortError';
-  return e;
-}
-
-/** A promise that rejects when `stop(err)` is called: raced against the work, so Cancel and errors win at once. */
-function stopper() {
-  let stop;
-  const p = new Promise((_, reject) => (stop = reject));
-  p.catch(() => {});
-  return { promise: p, stop: (err) => stop(err) };
-}
-
 // ---------------------------------------------------------------- running
 function cancel() {
   if (!running) return;
@@ -392,7 +158,7 @@ function cancel() {
 async function setState(partial) {
   const next = normalize({ ...clone(state), ...partial, fft: { ...state.fft, ...(partial.fft || {}) } });
   if ('embed' in partial) document.body.classList.toggle('embed', !!partial.embed);
-  writeControls(next);
+  writeControls(next, presets);
   return runState(next);
 }
 
@@ -401,35 +167,9 @@ async function runState(s) {
   return runConfig(toConfig(st), { viewState: st });
 }
 
-/** Fits `output` (undefined: the config's) of run `job` in the fit worker, with the PDF, the bulk
- *  of a fit, spread over the pool's (idle) workers by blocks of times; resolves to the fit worker's
- *  {summary, charts}, the same numbers a fit in one piece gives. `onPoolJob(id)` learns the pool's
- *  job, so that Cancel can stop it; `stop` (a stopper) aborts the waiting. */
-async function fitSpread(job, config, output, stop, onPoolJob = () => {}) {
-  const t0 = performance.now();
-  const race = (p) => Promise.race([p, stop.promise]);
-  const { rows, lo, hi, blocks, coef } = await race(fitter.call('pdf-inputs', { job, output, parts: pool.size }));
-  const t1 = performance.now();
-  const tasks = blocks.map(([first, count], i) => ({ kind: 'pdf', i, rows, lo, hi, coef: coef.slice(first * rows, (first + count) * rows) }));
-  const parts = new Array(tasks.length);
-  const done = pool.run(config, tasks, (task, flat) => (parts[task.i] = flat));
-  onPoolJob(pool.job);
-  await race(done);
-  const t2 = performance.now();
-  const all = new Float64Array(parts.reduce((n, p) => n + p.length, 0));
-  parts.reduce((at, p) => (all.set(p, at), at + p.length), 0);
-  // not raced: once sent, the fit worker holds the new fit, so the page must take it too
-  const reply = await fitter.call('finish', { job, output, parts: all }, [all.buffer]);
-  reply.summary.fit_ms = performance.now() - t0;
-  reply.summary.inputs_ms = t1 - t0;
-  reply.summary.parts_ms = t2 - t1;
-  return reply;
-}
-
-/** Runs one study; resolves to the SPEC section 15 summary or rejects with the engine's Error.
- *  The pool runs the simulations; each trajectory goes on (transferred) to the fit worker, and
- *  its chosen output stays here for the provisional heatmap; the fit worker fits and sends back
- *  the chart data, and this thread draws. */
+/** Runs one study; resolves to the summary of the page's interface or rejects with the engine's
+ *  Error. The runner (runner.js) runs the simulations on the pool and the fit in the fit worker;
+ *  this thread keeps each run's chosen output for the provisional heatmap, and draws. */
 async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   if (running) running.cancel();
   clearError();
@@ -445,9 +185,9 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   }
   // the view follows the run: the controls now, the URL when the run ends (see cleanUp)
   state = viewState ? normalize(viewState) : normalize({ ...fromConfig(config, presets), embed: state.embed });
-  if (fromApi) writeControls(state);
+  if (fromApi) writeControls(state, presets);
 
-  const job = ++jobs;
+  const job = nextJob();
   const gen = fitter.generation;
   const t0 = performance.now();
   const Q = study.nPoints;
@@ -459,9 +199,6 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   let provisionalAt = -Infinity;
   let provisionalTimer = null;
   let over = false;
-  const stop = stopper();
-  const fail = (err) => stop.stop(err);
-  const tasks = [{ kind: 'det' }, ...Array.from({ length: Q }, (_, i) => ({ kind: 'point', i }))];
   $('run').disabled = false;
   $('cancel').disabled = false;
   $('mc-run').disabled = true;
@@ -480,45 +217,51 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   const provisional = () => {
     drawScheduled = false;
     if (over || study.noted === 0) return;
-    const note = study.drawProvisional(heat, fit(heat));
+    const note = study.drawProvisional(heat, fitCanvas(heat));
     provisionalAt = performance.now();
     if (firstPicture === null) firstPicture = provisionalAt - t0;
     $('heatmap-note').textContent = `provisional: histogram of ${note} of ${total} runs so far`;
     $('heatmap-note').className = 'note provisional';
   };
-  fitter.call('begin', { job, config }).catch(fail);
-  const runMs = []; // each simulation's own time in its worker
-  const sims = pool.run(config, tasks, (task, flat, ms) => {
-    runMs.push(ms);
-    // keep the chosen output here (a copy), then hand the whole run to the fit worker (no copy)
-    if (task.kind === 'det') study.noteDeterministic(flat);
-    else study.notePoint(task.i, flat);
-    fitter.call(task.kind === 'det' ? 'det' : 'point', { job, i: task.i, flat }, [flat.buffer]).catch(fail);
-    done += 1;
-    // the picture before the progress text: drawing reads the canvas's size, which after a text
-    // change would force a layout first
-    if (!drawScheduled && done < total) {
-      drawScheduled = true;
-      if (firstPicture === null) provisional();
-      else provisionalTimer = setTimeout(provisional, PROVISIONAL_MS);
-    }
-    // progress at most every PROGRESS_MS: each update costs the page a frame (layout, paint,
-    // commit), and the frames compete with the workers for the cores
-    const now = performance.now();
-    if (now - progressAt >= PROGRESS_MS || done === total) {
-      progressAt = now;
-      $('progress').value = done;
-      const eta = ((now - t0) / done) * (total - done);
-      setStatus(`${done} of ${total} simulations · ${((now - t0) / 1000).toFixed(1)} s · ETA ${(eta / 1000).toFixed(1)} s`);
-    }
-  });
-  let poolJob = pool.job; // the simulations, then the fit's PDF parts
-  running = {
-    cancel: () => {
-      pool.cancelJob(poolJob); // rejects `sims` (or the PDF parts) with an AbortError
-      fail(abortError()); // and stops waiting for the fit, if it is under way (the worker's result is dropped)
+  const handle = startStudy({
+    pool,
+    fitter,
+    config,
+    job,
+    Q,
+    // keep the chosen output here (a copy); the runner hands the whole run to the fit worker
+    note: (task, flat) => (task.kind === 'det' ? study.noteDeterministic(flat) : study.notePoint(task.i, flat)),
+    onRun: () => {
+      done += 1;
+      // the picture before the progress text: drawing reads the canvas's size, which after a text
+      // change would force a layout first
+      if (!drawScheduled && done < total) {
+        drawScheduled = true;
+        if (firstPicture === null) provisional();
+        else provisionalTimer = setTimeout(provisional, PROVISIONAL_MS);
+      }
+      // progress at most every PROGRESS_MS: each update costs the page a frame (layout, paint,
+      // commit), and the frames compete with the workers for the cores
+      const now = performance.now();
+      if (now - progressAt >= PROGRESS_MS || done === total) {
+        progressAt = now;
+        $('progress').value = done;
+        const eta = ((now - t0) / done) * (total - done);
+        setStatus(`${done} of ${total} simulations · ${((now - t0) / 1000).toFixed(1)} s · ETA ${(eta / 1000).toFixed(1)} s`);
+      }
     },
-  };
+    onFitting: () => {
+      clearTimeout(provisionalTimer); // the picture after the runs is decided below
+      setStatus(`Fitting the surrogate to ${total} runs…`);
+    },
+    // every run is in: once the fit's PDF parts are out on the pool (not before: their dispatch
+    // waits on this thread) this thread draws the whole provisional picture, unless one was drawn
+    // within PROVISIONAL_MS (a short fit: the exact one is near, and the draw would slow the parts)
+    onPartsOut: () => {
+      if (performance.now() - provisionalAt >= PROVISIONAL_MS) provisional();
+    },
+  });
+  running = { cancel: handle.cancel, job };
   const cleanUp = () => {
     over = true;
     if (running && running.job === job) running = null;
@@ -527,26 +270,11 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     // from the simulations' cores at their start
     syncUrl();
   };
-  running.job = job;
-  let reply;
-  let simulationsDone = null;
+  let result;
   try {
-    await Promise.race([sims, stop.promise]);
-    simulationsDone = performance.now() - t0;
-    clearTimeout(provisionalTimer); // the picture after the runs is decided below
-    // every run is in: the fit starts, and once its PDF parts are out on the pool (not before:
-    // their dispatch waits on this thread) this thread draws the whole provisional picture,
-    // unless one was drawn within PROVISIONAL_MS (a short fit: the exact one is near, and the
-    // draw would slow the parts)
-    setStatus(`Fitting the surrogate to ${total} runs…`);
-    reply = await fitSpread(job, config, undefined, stop, (id) => {
-      poolJob = id;
-      if (performance.now() - provisionalAt >= PROVISIONAL_MS) provisional();
-    });
+    result = await handle.promise;
   } catch (err) {
     cleanUp();
-    pool.cancelJob(poolJob); // a failed fit or a forwarding error: stop the simulations too
-    fitter.call('drop', { job }).catch(() => {});
     if (running) throw err; // a newer run or check took over the page: leave its status alone
     $('cancel').disabled = true;
     if (lastRun) {
@@ -564,6 +292,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   }
   cleanUp();
   $('cancel').disabled = true;
+  const { reply } = result;
   let summary;
   try {
     const charts = chartsOf(reply);
@@ -586,8 +315,8 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   summary.elapsed_ms = elapsed;
   summary.first_picture_ms = firstPicture;
   // where the time went: all simulations in (wall clock), and one simulation's mean time in its worker
-  summary.simulations_ms = simulationsDone;
-  summary.run_mean_ms = runMs.reduce((a, b) => a + b, 0) / runMs.length;
+  summary.simulations_ms = result.simulations_ms;
+  summary.run_mean_ms = result.run_ms.reduce((a, b) => a + b, 0) / result.run_ms.length;
   summary.workers = pool.size;
   lastRun.summary = summary;
   showSummary(summary);
@@ -640,7 +369,7 @@ async function refitOutput(output) {
   };
   setStatus(`Fitting ${output} to the same runs…`);
   try {
-    const reply = await fitSpread(run.job, run.config, output, stop, (id) => (poolJob = id));
+    const reply = await fitSpread({ pool, fitter, job: run.job, config: run.config, output, stop, onPoolJob: (id) => (poolJob = id) });
     const ours = release();
     if (lastRun !== run) return; // a newer run replaced it meanwhile
     // the fit worker now holds this fit, so the run's data follows; the view only if it is still ours
@@ -733,7 +462,7 @@ async function runMonteCarlo() {
   run.charts.setMonteCarlo(reply.chart.meta, reply.chart.data);
   run.mc = cmp;
   $('mc-plot').hidden = false;
-  run.charts.drawMonteCarlo($('mc-plot'), fit($('mc-plot')));
+  drawChart(run.charts, 'mc', $('mc-plot'));
   $('mc-result').textContent =
     `${N} direct runs in ${((performance.now() - t0) / 1000).toFixed(1)} s. Largest difference from the surrogate over time: ` +
     `mean ${fmt(cmp.mean_max_abs_diff)} (${fmt(cmp.mean_rel_diff)} × the largest std), std ${fmt(cmp.std_max_abs_diff)}; ` +
@@ -743,35 +472,13 @@ async function runMonteCarlo() {
 }
 
 // ---------------------------------------------------------------- downloads
-function setDownloads(on) {
-  document.querySelectorAll('[data-download]').forEach((b) => (b.disabled = !on));
-}
-
-function save(name, blob) {
-  const a = document.createElement('a');
-  a.href = URL.createObjectURL(blob);
-  a.download = name;
-  document.body.append(a);
-  a.click();
-  a.remove();
-  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
-}
-
-async function download(kind) {
+async function downloadKind(kind) {
   if (!lastRun) return;
   const run = lastRun;
   if (kind !== 'png' && !held(run)) return;
-  const base = `wheelrail-${state.preset || 'custom'}-${state.output}`;
+  const canvases = Object.values(SIMULATOR_CANVASES).concat(run.charts.hasMonteCarlo && !$('mc-plot').hidden ? ['mc-plot'] : []);
   try {
-    if (kind === 'stats-csv') save(`${base}-stats.csv`, new Blob([await fitter.call('export', { job: run.job, kind })], { type: 'text/csv' }));
-    else if (kind === 'heatmap-csv') save(`${base}-heatmap.csv`, new Blob([await fitter.call('export', { job: run.job, kind })], { type: 'text/csv' }));
-    else if (kind === 'json') {
-      const { pce, fft } = await fitter.call('export', { job: run.job, kind: 'json' });
-      const whole = { state, config: run.config, summary: run.summary, pce, fft };
-      save(`${base}.json`, new Blob([JSON.stringify(whole)], { type: 'application/json' }));
-    } else if (kind === 'png') {
-      for (const id of CHARTS.concat(run.charts.hasMonteCarlo && !$('mc-plot').hidden ? ['mc-plot'] : [])) $(id).toBlob((b) => b && save(`${base}-${id}.png`, b), 'image/png');
-    }
+    await download(kind, { run, state, fitter, canvases });
   } catch (err) {
     showError(err.message);
   }

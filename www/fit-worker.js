@@ -1,7 +1,7 @@
 // The fit worker: a module Web Worker that holds the trajectories of a study,
 // fits the surrogate (for the run's output or another one; the PDF, the bulk
 // of a fit, is computed in blocks of times by the pool's workers: see
-// fitSpread in app.js), the Monte Carlo comparison and the exports, and
+// fitSpread in runner.js), the Monte Carlo comparison and the exports, and
 // posts back only what the charts draw
 // (`Study.chartData()`: a small JSON meta and one transferred Float64Array),
 // so the main thread never blocks on the fit and only draws.

@@ -1,0 +1,171 @@
+// The simulator's settings form: built from the engine's describe() table, read into and written
+// from the view state (www/state.js), and the status line and error box beside it.
+import { $, el } from './dom.js';
+import { normalize, basisSize, defaultPoints } from './state.js';
+
+export const PAPER_UNCERTAIN = ['marr', 'a_over_b', 'a', 'b', 'lateral', 'track_stiffness', 'track_damping', 'sleeper_distance'];
+
+function paramRow(p) {
+  const id = p.id;
+  const row = el('div', { class: 'uparam', 'data-param': id });
+  const cb = el('input', { type: 'checkbox', id: `u-${id}`, 'data-role': 'on' });
+  const name = el('label', { for: `u-${id}`, class: 'name' });
+  id.split('_').forEach((part, k, all) => {
+    name.append(part + (k < all.length - 1 ? '_' : ''));
+    if (k < all.length - 1) name.append(el('wbr'));
+  });
+  name.append(el('small', { text: p.meaning || '', title: p.meaning || '' }));
+  row.title = p.meaning || '';
+  const d = el('div', { class: 'sub' }, el('label', { for: `d-${id}`, text: 'δ' }));
+  d.append(el('input', { type: 'number', id: `d-${id}`, min: '0', max: '0.99', step: '0.05', value: '0.5', inputmode: 'decimal', 'aria-label': `δ (relative spread) of ${id}`, 'data-role': 'delta' }));
+  const a = el('div', { class: 'sub' }, el('label', { for: `a-${id}`, text: 'α = β' }));
+  a.append(el('input', { type: 'number', id: `a-${id}`, min: '-0.9', step: '0.5', value: '1', inputmode: 'decimal', 'aria-label': `α = β (Beta shape) of ${id}`, 'data-role': 'alpha' }));
+  row.append(cb, name, d, a);
+  return row;
+}
+
+/** Fills the preset, uncertain-parameter and output controls from describe(). */
+export function buildControls(info) {
+  const sel = $('preset');
+  for (const p of info.presets) sel.append(el('option', { value: p.name, text: p.name }));
+  const known = new Map(info.uncertain.map((u) => [u.id, u]));
+  const first = PAPER_UNCERTAIN.filter((id) => known.has(id)).concat(info.uncertain.map((u) => u.id).filter((id) => !PAPER_UNCERTAIN.includes(id)));
+  for (const id of first) $('uncertain').append(paramRow(known.get(id)));
+  for (const p of info.params) {
+    if (known.has(p.id) || p.default === null || p.default === undefined) continue;
+    $('uncertain-more').append(paramRow({ id: p.id, symbol: p.symbol, meaning: `${p.meaning}${p.unit ? ` [${p.unit}]` : ''}` }));
+  }
+  for (const target of [$('output'), $('fft-series')]) {
+    for (const o of info.outputs) target.append(el('option', { value: o.id, text: o.unit ? `${o.id} [${o.unit}]` : o.id, title: o.meaning || '' }));
+  }
+}
+
+export function rows() {
+  return [...document.querySelectorAll('.uparam')];
+}
+
+/** The state the controls describe. Empty numbers become NaN so the engine names the field.
+ *  `state`: the current view state, for the fields without controls of their own. */
+export function readControls(state) {
+  const n = (id) => {
+    const v = $(id).value.trim();
+    return v === '' ? null : Number(v);
+  };
+  const uncertain = rows()
+    .filter((r) => r.querySelector('[data-role=on]').checked)
+    .map((r) => ({
+      id: r.dataset.param,
+      delta: Number(r.querySelector('[data-role=delta]').value || NaN),
+      alpha: Number(r.querySelector('[data-role=alpha]').value || NaN),
+    }));
+  const lo = n('range-lo');
+  const hi = n('range-hi');
+  return normalize({
+    preset: $('preset').value,
+    uncertain,
+    order: n('order'),
+    points: n('points'),
+    scheme: $('scheme').value,
+    seed: n('seed'),
+    bins: n('bins'),
+    samples: n('samples'),
+    range: lo === null && hi === null ? null : [lo, hi],
+    output: $('output').value,
+    fft: { series: $('fft-series').value, t0: n('t0'), t1: n('t1'), window: $('window').value },
+    // no controls of their own yet: carried from the view state (URL, setState)
+    set: state.set,
+    adaptive: state.adaptive,
+    target_error: state.target_error,
+    max_runs: state.max_runs,
+    embed: state.embed,
+  });
+}
+
+/** Writes a view state into the controls. `presets`: {name: [ids]}. */
+export function writeControls(s, presets) {
+  // only what differs is written: each write of a form control's value makes Chrome's autofill
+  // agent re-scan the form (a forced layout, ~13 ms measured), and a run through the API writes
+  // the whole view state while the simulations are starting
+  const put = (elem, key, v) => {
+    if (elem[key] !== v) elem[key] = v;
+  };
+  put($('preset'), 'value', presets[s.preset] ? s.preset : '');
+  const on = new Map(s.uncertain.map((u) => [u.id, u]));
+  for (const r of rows()) {
+    const u = on.get(r.dataset.param);
+    put(r.querySelector('[data-role=on]'), 'checked', !!u);
+    r.classList.toggle('on', !!u);
+    if (u) {
+      put(r.querySelector('[data-role=delta]'), 'value', String(u.delta));
+      put(r.querySelector('[data-role=alpha]'), 'value', String(u.alpha));
+      if (r.closest('details')) put(r.closest('details'), 'open', true);
+    }
+  }
+  const setv = (id, v) => put($(id), 'value', v === null || v === undefined ? '' : String(v));
+  setv('order', s.order);
+  setv('points', s.points);
+  setv('scheme', s.scheme);
+  setv('seed', s.seed);
+  setv('bins', s.bins);
+  setv('samples', s.samples);
+  setv('range-lo', s.range ? s.range[0] : null);
+  setv('range-hi', s.range ? s.range[1] : null);
+  setv('output', s.output);
+  setv('fft-series', s.fft.series);
+  setv('t0', s.fft.t0);
+  setv('t1', s.fft.t1);
+  setv('window', s.fft.window);
+  updateBasisInfo();
+}
+
+export function updateBasisInfo() {
+  const n = rows().filter((r) => r.querySelector('[data-role=on]').checked).length;
+  const p = Number($('order').value) || 0;
+  const S = basisSize(n, p);
+  const qv = $('points').value.trim();
+  const Q = qv === '' ? defaultPoints(n, p, $('scheme').value) : Number(qv);
+  $('basis-size').textContent = S;
+  $('points-used').textContent = Number.isFinite(Q) ? Q : '?';
+  $('points').placeholder = `auto (${defaultPoints(n, p, $('scheme').value)})`;
+  $('points-warning').hidden = !(Number.isFinite(Q) && Q < S);
+}
+
+/** After a checkbox change: the preset whose ids the selection matches, or custom. */
+export function matchPreset(presets) {
+  const ids = rows().filter((r) => r.querySelector('[data-role=on]').checked).map((r) => r.dataset.param);
+  const match = Object.entries(presets).find(([, p]) => p.length === ids.length && p.every((x) => ids.includes(x)));
+  $('preset').value = match ? match[0] : '';
+}
+
+// ---------------------------------------------------------------- status and errors
+export function setStatus(text) {
+  $('status').textContent = text;
+}
+
+export function showError(msg, field) {
+  const box = $('error');
+  box.textContent = msg;
+  box.hidden = false;
+  document.querySelectorAll('[aria-invalid]').forEach((x) => x.removeAttribute('aria-invalid'));
+  const ctl = field && controlFor(field);
+  if (ctl) {
+    ctl.setAttribute('aria-invalid', 'true');
+    ctl.setAttribute('aria-describedby', 'error');
+  }
+}
+
+export function clearError() {
+  $('error').hidden = true;
+  $('error').textContent = '';
+  document.querySelectorAll('[aria-invalid]').forEach((x) => x.removeAttribute('aria-invalid'));
+}
+
+/** The control an engine error's field names (the first setting at fault). */
+export function controlFor(field) {
+  const f = String(field).replace(/^(fft|config)\./, '');
+  const direct = { order: 'order', points: 'points', scheme: 'scheme', seed: 'seed', bins: 'bins', samples: 'samples', range: 'range-lo', output: 'output', series: 'fft-series', t0: 't0', t1: 't1', window: 'window', preset: 'preset', uncertain: 'uncertain' };
+  if (direct[f]) return $(direct[f]);
+  const m = f.match(/^([A-Za-z0-9_]+)(?:\.(delta|alpha|beta))?$/);
+  if (m && $(`u-${m[1]}`)) return $(m[2] ? `${m[2] === 'delta' ? 'd' : 'a'}-${m[1]}` : `d-${m[1]}`);
+  return null;
+}

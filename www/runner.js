@@ -1,0 +1,88 @@
+// The study runner, shared by the simulator and the gallery, with no DOM: the pool's workers
+// run the simulations (the deterministic run and the Q collocation points); each trajectory goes
+// on, transferred, to the fit worker, which fits the surrogate; the PDF, the bulk of a fit, is
+// spread back over the pool by blocks of times (fitSpread). The caller draws.
+import { abortError, stopper } from './dom.js';
+
+let jobs = 0; // run ids shared with the fit worker, unique per page
+
+/** A fresh job id for the fit worker. */
+export function nextJob() {
+  return ++jobs;
+}
+
+/** The tasks of a study of Q points: the deterministic run first, then every collocation point. */
+export function studyTasks(Q) {
+  return [{ kind: 'det' }, ...Array.from({ length: Q }, (_, i) => ({ kind: 'point', i }))];
+}
+
+/**
+ * Starts a study; returns {promise, cancel}. The promise resolves to
+ * {reply: {summary, charts}, simulations_ms, run_ms: [...]} once the fit is in, or rejects (an
+ * AbortError after cancel(), else the engine's Error); on a failure the pool's job is stopped and
+ * the fit worker drops the study, on success it holds it (job) for refits and exports.
+ *   note(task, flat):  each run as it arrives, before it is transferred away (copy what you keep)
+ *   onRun(task):       after it went on to the fit worker (progress)
+ *   onFitting():       every run is in, the fit starts
+ *   onPartsOut():      the fit's PDF parts are out on the pool (this thread is free to draw)
+ */
+export function startStudy({ pool, fitter, config, job, Q, note = () => {}, onRun = () => {}, onFitting = () => {}, onPartsOut = () => {} }) {
+  const stop = stopper();
+  const fail = (err) => stop.stop(err);
+  const t0 = performance.now();
+  const runMs = []; // each simulation's own time in its worker
+  fitter.call('begin', { job, config }).catch(fail);
+  const sims = pool.run(config, studyTasks(Q), (task, flat, ms) => {
+    runMs.push(ms);
+    note(task, flat);
+    fitter.call(task.kind === 'det' ? 'det' : 'point', { job, i: task.i, flat }, [flat.buffer]).catch(fail);
+    onRun(task);
+  });
+  let poolJob = pool.job; // the simulations, then the fit's PDF parts
+  const promise = (async () => {
+    try {
+      await Promise.race([sims, stop.promise]);
+      const simulations_ms = performance.now() - t0;
+      onFitting();
+      const reply = await fitSpread({ pool, fitter, job, config, stop, onPoolJob: (id) => ((poolJob = id), onPartsOut()) });
+      return { reply, simulations_ms, run_ms: runMs };
+    } catch (err) {
+      pool.cancelJob(poolJob); // a failed fit or a forwarding error: stop the simulations too
+      fitter.call('drop', { job }).catch(() => {});
+      throw err;
+    }
+  })();
+  promise.catch(() => {});
+  return {
+    promise,
+    cancel: () => {
+      pool.cancelJob(poolJob); // rejects the simulations (or the PDF parts) with an AbortError
+      fail(abortError()); // and stops waiting for the fit, if it is under way (the worker's result is dropped)
+    },
+  };
+}
+
+/** Fits `output` (undefined: the config's) of run `job` in the fit worker, with the PDF, the bulk
+ *  of a fit, spread over the pool's (idle) workers by blocks of times; resolves to the fit worker's
+ *  {summary, charts}, the same numbers a fit in one piece gives. `onPoolJob(id)` learns the pool's
+ *  job, so that Cancel can stop it; `stop` (a stopper) aborts the waiting. */
+export async function fitSpread({ pool, fitter, job, config, output, stop, onPoolJob = () => {} }) {
+  const t0 = performance.now();
+  const race = (p) => Promise.race([p, stop.promise]);
+  const { rows, lo, hi, blocks, coef } = await race(fitter.call('pdf-inputs', { job, output, parts: pool.size }));
+  const t1 = performance.now();
+  const tasks = blocks.map(([first, count], i) => ({ kind: 'pdf', i, rows, lo, hi, coef: coef.slice(first * rows, (first + count) * rows) }));
+  const parts = new Array(tasks.length);
+  const done = pool.run(config, tasks, (task, flat) => (parts[task.i] = flat));
+  onPoolJob(pool.job);
+  await race(done);
+  const t2 = performance.now();
+  const all = new Float64Array(parts.reduce((n, p) => n + p.length, 0));
+  parts.reduce((at, p) => (all.set(p, at), at + p.length), 0);
+  // not raced: once sent, the fit worker holds the new fit, so the page must take it too
+  const reply = await fitter.call('finish', { job, output, parts: all }, [all.buffer]);
+  reply.summary.fit_ms = performance.now() - t0;
+  reply.summary.inputs_ms = t1 - t0;
+  reply.summary.parts_ms = t2 - t1;
+  return reply;
+}
