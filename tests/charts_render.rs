@@ -390,6 +390,7 @@ fn series_draws_deterministic_mean_and_band() {
         std: Some(&std),
         label: "z_r",
         unit: "m",
+        reference: None,
         style: Style::default(),
     };
     let svg = render("series", W, H, |a| series::draw(a, &chart)).unwrap();
@@ -403,6 +404,55 @@ fn series_draws_deterministic_mean_and_band() {
     };
     let svg = render("series_deterministic", W, H, |a| series::draw(a, &only)).unwrap();
     assert!(!svg.contains("<polygon"));
+}
+
+/// The preview's pinned run: a grey curve with its own legend entry, its
+/// values inside the y range, and a reference of another length refused.
+#[test]
+fn series_draws_a_grey_reference_curve() {
+    let t = times();
+    let det = rail_displacement(&t, 1.0);
+    // the pinned run swings three times as far: the axis must make room for it
+    let pinned = rail_displacement(&t, 3.0);
+    let base = SeriesChart {
+        t: &t,
+        deterministic: &det,
+        mean: None,
+        std: None,
+        label: "z_r",
+        unit: "m",
+        reference: None,
+        style: Style::default(),
+    };
+    let grey = format!(
+        "#{:02X}{:02X}{:02X}",
+        series::REFERENCE.0,
+        series::REFERENCE.1,
+        series::REFERENCE.2
+    );
+    let without = render("series_no_reference", W, H, |a| series::draw(a, &base)).unwrap();
+    assert!(!without.contains("pinned"));
+    assert!(!without.to_uppercase().contains(&grey));
+    let with = SeriesChart {
+        reference: Some((&t, &pinned)),
+        ..base
+    };
+    let svg = render("series_reference", W, H, |a| series::draw(a, &with)).unwrap();
+    assert!(svg.contains("pinned"), "legend names the pinned curve");
+    assert!(
+        svg.to_uppercase().contains(&grey),
+        "the pinned curve is drawn in grey"
+    );
+    assert_ne!(svg, without);
+    let short = SeriesChart {
+        reference: Some((&t[..10], &pinned)),
+        ..base
+    };
+    assert!(series::draw(
+        &SVGBackend::with_string(&mut String::new(), (W, H)).into_drawing_area(),
+        &short
+    )
+    .is_err());
 }
 
 fn sobol_data(t: &[f64]) -> (Vec<String>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
@@ -591,6 +641,7 @@ fn degenerate_inputs_do_not_panic() {
         std: None,
         label: "z",
         unit: "m",
+        reference: None,
         style: Style::default(),
     };
     draw("d_se_empty", &|a| series::draw(a, &se)).unwrap();

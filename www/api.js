@@ -1,5 +1,5 @@
 // window.wheelrail, the page's interface for embedding pages and tests (docs/MODEL.md, the page's
-// programming interface): ready, run(config), getState(), setState(state), cancel().
+// programming interface): ready, run(config), getState(), setState(state), preview({set}), cancel().
 // The names are a contract: extend them, never rename.
 
 /** Installs window.wheelrail; `impl` supplies the behaviour once the engine is up. Returns
@@ -18,6 +18,9 @@ export function installApi(impl) {
     getState: () => impl.getState(),
     /** Sets the view state (controls and URL) and shows it (runs the study). */
     setState: (s) => ready.then(() => impl.setState(s)),
+    /** Reruns the deterministic model with `set` ({id: value}, over the current values); resolves
+     *  to {elapsed_ms, steps} once the time-series chart shows that run, or rejects naming the id. */
+    preview: (req) => ready.then(() => impl.preview(req)),
     cancel: () => impl.cancel(),
   };
   return { resolve: resolveReady, reject: rejectReady };

@@ -1,11 +1,14 @@
 // The simulator page: the view state (www/state.js) <-> controls (controls.js) <-> URL, the study
-// runner (runner.js: pool + fit worker), the charts (charts.js), the Monte Carlo check, the
-// downloads (exports.js) and window.wheelrail (api.js). Drawing stays on this thread, the one job
+// runner (runner.js: pool + fit worker), the charts (charts.js), the live preview (preview.js:
+// sliders rerun the deterministic model), the Monte Carlo check, the downloads (exports.js) and
+// window.wheelrail (api.js). Drawing stays on this thread, the one job
 // it keeps, since plotters-canvas measures text through the document.
 import { engine, loadEngine, startWorkers } from './engine.js';
 import { $, fmt, fitCanvas, abortError, stopper, fieldOf } from './dom.js';
 import { installApi } from './api.js';
-import { buildControls, readControls, writeControls, updateBasisInfo, matchPreset, setStatus, showError, clearError } from './controls.js';
+import { buildControls, readControls, writeControls, updateBasisInfo, matchPreset, setStatus, showError, clearError, readSet, writeSet, applyGroup, paramOf } from './controls.js';
+import { Previewer, drawPreview, stepsOf } from './preview.js';
+import { GROUPS, fromPosition, rangeOf } from './sliders.js';
 import { startStudy, fitSpread, nextJob } from './runner.js';
 import { chartsOf, drawSimulator, drawChart, SIMULATOR_CANVASES } from './charts.js';
 import { download, setDownloads } from './exports.js';
@@ -25,12 +28,17 @@ let fitter = null; // the fit worker (www/fit-worker.js)
 let state = normalize(DEFAULTS);
 let lastRun = null; // { job, charts, config, summary, mc } of the last finished run (its data lives in the fit worker)
 let running = null; // { cancel } while a run (simulations and fit) or a Monte Carlo check is in flight
+let previewer = null; // the preview worker (preview.js)
+// The preview's picture: the run the time-series chart shows ({run, set, output}), the pinned one,
+// and whether the chart shows the preview or the study.
+const preview = { shown: null, pinned: null, owner: 'study', draws: 0, error: false };
 
 // ---------------------------------------------------------------- public API
 const api = installApi({
   run: (config) => runConfig(config, { fromApi: true }),
   getState: () => clone(state),
   setState: (s) => setState(s),
+  preview: (req) => previewApi(req),
   cancel: () => cancel(),
 });
 
@@ -52,6 +60,9 @@ async function main() {
   document.body.classList.toggle('embed', state.embed);
   writeControls(state, presets);
   ({ pool, fitter } = startWorkers(loaded.module));
+  previewer = new Previewer(loaded.module, showPreview);
+  Object.defineProperty(window.wheelrail, 'previewShown', { get: () => (preview.owner === 'preview' && preview.shown ? { set: clone(preview.shown.set), output: preview.shown.output, idle: previewer.idle } : null) });
+  Object.defineProperty(window.wheelrail, 'previewDraws', { get: () => preview.draws });
   wireEvents();
   window.wheelrail.startup_ms = performance.now() - t0;
   window.wheelrail.interactive_at_ms = performance.now(); // since navigation start
@@ -88,6 +99,7 @@ function wireEvents() {
     writeControls({ ...cur, preset: $('preset').value, uncertain: ids.map((id) => keep.get(id) || { id, delta: 0.5, alpha: 1 }) }, presets);
   });
   form.addEventListener('input', (e) => {
+    if (e.target.dataset.role === 'slide') return onSlide(e.target);
     const row = e.target.closest('.uparam');
     if (row) {
       row.classList.toggle('on', row.querySelector('[data-role=on]').checked);
@@ -106,6 +118,16 @@ function wireEvents() {
     }
     if (lastRun && !running) refitOutput($('output').value).catch(() => {});
   });
+  // a typed value previews once it is complete (on change, not on every keystroke)
+  form.addEventListener('change', (e) => {
+    if (e.target.dataset.role !== 'value') return;
+    const id = e.target.closest('.uparam').dataset.param;
+    if (GROUPS[id]) applyGroup(id, e.target.value.trim() === '' ? 1 : Number(e.target.value));
+    else writeSet(readSet(state.set));
+    requestPreview(readSet(state.set)).catch(() => {});
+  });
+  $('pin').addEventListener('click', () => togglePin().catch(() => {}));
+  $('stale-run').addEventListener('click', () => $('controls').requestSubmit());
   $('mc-run').addEventListener('click', () => runMonteCarlo().catch(() => {}));
   document.querySelectorAll('[data-download]').forEach((b) => b.addEventListener('click', () => downloadKind(b.dataset.download)));
   $('copy-link').addEventListener('click', async () => {
@@ -127,17 +149,106 @@ function wireEvents() {
 }
 
 // ---------------------------------------------------------------- charts
+/** A finished study's charts; the time series becomes the study's again. */
 function drawAll(charts) {
+  preview.owner = 'study';
+  $('series-note').textContent = 'deterministic, mean ± std';
   drawSimulator(charts, LOO_WARN, { mc: !$('mc-plot').hidden });
 }
 
 function redraw() {
-  if (!lastRun || running) return;
   try {
-    drawAll(lastRun.charts);
+    if (lastRun && !running) drawSimulator(lastRun.charts, LOO_WARN, { mc: !$('mc-plot').hidden, skip: preview.owner === 'preview' ? ['series'] : [] });
+    if (preview.owner === 'preview' && preview.shown) drawShown();
   } catch (err) {
     showError(err.message);
   }
+}
+
+// ---------------------------------------------------------------- live preview
+/** A slider moved: its value into the field (a group's factor into its members), then a preview. */
+function onSlide(slider) {
+  const id = slider.closest('.uparam').dataset.param;
+  const v = fromPosition(rangeOf(slider), Number(slider.value));
+  if (GROUPS[id]) {
+    $(`v-${id}`).value = v === 1 ? '' : String(v);
+    applyGroup(id, v);
+  } else {
+    $(`v-${id}`).value = v === paramOf(id).value ? '' : String(v);
+  }
+  requestPreview(readSet(state.set)).catch(() => {});
+}
+
+/** Asks the preview worker for a run with `set`; a bad value is shown at its field and rejects. */
+async function requestPreview(set) {
+  try {
+    return await previewer.request(set, state.output);
+  } catch (err) {
+    if (err.name !== 'AbortError') {
+      const field = fieldOf(err.message);
+      showError(err.message, field && `set.${field}`);
+      preview.error = true;
+      setStatus('Preview not run: fix the highlighted value.');
+    }
+    throw err;
+  }
+}
+
+/** The preview worker's answer: draw it (this is what wheelrail.preview waits for), then the view
+ *  state follows the values and the study on screen is marked stale. */
+function showPreview(req, run, ms) {
+  const td = performance.now();
+  preview.shown = { run, set: req.set, output: req.output };
+  preview.owner = 'preview';
+  drawShown();
+  preview.draws += 1;
+  const done = performance.now();
+  const steps = stepsOf(run);
+  $('series-note').textContent = `preview: deterministic run, ${steps} steps${preview.pinned ? '; grey: pinned' : ''}`;
+  if (preview.error) {
+    preview.error = false;
+    clearError();
+  }
+  state = normalize({ ...state, set: req.set });
+  syncUrl();
+  showStale();
+  return { elapsed_ms: done - req.t0, steps, run_ms: ms, draw_ms: done - td };
+}
+
+function drawShown() {
+  const { run, output } = preview.shown;
+  const pinned = preview.pinned && preview.pinned.output === output ? preview.pinned.run : null;
+  drawPreview($('time-series'), output, run, pinned);
+}
+
+/** Whether the study on screen was computed with the values the controls now hold. */
+function showStale() {
+  const key = (set) => JSON.stringify(Object.keys(set || {}).sort().map((k) => [k, set[k]]));
+  $('stale').hidden = !lastRun || key(lastRun.config.set) === key(state.set);
+}
+
+/** Pin keeps the curve on screen (a fresh preview of the current values if the chart shows the
+ *  study) as a grey reference; pressed again, it lets go. */
+async function togglePin() {
+  if (preview.pinned) {
+    preview.pinned = null;
+  } else {
+    if (preview.owner !== 'preview' || !preview.shown || preview.shown.output !== state.output) await requestPreview(readSet(state.set));
+    preview.pinned = { ...preview.shown, run: preview.shown.run.slice() };
+  }
+  $('pin').setAttribute('aria-pressed', String(!!preview.pinned));
+  $('pin').textContent = preview.pinned ? 'Unpin' : 'Pin curve';
+  if (preview.owner === 'preview' && preview.shown) drawShown();
+}
+
+/** wheelrail.preview({set: {id: value}}): the values over the current ones, shown once drawn. */
+async function previewApi(req) {
+  if (!req || typeof req !== 'object' || !req.set || typeof req.set !== 'object' || Array.isArray(req.set)) {
+    throw new Error('set: expected {set: {parameter id: value, …}}');
+  }
+  const result = await requestPreview({ ...readSet(state.set), ...req.set });
+  writeSet(state.set);
+  return result;
 }
 
 /** Whether the fit worker still holds the run's data (it is replaced after an engine failure). */
@@ -320,6 +431,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   summary.workers = pool.size;
   lastRun.summary = summary;
   showSummary(summary);
+  showStale();
   setStatus(`Done: ${total} simulations and the fit in ${(elapsed / 1000).toFixed(2)} s.`);
   $('mc-run').disabled = false;
   setDownloads(true);

@@ -2,8 +2,22 @@
 // from the view state (www/state.js), and the status line and error box beside it.
 import { $, el } from './dom.js';
 import { normalize, basisSize, defaultPoints } from './state.js';
+import { GROUPS, sliderRange, valueControls, toPosition, groupFactor } from './sliders.js';
 
 export const PAPER_UNCERTAIN = ['marr', 'a_over_b', 'a', 'b', 'lateral', 'track_stiffness', 'track_damping', 'sleeper_distance'];
+
+let params = new Map(); // id -> describe()'s parameter row
+
+/** The parameter row of describe() for an id, or undefined. */
+export const paramOf = (id) => params.get(id);
+
+/** A row's value and slider: a parameter's own, a group's scale factor, or a note why there is none. */
+function valueBox(id) {
+  const p = params.get(id);
+  if (p) return valueControls(id, { range: sliderRange(p), placeholder: String(p.value), unit: p.unit, title: `${id}: slide to preview the deterministic run` });
+  if (GROUPS[id]) return valueControls(id, { range: { lo: 0.1, hi: 10, log: true }, placeholder: '1', title: `scales ${GROUPS[id].join(', ')} together (their own sliders are under Other model parameters)` });
+  return el('small', { class: 'pnote', text: 'a result of the contact model: no slider' });
+}
 
 function paramRow(p) {
   const id = p.id;
@@ -20,12 +34,13 @@ function paramRow(p) {
   d.append(el('input', { type: 'number', id: `d-${id}`, min: '0', max: '0.99', step: '0.05', value: '0.5', inputmode: 'decimal', 'aria-label': `δ (relative spread) of ${id}`, 'data-role': 'delta' }));
   const a = el('div', { class: 'sub' }, el('label', { for: `a-${id}`, text: 'α = β' }));
   a.append(el('input', { type: 'number', id: `a-${id}`, min: '-0.9', step: '0.5', value: '1', inputmode: 'decimal', 'aria-label': `α = β (Beta shape) of ${id}`, 'data-role': 'alpha' }));
-  row.append(cb, name, d, a);
+  row.append(cb, name, d, a, valueBox(id));
   return row;
 }
 
 /** Fills the preset, uncertain-parameter and output controls from describe(). */
 export function buildControls(info) {
+  params = new Map(info.params.filter((p) => p.default !== null && p.default !== undefined).map((p) => [p.id, p]));
   const sel = $('preset');
   for (const p of info.presets) sel.append(el('option', { value: p.name, text: p.name }));
   const known = new Map(info.uncertain.map((u) => [u.id, u]));
@@ -72,8 +87,8 @@ export function readControls(state) {
     range: lo === null && hi === null ? null : [lo, hi],
     output: $('output').value,
     fft: { series: $('fft-series').value, t0: n('t0'), t1: n('t1'), window: $('window').value },
+    set: readSet(state.set),
     // no controls of their own yet: carried from the view state (URL, setState)
-    set: state.set,
     adaptive: state.adaptive,
     target_error: state.target_error,
     max_runs: state.max_runs,
@@ -101,6 +116,7 @@ export function writeControls(s, presets) {
       if (r.closest('details')) put(r.closest('details'), 'open', true);
     }
   }
+  writeSet(s.set);
   const setv = (id, v) => put($(id), 'value', v === null || v === undefined ? '' : String(v));
   setv('order', s.order);
   setv('points', s.points);
@@ -116,6 +132,58 @@ export function writeControls(s, presets) {
   setv('t1', s.fft.t1);
   setv('window', s.fft.window);
   updateBasisInfo();
+}
+
+/** The parameter values the value fields hold ({id: value}); empty fields and defaults are left out,
+ *  a field that is not a number becomes NaN so that the engine names it. Ids of `carried` without a
+ *  field of their own (e.g. m_rail from a link) are kept. */
+export function readSet(carried = {}) {
+  const set = {};
+  for (const [id, v] of Object.entries(carried)) if (!$(`v-${id}`)) set[id] = v;
+  for (const [id, p] of params) {
+    const f = $(`v-${id}`);
+    const v = f ? f.value.trim() : '';
+    if (v === '') continue;
+    const x = Number(v);
+    if (x !== p.value) set[id] = x;
+  }
+  return set;
+}
+
+/** Writes a set into the value fields and sliders (groups show their factor). */
+export function writeSet(set) {
+  for (const [id, p] of params) {
+    const f = $(`v-${id}`);
+    if (!f) continue;
+    const v = id in set ? String(set[id]) : '';
+    if (f.value !== v) f.value = v;
+    placeSlider(id, id in set ? set[id] : p.value);
+  }
+  for (const g of Object.keys(GROUPS)) {
+    const f = $(`v-${g}`);
+    if (!f) continue;
+    const k = groupFactor(g, set, params);
+    const v = GROUPS[g].some((m) => m in set) ? String(Number(k.toPrecision(3))) : '';
+    if (f.value !== v) f.value = v;
+    placeSlider(g, k);
+  }
+}
+
+function placeSlider(id, value) {
+  const s = $(`s-${id}`);
+  if (!s || !Number.isFinite(value)) return;
+  const pos = String(toPosition({ lo: Number(s.dataset.lo), hi: Number(s.dataset.hi), log: s.dataset.log === '1' }, value));
+  if (s.value !== pos) s.value = pos;
+}
+
+/** A group's factor (from its slider or field) written into its members' value fields and sliders. */
+export function applyGroup(group, factor) {
+  for (const m of GROUPS[group]) {
+    const p = params.get(m);
+    const v = Number((p.value * factor).toPrecision(3));
+    $(`v-${m}`).value = v === p.value ? '' : String(v);
+    placeSlider(m, v);
+  }
 }
 
 export function updateBasisInfo() {
@@ -165,6 +233,8 @@ export function controlFor(field) {
   const f = String(field).replace(/^(fft|config)\./, '');
   const direct = { order: 'order', points: 'points', scheme: 'scheme', seed: 'seed', bins: 'bins', samples: 'samples', range: 'range-lo', output: 'output', series: 'fft-series', t0: 't0', t1: 't1', window: 'window', preset: 'preset', uncertain: 'uncertain' };
   if (direct[f]) return $(direct[f]);
+  const set = f.match(/^set\.([A-Za-z0-9_]+)$/);
+  if (set && $(`v-${set[1]}`)) return $(`v-${set[1]}`);
   const m = f.match(/^([A-Za-z0-9_]+)(?:\.(delta|alpha|beta))?$/);
   if (m && $(`u-${m[1]}`)) return $(m[2] ? `${m[2] === 'delta' ? 'd' : 'a'}-${m[1]}` : `d-${m[1]}`);
   return null;

@@ -1,5 +1,6 @@
 //! One output over time: the deterministic run, and the stochastic mean with
-//! a ± one standard deviation band when a study has run.
+//! a ± one standard deviation band when a study has run; or, for the page's
+//! live preview, the latest run over a pinned one drawn in grey.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -26,10 +27,15 @@ pub struct SeriesChart<'a> {
     pub label: &'a str,
     /// Its unit, e.g. `m`.
     pub unit: &'a str,
+    /// A reference curve `(t, values)` drawn in grey beneath the rest (the
+    /// preview's pinned run); its own times, clipped to the span of `t`.
+    pub reference: Option<(&'a [f64], &'a [f64])>,
     pub style: Style,
 }
 
 const BAND_OPACITY: f64 = 0.22;
+/// The pinned reference: a light grey that reads as "before" under the coloured curves.
+pub const REFERENCE: RGBColor = RGBColor(0x9a, 0x9a, 0x9a);
 
 /// Draws the time series on `area`. Lengths that differ from `t`, non-finite
 /// values or a negative std are refused; no samples draw a message.
@@ -45,6 +51,11 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SeriesCha
             check_finite(field, s)?;
         }
     }
+    if let Some((rt, rv)) = chart.reference {
+        check_len("reference", rv.len(), rt.len())?;
+        check_finite("reference", rt)?;
+        check_finite("reference", rv)?;
+    }
     if chart.std.is_some_and(|s| s.iter().any(|&v| v < 0.0)) {
         return Err("std: a standard deviation cannot be negative".into());
     }
@@ -57,6 +68,13 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SeriesCha
     area.fill(&WHITE).map_err(err)?;
     let (width, height) = area.dim_in_pixel();
 
+    let reference: Option<Vec<(f64, f64)>> = chart.reference.map(|(rt, rv)| {
+        let span = chart.t[0]..=chart.t[n - 1];
+        curve(rt, rv)
+            .into_iter()
+            .filter(|(t, _)| span.contains(t))
+            .collect()
+    });
     let centre = chart.mean.unwrap_or(chart.deterministic);
     let band: Option<(Vec<f64>, Vec<f64>)> = chart.std.map(|s| {
         let lo = centre.iter().zip(s).map(|(m, s)| m - s).collect();
@@ -67,7 +85,8 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SeriesCha
         .deterministic
         .iter()
         .chain(chart.mean.into_iter().flatten())
-        .chain(band.iter().flat_map(|(lo, hi)| lo.iter().chain(hi)));
+        .chain(band.iter().flat_map(|(lo, hi)| lo.iter().chain(hi)))
+        .chain(reference.iter().flatten().map(|(_, v)| v));
     let (v_lo, v_hi) = extent(all).unwrap_or((0.0, 0.0));
     let y_range = padded(v_lo, v_hi, 0.05);
     let x_range = padded(chart.t[0], chart.t[n - 1], 0.0);
@@ -85,6 +104,16 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SeriesCha
         },
         text: "deterministic".into(),
     }];
+    if reference.is_some() {
+        legend.push(LegendEntry {
+            mark: Mark::Line {
+                color: REFERENCE,
+                width: 2.0,
+                dashed: false,
+            },
+            text: "pinned".into(),
+        });
+    }
     if chart.mean.is_some() {
         legend.push(LegendEntry {
             mark: Mark::Line {
@@ -132,6 +161,13 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SeriesCha
         let outline = band_outline(t, lo, hi);
         plot.draw(&Polygon::new(outline, STOCHASTIC.mix(BAND_OPACITY).filled()))
             .map_err(err)?;
+    }
+    if let Some(points) = reference {
+        plot.draw(&PathElement::new(
+            points,
+            ShapeStyle::from(&REFERENCE).stroke_width(style.stroke(1.5)),
+        ))
+        .map_err(err)?;
     }
     let line = |values: &[f64]| curve(t, values);
     plot.draw(&PathElement::new(

@@ -217,6 +217,7 @@ impl ChartData {
                 std: Some(&self.std),
                 label: &self.meta.label,
                 unit: &self.meta.unit,
+                reference: None,
                 style: style(dpr),
             },
         )

@@ -19,6 +19,7 @@ mod canvas;
 pub mod charts;
 mod config;
 mod data;
+mod preview;
 
 use js_sys::Float64Array;
 use plotters::prelude::*;

@@ -5,6 +5,8 @@
 // - marr: wheelrail.run({preset: 'marr'}) elapsed_ms, the median of 7 warm runs (the machine is noisy)
 // - three parameters: marr+track_stiffness+sleeper_distance (70 runs), elapsed and first heatmap
 // - the main thread's longest task during each run (PerformanceObserver 'longtask': tasks > 50 ms)
+// - live preview: one preview (run in its worker + draw), and redraws per second sustained while
+//   the marr slider is dragged across and back twice in 4 s (a move every animation frame)
 // - the release .wasm, raw and gzipped
 import fs from 'node:fs';
 import os from 'node:os';
@@ -50,6 +52,30 @@ try {
   const three = [];
   for (let k = 0; k < 3; k++) three.push(await run({ preset: 'marr+track_stiffness+sleeper_distance' }));
   const loadRun = await page.evaluate(() => performance.getEntriesByType('navigation')[0].duration);
+  // live preview: single runs, then a scripted drag
+  const previews = [];
+  for (let k = 0; k < 7; k++) previews.push(await page.evaluate((k) => window.wheelrail.preview({ set: { marr: 2e-5 * (1 + k / 10) } }), k));
+  // the drag is scripted inside the page (a slider position and its input event every animation
+  // frame, as a hand moving the mouse gives): driving the mouse from here would measure the
+  // driver's round trips instead
+  const drag = await page.evaluate(async () => {
+    const slider = document.getElementById('s-marr');
+    const draws0 = window.wheelrail.previewDraws;
+    const t0 = performance.now();
+    let moves = 0;
+    while (performance.now() - t0 < 4000) {
+      await new Promise((r) => requestAnimationFrame(r));
+      const f = 0.5 - 0.5 * Math.cos((2 * Math.PI * (performance.now() - t0)) / 2000); // across and back, twice
+      slider.value = String(Math.round(f * Number(slider.max)));
+      slider.dispatchEvent(new Event('input', { bubbles: true }));
+      moves += 1;
+    }
+    const s = (performance.now() - t0) / 1000;
+    return { s, moves, draws: window.wheelrail.previewDraws - draws0 };
+  });
+  const dragS = drag.s;
+  const draws = drag.draws;
+  const MOVES = drag.moves - 1;
   const w = three[0].workers;
   console.log(`wheelrail page figures (headless chromium, this machine: ${os.cpus().length} cores, load average ${os.loadavg().map((x) => x.toFixed(2)).join(' ')})`);
   console.log(`  serving ${www}`);
@@ -62,6 +88,8 @@ try {
   console.log(`    simulations all in after ${ms(three.map((s) => s.simulations_ms))} ms (one run ${ms(three.map((s) => s.run_mean_ms))} ms in its worker); marr ${ms(marr.map((s) => s.simulations_ms))} ms (one run ${ms(marr.map((s) => s.run_mean_ms))} ms)`);
   console.log(`    first heatmap after Run                 ${ms(three.map((s) => s.first_picture_ms))} ms   (target < 150 ms)`);
   console.log(`  main thread's longest task during a run   marr ${ms(marr.map((s) => s.longest_task_ms))} ms; 70 runs ${ms(three.map((s) => s.longest_task_ms))} ms (tasks > 50 ms: ${ms(three.map((s) => s.long_tasks))})`);
+  console.log(`  live preview, one run + draw              ${ms(previews.map((p) => p.elapsed_ms))} ms (run in its worker ${ms(previews.map((p) => p.run_ms))} ms, draw ${ms(previews.map((p) => p.draw_ms))} ms, ${previews[0].steps} steps)`);
+  console.log(`  live preview during a drag                ${(draws / dragS).toFixed(1)} redraws/s (${draws} in ${dragS.toFixed(1)} s of ${MOVES + 1} slider moves)   (target >= 30/s, 60 with a faster integrator)`);
   console.log(`  wheelrail_bg.wasm                         ${(wasm.length / 1024).toFixed(0)} KiB raw, ${(gz / 1024).toFixed(0)} KiB gzipped   (target < 600 KB gzipped)`);
   console.log(
     `  JSON: ${JSON.stringify({
@@ -71,6 +99,8 @@ try {
       first_picture_ms: three.map((s) => s.first_picture_ms),
       longest_task_ms: { marr: marr.map((s) => s.longest_task_ms), three: three.map((s) => s.longest_task_ms) },
       workers: w,
+      preview_ms: previews.map((p) => p.elapsed_ms),
+      preview_redraws_per_s: draws / dragS,
       wasm_bytes: wasm.length,
       wasm_gzip_bytes: gz,
     })}`,
