@@ -79,6 +79,7 @@ const ops = {
     if (kind === 'stats-csv') return { value: s.statsCsv() };
     if (kind === 'heatmap-csv') return { value: s.heatmapCsv() };
     if (kind === 'json') return { value: { pce: s.report(), fft: s.fftReport() } };
+    if (kind === 'fft') return { value: s.fftReport() };
     throw new Error(`export: unknown kind ${kind}`);
   },
 };

@@ -188,6 +188,39 @@ impl ChartData {
         Ok(c)
     }
 
+    /// The time-indexed parts over the samples with t0 <= t <= t1 (the
+    /// spectrum stays whole): a zoomed heatmap or series.
+    pub fn window(&self, t0: f64, t1: f64) -> Result<ChartData> {
+        let start = self.t.partition_point(|&t| t < t0);
+        let end = self.t.partition_point(|&t| t <= t1);
+        if !(t0.is_finite() && t1.is_finite()) || end <= start {
+            return Err(Error::new(
+                "window",
+                format!("[{t0}, {t1}] s holds no sample time"),
+            ));
+        }
+        let cut = |v: &[f64]| {
+            if v.len() == self.t.len() {
+                v[start..end].to_vec()
+            } else {
+                v.to_vec()
+            }
+        };
+        Ok(ChartData {
+            meta: self.meta.clone(),
+            t: cut(&self.t),
+            deterministic: cut(&self.deterministic),
+            mean: cut(&self.mean),
+            std: cut(&self.std),
+            loo: cut(&self.loo),
+            edges: self.edges.clone(),
+            density: self.density[start..end].to_vec(),
+            first: self.first.iter().map(|r| cut(r)).collect(),
+            total: self.total.iter().map(|r| cut(r)).collect(),
+            ..self.clone()
+        })
+    }
+
     pub fn draw_heatmap<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64) -> Result<()> {
         charts::heatmap::draw(
             area,

@@ -19,6 +19,7 @@ mod canvas;
 pub mod charts;
 mod config;
 mod data;
+mod gallery;
 mod preview;
 
 use js_sys::Float64Array;
@@ -595,6 +596,15 @@ impl Charts {
     #[wasm_bindgen(js_name = drawHeatmap)]
     pub fn draw_heatmap(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
         self.data
+            .draw_heatmap(&canvas_area(canvas).map_err(js_err)?, dpr)
+            .map_err(js_err)
+    }
+    /// The heatmap over [t0, t1] only (the gallery's zoom windows).
+    #[wasm_bindgen(js_name = drawHeatmapWindow)]
+    pub fn draw_heatmap_window(&self, canvas: HtmlCanvasElement, dpr: f64, t0: f64, t1: f64) -> JsResult<()> {
+        self.data
+            .window(t0, t1)
+            .map_err(js_err)?
             .draw_heatmap(&canvas_area(canvas).map_err(js_err)?, dpr)
             .map_err(js_err)
     }

@@ -7,6 +7,8 @@
 // - the main thread's longest task during each run (PerformanceObserver 'longtask': tasks > 50 ms)
 // - live preview: one preview (run in its worker + draw), and redraws per second sustained while
 //   the marr slider is dragged across and back twice in 4 s (a move every animation frame)
+// - gallery: a one-parameter case's card (4.26, marr) drawn after it scrolls into view, and every
+//   figure drawn (Draw every figure), each on a fresh page
 // - the release .wasm, raw and gzipped
 import fs from 'node:fs';
 import os from 'node:os';
@@ -77,6 +79,26 @@ try {
   const draws = drag.draws;
   const MOVES = drag.moves - 1;
   const w = three[0].workers;
+  // the gallery, cold each time (a fresh page: no case computed yet)
+  const gpage = await openPage(env.context, env.url + 'gallery.html');
+  await gpage.evaluate(() => window.wheelrailGallery.ready);
+  const cardMs = await gpage.evaluate(async () => {
+    const c = document.querySelector('[data-figure="4.26"]');
+    const t0 = performance.now();
+    c.scrollIntoView();
+    while (c.dataset.drawn !== 'true') await new Promise((r) => setTimeout(r, 5));
+    return performance.now() - t0;
+  });
+  await gpage.close();
+  const apage = await openPage(env.context, env.url + 'gallery.html');
+  await apage.evaluate(() => window.wheelrailGallery.ready);
+  const allMs = await apage.evaluate(async () => {
+    const t0 = performance.now();
+    for (const f of window.wheelrailGallery.figures()) await window.wheelrailGallery.render(f.id);
+    return performance.now() - t0;
+  });
+  const galleryErrors = apage.errors;
+  await apage.close();
   console.log(`wheelrail page figures (headless chromium, this machine: ${os.cpus().length} cores, load average ${os.loadavg().map((x) => x.toFixed(2)).join(' ')})`);
   console.log(`  serving ${www}`);
   console.log(`  page interactive (wheelrail.ready)        ${interactive.toFixed(0)} ms after navigation start   (target < 1000 ms)`);
@@ -90,6 +112,8 @@ try {
   console.log(`  main thread's longest task during a run   marr ${ms(marr.map((s) => s.longest_task_ms))} ms; 70 runs ${ms(three.map((s) => s.longest_task_ms))} ms (tasks > 50 ms: ${ms(three.map((s) => s.long_tasks))})`);
   console.log(`  live preview, one run + draw              ${ms(previews.map((p) => p.elapsed_ms))} ms (run in its worker ${ms(previews.map((p) => p.run_ms))} ms, draw ${ms(previews.map((p) => p.draw_ms))} ms, ${previews[0].steps} steps)`);
   console.log(`  live preview during a drag                ${(draws / dragS).toFixed(1)} redraws/s (${draws} in ${dragS.toFixed(1)} s of ${MOVES + 1} slider moves)   (target >= 30/s, 60 with a faster integrator)`);
+  console.log(`  gallery: marr card (4.26) drawn           ${cardMs.toFixed(0)} ms after it scrolled into view   (target <= 1000 ms)`);
+  console.log(`  gallery: every figure (77) drawn          ${(allMs / 1000).toFixed(1)} s   (target <= 30 s)${galleryErrors.length ? ` errors: ${galleryErrors}` : ''}`);
   console.log(`  wheelrail_bg.wasm                         ${(wasm.length / 1024).toFixed(0)} KiB raw, ${(gz / 1024).toFixed(0)} KiB gzipped   (target < 600 KB gzipped)`);
   console.log(
     `  JSON: ${JSON.stringify({
@@ -101,6 +125,8 @@ try {
       workers: w,
       preview_ms: previews.map((p) => p.elapsed_ms),
       preview_redraws_per_s: draws / dragS,
+      gallery_card_ms: cardMs,
+      gallery_all_ms: allMs,
       wasm_bytes: wasm.length,
       wasm_gzip_bytes: gz,
     })}`,

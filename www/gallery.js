@@ -1,0 +1,288 @@
+// The gallery page: one card per figure of the catalogue (catalogue.js), drawn when it scrolls
+// into view. A case's study runs once (runner.js, over the same pool and fit worker code as the
+// simulator) and is fitted for every output its figures show; the deterministic figures share one
+// deterministic run. window.wheelrailGallery = {ready, figures(), render(id)}.
+import { engine, loadEngine, startWorkers } from './engine.js';
+import { $, el, fmt, fitCanvas, stopper } from './dom.js';
+import { startStudy, fitSpread, nextJob } from './runner.js';
+import { chartsOf, drawChart } from './charts.js';
+import { normalize, toQuery, toConfig } from './state.js';
+import { FIGURES, figureList, simulatorState, label, caseWords } from './catalogue.js';
+
+let presets = {};
+let outputIds = []; // describe()'s outputs, in the engine's order (the trajectory's layout)
+let workers = null;
+let queue = Promise.resolve(); // studies run one after another: they share the pool
+const cases = new Map(); // preset -> Promise<{summary, charts: {output: Charts}, fft}>
+let deterministic = null; // Promise<{t, series(output) -> values}>
+const drawn = new Map(); // figure id -> Promise (the card drawn)
+const byId = new Map(FIGURES.map((f) => [f.id, f]));
+
+let resolveReady, rejectReady;
+const ready = new Promise((res, rej) => ((resolveReady = res), (rejectReady = rej)));
+ready.catch(() => {});
+window.wheelrailGallery = {
+  ready,
+  figures: () => figureList(),
+  /** Draws figure `id`'s card (if not yet) and resolves once it is drawn. */
+  render: (id) => ready.then(() => render(String(id))),
+};
+let studiesRun = 0; // how many case studies ran (each case's once)
+Object.defineProperty(window.wheelrailGallery, 'studiesRun', { get: () => studiesRun });
+
+
+function status(text) {
+  $('gallery-status').textContent = text;
+}
+
+async function main() {
+  buildCards(); // the cards (text, links) do not wait for the engine
+  const loaded = await loadEngine();
+  presets = loaded.presets;
+  outputIds = loaded.info.outputs.map((o) => o.id);
+  workers = startWorkers(loaded.module);
+  for (const a of document.querySelectorAll('a.open')) a.href = simulatorLink(byId.get(a.closest('[data-figure]').dataset.figure));
+  const seen = new IntersectionObserver(
+    (entries) => {
+      for (const e of entries) if (e.isIntersecting) render(e.target.dataset.figure).catch(() => {});
+    },
+    { rootMargin: '200px 0px' },
+  );
+  document.querySelectorAll('[data-figure]').forEach((c) => seen.observe(c));
+  $('draw-all').addEventListener('click', () => drawEvery().catch(() => {}));
+  status('Ready: figures draw as you scroll to them.');
+  resolveReady();
+}
+
+// ---------------------------------------------------------------- cards
+const caseOf = (f) => f.preset || 'deterministic';
+
+function buildCards() {
+  const byCase = new Map();
+  for (const f of FIGURES) {
+    const k = caseOf(f);
+    if (!byCase.has(k)) byCase.set(k, []);
+    byCase.get(k).push(f);
+    $('cards').append(card(f));
+  }
+  const ul = el('ul');
+  for (const [k, figs] of byCase) {
+    const li = el('li', {}, `${k === 'deterministic' ? 'deterministic run' : k}: `);
+    for (const f of figs) li.append(el('a', { href: `#fig-${f.id}`, text: f.id }));
+    ul.append(li);
+  }
+  $('toc').append(ul);
+}
+
+/** A card's panels: one canvas per output, and its zoom (or, for 4.78, one per case). */
+function panelsOf(f) {
+  if (f.kind === 'spectrum' && f.cases.length > 1) return f.cases.map((c) => ({ key: `${c}`, text: `rail displacement spectrum, ${caseWords(c)}`, output: f.outputs[0], case: c }));
+  const out = f.outputs.map((o) => ({ key: o, text: f.kind === 'spectrum' ? `spectrum of ${label(o)}` : label(o), output: o }));
+  if (f.zoom) for (const o of f.outputs) out.push({ key: `${o}-zoom`, text: `${label(o)}, ${f.zoom[0]}–${f.zoom[1]} s`, output: o, zoom: f.zoom });
+  return out;
+}
+
+function card(f) {
+  const c = el('article', { class: 'figcard', 'data-figure': f.id, id: `fig-${f.id}`, 'aria-labelledby': `h-${f.id}` });
+  c.append(el('h2', { id: `h-${f.id}`, text: `Figure ${f.id}` }), el('p', { class: 'caption', text: f.caption }));
+  const span = f.window ? `, ${f.window[0]}–${f.window[1]} s` : '';
+  const settings =
+    f.kind === 'series' || (f.kind === 'spectrum' && !f.preset)
+      ? `Case: the deterministic run (every parameter at its default), 20 m/s for 4 s, sampled at 525 Hz${span}.`
+      : `Case: ${f.cases.join('; ')} (${f.cases.map(caseWords).join('; ')}); δ = 50 %, Beta(2, 2), order 4, Hammersley points, 10 bins, 5000 samples${span}.`;
+  c.append(el('p', { class: 'settings', text: settings }));
+  const panels = el('div', { class: 'panels' });
+  for (const p of panelsOf(f)) {
+    panels.append(el('figure', {}, el('canvas', { 'data-panel': p.key, role: 'img', 'aria-label': `Figure ${f.id}: ${p.text}` }), el('figcaption', { text: p.text })));
+  }
+  c.append(panels);
+  if (f.paper.length) {
+    const t = el('table', { class: 'numbers' }, el('caption', { text: 'The paper’s numbers beside ours' }));
+    t.append(el('tr', {}, el('th', { text: 'quantity' }), el('th', { text: 'paper' }), el('th', { text: 'this model' })));
+    for (const [k, n] of f.paper.entries()) {
+      const paper = Array.isArray(n.paper) ? n.paper.map((x) => fmt(x)).join(', ') : fmt(n.paper);
+      t.append(el('tr', {}, el('td', { text: n.what }), el('td', { text: `${paper} ${n.unit}`.trim() }), el('td', { 'data-ours': k, text: '…' })));
+    }
+    c.append(t);
+  }
+  if (f.note) c.append(el('p', { class: 'note', text: f.note }));
+  c.append(el('p', { class: 'card-state', text: 'Not drawn yet.' }));
+  c.append(el('a', { class: 'open', href: 'index.html', text: 'Open in the simulator' }));
+  return c;
+}
+
+function simulatorLink(f) {
+  return `index.html${toQuery(normalize(simulatorState(f, presets)))}`;
+}
+
+// ---------------------------------------------------------------- data
+/** The deterministic run (every parameter at its default), once: all 41 outputs. */
+function deterministicRun() {
+  if (!deterministic) {
+    deterministic = (queue = queue.then(async () => {
+      const config = toConfig(normalize({ preset: 'marr' }));
+      let flat;
+      await workers.pool.run(config, [{ kind: 'det' }], (_, f) => (flat = f));
+      const n = flat[0];
+      const t = flat.subarray(1, 1 + n);
+      return { t, series: (o) => flat.subarray(1 + n + n * outputIds.indexOf(o), 1 + 2 * n + n * outputIds.indexOf(o)) };
+    }));
+    deterministic.catch(() => (deterministic = null));
+  }
+  return deterministic;
+}
+
+/** Every output a case's figures show. */
+function outputsOfCase(preset) {
+  const outs = new Set();
+  for (const f of FIGURES) if (f.kind === 'pdf' && f.preset === preset) f.outputs.forEach((o) => outs.add(o));
+  if (!outs.size) outs.add('mu_total');
+  return [...outs];
+}
+
+/** A case's study, run once and fitted for every output its figures show; its charts kept here. */
+function caseStudy(preset) {
+  if (!cases.has(preset)) {
+    const p = (queue = queue.then(async () => {
+      const t0 = performance.now();
+      const outputs = outputsOfCase(preset);
+      const config = toConfig(normalize({ preset, uncertain: presets[preset].map((id) => ({ id, delta: 0.5, alpha: 1 })), output: outputs[0] }));
+      const { pool, fitter } = workers;
+      const job = nextJob();
+      const probe = new engine.Study(config);
+      const Q = probe.nPoints;
+      probe.free();
+      status(`Running ${caseWords(preset)}: ${Q + 1} simulations…`);
+      const { reply } = await startStudy({ pool, fitter, config, job, Q }).promise;
+      studiesRun += 1;
+      const charts = { [outputs[0]]: chartsOf(reply) };
+      try {
+        for (const o of outputs.slice(1)) charts[o] = chartsOf(await fitSpread({ pool, fitter, job, config, output: o, stop: stopper() }));
+        const fft = await fitter.call('export', { job, kind: 'fft' });
+        status(`${caseWords(preset)}: ${Q + 1} runs and ${outputs.length} fits in ${((performance.now() - t0) / 1000).toFixed(1)} s.`);
+        return { summary: reply.summary, charts, fft, ms: performance.now() - t0 };
+      } finally {
+        fitter.call('drop', { job }).catch(() => {});
+      }
+    }));
+    p.catch(() => cases.delete(preset));
+    cases.set(preset, p);
+  }
+  return cases.get(preset);
+}
+
+// ---------------------------------------------------------------- drawing
+function render(id) {
+  const f = byId.get(id);
+  if (!f) return Promise.reject(new Error(`figure: no figure ${id} in the gallery (figures() lists them)`));
+  if (!drawn.has(id)) {
+    const c = document.querySelector(`[data-figure="${id}"]`);
+    const state = c.querySelector('.card-state');
+    state.textContent = f.preset ? `Computing ${f.cases.join(', ')}…` : 'Computing the deterministic run…';
+    const t0 = performance.now();
+    const p = draw(f, c).then(
+      (ms) => {
+        state.textContent = `Drawn ${((performance.now() - t0) / 1000).toFixed(2)} s after it was asked for${ms ? ` (its case’s study took ${(ms / 1000).toFixed(1)} s)` : ''}.`;
+        c.dataset.drawn = 'true';
+      },
+      (err) => {
+        state.textContent = `Could not draw: ${err.message}`;
+        drawn.delete(id);
+        throw err;
+      },
+    );
+    drawn.set(id, p);
+  }
+  return drawn.get(id);
+}
+
+const canvasOf = (c, key) => c.querySelector(`canvas[data-panel="${CSS.escape(key)}"]`);
+
+/** Values over a window of a run (the whole run for null). */
+function cut(t, v, w) {
+  if (!w) return [t, v];
+  let a = 0;
+  while (a < t.length && t[a] < w[0] - 1e-9) a++;
+  let b = a;
+  while (b < t.length && t[b] <= w[1] + 1e-9) b++;
+  return [t.subarray(a, b), v.subarray(a, b)];
+}
+
+function statOf(t, v, s) {
+  if (s.stat === 'first') return v[0];
+  if (s.stat === 'maxabs') return v.reduce((m, x) => Math.max(m, Math.abs(x)), 0);
+  const [, w] = cut(t, v, [s.t0, s.t1]);
+  return w.reduce((a, x) => a + x, 0) / w.length;
+}
+
+/** The strongest local maxima of a spectrum between 1 and 100 Hz, as "f Hz" text. */
+function peaksText(freq, amp, k = 4) {
+  const idx = [];
+  for (let i = 1; i < amp.length - 1; i++) if (freq[i] >= 1 && freq[i] <= 100 && amp[i] > amp[i - 1] && amp[i] >= amp[i + 1]) idx.push(i);
+  idx.sort((a, b) => amp[b] - amp[a]);
+  return idx
+    .slice(0, k)
+    .map((i) => freq[i])
+    .sort((a, b) => a - b)
+    .map((x) => fmt(x, 3))
+    .join(', ') + ' Hz';
+}
+
+async function draw(f, c) {
+  const ours = (k, text) => {
+    const td = c.querySelector(`[data-ours="${k}"]`);
+    if (td) td.textContent = text;
+  };
+  if (f.kind === 'series' || (f.kind === 'spectrum' && !f.preset)) {
+    const run = await deterministicRun();
+    for (const p of panelsOf(f)) {
+      const canvas = canvasOf(c, p.key);
+      const [t, v] = cut(run.t, run.series(p.output), f.kind === 'series' ? p.zoom || f.window : null);
+      if (f.kind === 'series') engine.drawOutput(canvas, fitCanvas(canvas), p.output, t, v);
+      else {
+        const peaks = engine.drawOutputSpectrum(canvas, fitCanvas(canvas), p.output, t, v, f.window[0], f.window[1]);
+        f.paper.forEach((n, k) => n.ours.output === p.output && ours(k, `${peaks.map(([x]) => fmt(x, 3)).sort((a, b) => a - b).join(', ')} Hz`));
+      }
+    }
+    f.paper.forEach((n, k) => n.ours.stat && ours(k, `${fmt(statOf(run.t, run.series(n.ours.output), n.ours))} ${n.unit}`.trim()));
+    return 0;
+  }
+  const studies = await Promise.all(f.cases.map((k) => caseStudy(k)));
+  const ms = studies.reduce((a, s) => a + s.ms, 0);
+  if (f.kind === 'spectrum') {
+    for (const p of panelsOf(f)) {
+      const s = studies[f.cases.indexOf(p.case || f.preset)];
+      drawChart(Object.values(s.charts)[0], 'fft', canvasOf(c, p.key));
+    }
+    f.paper.forEach((n, k) => {
+      const s = studies[f.cases.indexOf(n.ours.case || f.preset)];
+      ours(k, `stochastic mean: ${peaksText(s.fft.freq, s.fft.stochastic.mean)}`);
+    });
+    return ms;
+  }
+  const s = studies[0];
+  for (const p of panelsOf(f)) {
+    const canvas = canvasOf(c, p.key);
+    const charts = s.charts[p.output];
+    if (p.zoom) charts.drawHeatmapWindow(canvas, fitCanvas(canvas), p.zoom[0], p.zoom[1]);
+    else drawChart(charts, 'heatmap', canvas);
+  }
+  return ms;
+}
+
+async function drawEvery() {
+  const t0 = performance.now();
+  $('draw-all').disabled = true;
+  try {
+    for (const f of FIGURES) await render(f.id);
+    status(`Every figure drawn in ${((performance.now() - t0) / 1000).toFixed(1)} s.`);
+  } finally {
+    $('draw-all').disabled = false;
+  }
+}
+
+// last: main() uses the constants above
+main().catch((err) => {
+  status(`The engine could not start: ${err.message || err}`);
+  rejectReady(err);
+});
