@@ -13,7 +13,7 @@ let presets = {};
 let outputIds = []; // describe()'s outputs, in the engine's order (the trajectory's layout)
 let workers = null;
 let queue = Promise.resolve(); // studies run one after another: they share the pool
-const cases = new Map(); // preset -> Promise<{summary, charts: {output: Charts}, fft}>
+const cases = new Map(); // preset -> {ready: Promise<{job, config, fft}>, charts: Map(output -> Promise<Charts>), left, ms}
 let deterministic = null; // Promise<{t, series(output) -> values}>
 const drawn = new Map(); // figure id -> Promise (the card drawn)
 const byId = new Map(FIGURES.map((f) => [f.id, f]));
@@ -140,13 +140,15 @@ function outputsOfCase(preset) {
   return [...outs];
 }
 
-/** A case's study, run once and fitted for every output its figures show; its charts kept here. */
-function caseStudy(preset) {
+/** A case: its study, run once (fitted first for the output first asked for), then fitted for
+ *  each further output when a card asks for it; once every output its figures show is fitted,
+ *  the fit worker lets the runs go. */
+function caseOfPreset(preset, firstOutput) {
   if (!cases.has(preset)) {
-    const p = (queue = queue.then(async () => {
+    const entry = { charts: new Map(), left: new Set(outputsOfCase(preset)), ms: 0 };
+    entry.ready = queue = queue.then(async () => {
       const t0 = performance.now();
-      const outputs = outputsOfCase(preset);
-      const config = toConfig(normalize({ preset, uncertain: presets[preset].map((id) => ({ id, delta: 0.5, alpha: 1 })), output: outputs[0] }));
+      const config = toConfig(normalize({ preset, uncertain: presets[preset].map((id) => ({ id, delta: 0.5, alpha: 1 })), output: firstOutput }));
       const { pool, fitter } = workers;
       const job = nextJob();
       const probe = new engine.Study(config);
@@ -155,20 +157,41 @@ function caseStudy(preset) {
       status(`Running ${caseWords(preset)}: ${Q + 1} simulations…`);
       const { reply } = await startStudy({ pool, fitter, config, job, Q }).promise;
       studiesRun += 1;
-      const charts = { [outputs[0]]: chartsOf(reply) };
-      try {
-        for (const o of outputs.slice(1)) charts[o] = chartsOf(await fitSpread({ pool, fitter, job, config, output: o, stop: stopper() }));
-        const fft = await fitter.call('export', { job, kind: 'fft' });
-        status(`${caseWords(preset)}: ${Q + 1} runs and ${outputs.length} fits in ${((performance.now() - t0) / 1000).toFixed(1)} s.`);
-        return { summary: reply.summary, charts, fft, ms: performance.now() - t0 };
-      } finally {
-        fitter.call('drop', { job }).catch(() => {});
-      }
-    }));
-    p.catch(() => cases.delete(preset));
-    cases.set(preset, p);
+      const fft = await fitter.call('export', { job, kind: 'fft' });
+      entry.ms = performance.now() - t0;
+      status(`${caseWords(preset)}: ${Q + 1} runs and the fit in ${(entry.ms / 1000).toFixed(1)} s.`);
+      return { job, config, fft, first: chartsOf(reply) };
+    });
+    entry.charts.set(firstOutput, entry.ready.then((r) => r.first));
+    entry.ready.catch(() => cases.delete(preset));
+    cases.set(preset, entry);
   }
   return cases.get(preset);
+}
+
+/** A case's charts for one output: {charts, fft, ms}. */
+async function caseCharts(preset, output) {
+  const entry = caseOfPreset(preset, output);
+  if (!entry.charts.has(output)) {
+    const p = (queue = queue.then(async () => {
+      const r = await entry.ready;
+      const { pool, fitter } = workers;
+      const t0 = performance.now();
+      const charts = chartsOf(await fitSpread({ pool, fitter, job: r.job, config: r.config, output, stop: stopper() }));
+      entry.ms += performance.now() - t0;
+      return charts;
+    }));
+    p.catch(() => entry.charts.delete(output));
+    entry.charts.set(output, p);
+  }
+  const charts = await entry.charts.get(output);
+  const r = await entry.ready;
+  entry.left.delete(output);
+  if (entry.left.size === 0 && !entry.dropped) {
+    entry.dropped = true;
+    workers.fitter.call('drop', { job: r.job }).catch(() => {});
+  }
+  return { charts, fft: r.fft, ms: entry.ms };
 }
 
 // ---------------------------------------------------------------- drawing
@@ -247,25 +270,23 @@ async function draw(f, c) {
     f.paper.forEach((n, k) => n.ours.stat && ours(k, `${fmt(statOf(run.t, run.series(n.ours.output), n.ours))} ${n.unit}`.trim()));
     return 0;
   }
-  const studies = await Promise.all(f.cases.map((k) => caseStudy(k)));
-  const ms = studies.reduce((a, s) => a + s.ms, 0);
   if (f.kind === 'spectrum') {
-    for (const p of panelsOf(f)) {
-      const s = studies[f.cases.indexOf(p.case || f.preset)];
-      drawChart(Object.values(s.charts)[0], 'fft', canvasOf(c, p.key));
-    }
+    const studies = await Promise.all(f.cases.map((k) => caseCharts(k, f.outputs[0] === 'z_r' ? outputsOfCase(k)[0] : f.outputs[0])));
+    for (const p of panelsOf(f)) drawChart(studies[f.cases.indexOf(p.case || f.preset)].charts, 'fft', canvasOf(c, p.key));
     f.paper.forEach((n, k) => {
       const s = studies[f.cases.indexOf(n.ours.case || f.preset)];
       ours(k, `stochastic mean: ${peaksText(s.fft.freq, s.fft.stochastic.mean)}`);
     });
-    return ms;
+    return studies.reduce((a, s) => a + s.ms, 0);
   }
-  const s = studies[0];
+  // the outputs one after another: the first panel draws as soon as its fit is in
+  let ms = 0;
   for (const p of panelsOf(f)) {
+    const s = await caseCharts(f.preset, p.output);
+    ms = s.ms;
     const canvas = canvasOf(c, p.key);
-    const charts = s.charts[p.output];
-    if (p.zoom) charts.drawHeatmapWindow(canvas, fitCanvas(canvas), p.zoom[0], p.zoom[1]);
-    else drawChart(charts, 'heatmap', canvas);
+    if (p.zoom) s.charts.drawHeatmapWindow(canvas, fitCanvas(canvas), p.zoom[0], p.zoom[1]);
+    else drawChart(s.charts, 'heatmap', canvas);
   }
   return ms;
 }
