@@ -11,6 +11,7 @@
 //   outputs  the sub-panels, in the paper's order (output ids)
 //   window   the time span drawn [t0, t1] in s (null: the whole run)
 //   zoom     the paper's zoomed window [t0, t1] in s, drawn as a second panel, or null
+//   early    the paper's panel of the first moments [0, t1] in s (its sub-figure "for 0.1 sec"), or null
 //   paper    the numbers the paper states: [{what, paper, unit, ours: {output, stat, t0, t1}}]
 //            stat: 'mean' over [t0, t1], 'first' value, 'maxabs' over the run; or {peaks} for spectra
 //   note     what to keep in mind when comparing
@@ -41,7 +42,7 @@ const CASE_WORDS = {
 };
 export const caseWords = (preset) => (preset ? CASE_WORDS[preset] || preset : 'the deterministic run');
 
-const det = (id, outputs, caption, extra = {}) => ({ id, kind: 'series', preset: null, cases: [], outputs, window: null, zoom: null, paper: [], note: '', caption, ...extra });
+const det = (id, outputs, caption, extra = {}) => ({ id, kind: 'series', preset: null, cases: [], outputs, window: null, zoom: null, early: null, paper: [], note: '', caption, ...extra });
 
 const DETERMINISTIC = [
   det('4.1', ['r'], 'The rail roughness, the model’s only excitation: a sinusoid of wavelength 0.5 m passed at 20 m/s (40 Hz), over the first 0.1 s.', { window: [0, 0.1] }),
@@ -106,6 +107,12 @@ const PDF_CASES = [
   ['marr+track_stiffness+sleeper_distance', 70, [['h_o'], ['F_n'], ['a', 'b'], ['mu_stick'], ['mu_slip'], ['mu_total']]],
 ];
 
+/** The paper's panels of the first moments (its sub-captions "… for 0.1 sec"), by figure. */
+const EARLY = {
+  4.28: 0.05, 4.34: 0.1, 4.36: 0.1, 4.39: 0.08, '4.40': 0.15, 4.41: 0.15, 4.42: 0.1, 4.47: 1, 4.53: 0.75,
+  4.55: 0.1, 4.56: 0.1, 4.61: 0.1, 4.62: 0.15, 4.63: 0.1, 4.68: 0.75, '4.70': 0.15, 4.71: 0.15,
+};
+
 /** The paper's zoomed windows (its captions and sub-captions), by figure. */
 const ZOOM = {
   4.15: [2.7, 3], 4.16: [2, 3], 4.21: [2.5, 3], 4.22: [2.5, 3], 4.23: [2.5, 3], 4.27: [2.5, 3], 4.28: [2.5, 3],
@@ -130,6 +137,7 @@ function pdfFigures() {
         outputs,
         window: null,
         zoom: ZOOM[id] || null,
+        early: EARLY[id] ? [0, EARLY[id]] : null,
         paper: [],
         note: outputs.some((o) => o.startsWith('mu_')) ? MU_NOTE : '',
       });
@@ -140,19 +148,19 @@ function pdfFigures() {
 
 const SPECTRA = [
   {
-    id: '4.76', kind: 'spectrum', preset: null, cases: [], outputs: ['mu_total', 'z_w', 'z_r'], window: [1.7, 4], zoom: null,
+    id: '4.76', kind: 'spectrum', preset: null, cases: [], outputs: ['mu_total', 'z_w', 'z_r'], window: [1.7, 4], zoom: null, early: null,
     caption: 'Amplitude spectra of the deterministic μ_total, wheel and rail displacements over 1.7–4 s (Hann window): the 40 Hz roughness and the sleeper passing at 33.3 Hz.',
     paper: [{ what: 'μ_total peaks', paper: [40.25, 80.5], unit: 'Hz', ours: { output: 'mu_total', peaks: true } }],
     note: 'The paper reads 40.25 Hz for the 40 Hz roughness (its frequency resolution over 2.3 s is 0.43 Hz).',
   },
   {
-    id: '4.77', kind: 'spectrum', preset: 'sleeper_distance', cases: ['sleeper_distance'], outputs: ['z_r'], window: [1.7, 4], zoom: null,
+    id: '4.77', kind: 'spectrum', preset: 'sleeper_distance', cases: ['sleeper_distance'], outputs: ['z_r'], window: [1.7, 4], zoom: null, early: null,
     caption: 'Spectrum of the rail displacement: the deterministic run against the stochastic mean and 5–95 % band with an uncertain sleeper distance, whose spread broadens the sleeper line.',
     paper: [{ what: 'stochastic: wheel rotation line and side band', paper: [11.81, 46.81], unit: 'Hz', ours: { output: 'z_r', peaks: true } }],
     note: 'The paper reports the wheel’s rotational line moving from 7 Hz to 11.81 Hz and a side band right of the sleeper line.',
   },
   {
-    id: '4.78', kind: 'spectrum', preset: 'sleeper_distance', cases: ['sleeper_distance', 'marr+sleeper_distance', 'marr+track_stiffness+sleeper_distance'], outputs: ['z_r'], window: [1.7, 4], zoom: null,
+    id: '4.78', kind: 'spectrum', preset: 'sleeper_distance', cases: ['sleeper_distance', 'marr+sleeper_distance', 'marr+track_stiffness+sleeper_distance'], outputs: ['z_r'], window: [1.7, 4], zoom: null, early: null,
     caption: 'Spectrum of the rail displacement with one, two and three uncertain quantities (sleeper distance; with MARR; with MARR and track stiffness), each against the deterministic run.',
     paper: [
       { what: 'side band, sleeper distance', paper: [46.81], unit: 'Hz', ours: { case: 'sleeper_distance', peaks: true } },

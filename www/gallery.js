@@ -79,6 +79,7 @@ function panelsOf(f) {
   if (f.kind === 'spectrum' && f.cases.length > 1) return f.cases.map((c) => ({ key: `${c}`, text: `rail displacement spectrum, ${caseWords(c)}`, output: f.outputs[0], case: c }));
   const out = f.outputs.map((o) => ({ key: o, text: f.kind === 'spectrum' ? `spectrum of ${label(o)}` : label(o), output: o }));
   if (f.zoom) for (const o of f.outputs) out.push({ key: `${o}-zoom`, text: `${label(o)}, ${f.zoom[0]}–${f.zoom[1]} s`, output: o, zoom: f.zoom });
+  if (f.early) for (const o of f.outputs) out.push({ key: `${o}-early`, text: `${label(o)}, the first ${f.early[1]} s`, output: o, zoom: f.early });
   return out;
 }
 

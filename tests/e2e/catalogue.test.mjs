@@ -52,6 +52,9 @@ test('each figure has a caption, a kind that fits its case, and zoom windows ins
   // the paper's zoom windows that differ from the usual 2.5–3 s
   const zoom = Object.fromEntries(FIGURES.map((f) => [f.id, f.zoom]));
   assert.deepEqual([zoom['4.15'], zoom['4.30'], zoom['4.31'], zoom['4.32'], zoom['4.43'], zoom['4.44']], [[2.7, 3], [2, 2.5], [2, 2.5], [2.3, 2.5], [2.8, 3.1], [2.8, 3.1]]);
+  const early = Object.fromEntries(FIGURES.map((f) => [f.id, f.early]));
+  assert.deepEqual([early['4.28'], early['4.53'], early['4.71'], early['4.26']], [[0, 0.05], [0, 0.75], [0, 0.15], null]);
+  for (const f of FIGURES) if (f.early) assert.equal(f.kind, 'pdf', `${f.id}: early panels are PDF panels`);
   assert.deepEqual(FIGURES.find((f) => f.id === '4.78').cases, ['sleeper_distance', 'marr+sleeper_distance', 'marr+track_stiffness+sleeper_distance']);
 });
 

@@ -63,6 +63,8 @@ test('a deterministic, a PDF (with its zoom) and a spectrum card draw; a case’
   await page.evaluate(() => window.wheelrailGallery.render('4.26'));
   assertDrawn(await cardInk(page, '4.26'), '4.26', 1);
   assert.equal(await page.evaluate(() => window.wheelrailGallery.studiesRun), 1, 'marr ran once for 4.21 and 4.26');
+  await page.evaluate(() => window.wheelrailGallery.render('4.28'));
+  assertDrawn(await cardInk(page, '4.28'), '4.28', 3); // F_n, its 2.5–3 s zoom and its first 0.05 s
   await page.evaluate(() => window.wheelrailGallery.render('4.76'));
   assertDrawn(await cardInk(page, '4.76'), '4.76', 3);
   assert.match(await page.textContent('[data-figure="4.76"] [data-ours="0"]'), /40/, 'the 40 Hz roughness line');
