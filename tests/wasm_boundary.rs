@@ -298,4 +298,41 @@ mod js_only {
         series.refit("F_n").unwrap();
         assert!(message(series.mc_chart_data().err().unwrap()).starts_with("runs"));
     }
+
+    /// The live preview's run is the deterministic run of the same values:
+    /// its output and μ_total equal runDeterministic's, bit for bit; a bad
+    /// `set` is refused naming the id.
+    #[wasm_bindgen_test]
+    fn preview_runs_the_deterministic_model_and_names_a_bad_id() {
+        use wheelrail::wasm::preview::{run_preview, PreviewRun};
+        let set = |json: &str| js_sys::JSON::parse(json).unwrap();
+        let run = PreviewRun::unpack("run", &run_preview(set("{}"), "F_n").unwrap().to_vec()).unwrap();
+        let study = Study::new(set(r#"{"preset": "marr"}"#)).unwrap();
+        let flat = study.run_deterministic().unwrap().to_vec();
+        let n = run.t.len();
+        assert_eq!(flat[0] as usize, n);
+        let series =
+            |o: wheelrail::model::Output| flat[1 + n + n * o as usize..1 + 2 * n + n * o as usize].to_vec();
+        assert_eq!(run.output, series(wheelrail::model::Output::FN));
+        assert_eq!(run.mu_total, series(wheelrail::model::Output::MuTotal));
+        assert!(run.steps > 0);
+        let faster = PreviewRun::unpack(
+            "run",
+            &run_preview(set(r#"{"train_speed": 30}"#), "F_n")
+                .unwrap()
+                .to_vec(),
+        )
+        .unwrap();
+        assert_ne!(faster.mu_total, run.mu_total);
+        for (json, field) in [
+            (r#"{"marr": -1}"#, "marr:"),
+            (r#"{"no_such_param": 1}"#, "no_such_param:"),
+            (r#"{"train_speed": "fast"}"#, "train_speed:"),
+            ("[1, 2]", "set:"),
+        ] {
+            let m = message(run_preview(set(json), "mu_total").err().expect("refused"));
+            assert!(m.starts_with(field), "{json}: {m}");
+        }
+        assert!(message(run_preview(set("{}"), "nothing").err().unwrap()).starts_with("output"));
+    }
 }

@@ -66,7 +66,7 @@ const DETERMINISTIC = [
     ],
   }),
   det('4.5', ['K_H', 'F_n', 'h_o'], 'Hertzian stiffness, normal contact force and the relative wheel–rail displacement that drives it; F_n follows h_o at 40 Hz.', {
-    paper: [{ what: 'Hertzian stiffness', paper: 1.54484e11, unit: 'N/m', ours: steady('K_H') }],
+    paper: [{ what: 'Hertzian stiffness', paper: 1.54484e11, unit: 'N/m^1.5', ours: steady('K_H') }],
     note: 'The model uses (Γ/2)^(−1/2) in K_H, which gives 1.550e11 N/m at the paper’s radii.',
   }),
   det('4.6', ['a', 'b'], 'Semi-axes of the contact ellipse: they follow the normal force; b is the longer since R_r is much larger than R_w.'),

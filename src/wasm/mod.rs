@@ -20,7 +20,7 @@ pub mod charts;
 mod config;
 mod data;
 mod gallery;
-mod preview;
+pub mod preview;
 
 use js_sys::Float64Array;
 use plotters::prelude::*;
