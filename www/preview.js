@@ -19,7 +19,15 @@ export class Previewer {
     this.waiting = null;
     this.worker = new Worker(new URL('./preview-worker.js', import.meta.url), { type: 'module', name: 'wheelrail-preview' });
     this.worker.onmessage = (ev) => this.onMessage(ev.data);
+    this.worker.onerror = (e) => this.failAll(new Error(`preview: the worker failed (${e.message || 'no message'})`));
     this.worker.postMessage({ module });
+  }
+
+  /** The worker is gone: every request still open rejects. */
+  failAll(err) {
+    for (const req of [this.inFlight, this.waiting]) if (req) req.reject(err);
+    this.inFlight = null;
+    this.waiting = null;
   }
 
   /** Asks for a run with `set` of `output`; resolves to whatever onRun returned for it, or rejects
