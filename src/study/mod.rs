@@ -14,16 +14,22 @@ mod presets;
 mod progress;
 mod spectrum;
 mod table;
+mod tables;
 mod uncertain;
+mod view_state;
 
 pub use analysis::{
     analyse, analyse_with_pdf, pdf_inputs, pdf_part, response_matrix, PceReport, PdfInputs, LOO_WARNING,
 };
 pub use config::{FftConfig, StudyConfig, UncertainSpec};
-pub use monte_carlo::{compare_mc, mc_points, monte_carlo, run_at, Comparison, McReport, MAX_RUNS};
-pub use plan::{run_all, StudyPlan};
+pub use monte_carlo::{
+    compare_mc, mc_points, monte_carlo, monte_carlo_with, run_at, Comparison, McReport, MAX_RUNS,
+};
+pub use plan::{cancelled, run_all, run_all_with, StudyPlan};
 pub use presets::{preset, PRESETS};
 pub use progress::{Progress, Silent};
 pub use spectrum::{fft_report, plan_fft, FftReport};
 pub use table::{describe, parameter_table, uncertain_table, Description, ParamRow, UncertainRow};
+pub use tables::{fft_csv, heatmap_csv, mc_stats_csv, pce_stats_csv};
 pub use uncertain::{UncertainInput, UNCERTAIN_QUANTITIES};
+pub use view_state::{js_number, ViewFft, ViewInput, ViewState};

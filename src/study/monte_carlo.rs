@@ -2,7 +2,8 @@
 //! statistics, and how far the surrogate is from them (SPEC.md §12).
 
 use super::analysis::{response_matrix, PdfReport, Quantiles};
-use super::plan::{output_id, StudyPlan};
+use super::plan::{output_id, run_each, StudyPlan};
+use super::progress::{Progress, Silent};
 use crate::error::{Error, Result};
 use crate::model::{simulate, Trajectory};
 use crate::uq::compare::{ks_statistic, wasserstein1};
@@ -168,13 +169,19 @@ pub fn monte_carlo(
     n: usize,
     edges: Option<(f64, f64)>,
 ) -> Result<McReport> {
+    monte_carlo_with(plan, pce_runs, n, edges, &Silent)
+}
+
+/// [`monte_carlo`], telling `progress` of every finished direct run and
+/// stopping on field `cancelled` once it asks to.
+pub fn monte_carlo_with(
+    plan: &StudyPlan,
+    pce_runs: &[Trajectory],
+    n: usize,
+    edges: Option<(f64, f64)>,
+    progress: &dyn Progress,
+) -> Result<McReport> {
     let points = mc_points(plan, n)?;
-    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
-    let runs: Result<Vec<Trajectory>> = {
-        use rayon::prelude::*;
-        points.par_iter().map(|z| run_at(plan, z)).collect()
-    };
-    #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
-    let runs: Result<Vec<Trajectory>> = points.iter().map(|z| run_at(plan, z)).collect();
-    compare_mc(plan, pce_runs, &points, &runs?, None, edges)
+    let runs = run_each(points.len(), progress, |k| run_at(plan, &points[k]))?;
+    compare_mc(plan, pce_runs, &points, &runs, None, edges)
 }

@@ -3,6 +3,7 @@
 
 use super::config::StudyConfig;
 use super::presets::preset;
+use super::progress::{Progress, Silent};
 use super::spectrum::parse_window;
 use super::uncertain::UncertainInput;
 use crate::error::{Error, Result};
@@ -14,6 +15,7 @@ use crate::uq::basis::PceBasis;
 use crate::uq::design::{collocation_points, default_points, Scheme};
 use crate::uq::fit::Collocation;
 use crate::uq::jacobi::Jacobi;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Largest basis a study may ask for: beyond it the design matrix and the
 /// runs stop being an interactive study.
@@ -122,16 +124,50 @@ impl StudyPlan {
 
 /// Runs every collocation point, in parallel natively.
 pub fn run_all(plan: &StudyPlan) -> Result<Vec<Trajectory>> {
-    let indices: Vec<usize> = (0..plan.n_points()).collect();
+    run_all_with(plan, &Silent)
+}
+
+/// [`run_all`], telling `progress` of every finished run and stopping with
+/// an error on field `cancelled` once it asks to (checked before each run,
+/// so the runs in flight finish and no new one starts).
+pub fn run_all_with(plan: &StudyPlan, progress: &dyn Progress) -> Result<Vec<Trajectory>> {
+    run_each(plan.n_points(), progress, |i| plan.run_point(i))
+}
+
+/// Runs `run(0..n)` (in parallel natively), in index order in the result,
+/// counting finished runs for `progress` and honouring its `cancelled`.
+pub(crate) fn run_each<T: Send>(
+    n: usize,
+    progress: &dyn Progress,
+    run: impl Fn(usize) -> Result<T> + Sync,
+) -> Result<Vec<T>> {
+    let done = AtomicUsize::new(0);
+    let one = |i: usize| {
+        if progress.cancelled() {
+            return Err(cancelled(done.load(Ordering::Relaxed), n));
+        }
+        let value = run(i)?;
+        progress.runs(done.fetch_add(1, Ordering::Relaxed) + 1, n);
+        Ok(value)
+    };
+    progress.runs(0, n);
     #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
     {
         use rayon::prelude::*;
-        indices.par_iter().map(|&i| plan.run_point(i)).collect()
+        (0..n).into_par_iter().map(one).collect()
     }
     #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
     {
-        indices.iter().map(|&i| plan.run_point(i)).collect()
+        (0..n).map(one).collect()
     }
+}
+
+/// The error a study stops with when its [`Progress`] asks it to.
+pub fn cancelled(done: usize, total: usize) -> Error {
+    Error::new(
+        "cancelled",
+        format!("stopped on request after {done} of {total} runs"),
+    )
 }
 
 /// Refuses PDF and FFT settings before any simulation is spent on them.

@@ -137,52 +137,14 @@ impl Fitted {
         })
     }
 
+    /// The statistics download: the same table as `wheelrail pce --format csv`.
     pub fn stats_csv(&self) -> String {
-        let r = &self.report;
-        let mut s = String::from("t,deterministic,mean,std,p05,p50,p95,loo_error");
-        for n in &self.charts.meta.names {
-            s.push_str(&format!(",sobol_first_{n}"));
-        }
-        for n in &self.charts.meta.names {
-            s.push_str(&format!(",sobol_total_{n}"));
-        }
-        s.push('\n');
-        let at = |v: &[f64], k: usize| v.get(k).map_or(String::new(), |x| format!("{x}"));
-        for k in 0..r.t.len() {
-            let mut row = vec![
-                at(&r.t, k),
-                at(&r.deterministic, k),
-                at(&r.mean, k),
-                at(&r.std, k),
-                at(&r.quantiles.p05, k),
-                at(&r.quantiles.p50, k),
-                at(&r.quantiles.p95, k),
-                at(&r.loo_error, k),
-            ];
-            row.extend(self.charts.first.iter().map(|v| at(v, k)));
-            row.extend(self.charts.total.iter().map(|v| at(v, k)));
-            s.push_str(&row.join(","));
-            s.push('\n');
-        }
-        s
+        study::pce_stats_csv(&self.report)
     }
 
+    /// The heatmap download: the same long table as `wheelrail pce --pdf-csv`.
     pub fn heatmap_csv(&self) -> String {
-        let r = &self.report;
-        let e = &r.pdf.edges;
-        let mut s = String::from("t");
-        for b in 0..e.len().saturating_sub(1) {
-            s.push_str(&format!(",[{}..{})", e[b], e[b + 1]));
-        }
-        s.push('\n');
-        for (k, row) in r.pdf.density.iter().enumerate() {
-            s.push_str(&format!("{}", r.t.get(k).copied().unwrap_or(f64::NAN)));
-            for d in row {
-                s.push_str(&format!(",{d}"));
-            }
-            s.push('\n');
-        }
-        s
+        study::heatmap_csv(&self.report.t, &self.report.pdf)
     }
 }
 

@@ -172,7 +172,7 @@ test('Monte Carlo check overlays the comparison; downloads work', async () => {
   await assertChartsDrawn(page, ['mc-plot']);
   const [dl] = await Promise.all([page.waitForEvent('download'), page.click('[data-download=stats-csv]')]);
   const csv = await (await import('node:fs')).promises.readFile(await dl.path(), 'utf8');
-  assert.match(csv.split('\n')[0], /^t,deterministic,mean,std,p05,p50,p95,loo_error,sobol_first_marr/);
+  assert.match(csv.split('\n')[0], /^t,deterministic,mean,std,p05,p50,p95,loo_error,sobol_first:marr,sobol_total:marr$/);
   assert.equal(csv.trim().split('\n').length, 2102);
   const [dj] = await Promise.all([page.waitForEvent('download'), page.click('[data-download=json]')]);
   const whole = JSON.parse(await (await import('node:fs')).promises.readFile(await dj.path(), 'utf8'));

@@ -1,0 +1,203 @@
+//! The reports as CSV tables for spreadsheets and pandas: one function per
+//! table, called by the CLI (`--format csv`, `--pdf-csv`) and by the page's
+//! downloads (`Study.statsCsv`, `Study.heatmapCsv`), so both write the same
+//! columns from the same code.
+//!
+//! Written by hand rather than with a CSV crate: every cell is a number or
+//! an id (ids have no commas, quotes or line breaks), so there is nothing to
+//! quote. Numbers are printed as the shortest text that reads back as the
+//! same double (Rust's `{:?}`, exponent form for very small and large
+//! values), so a table holds exactly the report's values; a non-finite value
+//! is an empty cell, as JSON's `null` is.
+
+use super::analysis::{PceReport, PdfReport};
+use super::monte_carlo::McReport;
+use super::spectrum::FftReport;
+
+/// Named columns of equal length, written as CSV.
+struct Table<'a> {
+    columns: Vec<(String, &'a [f64])>,
+}
+
+impl<'a> Table<'a> {
+    fn new() -> Self {
+        Table { columns: Vec::new() }
+    }
+
+    fn column(mut self, name: impl Into<String>, values: &'a [f64]) -> Self {
+        self.columns.push((name.into(), values));
+        self
+    }
+
+    /// One column per parameter, named `prefix:id`, in the report's (sorted) order.
+    fn per_parameter(
+        mut self,
+        prefix: &str,
+        by_id: impl IntoIterator<Item = (&'a String, &'a Vec<f64>)>,
+    ) -> Self {
+        for (id, values) in by_id {
+            self.columns.push((format!("{prefix}:{id}"), values));
+        }
+        self
+    }
+
+    fn csv(&self) -> String {
+        let rows = self.columns.iter().map(|(_, v)| v.len()).max().unwrap_or(0);
+        let names: Vec<&str> = self.columns.iter().map(|(n, _)| n.as_str()).collect();
+        let mut s = names.join(",");
+        s.push('\n');
+        for k in 0..rows {
+            for (j, (_, values)) in self.columns.iter().enumerate() {
+                if j > 0 {
+                    s.push(',');
+                }
+                if let Some(&x) = values.get(k) {
+                    push_number(&mut s, x);
+                }
+            }
+            s.push('\n');
+        }
+        s
+    }
+}
+
+/// The shortest text that parses back to `x`; nothing for NaN or ±∞.
+fn push_number(s: &mut String, x: f64) {
+    use std::fmt::Write;
+    if x.is_finite() {
+        let _ = write!(s, "{x:?}");
+    }
+}
+
+/// The PCE statistics over time: `t, deterministic, mean, std, p05, p50,
+/// p95, loo_error`, then `sobol_first:ID` and `sobol_total:ID` per
+/// uncertain parameter.
+pub fn pce_stats_csv(r: &PceReport) -> String {
+    Table::new()
+        .column("t", &r.t)
+        .column("deterministic", &r.deterministic)
+        .column("mean", &r.mean)
+        .column("std", &r.std)
+        .column("p05", &r.quantiles.p05)
+        .column("p50", &r.quantiles.p50)
+        .column("p95", &r.quantiles.p95)
+        .column("loo_error", &r.loo_error)
+        .per_parameter("sobol_first", &r.sobol_first)
+        .per_parameter("sobol_total", &r.sobol_total)
+        .csv()
+}
+
+/// The Monte Carlo statistics over time: `t, mean, std, p05, p50, p95`,
+/// then the surrogate's `pce_mean, pce_std` and the distances to it per
+/// time `wasserstein, ks, rmse`.
+pub fn mc_stats_csv(r: &McReport) -> String {
+    let c = &r.comparison;
+    Table::new()
+        .column("t", &r.t)
+        .column("mean", &r.mean)
+        .column("std", &r.std)
+        .column("p05", &r.quantiles.p05)
+        .column("p50", &r.quantiles.p50)
+        .column("p95", &r.quantiles.p95)
+        .column("pce_mean", &c.pce_mean)
+        .column("pce_std", &c.pce_std)
+        .column("wasserstein", &c.wasserstein)
+        .column("ks", &c.ks)
+        .column("rmse", &c.rmse)
+        .csv()
+}
+
+/// The spectrum: `freq, amplitude`, and with uncertain inputs the band of
+/// the collocation spectra `mean, p05, p95`.
+pub fn fft_csv(r: &FftReport) -> String {
+    let table = Table::new()
+        .column("freq", &r.freq)
+        .column("amplitude", &r.amplitude);
+    match &r.stochastic {
+        None => table,
+        Some(s) => table
+            .column("mean", &s.mean)
+            .column("p05", &s.p05)
+            .column("p95", &s.p95),
+    }
+    .csv()
+}
+
+/// The PDF over time as a long table `t, bin_lo, bin_hi, density`: one row
+/// per sample time and bin, times in order, bins from low to high.
+pub fn heatmap_csv(t: &[f64], pdf: &PdfReport) -> String {
+    let mut s = String::from("t,bin_lo,bin_hi,density\n");
+    for (&tk, row) in t.iter().zip(&pdf.density) {
+        for (b, &density) in row.iter().enumerate() {
+            for (j, x) in [tk, pdf.edges[b], pdf.edges[b + 1], density]
+                .into_iter()
+                .enumerate()
+            {
+                if j > 0 {
+                    s.push(',');
+                }
+                push_number(&mut s, x);
+            }
+            s.push('\n');
+        }
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pdf() -> PdfReport {
+        PdfReport {
+            edges: vec![0.0, 0.5, 1.0],
+            density: vec![vec![0.25, 0.75], vec![1.0, 0.0]],
+            clipped: 0,
+            samples: 4,
+        }
+    }
+
+    #[test]
+    fn the_heatmap_is_one_row_per_time_and_bin() {
+        let csv = heatmap_csv(&[0.0, 0.1], &pdf());
+        assert_eq!(
+            csv,
+            "t,bin_lo,bin_hi,density\n0.0,0.0,0.5,0.25\n0.0,0.5,1.0,0.75\n0.1,0.0,0.5,1.0\n0.1,0.5,1.0,0.0\n"
+        );
+    }
+
+    #[test]
+    fn numbers_read_back_exactly_and_non_finite_cells_are_empty() {
+        let values = [0.1 + 0.2, 1e-300, 6.02e23, -3.5, f64::NAN];
+        let csv = Table::new().column("x", &values).csv();
+        let cells: Vec<&str> = csv.lines().skip(1).collect();
+        assert_eq!(cells.len(), values.len());
+        for (cell, &x) in cells.iter().zip(&values[..4]) {
+            assert_eq!(cell.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{cell}");
+        }
+        assert_eq!(cells[4], "");
+        assert_eq!(cells[1], "1e-300", "exponent form, not 300 zeros");
+    }
+
+    #[test]
+    fn the_fft_table_adds_the_band_only_when_there_is_one() {
+        let mut r = FftReport {
+            series: "z_r".into(),
+            unit: "m".into(),
+            t0: 0.0,
+            t1: 1.0,
+            window: "hann".into(),
+            freq: vec![0.0, 1.0],
+            amplitude: vec![2.0, 3.0],
+            peaks: Vec::new(),
+            stochastic: None,
+        };
+        assert_eq!(fft_csv(&r), "freq,amplitude\n0.0,2.0\n1.0,3.0\n");
+        r.stochastic = Some(super::super::spectrum::StochasticSpectrum {
+            mean: vec![1.0, 2.0],
+            p05: vec![0.5, 1.5],
+            p95: vec![1.5, 2.5],
+        });
+        assert_eq!(fft_csv(&r).lines().next().unwrap(), "freq,amplitude,mean,p05,p95");
+    }
+}
