@@ -1,5 +1,6 @@
 //! The command line of SPEC.md section 15, as clap derives it.
 
+use super::examples;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
@@ -12,22 +13,40 @@ use std::path::PathBuf;
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    /// No progress bar on stderr (it is shown only when stderr is a terminal).
+    #[arg(long, global = true)]
+    pub quiet: bool,
 }
 
 #[derive(Subcommand)]
 pub enum Command {
     /// Every parameter: id, symbol, unit, default, range, meaning.
+    #[command(after_help = examples::PARAMS)]
     Params(ParamsArgs),
     /// One deterministic run; every output at every sample.
+    #[command(after_help = examples::SIMULATE)]
     Simulate(SimulateArgs),
     /// Polynomial chaos by collocation: statistics, Sobol indices, PDFs over time.
+    #[command(after_help = examples::PCE)]
     Pce(StudyArgs),
     /// The same statistics by direct Monte Carlo, to judge the surrogate.
+    #[command(after_help = examples::MC)]
     Mc(McArgs),
     /// Amplitude spectrum of an output (and its spread under uncertainty).
+    #[command(after_help = examples::FFT)]
     Fft(FftArgs),
     /// Times the default run and a PCE study (median of repeated runs).
+    #[command(after_help = examples::BENCH)]
     Bench(BenchArgs),
+    /// The web page's link for a study file (the page's view state).
+    #[command(after_help = examples::URL)]
+    Url(UrlArgs),
+    /// The study file (view state, JSON) of a web page link.
+    #[command(after_help = examples::CONFIG)]
+    Config(ConfigArgs),
+    /// A shell completion script on stdout.
+    #[command(after_help = examples::COMPLETIONS)]
+    Completions(CompletionsArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -42,9 +61,11 @@ pub enum SeriesFormat {
     Csv,
 }
 
+/// How a study's report is written: the whole report, or its statistics as a table.
 #[derive(Clone, Copy, ValueEnum)]
-pub enum JsonFormat {
+pub enum ReportFormat {
     Json,
+    Csv,
 }
 
 #[derive(Args)]
@@ -84,6 +105,10 @@ pub struct SimulateArgs {
 /// The uncertainty study options of `pce` (and of `mc` and `fft`).
 #[derive(Args, Clone)]
 pub struct UqArgs {
+    /// A study file: the page's view state (`wheelrail.getState()`, or its
+    /// "Whole result (JSON)" download), `-` for stdin; the flags given override it.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
     /// One of the paper's twelve cases, e.g. marr or marr+track_stiffness+sleeper_distance.
     #[arg(long, conflicts_with = "uncertain")]
     pub preset: Option<String>,
@@ -129,10 +154,15 @@ pub struct StudyArgs {
     pub uq: UqArgs,
     #[command(flatten)]
     pub model: ModelArgs,
+    /// json: the whole report; csv: the statistics over time (or the spectrum), one row per time.
     #[arg(long, value_enum, default_value = "json")]
-    pub format: JsonFormat,
+    pub format: ReportFormat,
+    /// Write to FILE instead of stdout (only once the study is complete).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Also write the PDF over time as a long table t,bin_lo,bin_hi,density (pce and mc).
+    #[arg(long, value_name = "FILE")]
+    pub pdf_csv: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -146,9 +176,9 @@ pub struct McArgs {
 
 #[derive(Args)]
 pub struct FftArgs {
-    /// The output to transform, e.g. z_r.
+    /// The output to transform, e.g. z_r (default: the study file's, else z_r).
     #[arg(long)]
-    pub series: String,
+    pub series: Option<String>,
     /// Window start (s).
     #[arg(long)]
     pub t0: Option<f64>,
@@ -174,4 +204,25 @@ pub struct BenchArgs {
     pub preset: String,
     #[command(flatten)]
     pub model: ModelArgs,
+}
+
+#[derive(Args)]
+pub struct UrlArgs {
+    /// The study file (view state JSON, or the page's whole-result download); `-` for stdin.
+    pub file: PathBuf,
+    /// The page's address.
+    #[arg(long, default_value = "http://127.0.0.1:8080/")]
+    pub base: String,
+}
+
+#[derive(Args)]
+pub struct ConfigArgs {
+    /// A page link (or its query string) to turn into a study file.
+    #[arg(long = "from-url", value_name = "URL")]
+    pub from_url: String,
+}
+
+#[derive(Args)]
+pub struct CompletionsArgs {
+    pub shell: clap_complete::Shell,
 }

@@ -1,10 +1,13 @@
 //! Argument parsing (clap) and dispatch to the subcommands.
 
 mod args;
+mod examples;
 mod output;
 mod params;
+mod progress;
 mod simulate;
 mod study;
+mod view;
 
 use clap::Parser;
 use wheelrail::error::Error;
@@ -15,21 +18,38 @@ pub fn run() -> i32 {
         Ok(cli) => cli,
         Err(e) => return clap_failure(e),
     };
+    progress::catch_ctrl_c();
+    let ui = progress::Ui::new(cli.quiet);
     let result = match cli.command {
         args::Command::Params(a) => params::run(&a),
         args::Command::Simulate(a) => simulate::run(&a),
-        args::Command::Pce(a) => study::pce(&a),
-        args::Command::Mc(a) => study::mc(&a),
-        args::Command::Fft(a) => study::fft(&a),
-        args::Command::Bench(a) => study::bench(&a),
+        args::Command::Pce(a) => study::pce(&a, ui),
+        args::Command::Mc(a) => study::mc(&a, ui),
+        args::Command::Fft(a) => study::fft(&a, ui),
+        args::Command::Bench(a) => study::bench(&a, ui),
+        args::Command::Url(a) => view::url(&a),
+        args::Command::Config(a) => view::config(&a),
+        args::Command::Completions(a) => completions(&a),
     };
     match result {
         Ok(()) => 0,
+        Err(e) if e.field == "cancelled" => {
+            eprintln!("error: {e}; nothing written");
+            progress::CANCELLED_EXIT
+        }
         Err(e) => {
             eprintln!("error: {e}");
             2
         }
     }
+}
+
+/// `wheelrail completions SHELL`: clap_complete's script for the whole command line.
+fn completions(args: &args::CompletionsArgs) -> Result<(), Error> {
+    use clap::CommandFactory;
+    let mut script = Vec::new();
+    clap_complete::generate(args.shell, &mut args::Cli::command(), "wheelrail", &mut script);
+    output::write_out(None, &String::from_utf8_lossy(&script))
 }
 
 /// Help and version go to stdout as clap writes them; a usage error

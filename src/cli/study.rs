@@ -1,54 +1,76 @@
 //! `wheelrail pce`, `mc`, `fft` and `bench`: flags become a StudyConfig, the
 //! library does the rest.
 
-use super::args::{BenchArgs, FftArgs, McArgs, ModelArgs, StudyArgs, UqArgs};
+use super::args::{BenchArgs, FftArgs, McArgs, ModelArgs, ReportFormat, StudyArgs, UqArgs};
 use super::output::{say, write_out};
 use super::parse_assignment;
+use super::progress::{check_interrupted, Ui};
 use super::simulate::model_from;
+use super::view::read_view_state;
 use std::time::Instant;
 use wheelrail::error::{Error, Result};
 use wheelrail::model::simulate;
 use wheelrail::study::{
-    analyse, fft_report, monte_carlo, run_all, FftConfig, StudyConfig, StudyPlan, UncertainSpec, LOO_WARNING,
+    analyse, fft_csv, fft_report, heatmap_csv, mc_stats_csv, monte_carlo_with, pce_stats_csv, run_all_with,
+    FftConfig, StudyConfig, StudyPlan, UncertainSpec, LOO_WARNING,
 };
 
-/// The study config the flags describe (defaults where a flag is absent).
-fn config_from(uq: &UqArgs, model: &ModelArgs) -> Result<StudyConfig> {
-    let d = StudyConfig::default();
-    let range = match uq.range.as_slice() {
-        [] => None,
-        [lo, hi] => Some([*lo, *hi]),
+/// The study config: the `--config` file's (or the defaults), then every
+/// flag that was given on top of it.
+pub fn config_from(uq: &UqArgs, model: &ModelArgs) -> Result<StudyConfig> {
+    let base = match &uq.config {
+        Some(path) => read_view_state(path)?.to_config()?,
+        None => StudyConfig::default(),
+    };
+    with_flags(base, uq, model)
+}
+
+fn with_flags(mut c: StudyConfig, uq: &UqArgs, model: &ModelArgs) -> Result<StudyConfig> {
+    if let Some(p) = &uq.preset {
+        c.preset = Some(p.clone());
+        c.uncertain.clear();
+    }
+    if !uq.uncertain.is_empty() {
+        c.preset = None;
+        c.uncertain = uq.uncertain.iter().map(|s| UncertainSpec::id(s.trim())).collect();
+    }
+    // A spread given on the command line holds for every input, over the file's own.
+    if let Some(d) = uq.delta {
+        c.delta = d;
+        c.uncertain.iter_mut().for_each(|u| u.delta = None);
+    }
+    if let Some(a) = uq.alpha {
+        c.alpha = a;
+        c.uncertain.iter_mut().for_each(|u| u.alpha = None);
+    }
+    if let Some(b) = uq.beta {
+        c.beta = b;
+        c.uncertain.iter_mut().for_each(|u| u.beta = None);
+    }
+    c.order = uq.order.unwrap_or(c.order);
+    c.points = uq.points.or(c.points);
+    c.scheme = uq.scheme.clone().unwrap_or(c.scheme);
+    c.seed = uq.seed.unwrap_or(c.seed);
+    c.output = uq.output.clone().unwrap_or(c.output);
+    c.bins = uq.bins.unwrap_or(c.bins);
+    c.samples = uq.samples.unwrap_or(c.samples);
+    match uq.range.as_slice() {
+        [] => {}
+        [lo, hi] => c.range = Some([*lo, *hi]),
         other => {
             return Err(Error::new(
                 "range",
                 format!("expected LO,HI, got {} values", other.len()),
             ))
         }
-    };
-    let mut set = std::collections::BTreeMap::new();
+    }
     for a in &model.set {
         let (id, v) = parse_assignment(a)?;
-        set.insert(id, v);
+        c.set.insert(id, v);
     }
-    Ok(StudyConfig {
-        preset: uq.preset.clone(),
-        uncertain: uq.uncertain.iter().map(|s| UncertainSpec::id(s.trim())).collect(),
-        delta: uq.delta.unwrap_or(d.delta),
-        alpha: uq.alpha.unwrap_or(d.alpha),
-        beta: uq.beta.unwrap_or(d.beta),
-        order: uq.order.unwrap_or(d.order),
-        points: uq.points,
-        scheme: uq.scheme.clone().unwrap_or(d.scheme),
-        seed: uq.seed.unwrap_or(d.seed),
-        output: uq.output.clone().unwrap_or(d.output),
-        bins: uq.bins.unwrap_or(d.bins),
-        samples: uq.samples.unwrap_or(d.samples),
-        range,
-        set,
-        rtol: model.rtol,
-        atol: model.atol,
-        ..d
-    })
+    c.rtol = model.rtol.or(c.rtol);
+    c.atol = model.atol.or(c.atol);
+    Ok(c)
 }
 
 fn json<T: serde::Serialize>(value: &T) -> String {
@@ -63,49 +85,90 @@ fn warn_loo(loo: &[f64]) {
     }
 }
 
-pub fn pce(args: &StudyArgs) -> Result<()> {
-    let plan = StudyPlan::new(config_from(&args.uq, &args.model)?)?;
-    let det = plan.run_deterministic()?;
-    let runs = run_all(&plan)?;
-    let report = analyse(&plan, &det, &runs, None)?;
-    warn_loo(&report.loo_error);
-    write_out(args.out.as_deref(), &json(&report))
+/// Writes the report (and the PDF table) once the study is complete, and
+/// nothing if it was interrupted.
+fn write_report(args: &StudyArgs, report: String, pdf_csv: Option<String>) -> Result<()> {
+    check_interrupted()?;
+    write_out(args.out.as_deref(), &report)?;
+    match (&args.pdf_csv, pdf_csv) {
+        (Some(path), Some(table)) => write_out(Some(path), &table),
+        _ => Ok(()),
+    }
 }
 
-pub fn mc(args: &McArgs) -> Result<()> {
+pub fn pce(args: &StudyArgs, ui: Ui) -> Result<()> {
+    let plan = StudyPlan::new(config_from(&args.uq, &args.model)?)?;
+    let bar = ui.bar("pce", plan.n_points());
+    let det = plan.run_deterministic()?;
+    let runs = run_all_with(&plan, &bar.stage(0, 0))?;
+    drop(bar);
+    let report = analyse(&plan, &det, &runs, None)?;
+    warn_loo(&report.loo_error);
+    let text = match args.format {
+        ReportFormat::Json => json(&report),
+        ReportFormat::Csv => pce_stats_csv(&report),
+    };
+    let pdf = args.pdf_csv.as_ref().map(|_| heatmap_csv(&report.t, &report.pdf));
+    write_report(args, text, pdf)
+}
+
+pub fn mc(args: &McArgs, ui: Ui) -> Result<()> {
     let mut config = config_from(&args.study.uq, &args.study.model)?;
     config.runs = args.runs.unwrap_or(config.runs);
     let plan = StudyPlan::new(config)?;
+    let n = plan.config().runs;
+    let bar = ui.bar("mc", plan.n_points() + n);
     let det = plan.run_deterministic()?;
-    let runs = run_all(&plan)?;
+    let runs = run_all_with(&plan, &bar.stage(0, n))?;
     // The MC histogram uses the PCE's range, so the two heatmaps compare bin by bin.
     let pce = analyse(&plan, &det, &runs, None)?;
     let edges = (pce.pdf.edges[0], *pce.pdf.edges.last().expect("bins ≥ 1"));
-    let report = monte_carlo(&plan, &runs, plan.config().runs, Some(edges))?;
-    write_out(args.study.out.as_deref(), &json(&report))
+    let report = monte_carlo_with(&plan, &runs, n, Some(edges), &bar.stage(plan.n_points(), 0))?;
+    drop(bar);
+    let text = match args.study.format {
+        ReportFormat::Json => json(&report),
+        ReportFormat::Csv => mc_stats_csv(&report),
+    };
+    let pdf = args
+        .study
+        .pdf_csv
+        .as_ref()
+        .map(|_| heatmap_csv(&report.t, &report.pdf));
+    write_report(&args.study, text, pdf)
 }
 
-pub fn fft(args: &FftArgs) -> Result<()> {
-    let d = FftConfig::default();
-    let fft = FftConfig {
-        series: args.series.clone(),
-        t0: args.t0,
-        t1: args.t1,
-        window: args.window.clone().unwrap_or(d.window),
-        peaks: args.peaks.unwrap_or(d.peaks),
-    };
+pub fn fft(args: &FftArgs, ui: Ui) -> Result<()> {
+    if args.study.pdf_csv.is_some() {
+        return Err(Error::new(
+            "pdf-csv",
+            "a spectrum has no PDF: give it to pce or mc",
+        ));
+    }
     let uq = &args.study.uq;
-    let report = if uq.preset.is_none() && uq.uncertain.is_empty() {
+    let stochastic = uq.config.is_some() || uq.preset.is_some() || !uq.uncertain.is_empty();
+    let mut config = config_from(uq, &args.study.model)?;
+    let f = &mut config.fft;
+    f.series = args.series.clone().unwrap_or(f.series.clone());
+    f.t0 = args.t0.or(f.t0);
+    f.t1 = args.t1.or(f.t1);
+    f.window = args.window.clone().unwrap_or(f.window.clone());
+    f.peaks = args.peaks.unwrap_or(f.peaks);
+    let fft: FftConfig = config.fft.clone();
+    let report = if !stochastic {
         let (model, options) = model_from(&args.study.model)?;
         fft_report(&fft, &simulate(&model, &options)?, None)?
     } else {
-        let mut config = config_from(uq, &args.study.model)?;
-        config.fft = fft.clone();
         let plan = StudyPlan::new(config)?;
+        let bar = ui.bar("fft", plan.n_points());
         let det = plan.run_deterministic()?;
-        fft_report(&fft, &det, Some(&run_all(&plan)?))?
+        let runs = run_all_with(&plan, &bar.stage(0, 0))?;
+        fft_report(&fft, &det, Some(&runs))?
     };
-    write_out(args.study.out.as_deref(), &json(&report))
+    let text = match args.study.format {
+        ReportFormat::Json => json(&report),
+        ReportFormat::Csv => fft_csv(&report),
+    };
+    write_report(&args.study, text, None)
 }
 
 fn median_ms(mut times: Vec<f64>) -> f64 {
@@ -121,20 +184,23 @@ fn time_ms<T>(f: impl FnOnce() -> Result<T>) -> Result<(f64, T)> {
 
 /// Median wall times of the default run and of a PCE study, with the
 /// integrator's counts: the figures the README and closing notes quote.
-pub fn bench(args: &BenchArgs) -> Result<()> {
+pub fn bench(args: &BenchArgs, ui: Ui) -> Result<()> {
     let repeat = args.repeat.max(1);
     let (model, options) = model_from(&args.model)?;
+    let bar = ui.bar("bench", repeat);
     let mut times = Vec::new();
     let mut stats = None;
     for _ in 0..repeat {
         let (ms, traj) = time_ms(|| simulate(&model, &options))?;
         times.push(ms);
         stats = Some(traj.stats);
+        bar.inc();
+        check_interrupted()?;
     }
     let stats = stats.expect("repeat ≥ 1");
-    say(&format!("default run ({} samples): median {:.2} ms over {repeat} runs; {} steps, {} rejected, {} rhs evals ({:.0} ns per rhs)",
+    bar.suspend(|| say(&format!("default run ({} samples): median {:.2} ms over {repeat} runs; {} steps, {} rejected, {} rhs evals ({:.0} ns per rhs)",
         model.params.t_end * model.params.sample_rate + 1.0, median_ms(times.clone()), stats.steps, stats.rejected, stats.rhs_evals,
-        median_ms(times) * 1e6 / stats.rhs_evals as f64))?;
+        median_ms(times) * 1e6 / stats.rhs_evals as f64)))?;
     let config = StudyConfig {
         preset: Some(args.preset.clone()),
         rtol: args.model.rtol,
@@ -144,11 +210,14 @@ pub fn bench(args: &BenchArgs) -> Result<()> {
     let (mut total, mut runs_t, mut fit_t) = (Vec::new(), Vec::new(), Vec::new());
     let mut shape = (0, 0);
     let mut fit_only = Vec::new();
-    for _ in 0..repeat.min(5) {
+    let q = StudyPlan::new(config.clone())?.n_points();
+    for k in 0..repeat.min(5) {
+        let stage = bar.stage(repeat + k * q, (repeat.min(5) - k - 1) * q);
         let (ms_total, (ms_runs, ms_fit)) = time_ms(|| {
             let plan = StudyPlan::new(config.clone())?;
             shape = (plan.basis_size(), plan.n_points());
-            let (ms_runs, (det, runs)) = time_ms(|| Ok((plan.run_deterministic()?, run_all(&plan)?)))?;
+            let (ms_runs, (det, runs)) =
+                time_ms(|| Ok((plan.run_deterministic()?, run_all_with(&plan, &stage)?)))?;
             let (ms_fit, _) = time_ms(|| analyse(&plan, &det, &runs, None))?;
             let (ms_coef, _) = time_ms(|| fit_and_moments(&plan, &runs))?;
             fit_only.push(ms_coef);

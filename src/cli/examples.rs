@@ -1,0 +1,54 @@
+//! The examples each subcommand's `--help` ends with.
+
+pub const PARAMS: &str = "\
+Examples:
+  wheelrail params
+  wheelrail params --format json";
+
+pub const SIMULATE: &str = "\
+Examples:
+  wheelrail simulate --series mu_total,F_n --format csv --out run.csv
+  wheelrail simulate --set train_speed=30 --set marr=40e-6";
+
+pub const PCE: &str = "\
+Examples:
+  wheelrail pce --preset marr                          # the paper's one-parameter case: S = 5, Q = 15
+  wheelrail pce --preset marr+lateral --output F_n --format csv > stats.csv
+  wheelrail pce --uncertain marr,train_speed --delta 0.2 --alpha 0 --beta 0 --pdf-csv pdf.csv
+  wheelrail pce --config study.json --seed 7          # the page's view state; flags override it
+
+Progress goes to stderr when it is a terminal (--quiet hides it); Ctrl-C stops and writes nothing.";
+
+pub const MC: &str = "\
+Examples:
+  wheelrail mc --preset marr --runs 500
+  wheelrail mc --preset sleeper_distance --runs 2000 --format csv --out mc.csv
+
+Progress goes to stderr when it is a terminal (--quiet hides it); Ctrl-C stops and writes nothing.";
+
+pub const FFT: &str = "\
+Examples:
+  wheelrail fft --series z_r --t0 1.7 --t1 4           # roughness 40 Hz, sleepers 33.3 Hz
+  wheelrail fft --series z_r --preset sleeper_distance --format csv > spectrum.csv
+  wheelrail fft --config study.json                    # the page's FFT settings and uncertain inputs";
+
+pub const BENCH: &str = "\
+Examples:
+  wheelrail bench
+  wheelrail bench --repeat 5 --preset marr";
+
+pub const URL: &str = "\
+Examples:
+  wheelrail url study.json                             # http://127.0.0.1:8080/?preset=marr&u=marr:0.5:1&…
+  wheelrail url result.json --base https://example.org/wheelrail/";
+
+pub const CONFIG: &str = "\
+Examples:
+  wheelrail config --from-url 'http://127.0.0.1:8080/?preset=a%2Bb&u=a:0.5:1,b:0.5:1' > study.json
+  wheelrail pce --config study.json";
+
+pub const COMPLETIONS: &str = "\
+Examples:
+  wheelrail completions bash > ~/.local/share/bash-completion/completions/wheelrail
+  wheelrail completions zsh > ~/.zfunc/_wheelrail
+  wheelrail completions fish > ~/.config/fish/completions/wheelrail.fish";
