@@ -18,7 +18,13 @@ pub fn run() -> i32 {
         Ok(cli) => cli,
         Err(e) => return clap_failure(e),
     };
-    progress::catch_ctrl_c();
+    // Only the studies check for Ctrl-C; elsewhere it ends the process as usual.
+    if matches!(
+        cli.command,
+        args::Command::Pce(_) | args::Command::Mc(_) | args::Command::Fft(_) | args::Command::Bench(_)
+    ) {
+        progress::catch_ctrl_c();
+    }
     let ui = progress::Ui::new(cli.quiet);
     let result = match cli.command {
         args::Command::Params(a) => params::run(&a),

@@ -227,6 +227,7 @@ pub fn bench(args: &BenchArgs, ui: Ui) -> Result<()> {
         runs_t.push(ms_runs);
         fit_t.push(ms_fit);
     }
+    drop(bar);
     say(&format!("pce --preset {} (S = {}, Q = {}, {} threads): median {:.1} ms end to end; runs {:.1} ms, fit + statistics + PDF {:.1} ms (of which fit + moments + Sobol + LOO {:.1} ms)",
         args.preset, shape.0, shape.1, threads(), median_ms(total), median_ms(runs_t), median_ms(fit_t), median_ms(fit_only)))
 }
