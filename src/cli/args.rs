@@ -28,12 +28,16 @@ pub enum Command {
     Fft(FftArgs),
     /// Times the default run and a PCE study (median of repeated runs).
     Bench(BenchArgs),
+    /// One of the page's charts as SVG (the same drawing code as the page).
+    Plot(PlotArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
 pub enum TableFormat {
     Json,
     Text,
+    /// The table of docs/MODEL.md §2.
+    Markdown,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -172,6 +176,26 @@ pub struct BenchArgs {
     /// The PCE preset to time end to end.
     #[arg(long, default_value = "marr+track_stiffness+sleeper_distance")]
     pub preset: String,
+    #[command(flatten)]
+    pub model: ModelArgs,
+}
+
+#[derive(Args)]
+pub struct PlotArgs {
+    /// Which chart: pdf, series, fft, sobol or loo.
+    #[arg(long)]
+    pub chart: String,
+    /// Width of the SVG in pixels.
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Height of the SVG in pixels.
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// The SVG file to write (must end in .svg; required).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub uq: UqArgs,
     #[command(flatten)]
     pub model: ModelArgs,
 }

@@ -3,6 +3,7 @@
 mod args;
 mod output;
 mod params;
+mod plot;
 mod simulate;
 mod study;
 
@@ -22,6 +23,7 @@ pub fn run() -> i32 {
         args::Command::Mc(a) => study::mc(&a),
         args::Command::Fft(a) => study::fft(&a),
         args::Command::Bench(a) => study::bench(&a),
+        args::Command::Plot(a) => plot::run(&a),
     };
     match result {
         Ok(()) => 0,

@@ -13,7 +13,7 @@ use wheelrail::study::{
 };
 
 /// The study config the flags describe (defaults where a flag is absent).
-fn config_from(uq: &UqArgs, model: &ModelArgs) -> Result<StudyConfig> {
+pub(super) fn config_from(uq: &UqArgs, model: &ModelArgs) -> Result<StudyConfig> {
     let d = StudyConfig::default();
     let range = match uq.range.as_slice() {
         [] => None,

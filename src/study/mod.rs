@@ -6,6 +6,8 @@
 //! into a [`PceReport`].
 
 mod analysis;
+pub mod chart_data;
+mod chart_text;
 mod config;
 mod fields;
 mod monte_carlo;
@@ -19,6 +21,7 @@ mod uncertain;
 pub use analysis::{
     analyse, analyse_with_pdf, pdf_inputs, pdf_part, response_matrix, PceReport, PdfInputs, LOO_WARNING,
 };
+pub use chart_text::ChartTexts;
 pub use config::{FftConfig, StudyConfig, UncertainSpec};
 pub use monte_carlo::{compare_mc, mc_points, monte_carlo, run_at, Comparison, McReport, MAX_RUNS};
 pub use plan::{run_all, StudyPlan};

@@ -7,10 +7,11 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::Serialize;
 
-use super::charts::{ChartData, ChartMeta, McChart, McMeta};
+use super::charts::{ChartData, McChart, McMeta};
 use crate::charts;
 use crate::error::{Error, Result};
 use crate::model::{Output, Trajectory};
+use crate::study::chart_data::output_label;
 use crate::study::{self, FftReport, PceReport, StudyConfig, StudyPlan};
 use crate::uq::pdf::{empirical_pdf, PdfOverTime};
 
@@ -44,10 +45,6 @@ fn last(v: &[f64]) -> f64 {
 /// Finite numbers only in summaries (JSON has no NaN).
 fn finite(x: f64) -> Option<f64> {
     x.is_finite().then_some(x)
-}
-
-fn output_label(o: Output) -> String {
-    o.id().replace("mu_", "μ_")
 }
 
 // ------------------------------------------------------------------ fitted
@@ -127,7 +124,7 @@ impl Fitted {
             peaks_hz: fft.peaks.iter().map(|p| p.f).collect(),
             parameters: plan.parameter_ids(),
         };
-        let charts = chart_data(output, &report, &fft);
+        let charts = ChartData::from_reports(output, &report, &fft);
         Ok(Fitted {
             report,
             fft,
@@ -183,44 +180,6 @@ impl Fitted {
             s.push('\n');
         }
         s
-    }
-}
-
-/// The numbers the five charts draw, taken from the reports.
-fn chart_data(output: Output, r: &PceReport, f: &FftReport) -> ChartData {
-    let names: Vec<String> = r.sobol_first.keys().cloned().collect();
-    let first = names.iter().map(|n| r.sobol_first[n].clone()).collect();
-    let total = names
-        .iter()
-        .map(|n| r.sobol_total.get(n).cloned().unwrap_or_default())
-        .collect();
-    let st = f.stochastic.as_ref();
-    ChartData {
-        meta: ChartMeta {
-            label: output_label(output),
-            unit: r.unit.clone(),
-            clipped: r.pdf.clipped,
-            samples: r.pdf.samples,
-            names,
-            fft_label: f.series.clone(),
-            fft_unit: f.unit.clone(),
-            peaks: f.peaks.iter().map(|p| (p.f, p.amplitude)).collect(),
-            fft_stochastic: st.is_some(),
-        },
-        t: r.t.clone(),
-        deterministic: r.deterministic.clone(),
-        mean: r.mean.clone(),
-        std: r.std.clone(),
-        loo: r.loo_error.clone(),
-        edges: r.pdf.edges.clone(),
-        density: r.pdf.density.clone(),
-        first,
-        total,
-        freq: f.freq.clone(),
-        amplitude: f.amplitude.clone(),
-        fft_mean: st.map(|s| s.mean.clone()).unwrap_or_default(),
-        fft_p05: st.map(|s| s.p05.clone()).unwrap_or_default(),
-        fft_p95: st.map(|s| s.p95.clone()).unwrap_or_default(),
     }
 }
 

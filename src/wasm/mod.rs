@@ -621,6 +621,17 @@ impl Charts {
             .draw_loo(&canvas_area(canvas).map_err(js_err)?, dpr, threshold)
             .map_err(js_err)
     }
+    /// Each chart's text alternative (what it shows and its key numbers),
+    /// `{"pdf-heatmap": "…", "time-series": "…", …}`, written from the same
+    /// numbers the charts draw; `loo_threshold` is the LOO chart's line.
+    pub fn describe(&self, loo_threshold: f64) -> JsResult<JsValue> {
+        let threshold = if loo_threshold.is_finite() && loo_threshold > 0.0 {
+            loo_threshold
+        } else {
+            study::LOO_WARNING
+        };
+        to_js(&self.data.describe(threshold))
+    }
     #[wasm_bindgen(js_name = drawMonteCarlo)]
     pub fn draw_monte_carlo(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
         let mc = self
