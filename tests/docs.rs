@@ -1,0 +1,70 @@
+//! The project's own documentation against the code: the parameter table of
+//! docs/MODEL.md §2 is the one `wheelrail params --format markdown` prints.
+
+use std::process::Command;
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+fn read(path: &str) -> String {
+    std::fs::read_to_string(format!("{ROOT}/{path}")).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// The lines between the `<!-- params:begin …-->` and `<!-- params:end -->` markers.
+fn doc_table(doc: &str) -> String {
+    let begin = doc
+        .find("<!-- params:begin")
+        .expect("docs/MODEL.md has a `<!-- params:begin` marker");
+    let after = begin + doc[begin..].find('\n').expect("a line after the marker") + 1;
+    let end = after
+        + doc[after..]
+            .find("<!-- params:end -->")
+            .expect("docs/MODEL.md has a `<!-- params:end -->` marker");
+    doc[after..end].to_string()
+}
+
+#[test]
+fn model_doc_parameter_table_is_the_codes() {
+    let out = Command::new(env!("CARGO_BIN_EXE_wheelrail"))
+        .args(["params", "--format", "markdown"])
+        .output()
+        .expect("the binary runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let code = String::from_utf8(out.stdout).unwrap();
+    let doc = doc_table(&read("docs/MODEL.md"));
+    assert_eq!(
+        doc, code,
+        "docs/MODEL.md §2 differs from the code's table: paste `wheelrail params --format markdown` between the markers"
+    );
+    // and it is a real table of every parameter, not an empty one
+    assert!(code.lines().count() > 40, "{code}");
+    assert!(code.contains("| `m_rail` | M_r | kg | derived |"), "{code}");
+}
+
+#[test]
+fn model_doc_numbers_its_sections_like_the_code_cites_them() {
+    let doc = read("docs/MODEL.md");
+    let titles = [
+        "1. State and equations of motion",
+        "2. Parameters",
+        "3. Excitation",
+        "4. Contact geometry",
+        "5. Normal contact",
+        "6. Contact ellipse",
+        "7. Kalker coefficients",
+        "8. Creepage",
+        "9. The 3-D dry coefficient of friction",
+        "10. Time integration",
+        "11. Uncertain parameters",
+        "12. Polynomial chaos by collocation",
+        "13. Spectra",
+        "14. What the paper reports",
+        "15. Interfaces",
+        "16. The paper's figures",
+    ];
+    for t in titles {
+        assert!(
+            doc.lines().any(|l| l.starts_with(&format!("## {t}"))),
+            "docs/MODEL.md has no section `## {t}…`"
+        );
+    }
+}
