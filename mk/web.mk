@@ -1,9 +1,10 @@
 # Web page: the engine compiled to wasm, served from www/ (included by the Makefile).
 #   make web-tools   install the wasm target, wasm-bindgen-cli (= Cargo.lock), chromium, e2e node packages
 #   make web-build   cargo build the cdylib for wasm32 + wasm-bindgen (+ wasm-opt) into www/pkg (settings:
-#                    wasm-pack.toml); copies ../shared/SPEC.md to www/SPEC.md when present (WEB_SPEC=… overrides)
+#                    wasm-pack.toml); copies what the model page needs into www/ (web-model)
+#   make dist        the built page as static files in dist/ (every top-level www/ file, pkg/, vendor/)
 #   make web-serve   build, then serve www/ on http://127.0.0.1:$(PORT)/ (PORT=8080 by default)
-#   make web-test    wasm-bindgen tests on node (against native fixtures) + browser end-to-end tests
+#   make web-test    wasm-bindgen tests on node (against native fixtures) + browser end-to-end tests (on dist/)
 #   make web-measure print the page's speed and size figures (headless chromium)
 #   make web-compare OLD=dir [NEW=www]   the page's speed of two builds side by side, as ratios
 #                    (each dir a www/ with its pkg/; OLD is e.g. a copy of www/ built at main)
@@ -26,11 +27,18 @@ WEB_WASM      := $(WEB_WASM_DIR)/wheelrail.wasm
 WEB_WASM_OPT  := tests/e2e/node_modules/.bin/wasm-opt
 WEB_FIXTURES  := target/web-fixtures
 WEB_WASM_TESTS:= $(patsubst tests/%.rs,--test %,$(wildcard tests/wasm_*.rs))
-# The model specification lives beside the repository, not in it; the page's
-# spec.html shows the copy in www/ (git-ignored), or says where it lives.
-WEB_SPEC      ?= ../shared/SPEC.md
+# The model page (www/model.html) renders docs/MODEL.md with the browser builds of
+# marked and temml from the npm packages of the e2e tests (installed by web-tools,
+# pinned by tests/e2e/package-lock.json); all are copied into www/ (git-ignored).
+WEB_NODE_MODULES := tests/e2e/node_modules
+WEB_VENDOR    := www/vendor
+WEB_VENDORED  := $(WEB_NODE_MODULES)/marked/lib/marked.esm.js:marked.esm.js \
+                 $(WEB_NODE_MODULES)/temml/dist/temml.min.js:temml.min.js \
+                 $(WEB_NODE_MODULES)/temml/dist/Temml-Local.css:temml.css \
+                 $(WEB_NODE_MODULES)/temml/dist/Temml.woff2:Temml.woff2
+DIST          ?= dist
 
-.PHONY: web-tools web-build web-serve web-test web-test-wasm web-test-e2e web-fixtures web-measure web-compare
+.PHONY: web-tools web-build web-model web-serve web-test web-test-wasm web-test-e2e web-fixtures web-measure web-compare dist
 
 web-tools:
 	bash scripts/install-web-tools.sh
@@ -41,9 +49,30 @@ web-build:
 ifeq ($(WEB_OPT),true)
 	$(WEB_WASM_OPT) $(WEB_OPT_FLAGS) -o $(WEB_OUT_DIR)/wheelrail_bg.wasm $(WEB_OUT_DIR)/wheelrail_bg.wasm
 endif
-	@if [ -f "$(WEB_SPEC)" ]; then cp "$(WEB_SPEC)" www/SPEC.md && echo "web-build: copied $(WEB_SPEC) to www/SPEC.md"; \
-	else echo "web-build: no $(WEB_SPEC): the page's spec link says where the specification lives"; fi
+	@$(MAKE) --no-print-directory web-model
 	@echo "web-build: $(WEB_OUT_DIR)/wheelrail_bg.wasm $$(wc -c < $(WEB_OUT_DIR)/wheelrail_bg.wasm) bytes, $$(gzip -9c $(WEB_OUT_DIR)/wheelrail_bg.wasm | wc -c) gzipped"
+
+web-model:
+	@mkdir -p $(WEB_VENDOR)
+	cp docs/MODEL.md www/MODEL.md
+	@for pair in $(WEB_VENDORED); do \
+	  src=$${pair%%:*}; dst=$(WEB_VENDOR)/$${pair##*:}; \
+	  if [ ! -f "$$src" ]; then echo "web-model: $$src is missing: run make web-tools (npm ci in tests/e2e)" >&2; exit 1; fi; \
+	  cp "$$src" "$$dst"; \
+	done
+	@echo "web-model: www/MODEL.md and $(WEB_VENDOR)/ ($$(ls $(WEB_VENDOR) | tr '\n' ' '))"
+
+# The static site: every top-level file of www/ (the pages, their scripts, styles and
+# MODEL.md; any new top-level page, such as a gallery, comes along), the wasm and its
+# bindings, and the vendored renderers. Nothing else: no tests, no dotfiles, no maps.
+dist: web-build
+	rm -rf $(DIST)
+	mkdir -p $(DIST)/pkg $(DIST)/vendor
+	find www -maxdepth 1 -type f ! -name '.*' ! -name '*.map' -exec cp {} $(DIST)/ \;
+	find $(WEB_OUT_DIR) -type f ! -name '.*' ! -name '*.map' ! -name '*.d.ts' ! -name 'package.json' \
+	  -exec sh -c 'for f; do mkdir -p "$(DIST)/pkg/$$(dirname "$${f#$(WEB_OUT_DIR)/}")"; cp "$$f" "$(DIST)/pkg/$${f#$(WEB_OUT_DIR)/}"; done' sh {} +
+	cp $(WEB_VENDOR)/* $(DIST)/vendor/
+	@echo "dist: $$(find $(DIST) -type f | wc -l) files, $$(du -sk $(DIST) | cut -f1) KiB: copy it to any static host (README: Publishing the page)"
 
 web-serve: web-build
 	@echo "wheelrail: open http://127.0.0.1:$(PORT)/"
@@ -60,8 +89,9 @@ web-test-wasm: web-fixtures
 	CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
 	  $(WEB_CARGO) test --release --target wasm32-unknown-unknown $(WEB_CARGO_ARGS) $(WEB_WASM_TESTS)
 
-web-test-e2e: web-build
-	cd tests/e2e && $(WEB_NODE) --test --test-concurrency=1 *.test.mjs
+# The browser tests run on dist/, the site as published, served by a plain static server.
+web-test-e2e: dist
+	cd tests/e2e && WHEELRAIL_WWW=$(abspath $(DIST)) $(WEB_NODE) --test --test-concurrency=1 *.test.mjs
 
 web-test: web-test-wasm web-test-e2e
 

@@ -7,6 +7,8 @@ import init, * as engine from './pkg/wheelrail.js';
 import { Pool } from './pool.js';
 import { Fitter } from './fit.js';
 import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig, basisSize, defaultPoints } from './state.js';
+import './embed.js';
+import { describeCharts } from './chart-text.js';
 
 const $ = (id) => document.getElementById(id);
 const CHARTS = ['pdf-heatmap', 'time-series', 'fft-plot', 'sobol-plot', 'loo-plot'];
@@ -344,6 +346,7 @@ function drawAll(charts) {
   charts.drawSobol($('sobol-plot'), fit($('sobol-plot')));
   charts.drawLoo($('loo-plot'), fit($('loo-plot')), LOO_WARN);
   if (charts.hasMonteCarlo && !$('mc-plot').hidden) charts.drawMonteCarlo($('mc-plot'), fit($('mc-plot')));
+  describeCharts(charts, LOO_WARN);
 }
 
 function redraw() {

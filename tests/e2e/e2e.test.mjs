@@ -312,38 +312,30 @@ test('a refit can be cancelled, or replaced by choosing another output, and the 
   await page.close();
 });
 
-test('the explanation panel links to the specification, which renders with section anchors or says where it lives', async () => {
-  const fs = await import('node:fs');
-  const { www } = await import('./lib.mjs');
+test('the explanation panel links into the model page, which renders docs/MODEL.md with section anchors and math', async () => {
   const page = await openPage(env.context, env.url);
   await ready(page);
-  assert.equal(await page.getAttribute('#spec-link', 'href'), 'spec.html');
-  assert.equal(await page.locator('.about a[href="spec.html#s15"]').count(), 1, 'a link to section 15, the page contract');
-  // a site built with SPEC.md beside the repository (make web-build copies it): the real one
-  if (fs.existsSync(path.join(www, 'SPEC.md'))) {
-    const p = await openPage(env.context, env.url + 'spec.html#s15');
-    await p.waitForFunction(() => document.body.dataset.spec === 'shown');
-    assert.match(await p.textContent('#s15'), /Interfaces/);
-    assert.match(await p.textContent('#spec'), /window\.wheelrail/);
-    noErrors(p);
-    await p.close();
-  }
-  // a stand-in SPEC.md: headings get anchors, tables and code render
-  const fake = await openPage(env.context);
-  await fake.route('**/SPEC.md', (r) => r.fulfill({ contentType: 'text/plain', body: '# Spec\n\n## 12. Chaos\n\nUse `pinv` **always**.\n\n| a | b |\n|---|---|\n| 1 | 2 |\n\n```\nx < y\n```\n' }));
-  await fake.goto(env.url + 'spec.html#s12');
-  await fake.waitForFunction(() => document.body.dataset.spec === 'shown');
-  assert.equal(await fake.locator('#s12 + p code').textContent(), 'pinv');
-  assert.equal(await fake.locator('#spec td').count(), 2);
-  assert.equal(await fake.locator('#spec pre').textContent(), 'x < y');
-  noErrors(fake);
-  await fake.close();
-  // a site built without it: the page says where the specification lives
+  assert.equal(await page.getAttribute('#model-link', 'href'), 'model.html');
+  assert.equal(await page.locator('.about a[href="model.html#s15"]').count(), 1, 'a link to section 15, the interfaces');
+  const p = await openPage(env.context, env.url + 'model.html#s12');
+  await p.waitForFunction(() => document.body.dataset.model === 'shown');
+  for (let n = 1; n <= 16; n++) assert.equal(await p.locator(`h2#s${n}`).count(), 1, `section ${n} has the anchor #s${n}`);
+  assert.match(await p.textContent('#s12'), /Polynomial chaos/);
+  // the hash scrolled to its section
+  assert.ok(await p.evaluate(() => Math.abs(document.getElementById('s12').getBoundingClientRect().top) < 50));
+  // the TeX became MathML (offline: no request leaves the site), and the parameter table is there
+  assert.ok((await p.locator('#model math').count()) > 20, 'the equations are MathML');
+  assert.equal(await p.locator('#model .merror, #model [data-temml-error]').count(), 0, 'no TeX errors');
+  assert.ok((await p.locator('#s2 ~ .table td code', { hasText: 'm_rail' }).count()) >= 1, 'the parameter table');
+  assert.ok((await p.locator('#toc a[href="#s9"]').count()) === 1, 'contents link to each section');
+  noErrors(p);
+  await p.close();
+  // a copy of the site without MODEL.md says what is missing instead of failing
   const none = await openPage(env.context);
-  await none.route('**/SPEC.md', (r) => r.fulfill({ status: 404, body: 'not found' }));
-  await none.goto(env.url + 'spec.html');
-  await none.waitForFunction(() => document.body.dataset.spec === 'missing');
-  assert.match(await none.textContent('#spec'), /\.\.\/shared\/SPEC\.md/);
+  await none.route('**/MODEL.md', (r) => r.fulfill({ status: 404, body: 'not found' }));
+  await none.goto(env.url + 'model.html');
+  await none.waitForFunction(() => document.body.dataset.model === 'missing');
+  assert.match(await none.textContent('#model'), /docs\/MODEL\.md/);
   await none.close();
   noErrors(page);
   await page.close();

@@ -1,0 +1,59 @@
+// The published site: `make dist` writes dist/ and the e2e suite runs on it
+// (WHEELRAIL_WWW=dist). It holds every top-level page of www/ and what they
+// load, nothing else, and the pages load from a plain static server without a
+// single failed request.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { start, openPage, here, www } from './lib.mjs';
+
+const source = path.resolve(here, '../../www');
+const isDist = path.resolve(www) !== source;
+
+let env;
+before(async () => {
+  if (isDist) env = await start();
+});
+after(async () => {
+  if (env) await env.close();
+});
+
+function files(dir, base = dir) {
+  return fs.readdirSync(dir, { withFileTypes: true }).flatMap((e) => {
+    const p = path.join(dir, e.name);
+    return e.isDirectory() ? files(p, base) : [path.relative(base, p)];
+  });
+}
+
+test('dist/ holds every page of www/ and what it needs, nothing else', { skip: !isDist && 'not run on dist/ (make web-test-e2e sets WHEELRAIL_WWW=dist)' }, () => {
+  const got = files(www).sort();
+  const pages = fs.readdirSync(source).filter((f) => f.endsWith('.html'));
+  for (const p of pages.concat(['MODEL.md', 'pkg/wheelrail.js', 'pkg/wheelrail_bg.wasm', 'vendor/marked.esm.js', 'vendor/temml.min.js', 'vendor/temml.css'])) {
+    assert.ok(got.includes(p), `dist/ has ${p}`);
+  }
+  assert.ok(pages.includes('index.html') && pages.includes('model.html'));
+  for (const f of got) {
+    assert.ok(!/(^|\/)\./.test(f), `no dotfile: ${f}`);
+    assert.ok(!/\.(map|d\.ts|rs|test\.mjs)$/.test(f) && !f.startsWith('tests/'), `no source, map or test: ${f}`);
+    assert.ok(/^(pkg|vendor)\//.test(f) || !f.includes('/'), `only pkg/ and vendor/ below the top: ${f}`);
+  }
+  // every top-level file of dist/ is a top-level file of www/ (or generated there by the build)
+  for (const f of got.filter((f) => !f.includes('/'))) assert.ok(fs.existsSync(path.join(source, f)), `${f} comes from www/`);
+});
+
+test('the page and the model page load from dist/ without a failed request', { skip: !isDist && 'not run on dist/' }, async () => {
+  const page = await openPage(env.context);
+  const failed = [];
+  page.on('response', (r) => r.status() >= 400 && failed.push(`${r.status()} ${r.url()}`));
+  page.on('requestfailed', (r) => failed.push(`failed ${r.url()}`));
+  await page.goto(env.url);
+  await page.waitForFunction(() => window.wheelrail && window.wheelrail.ready);
+  await page.waitForFunction(() => /^Done/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
+  await page.goto(env.url + 'model.html#s9');
+  await page.waitForFunction(() => document.body.dataset.model === 'shown');
+  assert.ok((await page.locator('#model math').count()) > 20);
+  assert.deepEqual(failed, []);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
