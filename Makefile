@@ -2,7 +2,8 @@
 #   make run    build and serve the web page (http://127.0.0.1:$(PORT)/); without
 #               the page, run the CLI on the paper's default case
 #   make test   install what a fresh machine lacks, then run every test suite
-# Other targets: make bench (speed figures), make lint.
+# Other targets: make bench (speed figures), make lint, make dist (the page as static
+# files in dist/, to publish; mk/web.mk).
 
 PORT ?= 8080
 CARGO ?= cargo
