@@ -1,4 +1,4 @@
-//! `wheelrail`: the native command line over the engine (SPEC.md section 15).
+//! `wheelrail`: the native command line over the engine (docs/MODEL.md §15).
 //! A thin binary: it parses, calls the library and writes; nothing else.
 
 #[cfg(not(target_arch = "wasm32"))]

@@ -1,4 +1,4 @@
-//! The `wheelrail` binary end to end: the contract of SPEC.md section 15.
+//! The `wheelrail` binary end to end: the contract of docs/MODEL.md §15.
 
 use serde_json::Value;
 use std::process::{Command, Output};
@@ -75,7 +75,7 @@ fn simulate_writes_the_contract_json() {
     assert_eq!(all["t"].as_array().unwrap().len(), 263);
     assert!(
         all["series"].as_object().unwrap().len() >= 35,
-        "every output of SPEC §10 by default"
+        "every output of docs/MODEL.md §10 by default"
     );
 }
 

@@ -1,5 +1,6 @@
 //! The project's own documentation against the code: the parameter table of
-//! docs/MODEL.md §2 is the one `wheelrail params --format markdown` prints.
+//! docs/MODEL.md §2 is the one `wheelrail params --format markdown` prints,
+//! and no tracked file points outside the repository for the model.
 
 use std::process::Command;
 
@@ -67,4 +68,58 @@ fn model_doc_numbers_its_sections_like_the_code_cites_them() {
             "docs/MODEL.md has no section `## {t}…`"
         );
     }
+}
+
+/// What no tracked file may contain: pointers to the model specification
+/// kept outside the repository. Built from pieces so that this file does
+/// not match itself.
+fn outside_pointers() -> Vec<String> {
+    let spec = "SPEC";
+    vec![
+        format!("{spec}.md"),
+        format!("..{}shared", '/'),
+        format!("{spec} §"),
+        format!("{spec} section"),
+    ]
+}
+
+#[test]
+fn no_tracked_file_refers_outside_the_repository() {
+    let out = Command::new("git")
+        .args(["ls-files", "-z"])
+        .current_dir(ROOT)
+        .output()
+        .expect("git runs (the test reads the tracked files)");
+    assert!(
+        out.status.success(),
+        "git ls-files: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let files: Vec<&str> = std::str::from_utf8(&out.stdout)
+        .unwrap()
+        .split('\0')
+        .filter(|f| !f.is_empty())
+        .collect();
+    assert!(files.len() > 50, "only {} tracked files?", files.len());
+    let patterns = outside_pointers();
+    let mut hits = Vec::new();
+    for f in &files {
+        let Ok(bytes) = std::fs::read(format!("{ROOT}/{f}")) else {
+            continue; // deleted in the work tree, not yet committed
+        };
+        let text = String::from_utf8_lossy(&bytes);
+        for (n, line) in text.lines().enumerate() {
+            for p in &patterns {
+                if line.contains(p.as_str()) {
+                    hits.push(format!("{f}:{}: {p}", n + 1));
+                }
+            }
+        }
+    }
+    assert!(
+        hits.is_empty(),
+        "{} references outside the repository (cite docs/MODEL.md §N instead):\n{}",
+        hits.len(),
+        hits.join("\n")
+    );
 }

@@ -1,4 +1,4 @@
-//! The deterministic model against what the paper reports (SPEC.md §14)
+//! The deterministic model against what the paper reports (docs/MODEL.md §14)
 //! and against itself under tolerance halving.
 
 use wheelrail::model::{simulate, ContactFactors, Model, Output, Params, SolverOptions, Trajectory};

@@ -1,4 +1,4 @@
-//! Every paper preset on the real model, and what SPEC.md §12 says of the
+//! Every paper preset on the real model, and what docs/MODEL.md §12 says of the
 //! surrogate's quality.
 
 use serde_json::json;
@@ -77,7 +77,7 @@ fn every_paper_preset_yields_finite_statistics_with_the_papers_design_sizes() {
 
 #[test]
 fn marr_surrogate_is_excellent_and_sleeper_distance_is_not() {
-    // SPEC §12: the MARR-only surrogate's relative LOO error stays below 1e-3; with ±50 %
+    // docs/MODEL.md §12: the MARR-only surrogate's relative LOO error stays below 1e-3; with ±50 %
     // sleeper distance the phase drift defeats a degree-4 polynomial (0.1 and more).
     let (_, marr) = study("marr", 500);
     let worst = marr.loo_error.iter().copied().fold(0.0, f64::max);

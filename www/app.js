@@ -2,7 +2,7 @@
 // collocation points, a fit worker that fits the surrogate, and the charts
 // (drawn in Rust into the canvases: the one job the main thread keeps, since
 // plotters-canvas measures text through the document), and window.wheelrail
-// (SPEC section 15).
+// (docs/MODEL.md §15).
 import init, * as engine from './pkg/wheelrail.js';
 import { Pool } from './pool.js';
 import { Fitter } from './fit.js';
@@ -429,7 +429,7 @@ async function fitSpread(job, config, output, stop, onPoolJob = () => {}) {
   return reply;
 }
 
-/** Runs one study; resolves to the SPEC section 15 summary or rejects with the engine's Error.
+/** Runs one study; resolves to the docs/MODEL.md §15 summary or rejects with the engine's Error.
  *  The pool runs the simulations; each trajectory goes on (transferred) to the fit worker, and
  *  its chosen output stays here for the provisional heatmap; the fit worker fits and sends back
  *  the chart data, and this thread draws. */

@@ -1,4 +1,4 @@
-//! The command line of SPEC.md section 15, as clap derives it.
+//! The command line of docs/MODEL.md §15, as clap derives it.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;

@@ -39,7 +39,7 @@ pub struct Contact {
 pub enum Normal {
     /// From the state: h_o = z_w − z_r + r(t).
     Dynamic,
-    /// **Decision (t = 0)**, SPEC §5: the static contact, F_n = M_w·g and
+    /// **Decision (t = 0)**, docs/MODEL.md §5: the static contact, F_n = M_w·g and
     /// h_o = (M_w·g/K_H)^{2/3}; the t = 0 output row uses it.
     Static,
 }
@@ -48,7 +48,7 @@ pub enum Normal {
 pub fn evaluate(model: &Model, t: f64, x: &State, normal: Normal) -> Contact {
     let (p, d, f) = (&model.params, &model.derived, &model.factors);
     let r = roughness(p.marr, d.roughness_frequency, t);
-    // Step 1: radii at the contact point. **Decision (lateral)**, SPEC §11:
+    // Step 1: radii at the contact point. **Decision (lateral)**, docs/MODEL.md §11:
     // an uncertain lateral displacement scales the y of the geometry only.
     let y_contact = x.y() * f.lateral;
     let r_w = wheel_radius(p.wheel_radius, y_contact, d.tan_conicity);
@@ -66,7 +66,7 @@ pub fn evaluate(model: &Model, t: f64, x: &State, normal: Normal) -> Contact {
             (static_approach(k_h, load), load)
         }
     };
-    // Step 3: ellipse (then the uncertain factors, SPEC §11) and creepage.
+    // Step 3: ellipse (then the uncertain factors, docs/MODEL.md §11) and creepage.
     let hertz = ellipse(f_n, &curvatures, x.psi(), d.compliance);
     let ellipse = Ellipse {
         a: hertz.a * f.a,

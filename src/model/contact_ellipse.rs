@@ -1,5 +1,5 @@
 //! The Hertzian contact ellipse: semi-axes from the normal force and the
-//! curvatures (SPEC.md section 6, Eq. 3.20–3.25, Table 3.2).
+//! curvatures (docs/MODEL.md §6, Eq. 3.20–3.25, Table 3.2).
 
 use super::cube_root::cbrt;
 use super::geometry::Curvatures;
@@ -15,7 +15,7 @@ pub struct Ellipse {
 }
 
 /// Table 3.2, fitted closed forms of Hertz's m and n. The printed table
-/// labels its second column with m; it is n (SPEC §6).
+/// labels its second column with m; it is n (docs/MODEL.md §6).
 const A_M: f64 = -1.086419051477;
 const B_M: f64 = -0.106496432832;
 const C_M: f64 = 1.35;
@@ -65,7 +65,7 @@ pub fn curvature_angle(r_w: f64, r_r: f64, psi: f64) -> f64 {
 /// Semi-axes for the normal force `f_n`, with `compliance` = K1 + K2 of
 /// Eq. 3.21. No contact (F_n = 0) gives a = b = 0.
 ///
-/// **Decision (which is a, which is b)**, SPEC §6: the paper's rule of its
+/// **Decision (which is a, which is b)**, docs/MODEL.md §6: the paper's rule of its
 /// Figure 3.7, not its later shortcut "L1 is always a": when R_r ≥ R_w the
 /// lateral axis is the longer one.
 pub fn contact_ellipse(f_n: f64, r_w: f64, r_r: f64, psi: f64, compliance: f64) -> Ellipse {

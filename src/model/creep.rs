@@ -1,5 +1,5 @@
 //! Creepage, Kalker's linear creep forces and the resulting contact forces
-//! on wheel and rail (SPEC.md section 8, Eq. 3.33–3.40).
+//! on wheel and rail (docs/MODEL.md §8, Eq. 3.33–3.40).
 
 use super::kalker::KalkerCoefficients;
 
@@ -39,7 +39,7 @@ impl Creepage {
 
 /// Eq. 3.33–3.35 (small yaw and conicity).
 ///
-/// **Decision (signs)**, SPEC §8: V_lat_w = ẏ − Vψ as derived in Eq. 3.33
+/// **Decision (signs)**, docs/MODEL.md §8: V_lat_w = ẏ − Vψ as derived in Eq. 3.33
 /// (the stochastic chapters print +Vψ), and Ω_w uses V/R_w as section 4.1
 /// explains it.
 pub fn creepage(k: &Kinematics) -> Creepage {

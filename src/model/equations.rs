@@ -1,11 +1,11 @@
-//! The equations of motion (SPEC.md section 1, Eq. 3.41–3.42).
+//! The equations of motion (docs/MODEL.md §1, Eq. 3.41–3.42).
 
 use super::contact::{evaluate, Contact, Normal};
 use super::state::{State, DIM};
 use super::system::Model;
 
 /// ẋ = f(t, x). The contact is evaluated once from the same state and
-/// instant, so forces and damping are never lagged by a step (SPEC §9).
+/// instant, so forces and damping are never lagged by a step (docs/MODEL.md §9).
 pub fn derivatives(model: &Model, t: f64, x: &State, dx: &mut [f64; DIM]) {
     let contact = evaluate(model, t, x, Normal::Dynamic);
     accelerations(model, x, &contact, dx);
@@ -13,7 +13,7 @@ pub fn derivatives(model: &Model, t: f64, x: &State, dx: &mut [f64; DIM]) {
 
 /// The mass–spring–damper balance for a given contact.
 ///
-/// **Decision (track coupling)**, SPEC §1: the track spring and damper
+/// **Decision (track coupling)**, docs/MODEL.md §1: the track spring and damper
 /// hold the rail to the ground (K_track·z_r, C_track·ż_r), as the paper's
 /// Figure 3.12 draws it; the printed wheel-to-rail form is unstable.
 pub fn accelerations(model: &Model, x: &State, contact: &Contact, dx: &mut [f64; DIM]) {

@@ -1,5 +1,5 @@
 //! The excitation: rail roughness and the sleeper-periodic track support
-//! (SPEC.md section 3, Eq. 3.6–3.8).
+//! (docs/MODEL.md §3, Eq. 3.6–3.8).
 
 use std::f64::consts::TAU;
 

@@ -1,4 +1,4 @@
-//! The 3-D dry coefficient-of-friction model (SPEC.md section 9, Eq. 3.4,
+//! The 3-D dry coefficient-of-friction model (docs/MODEL.md §9, Eq. 3.4,
 //! 3.5): a slip part driven by the sliding speed and a stick part, both
 //! moderated by the contact resistance R*.
 
@@ -48,7 +48,7 @@ pub struct Friction {
 
 /// Eq. 3.4–3.5.
 ///
-/// **Decision (degenerate cases)**, SPEC §9: without contact (h_o ≤ 0 or
+/// **Decision (degenerate cases)**, docs/MODEL.md §9: without contact (h_o ≤ 0 or
 /// F_n = 0) all three μ are 0, and V* = 0 gives μ_slip = 0. A smooth rail
 /// (σ_tan = 0) makes T → −∞, so R* takes its limit 1.
 pub fn coefficient_of_friction(k: &CofConstants, x: &CofInputs) -> Friction {

@@ -1,5 +1,5 @@
 //! Contact geometry: the conical wheel's rolling radius and the rail head's
-//! curvature at the contact point (SPEC.md section 4, Eq. 3.19, 3.36, 3.37).
+//! curvature at the contact point (docs/MODEL.md §4, Eq. 3.19, 3.36, 3.37).
 
 /// Rolling radius of the conical wheel when the contact point has moved
 /// y laterally: R_w = r_o − y·tan λ.
@@ -9,7 +9,7 @@ pub fn wheel_radius(r_o: f64, y: f64, tan_conicity: f64) -> f64 {
 
 /// 132RE rail head profile f(y) = P1 y⁵ + … + P6 (m), highest power first.
 ///
-/// **Decision (profile coefficients)**, SPEC §4: P1 = −2.4749e-11; the
+/// **Decision (profile coefficients)**, docs/MODEL.md §4: P1 = −2.4749e-11; the
 /// printed "×10^11" lost its minus sign (with +11 the head would fall 25 m
 /// over 10 mm).
 pub const RAIL_PROFILE: [f64; 6] = [

@@ -1,5 +1,5 @@
 //! Normal contact: the nonlinear Hertzian stiffness and the normal force
-//! (SPEC.md section 5, Eq. 3.26–3.30, Table 3.3).
+//! (docs/MODEL.md §5, Eq. 3.26–3.30, Table 3.3).
 
 use super::geometry::Curvatures;
 
@@ -42,7 +42,7 @@ const SLOPES: [f64; 20] = {
 };
 
 /// Γ/2 by linear interpolation in |cos θ|, clamped outside the table
-/// (SPEC §5). It runs in every right-hand side: the segment is found by a
+/// (docs/MODEL.md §5). It runs in every right-hand side: the segment is found by a
 /// fixed five-step search without branches to mispredict, and the slopes
 /// are precomputed, so no division is left.
 pub fn gamma_half(cos_theta: f64) -> f64 {
@@ -74,7 +74,7 @@ pub fn hertz_stiffness(e_prime: f64, r_w: f64, r_r: f64) -> f64 {
 /// K_H = (2E'√R_o / 3)·(Γ/2)^(−1/2), with the effective radius 1/R_o = ½(1/R_w + 1/R_r)
 /// and cos θ = −(R_o/2)(1/R_w − 1/R_r).
 ///
-/// **Decision (K_H exponent)**, SPEC §5: the printed formula lost the
+/// **Decision (K_H exponent)**, docs/MODEL.md §5: the printed formula lost the
 /// exponent of Γ/2; −1/2 reproduces the paper's 1.54484e11 N/m within 0.5 %.
 pub fn stiffness(e_prime: f64, k: &Curvatures) -> f64 {
     let r_o = 2.0 * k.inv_sum;

@@ -1,4 +1,4 @@
-//! Adaptive Dormand–Prince 5(4) with dense output (SPEC.md section 10; what
+//! Adaptive Dormand–Prince 5(4) with dense output (docs/MODEL.md §10; what
 //! the paper's ode45 is).
 //!
 //! Written by hand rather than taken from a crate: the run must sample at

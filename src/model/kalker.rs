@@ -1,4 +1,4 @@
-//! Kalker's linear creep coefficients C11, C22, C23, C33 (SPEC.md section 7,
+//! Kalker's linear creep coefficients C11, C22, C23, C33 (docs/MODEL.md §7,
 //! the paper's Table 3.4, Kalker's standard table).
 
 /// C11, C22, C23, C33 at one contact.
@@ -178,7 +178,7 @@ fn lerp_rows(p: &KalkerCoefficients, q: &KalkerCoefficients, w: f64) -> KalkerCo
     }
 }
 
-/// Linear in g between the rows g = 0.1 … 1.0. **Decision**, SPEC §7: for
+/// Linear in g between the rows g = 0.1 … 1.0. **Decision**, docs/MODEL.md §7: for
 /// g < 0.1 clamp to the 0.1 row.
 fn in_half(rows: &[KalkerCoefficients; 10], g: f64) -> KalkerCoefficients {
     let x = (g.clamp(0.1, 1.0) - 0.1) * 10.0; // 0 … 9 over the rows

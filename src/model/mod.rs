@@ -1,4 +1,4 @@
-//! The deterministic wheel–rail model (SPEC.md sections 1–10).
+//! The deterministic wheel–rail model (docs/MODEL.md §1–10).
 //!
 //! Start at [`simulate`]; the physics is split by concept in the order of
 //! the paper's algorithm: [`excitation`], [`geometry`], [`hertz`],

@@ -1,4 +1,4 @@
-//! The outputs recorded at every sample (SPEC.md section 10), by id.
+//! The outputs recorded at every sample (docs/MODEL.md §10), by id.
 
 use super::contact::Contact;
 use super::friction::Friction;
@@ -14,7 +14,7 @@ pub struct Sample<'a> {
 /// Declares the outputs once: enum, id, unit, meaning and how each is read.
 macro_rules! outputs {
     ($($variant:ident = $id:literal, $unit:literal, $meaning:literal, |$s:ident| $value:expr;)*) => {
-        /// A recorded output. The ids are the CLI's `--series` names (SPEC §15).
+        /// A recorded output. The ids are the CLI's `--series` names (docs/MODEL.md §15).
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
         pub enum Output { $($variant,)* }
 

@@ -1,5 +1,5 @@
 //! Every model parameter under its id, with unit, default, range and meaning
-//! (SPEC.md section 2). This one table is what the CLI prints, what the
+//! (docs/MODEL.md §2). This one table is what the CLI prints, what the
 //! page's controls are built from and what validation reads.
 
 use crate::error::{Error, Result};
@@ -194,20 +194,20 @@ impl Params {
         Ok(())
     }
 
-    /// **Decision (rail mass)**, SPEC §2: M_r = Area·ρ·dist unless set, so
+    /// **Decision (rail mass)**, docs/MODEL.md §2: M_r = Area·ρ·dist unless set, so
     /// an uncertain sleeper distance moves the rail mass (Eq. 3.153).
     pub fn rail_mass(&self) -> f64 {
         self.m_rail
             .unwrap_or(self.rail_area * self.density * self.sleeper_distance)
     }
 
-    /// **Decision (roughness σ)**, SPEC §9: σ_long is the RMS of the rail
+    /// **Decision (roughness σ)**, docs/MODEL.md §9: σ_long is the RMS of the rail
     /// roughness, r_max/√2, following the r_max in use unless set.
     pub fn sigma_long_in_use(&self) -> f64 {
         self.sigma_long.unwrap_or(self.marr / std::f64::consts::SQRT_2)
     }
 
-    /// The initial state vector in the order of SPEC §1.
+    /// The initial state vector in the order of docs/MODEL.md §1.
     pub fn initial_state(&self) -> [f64; 10] {
         [
             self.init_z_b,

@@ -1,5 +1,5 @@
 //! A deterministic run: integrate, sample, record every output
-//! (SPEC.md section 10).
+//! (docs/MODEL.md §10).
 
 use super::contact::{evaluate, Normal};
 use super::equations::derivatives;

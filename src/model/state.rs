@@ -1,5 +1,5 @@
 //! The state vector x = [z_b, ż_b, z_w, ż_w, z_r, ż_r, y, ẏ, ψ, ψ̇]
-//! (SPEC.md section 1; vertical displacements positive downward).
+//! (docs/MODEL.md §1; vertical displacements positive downward).
 
 /// Number of state components.
 pub const DIM: usize = 10;

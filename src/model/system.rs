@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use std::f64::consts::PI;
 
 /// Multipliers for the uncertain quantities that are not parameters but
-/// intermediate results of the model (SPEC §11). 1 leaves the model as is.
+/// intermediate results of the model (docs/MODEL.md §11). 1 leaves the model as is.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactFactors {
     /// Scales the semi-axis a wherever it is used after Eq. 3.20.
@@ -118,7 +118,7 @@ impl Model {
             tan_conicity: libm::tan(conicity),
             sin_conicity: libm::sin(conicity),
             cos_conicity: libm::cos(conicity),
-            // Wheel and rail are the same steel (SPEC §2).
+            // Wheel and rail are the same steel (docs/MODEL.md §2).
             e_prime: p.young,
             compliance: 2.0 * (1.0 - p.poisson * p.poisson) / (PI * p.young),
             kalker: KalkerTable::for_poisson(p.poisson),

@@ -1,4 +1,4 @@
-//! Signal processing: amplitude spectra and peaks (SPEC.md section 13).
+//! Signal processing: amplitude spectra and peaks (docs/MODEL.md §13).
 //!
 //! - [`amplitude_spectrum`]: one-sided amplitude spectrum of a uniformly
 //!   sampled series over a time window, mean removed, windowed (Hann by

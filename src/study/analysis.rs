@@ -1,6 +1,6 @@
 //! From finished collocation runs to statistics over time: one matrix
 //! product for the coefficients of every sample time, then moments, Sobol
-//! indices, leave-one-out error and the PDF heatmap (SPEC.md section 12).
+//! indices, leave-one-out error and the PDF heatmap (docs/MODEL.md §12).
 
 use super::plan::{output_id, StudyPlan};
 use crate::error::{Error, Result};
@@ -46,7 +46,7 @@ pub struct CollocationReport {
     pub points: Vec<Vec<f64>>,
 }
 
-/// `wheelrail pce` output (SPEC §15).
+/// `wheelrail pce` output (docs/MODEL.md §15).
 #[derive(Debug, Clone, Serialize)]
 pub struct PceReport {
     pub t: Vec<f64>,

@@ -1,5 +1,5 @@
 //! A study's configuration: the CLI's pce options as one object, also what
-//! the page sends (SPEC.md section 15).
+//! the page sends (docs/MODEL.md §15).
 
 use super::fields::Fields;
 use crate::error::{Error, Result};
@@ -31,7 +31,7 @@ impl UncertainSpec {
     }
 }
 
-/// The spectrum settings (SPEC §13; paper: rail displacement over 1.7–4 s).
+/// The spectrum settings (docs/MODEL.md §13; paper: rail displacement over 1.7–4 s).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FftConfig {
     pub series: String,

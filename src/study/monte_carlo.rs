@@ -1,5 +1,5 @@
 //! The Monte Carlo check: direct simulations at seeded random ζ, their
-//! statistics, and how far the surrogate is from them (SPEC.md §12).
+//! statistics, and how far the surrogate is from them (docs/MODEL.md §12).
 
 use super::analysis::{response_matrix, PdfReport, Quantiles};
 use super::plan::{output_id, StudyPlan};

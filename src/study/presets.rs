@@ -1,4 +1,4 @@
-//! The paper's twelve cases (SPEC.md section 11).
+//! The paper's twelve cases (docs/MODEL.md §11).
 
 /// Preset name (as the paper and the CLI write it) and its uncertain ids.
 pub const PRESETS: &[(&str, &[&str])] = &[

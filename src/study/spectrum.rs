@@ -1,4 +1,4 @@
-//! The spectra of a study (SPEC.md section 13): the deterministic one with
+//! The spectra of a study (docs/MODEL.md §13): the deterministic one with
 //! its peaks, and the spread of the collocation trajectories' spectra.
 
 use super::plan::{output_id, StudyPlan};
@@ -21,7 +21,7 @@ pub struct StochasticSpectrum {
     pub p95: Vec<f64>,
 }
 
-/// `wheelrail fft` output (SPEC §15).
+/// `wheelrail fft` output (docs/MODEL.md §15).
 #[derive(Debug, Clone, Serialize)]
 pub struct FftReport {
     pub series: String,

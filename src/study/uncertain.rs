@@ -1,5 +1,5 @@
 //! Uncertain inputs: p = p_nominal·(1 + δζ), ζ ∈ [−1, 1] Beta-distributed,
-//! and how each of the paper's quantities enters the model (SPEC.md §11).
+//! and how each of the paper's quantities enters the model (docs/MODEL.md §11).
 
 use crate::error::{Error, Result};
 use crate::model::parameters::spec;
@@ -64,7 +64,7 @@ fn target(id: &str) -> Result<Target> {
         "a_over_b" => Target::Factor(Factor::AOverB),
         "a" => Target::Factor(Factor::A),
         "b" => Target::Factor(Factor::B),
-        // **Decision (lateral)**, SPEC §11: scales the y of the contact geometry, not the state.
+        // **Decision (lateral)**, docs/MODEL.md §11: scales the y of the contact geometry, not the state.
         "lateral" => Target::Factor(Factor::Lateral),
         "track_stiffness" => Target::Group(&["k_pad", "k_sleeper", "k_ballast"]),
         "track_damping" => Target::Group(&["c_pad", "c_sleeper", "c_ballast"]),

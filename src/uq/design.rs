@@ -3,7 +3,7 @@
 //! Low-discrepancy and random schemes produce uniform u ∈ (0, 1)^n that are
 //! mapped to ζ through each dimension's inverse Beta CDF, so the points
 //! follow the input distribution; the Gauss scheme uses the tensor
-//! Gauss–Jacobi nodes directly (SPEC §12).
+//! Gauss–Jacobi nodes directly (docs/MODEL.md §12).
 
 use super::basis::MAX_ORDER;
 use super::jacobi::{gauss_rule, Jacobi};

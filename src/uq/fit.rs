@@ -1,5 +1,5 @@
 //! The collocation fit: least squares of the Q model runs on the S basis
-//! terms, by an SVD pseudo-inverse computed once per design (SPEC §12,
+//! terms, by an SVD pseudo-inverse computed once per design (docs/MODEL.md §12,
 //! Eq. 2.29). Every output and every sample time then costs one row of a
 //! single matrix product, never a solve of its own.
 

@@ -1,5 +1,5 @@
 //! One-dimensional Jacobi polynomials, orthonormal under the Beta *probability*
-//! density ∝ (1 − ζ)^α (1 + ζ)^β on [−1, 1] (SPEC §11–12), their Gauss rule,
+//! density ∝ (1 − ζ)^α (1 + ζ)^β on [−1, 1] (docs/MODEL.md §11–12), their Gauss rule,
 //! and the input distribution's CDF and inverse CDF.
 //!
 //! ζ = 2x − 1 with x ~ Beta(β + 1, α + 1) on [0, 1]: 1 + ζ = 2x carries the

@@ -1,4 +1,4 @@
-//! Polynomial chaos: Jacobi basis, designs, collocation fit, statistics, PDFs (SPEC.md section 12).
+//! Polynomial chaos: Jacobi basis, designs, collocation fit, statistics, PDFs (docs/MODEL.md §12).
 //!
 //! Pure math over ζ ∈ [−1, 1]^n with a Jacobi(α, β) family per dimension; it
 //! knows nothing of the wheel–rail model.

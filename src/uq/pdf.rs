@@ -1,4 +1,4 @@
-//! The PDF of an output over time (the paper's μ–t heatmaps, SPEC §12): the
+//! The PDF of an output over time (the paper's μ–t heatmaps, docs/MODEL.md §12): the
 //! surrogate sampled at N seeded input points at every sample time,
 //! histogrammed per time, plus per-time quantiles.
 //!

@@ -431,7 +431,7 @@ impl Study {
         packed(&meta, &data)
     }
 
-    /// The whole PCE report (SPEC section 15 JSON) as a JS object.
+    /// The whole PCE report (docs/MODEL.md §15 JSON) as a JS object.
     pub fn report(&self) -> JsResult<JsValue> {
         to_js(&self.fitted()?.report)
     }
@@ -443,7 +443,7 @@ impl Study {
             None => Ok(JsValue::NULL),
         }
     }
-    /// The FFT report (SPEC section 15 JSON) as a JS object.
+    /// The FFT report (docs/MODEL.md §15 JSON) as a JS object.
     #[wasm_bindgen(js_name = fftReport)]
     pub fn fft_report(&self) -> JsResult<JsValue> {
         to_js(&self.fitted()?.fft)

@@ -78,7 +78,7 @@ test('a preset runs through the UI and every chart draws', async () => {
   await page.close();
 });
 
-test('window.wheelrail.run resolves to the SPEC summary', async () => {
+test('window.wheelrail.run resolves to the summary of docs/MODEL.md §15', async () => {
   const page = await openPage(env.context, env.url);
   await ready(page);
   const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', output: 'mu_total' }));
