@@ -13,6 +13,8 @@ import { startStudy, fitSpread, nextJob } from './runner.js';
 import { chartsOf, drawSimulator, drawChart, SIMULATOR_CANVASES } from './charts.js';
 import { download, setDownloads } from './exports.js';
 import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig } from './state.js';
+import './embed.js';
+import { describeCharts } from './chart-text.js';
 
 // The run's progress bar and status are updated at most this often (ms): 10 Hz reads as smooth.
 const PROGRESS_MS = 100;
@@ -154,6 +156,7 @@ function drawAll(charts) {
   preview.owner = 'study';
   $('series-note').textContent = 'deterministic, mean ± std';
   drawSimulator(charts, LOO_WARN, { mc: !$('mc-plot').hidden });
+  describeCharts(charts, LOO_WARN);
 }
 
 function redraw() {

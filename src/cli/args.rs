@@ -1,4 +1,4 @@
-//! The command line of SPEC.md section 15, as clap derives it.
+//! The command line of docs/MODEL.md §15, as clap derives it.
 
 use super::examples;
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -47,12 +47,17 @@ pub enum Command {
     /// A shell completion script on stdout.
     #[command(after_help = examples::COMPLETIONS)]
     Completions(CompletionsArgs),
+    /// One of the page's charts as SVG (the same drawing code as the page).
+    #[command(after_help = examples::PLOT)]
+    Plot(PlotArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
 pub enum TableFormat {
     Json,
     Text,
+    /// The table of docs/MODEL.md §2.
+    Markdown,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -225,4 +230,24 @@ pub struct ConfigArgs {
 #[derive(Args)]
 pub struct CompletionsArgs {
     pub shell: clap_complete::Shell,
+}
+
+#[derive(Args)]
+pub struct PlotArgs {
+    /// Which chart: pdf, series, fft, sobol or loo.
+    #[arg(long)]
+    pub chart: String,
+    /// Width of the SVG in pixels.
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Height of the SVG in pixels.
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// The SVG file to write (must end in .svg; required).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub uq: UqArgs,
+    #[command(flatten)]
+    pub model: ModelArgs,
 }

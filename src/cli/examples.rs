@@ -52,3 +52,9 @@ Examples:
   wheelrail completions bash > ~/.local/share/bash-completion/completions/wheelrail
   wheelrail completions zsh > ~/.zfunc/_wheelrail
   wheelrail completions fish > ~/.config/fish/completions/wheelrail.fish";
+
+pub const PLOT: &str = "\
+Examples:
+  wheelrail plot --chart pdf --preset marr --out marr-pdf.svg
+  wheelrail plot --chart sobol --preset marr+lateral --width 1200 --height 600 --out sobol.svg
+  wheelrail plot --chart series --config study.json --out series.svg   # the page's study file";

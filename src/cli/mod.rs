@@ -4,6 +4,7 @@ mod args;
 mod examples;
 mod output;
 mod params;
+mod plot;
 mod progress;
 mod simulate;
 mod study;
@@ -21,7 +22,11 @@ pub fn run() -> i32 {
     // Only the studies check for Ctrl-C; elsewhere it ends the process as usual.
     if matches!(
         cli.command,
-        args::Command::Pce(_) | args::Command::Mc(_) | args::Command::Fft(_) | args::Command::Bench(_)
+        args::Command::Pce(_)
+            | args::Command::Mc(_)
+            | args::Command::Fft(_)
+            | args::Command::Bench(_)
+            | args::Command::Plot(_)
     ) {
         progress::catch_ctrl_c();
     }
@@ -36,6 +41,7 @@ pub fn run() -> i32 {
         args::Command::Url(a) => view::url(&a),
         args::Command::Config(a) => view::config(&a),
         args::Command::Completions(a) => completions(&a),
+        args::Command::Plot(a) => plot::run(&a, ui),
     };
     match result {
         Ok(()) => 0,

@@ -433,7 +433,7 @@ impl Study {
         packed(&meta, &data)
     }
 
-    /// The whole PCE report (SPEC section 15 JSON) as a JS object.
+    /// The whole PCE report (docs/MODEL.md §15 JSON) as a JS object.
     pub fn report(&self) -> JsResult<JsValue> {
         to_js(&self.fitted()?.report)
     }
@@ -445,7 +445,7 @@ impl Study {
             None => Ok(JsValue::NULL),
         }
     }
-    /// The FFT report (SPEC section 15 JSON) as a JS object.
+    /// The FFT report (docs/MODEL.md §15 JSON) as a JS object.
     #[wasm_bindgen(js_name = fftReport)]
     pub fn fft_report(&self) -> JsResult<JsValue> {
         to_js(&self.fitted()?.fft)
@@ -631,6 +631,17 @@ impl Charts {
         self.data
             .draw_loo(&canvas_area(canvas).map_err(js_err)?, dpr, threshold)
             .map_err(js_err)
+    }
+    /// Each chart's text alternative (what it shows and its key numbers),
+    /// `{"pdf-heatmap": "…", "time-series": "…", …}`, written from the same
+    /// numbers the charts draw; `loo_threshold` is the LOO chart's line.
+    pub fn describe(&self, loo_threshold: f64) -> JsResult<JsValue> {
+        let threshold = if loo_threshold.is_finite() && loo_threshold > 0.0 {
+            loo_threshold
+        } else {
+            study::LOO_WARNING
+        };
+        to_js(&self.data.describe(threshold))
     }
     #[wasm_bindgen(js_name = drawMonteCarlo)]
     pub fn draw_monte_carlo(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
