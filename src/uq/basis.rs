@@ -64,6 +64,27 @@ impl PceBasis {
         })
     }
 
+    /// The terms of `full` at `keep` (positions in its graded order, the
+    /// constant first): the compact basis of a sparse surrogate, so sampling
+    /// it costs its terms only.
+    pub fn subset(full: &PceBasis, keep: &[usize]) -> Result<PceBasis> {
+        if keep.first() != Some(&0) || keep.iter().any(|&j| j >= full.size()) {
+            return Err(Error::new(
+                "terms",
+                "a sub-basis starts with the constant and keeps terms of the basis",
+            ));
+        }
+        let indices: Vec<Vec<usize>> = keep.iter().map(|&j| full.indices[j].clone()).collect();
+        let flat = indices.iter().flatten().copied().collect();
+        Ok(PceBasis {
+            dims: full.dims.clone(),
+            order: full.order,
+            indices,
+            flat,
+            recurrences: full.recurrences.clone(),
+        })
+    }
+
     /// S, the number of basis terms.
     pub fn size(&self) -> usize {
         self.indices.len()

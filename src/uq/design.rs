@@ -210,7 +210,7 @@ pub fn radical_inverse(mut i: u64, base: u64) -> f64 {
 
 /// The first `n` primes 2, 3, 5, … (trial division; n is the number of
 /// uncertain parameters, small).
-fn first_primes(n: usize) -> Vec<u64> {
+pub(crate) fn first_primes(n: usize) -> Vec<u64> {
     let mut primes: Vec<u64> = Vec::with_capacity(n);
     let mut c = 2u64;
     while primes.len() < n {

@@ -8,9 +8,13 @@ mod column_stats;
 pub mod compare;
 pub mod design;
 pub mod fit;
+pub mod fresh_points;
 pub mod jacobi;
+pub mod ks_bound;
 pub mod multi_index;
 pub mod pdf;
+pub mod refine;
+pub mod sparse;
 pub mod statistics;
 
 #[cfg(test)]

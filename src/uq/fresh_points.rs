@@ -1,0 +1,87 @@
+//! Fresh input points for validation and direct sampling: the Halton
+//! sequence continued past a design, randomised by one seeded
+//! Cranley–Patterson shift per dimension.
+//!
+//! Nested: the first k points of a longer request are the k points of a
+//! shorter one, so a study can ask for more and keep what it has. Each point
+//! is uniform on (0, 1)^n before the inverse Beta CDF (the shift makes it
+//! so), which is what the error bounds of `ks_bound` need of a single point;
+//! the points are more evenly spread than independent ones.
+
+use super::design::{first_primes, radical_inverse};
+use super::jacobi::Jacobi;
+use rand::{RngCore, SeedableRng};
+use rand_pcg::Pcg64;
+
+/// A seeded, shifted Halton sequence in ζ-space starting at Halton index `start`.
+#[derive(Debug, Clone)]
+pub struct FreshPoints {
+    dims: Vec<Jacobi>,
+    bases: Vec<u64>,
+    shift: Vec<f64>,
+    start: u64,
+}
+
+impl FreshPoints {
+    /// Points `start + 1, start + 2, …` of the Halton sequence (index 0 is
+    /// never used: its radical inverse is 0), shifted by a seeded offset.
+    pub fn new(dims: &[Jacobi], start: usize, seed: u64) -> FreshPoints {
+        // A stream of its own, apart from the design's and the PDF's samples.
+        let mut rng = Pcg64::seed_from_u64(seed ^ 0x6672_6573_685f_7074);
+        let shift = dims
+            .iter()
+            .map(|_| (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
+            .collect();
+        FreshPoints {
+            dims: dims.to_vec(),
+            bases: first_primes(dims.len()),
+            shift,
+            start: start as u64,
+        }
+    }
+
+    /// Points `from..from + count` of the sequence.
+    pub fn take(&self, from: usize, count: usize) -> Vec<Vec<f64>> {
+        (from..from + count).map(|i| self.point(i)).collect()
+    }
+
+    fn point(&self, i: usize) -> Vec<f64> {
+        let index = self.start + i as u64 + 1;
+        self.dims
+            .iter()
+            .zip(&self.bases)
+            .zip(&self.shift)
+            .map(|((jacobi, &b), &s)| {
+                let u = radical_inverse(index, b) + s;
+                let u = if u >= 1.0 { u - 1.0 } else { u };
+                // Strictly inside (0, 1): the inverse CDF is finite there for any α, β.
+                let tiny = 1.0 / (1u64 << 53) as f64;
+                jacobi.inverse_cdf(u.clamp(tiny, 1.0 - tiny))
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn nested_seeded_and_evenly_spread() {
+        let dims = vec![Jacobi::uniform(); 2];
+        let f = FreshPoints::new(&dims, 30, 5);
+        let long = f.take(0, 200);
+        assert_eq!(f.take(0, 50), long[..50].to_vec());
+        assert_eq!(f.take(50, 10), long[50..60].to_vec());
+        assert_eq!(FreshPoints::new(&dims, 30, 5).take(0, 200), long);
+        assert_ne!(FreshPoints::new(&dims, 30, 6).take(0, 5), long[..5].to_vec());
+        // Uniform ζ: every quarter of each axis holds close to a quarter of the points.
+        for k in 0..2 {
+            for q in 0..4 {
+                let lo = -1.0 + 0.5 * q as f64;
+                let c = long.iter().filter(|p| p[k] >= lo && p[k] < lo + 0.5).count();
+                assert!((c as i64 - 50).abs() <= 3, "dim {k} quarter {q}: {c}");
+            }
+        }
+    }
+}

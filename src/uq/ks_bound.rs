@@ -1,0 +1,161 @@
+//! How far a reported distribution can be from the model's: conservative
+//! bounds on the Kolmogorov–Smirnov distance, at about 95 % confidence, for
+//! the two sources an adaptive study reports (docs/adaptive.md).
+//!
+//! **Sampling.** The empirical distribution F_n of n direct runs at
+//! independent input points is within the DKW bound of the model's F with
+//! probability ≥ 1 − a (Dvoretzky–Kiefer–Wolfowitz with Massart's constant):
+//! `sup |F_n − F| ≤ sqrt(ln(2/a) / (2n))`, 0.05 at n ≈ 738 for a = 0.05.
+//!
+//! **Surrogate.** Let g be the surrogate, f the model, and the reported
+//! distribution F̂_g the empirical one of N surrogate samples. From m fresh
+//! validation runs (not used by the fit) take ε = max_i |f(ζ_i) − g(ζ_i)|.
+//! With no exceedance among m, the Clopper–Pearson upper bound on the share
+//! of inputs where |f − g| > ε is p = 1 − (a/2)^{1/m} (confidence 1 − a/2).
+//! Outside that share, g ≤ x − ε ⇒ f ≤ x ⇒ g ≤ x + ε, so
+//! `F_g(x − ε) − p ≤ F_f(x) ≤ F_g(x + ε) + p`. The sampled F̂_g is within
+//! D = sqrt(ln(4/a) / (2N)) of F_g everywhere (DKW at 1 − a/2), hence
+//!
+//! `sup_x |F̂_g(x) − F_f(x)| ≤ W(ε) + p + D`,  W(ε) = sup_x [F̂_g(x + ε) − F̂_g(x)],
+//!
+//! the largest share of the N samples in any interval of width ε, and the
+//! whole holds with probability ≥ 1 − a by the union bound. W is counted in
+//! buckets of width ≤ ε/16 (an interval of width ε meets at most
+//! ⌊ε/w⌋ + 2 of them), which only over-counts.
+//!
+//! Two honest caveats, checked by the tests on responses with a known
+//! distribution: the fresh points are a randomised quasi-random sequence
+//! (each uniform, not independent, but more evenly spread than independent
+//! points, which makes both bounds pessimistic in practice), and a study that
+//! keeps the smallest of several such bounds per time selects among them.
+//! Values closer than [`resolution`] count as equal: far below the
+//! integrator's tolerance, they are round-off, not a difference of
+//! distributions.
+
+/// One minus the confidence of every stated error.
+pub const RISK: f64 = 0.05;
+
+/// DKW bound on sup |F_n − F| at confidence 1 − `risk` for n independent samples.
+pub fn dkw(n: usize, risk: f64) -> f64 {
+    if n == 0 {
+        return 1.0;
+    }
+    libm::sqrt(libm::log(2.0 / risk) / (2.0 * n as f64)).min(1.0)
+}
+
+/// Clopper–Pearson upper bound, confidence 1 − `risk`, on a probability of
+/// which 0 of `m` trials were hits: 1 − risk^{1/m}.
+pub fn clopper_pearson_none(m: usize, risk: f64) -> f64 {
+    if m == 0 {
+        return 1.0;
+    }
+    1.0 - libm::pow(risk, 1.0 / m as f64)
+}
+
+/// The error stated for a time reported from `n` direct runs.
+pub fn sampling_error(n: usize) -> f64 {
+    dkw(n, RISK)
+}
+
+/// The error stated for a time reported from the surrogate's `samples`
+/// (its N values there, any order) when the largest validation residual
+/// among `m` fresh runs is `eps`.
+pub fn surrogate_error(samples: &[f64], eps: f64, m: usize) -> f64 {
+    let p = clopper_pearson_none(m, RISK / 2.0);
+    let d = dkw(samples.len(), RISK / 2.0);
+    (widest_band(samples, eps) + p + d).min(1.0)
+}
+
+/// p + D of [`surrogate_error`]: its part that no surrogate can avoid.
+pub fn surrogate_floor(m: usize, n_samples: usize) -> f64 {
+    clopper_pearson_none(m, RISK / 2.0) + dkw(n_samples, RISK / 2.0)
+}
+
+/// Differences below this (relative 1e-9 of the values' size) are round-off.
+pub fn resolution(scale: f64) -> f64 {
+    1e-9 * (1.0 + scale.abs())
+}
+
+/// W(ε) = sup_x share of `samples` in [x, x + ε], counted conservatively
+/// (an upper bound, exact to within two buckets of width ≤ ε/16).
+pub fn widest_band(samples: &[f64], eps: f64) -> f64 {
+    let n = samples.len();
+    if n == 0 {
+        return 1.0;
+    }
+    let (lo, hi) = samples
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
+    if !(lo.is_finite() && hi.is_finite() && eps.is_finite()) {
+        return 1.0;
+    }
+    let res = resolution(lo.abs().max(hi.abs()));
+    if eps <= res && hi - lo <= res {
+        return 0.0; // one value to round-off, in the model as in the surrogate
+    }
+    let eps = eps.max(res);
+    if eps >= hi - lo {
+        return 1.0;
+    }
+    const PER_EPS: f64 = 16.0;
+    const MAX_BUCKETS: usize = 1 << 16;
+    let buckets = (((hi - lo) / eps * PER_EPS).ceil() as usize).clamp(1, MAX_BUCKETS);
+    let w = (hi - lo) / buckets as f64;
+    let mut counts = vec![0usize; buckets];
+    for &v in samples {
+        let b = (((v - lo) / w) as usize).min(buckets - 1);
+        counts[b] += 1;
+    }
+    let span = ((eps / w).floor() as usize + 2).min(buckets);
+    let mut window: usize = counts[..span].iter().sum();
+    let mut widest = window;
+    for i in span..buckets {
+        window = window + counts[i] - counts[i - span];
+        widest = widest.max(window);
+    }
+    widest as f64 / n as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::uq::test_support::lcg;
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn dkw_and_clopper_pearson_closed_forms() {
+        // 738 runs for 0.05 at 95 %, the figure the README quotes.
+        assert!(dkw(738, 0.05) <= 0.05 && dkw(737, 0.05) > 0.05);
+        // 0 hits of 59: the rule of three's neighbour, 1 − 0.05^(1/59) ≈ 0.0495.
+        assert!((clopper_pearson_none(59, 0.05) - 0.0495).abs() < 2e-4);
+        assert_eq!(clopper_pearson_none(0, 0.05), 1.0);
+        assert_eq!(dkw(0, 0.05), 1.0);
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn the_band_bounds_the_exact_widest_interval_from_above_and_closely() {
+        let v: Vec<f64> = lcg(5000, 3).into_iter().map(|u| u * u).collect();
+        let mut s = v.clone();
+        s.sort_by(f64::total_cmp);
+        for eps in [1e-4, 1e-3, 0.01, 0.1, 0.5] {
+            // exact: max over i of #{j: s_i ≤ s_j ≤ s_i + eps}
+            let mut exact = 0;
+            let mut j = 0;
+            for i in 0..s.len() {
+                while j < s.len() && s[j] <= s[i] + eps {
+                    j += 1;
+                }
+                exact = exact.max(j - i);
+            }
+            let exact = exact as f64 / s.len() as f64;
+            let band = widest_band(&v, eps);
+            assert!(
+                band >= exact && band <= exact * 1.2 + 2e-3,
+                "eps {eps}: {band} vs {exact}"
+            );
+        }
+        assert_eq!(widest_band(&[1.0; 10], 0.0), 0.0);
+        assert_eq!(widest_band(&v, 2.0), 1.0);
+    }
+}

@@ -1,0 +1,351 @@
+//! The adaptive study's loop over ζ and responses (docs/adaptive.md): it
+//! knows no model, only a function that runs a batch of points.
+//!
+//! 1. The first surrogate from the design: the paper's least squares at
+//!    order p when the design has Q ≥ S points, else a sparse fit
+//!    (`sparse`) over the order-p basis.
+//!    Beside it, a sparse fit up to four orders higher on the same design.
+//! 2. Rounds: a batch of fresh points (`fresh_points`, never used by the
+//!    surrogate being checked) is run; at every time not yet within the
+//!    target, the current surrogate's error bound is computed from the batch
+//!    (`ks_bound::surrogate_error`), and the empirical distribution of all
+//!    fresh runs so far has its own (`ks_bound::sampling_error`). Each time
+//!    keeps the source with the smallest bound.
+//! 3. Where some time still misses the target, a richer sparse surrogate
+//!    (two orders higher per round) is fitted on every run so far, for those
+//!    times only, and the next batch checks it; times where two surrogates
+//!    in a row were hopeless (bound ≥ ½) are left to sampling.
+//!
+//! It stops when every time is within the target or the budget is spent.
+
+use super::basis::PceBasis;
+use super::design::{collocation_points, Scheme};
+use super::fit::Collocation;
+use super::fresh_points::FreshPoints;
+use super::jacobi::Jacobi;
+use super::ks_bound::{clopper_pearson_none, dkw, sampling_error, surrogate_error, surrogate_floor, RISK};
+use super::multi_index::basis_size;
+use super::sparse::sparse_fit;
+use crate::error::{Error, Result};
+use nalgebra::DMatrix;
+
+/// Surrogate samples per time behind a surrogate's stated error: their DKW
+/// term is then 0.0066, leaving room for the validation's share in 0.05.
+pub const MIN_SAMPLES: usize = 50_000;
+/// The richest candidate basis a refinement fits sparsely.
+pub const MAX_CANDIDATES: usize = 500;
+/// Orders a refinement may add to the first surrogate's.
+const MAX_EXTRA_ORDER: usize = 8;
+/// A surrogate whose bound is at least this at a time is hopeless there.
+const HOPELESS: f64 = 0.5;
+/// Times per block when sampling surrogates (N × 64 values at a time).
+const TIME_BLOCK: usize = 64;
+
+/// What the loop needs besides the design.
+#[derive(Debug, Clone)]
+pub struct RefineOptions {
+    /// Every time's stated KS error should end at or below this, in (0, 1).
+    pub target: f64,
+    /// Fresh runs the loop may spend (the design's are already spent).
+    pub budget: usize,
+    /// Surrogate samples per time (raised to [`MIN_SAMPLES`]).
+    pub samples: usize,
+    pub seed: u64,
+    /// The first surrogate's total degree p.
+    pub order: usize,
+}
+
+/// Where a time's reported distribution comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// Surrogate `k` of [`Refined::surrogates`].
+    Surrogate(usize),
+    /// The empirical distribution of the fresh direct runs.
+    Sampling,
+}
+
+/// A fitted surrogate: a (compact) basis and its coefficients, S × T; only
+/// the columns of the times it was fitted for are meaningful.
+#[derive(Debug, Clone)]
+pub struct Surrogate {
+    pub basis: PceBasis,
+    pub coef: DMatrix<f64>,
+    /// Runs it was fitted on.
+    pub fitted_on: usize,
+}
+
+/// The loop's result.
+#[derive(Debug, Clone)]
+pub struct Refined {
+    pub surrogates: Vec<Surrogate>,
+    pub source: Vec<Source>,
+    /// The stated KS error per time.
+    pub pdf_error: Vec<f64>,
+    /// The fresh points, in the order run, and their responses (n × T).
+    pub fresh_points: Vec<Vec<f64>>,
+    pub fresh: DMatrix<f64>,
+    /// The surrogate's sample points (N, the PDF's seeded points).
+    pub sample_points: Vec<Vec<f64>>,
+    /// Fresh runs per round.
+    pub rounds: Vec<usize>,
+}
+
+impl Refined {
+    /// The values whose distribution is reported at time `t`: the surrogate's
+    /// N samples or the direct runs.
+    pub fn reported_values(&self, t: usize) -> Vec<f64> {
+        match self.source[t] {
+            Source::Sampling => self.fresh.column(t).iter().copied().collect(),
+            Source::Surrogate(k) => {
+                let s = &self.surrogates[k];
+                let psi = s.basis.matrix(&self.sample_points);
+                (psi * s.coef.column(t)).iter().copied().collect()
+            }
+        }
+    }
+
+    pub fn fresh_runs(&self) -> usize {
+        self.fresh_points.len()
+    }
+}
+
+/// Fresh runs per round: enough that the validation's share p takes 65 %
+/// of what the sampling term D leaves of the target, the rest being the
+/// surrogate's band (m = 129 for 0.05).
+pub fn batch_size(target: f64, samples: usize) -> usize {
+    let room = 0.65 * (target - dkw(samples.max(MIN_SAMPLES), RISK / 2.0));
+    if room <= 0.0 {
+        return 1000;
+    }
+    (1..=100_000)
+        .find(|&m| clopper_pearson_none(m, RISK / 2.0) <= room)
+        .unwrap_or(100_000)
+}
+
+/// Runs a batch of points and returns their responses (len × T); the
+/// second argument is the number of fresh runs now planned in all.
+pub type RunBatch<'a> = dyn FnMut(&[Vec<f64>], usize) -> Result<DMatrix<f64>> + 'a;
+
+/// Runs the adaptive loop. `run(points, planned)` runs a batch and returns
+/// its responses (len × T); `planned` is the number of fresh runs the loop
+/// now intends in all (it may grow).
+pub fn refine(
+    dims: &[Jacobi],
+    design: &[Vec<f64>],
+    design_y: &DMatrix<f64>,
+    opts: &RefineOptions,
+    run: &mut RunBatch<'_>,
+) -> Result<Refined> {
+    if !(opts.target > 0.0 && opts.target < 1.0) {
+        return Err(Error::new(
+            "target_error",
+            format!("{} is outside the allowed range (0, 1)", opts.target),
+        ));
+    }
+    let t_len = design_y.ncols();
+    let samples = opts.samples.max(MIN_SAMPLES);
+    let sample_points = collocation_points(Scheme::Random, dims, samples, 0, opts.seed)?;
+    let all_times: Vec<usize> = (0..t_len).collect();
+    let first = first_surrogate(dims, opts.order, design, design_y)?;
+    let mut surrogates = vec![first];
+    // Beside the paper's, a richer sparse one from the same design, checked
+    // by the same first batch: where the paper's misses a few times (a
+    // sharp feature), it often holds without a second round.
+    let richer = richer_order(dims.len(), opts.order, 2, design.len());
+    if richer > opts.order {
+        surrogates.push(sparse_surrogate(dims, richer, design, design_y, &all_times)?);
+    }
+    let mut current: Vec<usize> = (0..surrogates.len()).collect();
+    let fresh_seq = FreshPoints::new(dims, design.len(), opts.seed);
+    let m = batch_size(opts.target, samples);
+    let mut best_err = vec![f64::INFINITY; t_len];
+    let mut source = vec![Source::Sampling; t_len];
+    let mut hopeless = vec![0u8; t_len];
+    let mut fresh_points: Vec<Vec<f64>> = Vec::new();
+    let mut fresh = DMatrix::<f64>::zeros(0, t_len);
+    let mut rounds = Vec::new();
+    let mut pending: Vec<usize> = all_times.clone();
+    while !pending.is_empty() && fresh_points.len() < opts.budget {
+        let batch = m.min(opts.budget - fresh_points.len());
+        let pts = fresh_seq.take(fresh_points.len(), batch);
+        let y = run(&pts, fresh_points.len() + batch)?;
+        if y.nrows() != batch || y.ncols() != t_len {
+            return Err(Error::new(
+                "runs",
+                "a batch returned responses of the wrong shape",
+            ));
+        }
+        let mut round_best = vec![f64::INFINITY; t_len];
+        for &k in &current {
+            let errs = surrogate_errors(&surrogates[k], &sample_points, &pts, &y, &pending);
+            for (&t, e) in pending.iter().zip(errs) {
+                if e < best_err[t] {
+                    best_err[t] = e;
+                    source[t] = Source::Surrogate(k);
+                }
+                round_best[t] = round_best[t].min(e);
+            }
+        }
+        if !current.is_empty() {
+            for &t in &pending {
+                hopeless[t] = if round_best[t] >= HOPELESS {
+                    hopeless[t] + 1
+                } else {
+                    0
+                };
+            }
+        }
+        fresh = stack(&fresh, &y);
+        fresh_points.extend(pts);
+        rounds.push(batch);
+        let e_samp = sampling_error(fresh_points.len());
+        for t in 0..t_len {
+            if e_samp < best_err[t] {
+                best_err[t] = e_samp;
+                source[t] = Source::Sampling;
+            }
+        }
+        pending.retain(|&t| best_err[t] > opts.target);
+        if pending.is_empty() || fresh_points.len() >= opts.budget {
+            break;
+        }
+        let refit: Vec<usize> = pending.iter().copied().filter(|&t| hopeless[t] < 2).collect();
+        current = if refit.is_empty() {
+            Vec::new()
+        } else {
+            let mut train = design.to_vec();
+            train.extend(fresh_points.iter().cloned());
+            let y_train = stack(design_y, &fresh);
+            let order = richer_order(dims.len(), opts.order, rounds.len() + 1, train.len());
+            surrogates.push(sparse_surrogate(dims, order, &train, &y_train, &refit)?);
+            vec![surrogates.len() - 1]
+        };
+    }
+    let pdf_error = best_err.iter().map(|e| e.min(1.0)).collect();
+    Ok(Refined {
+        surrogates,
+        source,
+        pdf_error,
+        fresh_points,
+        fresh,
+        sample_points,
+        rounds,
+    })
+}
+
+/// The paper's least squares when the design allows it, else sparse.
+fn first_surrogate(
+    dims: &[Jacobi],
+    order: usize,
+    design: &[Vec<f64>],
+    y: &DMatrix<f64>,
+) -> Result<Surrogate> {
+    let basis = PceBasis::new(dims.to_vec(), order)?;
+    if design.len() >= basis.size() {
+        let colloc = Collocation::new(basis.clone(), design.to_vec())?;
+        return Ok(Surrogate {
+            coef: colloc.fit(y)?,
+            basis,
+            fitted_on: design.len(),
+        });
+    }
+    let all: Vec<usize> = (0..y.ncols()).collect();
+    sparse_surrogate(dims, order, design, y, &all)
+}
+
+/// Round r's candidate order: p + 2r, at most p + 8, while the candidate
+/// basis stays within [`MAX_CANDIDATES`] and three times the runs.
+fn richer_order(n: usize, p: usize, round: usize, runs: usize) -> usize {
+    let cap = MAX_CANDIDATES.min(3 * runs).max(basis_size(n, p));
+    let mut order = p;
+    for o in p + 1..=(p + 2 * round).min(p + MAX_EXTRA_ORDER) {
+        if basis_size(n, o) > cap {
+            break;
+        }
+        order = o;
+    }
+    order
+}
+
+/// A sparse fit of `times` on the order-`order` basis, kept on the union of
+/// the terms any of them chose (the constant first).
+fn sparse_surrogate(
+    dims: &[Jacobi],
+    order: usize,
+    points: &[Vec<f64>],
+    y: &DMatrix<f64>,
+    times: &[usize],
+) -> Result<Surrogate> {
+    let full = PceBasis::new(dims.to_vec(), order)?;
+    let a = full.matrix(points);
+    let fit = sparse_fit(&a, &y.select_columns(times))?;
+    let keep: Vec<usize> = (0..full.size())
+        .filter(|&j| j == 0 || fit.coef.row(j).iter().any(|&c| c != 0.0))
+        .collect();
+    let basis = PceBasis::subset(&full, &keep)?;
+    let mut coef = DMatrix::zeros(keep.len(), y.ncols());
+    for (c, &t) in times.iter().enumerate() {
+        for (r, &j) in keep.iter().enumerate() {
+            coef[(r, t)] = fit.coef[(j, c)];
+        }
+    }
+    Ok(Surrogate {
+        basis,
+        coef,
+        fitted_on: points.len(),
+    })
+}
+
+/// The stated error of surrogate `s` at each of `times`, from the batch
+/// (points `pts`, responses `y`) it has not seen.
+fn surrogate_errors(
+    s: &Surrogate,
+    sample_points: &[Vec<f64>],
+    pts: &[Vec<f64>],
+    y: &DMatrix<f64>,
+    times: &[usize],
+) -> Vec<f64> {
+    let psi_b = s.basis.matrix(pts);
+    let psi_s = s.basis.matrix(sample_points);
+    let m = pts.len();
+    let block = |chunk: &[usize]| -> Vec<f64> {
+        let coef = s.coef.select_columns(chunk);
+        let pred = &psi_b * &coef;
+        let vals = &psi_s * &coef;
+        chunk
+            .iter()
+            .enumerate()
+            .map(|(c, &t)| {
+                let eps = (0..m)
+                    .map(|i| (y[(i, t)] - pred[(i, c)]).abs())
+                    .fold(0.0, f64::max);
+                if !eps.is_finite() {
+                    return 1.0;
+                }
+                surrogate_error(vals.column(c).as_slice(), eps, m)
+            })
+            .collect()
+    };
+    let chunks: Vec<&[usize]> = times.chunks(TIME_BLOCK).collect();
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    {
+        use rayon::prelude::*;
+        chunks.par_iter().flat_map_iter(|c| block(c)).collect()
+    }
+    #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
+    {
+        chunks.iter().flat_map(|c| block(c)).collect()
+    }
+}
+
+/// The smallest error a surrogate can state after a batch of `m` runs.
+pub fn surrogate_error_floor(m: usize, samples: usize) -> f64 {
+    surrogate_floor(m, samples.max(MIN_SAMPLES))
+}
+
+fn stack(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
+    let mut out = DMatrix::zeros(a.nrows() + b.nrows(), b.ncols());
+    out.rows_mut(0, a.nrows()).copy_from(a);
+    out.rows_mut(a.nrows(), b.nrows()).copy_from(b);
+    out
+}
