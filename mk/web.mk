@@ -55,6 +55,7 @@ web-fixtures:
 	$(WEB_CARGO) run --release --quiet -- simulate --format json --out $(WEB_FIXTURES)/simulate.json
 	$(WEB_CARGO) run --release --quiet -- pce --preset marr --format json --out $(WEB_FIXTURES)/pce_marr.json
 	$(WEB_CARGO) run --release --quiet -- pce --uncertain marr --alpha 0 --beta 0 --format json --out $(WEB_FIXTURES)/pce_marr_uniform.json
+	$(WEB_CARGO) run --release --quiet -- pce --preset marr --adaptive --set t_end=1 --format json --out $(WEB_FIXTURES)/pce_marr_adaptive.json
 
 web-test-wasm: web-fixtures
 	CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \

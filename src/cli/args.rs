@@ -121,6 +121,16 @@ pub struct UqArgs {
     /// PDF value range LO,HI (default: 0.5–99.5 % quantiles over all times).
     #[arg(long, value_delimiter = ',', num_args = 1)]
     pub range: Vec<f64>,
+    /// The adaptive study: validate the surrogate's distribution with fresh
+    /// runs and refine until every time's stated KS error is within the target.
+    #[arg(long)]
+    pub adaptive: bool,
+    /// Adaptive: the KS error every time's PDF should reach, in (0, 1) (default 0.05).
+    #[arg(long)]
+    pub target_error: Option<f64>,
+    /// Adaptive: the budget, every simulation counted (default 1000).
+    #[arg(long)]
+    pub max_runs: Option<usize>,
 }
 
 #[derive(Args)]

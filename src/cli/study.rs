@@ -9,7 +9,8 @@ use std::time::Instant;
 use wheelrail::error::{Error, Result};
 use wheelrail::model::simulate;
 use wheelrail::study::{
-    analyse, fft_report, monte_carlo, run_all, FftConfig, StudyConfig, StudyPlan, UncertainSpec, LOO_WARNING,
+    adaptive_study, analyse, fft_report, monte_carlo, run_all, FftConfig, Silent, StudyConfig, StudyPlan,
+    UncertainSpec, LOO_WARNING,
 };
 
 /// The study config the flags describe (defaults where a flag is absent).
@@ -47,6 +48,9 @@ fn config_from(uq: &UqArgs, model: &ModelArgs) -> Result<StudyConfig> {
         set,
         rtol: model.rtol,
         atol: model.atol,
+        adaptive: uq.adaptive,
+        target_error: uq.target_error.unwrap_or(d.target_error),
+        max_runs: uq.max_runs.unwrap_or(d.max_runs),
         ..d
     })
 }
@@ -64,11 +68,25 @@ fn warn_loo(loo: &[f64]) {
 }
 
 pub fn pce(args: &StudyArgs) -> Result<()> {
-    let plan = StudyPlan::new(config_from(&args.uq, &args.model)?)?;
+    let config = config_from(&args.uq, &args.model)?;
+    if config.adaptive {
+        return pce_adaptive(&config, args);
+    }
+    let plan = StudyPlan::new(config)?;
     let det = plan.run_deterministic()?;
     let runs = run_all(&plan)?;
     let report = analyse(&plan, &det, &runs, None)?;
     warn_loo(&report.loo_error);
+    write_out(args.out.as_deref(), &json(&report))
+}
+
+/// `pce --adaptive`: warnings say what the picture is made of; the LOO
+/// stays in the report (its chart), not in the warnings.
+fn pce_adaptive(config: &StudyConfig, args: &StudyArgs) -> Result<()> {
+    let report = adaptive_study(config, &Silent)?;
+    for note in &report.notes {
+        eprintln!("warning: {note}");
+    }
     write_out(args.out.as_deref(), &json(&report))
 }
 

@@ -98,6 +98,12 @@ pub struct StudyConfig {
     pub fft: FftConfig,
     /// Direct simulations of the Monte Carlo check.
     pub runs: usize,
+    /// The adaptive study (docs/adaptive.md): validate, refine, state each time's error.
+    pub adaptive: bool,
+    /// The KS error every time's PDF should reach, in (0, 1).
+    pub target_error: f64,
+    /// Budget of the adaptive study: every simulation, the design's included.
+    pub max_runs: usize,
 }
 
 impl Default for StudyConfig {
@@ -122,6 +128,9 @@ impl Default for StudyConfig {
             atol: None,
             fft: FftConfig::default(),
             runs: 200,
+            adaptive: false,
+            target_error: 0.05,
+            max_runs: 1000,
         }
     }
 }
@@ -161,9 +170,20 @@ impl StudyConfig {
             atol: f.f64("atol")?,
             fft: fft(&mut f)?,
             runs: f.usize("runs")?.unwrap_or(d.runs),
+            adaptive: flag(&mut f, "adaptive")?.unwrap_or(d.adaptive),
+            target_error: f.f64("target_error")?.unwrap_or(d.target_error),
+            max_runs: f.usize("max_runs")?.unwrap_or(d.max_runs),
         };
         f.finish()?;
         Ok(config)
+    }
+}
+
+fn flag(f: &mut Fields, key: &str) -> Result<Option<bool>> {
+    match f.take(key) {
+        None | Some(Value::Null) => Ok(None),
+        Some(Value::Bool(b)) => Ok(Some(b)),
+        Some(v) => Err(f.wrong(key, "true or false", &v)),
     }
 }
 
@@ -286,6 +306,16 @@ mod tests {
             StudyConfig::from_json(json!({"bins": -3})).unwrap_err().field,
             "bins"
         );
+        let a =
+            StudyConfig::from_json(json!({"adaptive": true, "target_error": 0.1, "max_runs": 300})).unwrap();
+        assert!(a.adaptive && a.target_error == 0.1 && a.max_runs == 300);
+        for (k, v) in [
+            ("adaptive", json!("yes")),
+            ("target_error", json!("x")),
+            ("max_runs", json!(-1)),
+        ] {
+            assert_eq!(StudyConfig::from_json(json!({ k: v })).unwrap_err().field, k);
+        }
         assert_eq!(
             StudyConfig::from_json(json!({"colour": 1})).unwrap_err().field,
             "colour"

@@ -5,6 +5,7 @@
 //! natively, web workers in the page); [`analyse`] turns the finished runs
 //! into a [`PceReport`].
 
+mod adaptive;
 mod analysis;
 mod config;
 mod fields;
@@ -16,6 +17,7 @@ mod spectrum;
 mod table;
 mod uncertain;
 
+pub use adaptive::{adaptive_plan, adaptive_study, check_adaptive, AdaptiveReport, MAX_BUDGET};
 pub use analysis::{
     analyse, analyse_with_pdf, pdf_inputs, pdf_part, response_matrix, PceReport, PdfInputs, LOO_WARNING,
 };

@@ -1,4 +1,5 @@
-//! The paper's twelve cases (SPEC.md section 11).
+//! The paper's twelve cases (SPEC.md section 11), and `all`: its eight
+//! uncertain quantities at once.
 
 /// Preset name (as the paper and the CLI write it) and its uncertain ids.
 pub const PRESETS: &[(&str, &[&str])] = &[
@@ -22,7 +23,29 @@ pub const PRESETS: &[(&str, &[&str])] = &[
     ),
 ];
 
+/// `all`: the eight paper quantities at once (δ = 0.5, α = β = 1 as every
+/// preset). Apart from [`PRESETS`], which lists the paper's own cases: its
+/// paper design would be 990 runs, so it is meant for the adaptive study,
+/// which starts it from a smaller design and fits it sparsely.
+pub const ALL: (&str, &[&str]) = (
+    "all",
+    &[
+        "marr",
+        "a_over_b",
+        "a",
+        "b",
+        "lateral",
+        "track_stiffness",
+        "track_damping",
+        "sleeper_distance",
+    ],
+);
+
 /// The uncertain ids of a preset, if the name is one.
 pub fn preset(name: &str) -> Option<&'static [&'static str]> {
-    PRESETS.iter().find(|(n, _)| *n == name).map(|(_, ids)| *ids)
+    PRESETS
+        .iter()
+        .chain(std::iter::once(&ALL))
+        .find(|(n, _)| *n == name)
+        .map(|(_, ids)| *ids)
 }

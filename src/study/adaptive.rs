@@ -1,0 +1,385 @@
+//! The adaptive study (docs/adaptive.md): the paper's design and surrogate
+//! first, then fresh direct runs that validate the surrogate's distribution
+//! at every time and, where it fails, either a richer sparse surrogate or
+//! the direct runs' own distribution, until every time's stated KS error is
+//! within `target_error` or `max_runs` simulations are spent.
+//!
+//! The loop itself is model-free (`uq::refine`); this file runs the model
+//! (natively on all cores, as `run_all` does), reports progress, and turns
+//! the result into the report, every time's statistics from the same source
+//! as its PDF.
+
+use super::analysis::{CollocationReport, PdfReport, Quantiles};
+use super::config::StudyConfig;
+use super::plan::StudyPlan;
+use super::presets::preset;
+use super::progress::Progress;
+use crate::error::{Error, Result};
+use crate::model::{Output, Trajectory};
+use crate::uq::basis::PceBasis;
+use crate::uq::multi_index::basis_size;
+use crate::uq::pdf::{empirical_pdf, surrogate_pdf, PdfOptions, PdfOverTime};
+use crate::uq::refine::{refine, RefineOptions, Refined, Source, MIN_SAMPLES};
+use crate::uq::statistics::{loo_error, sobol_indices};
+use nalgebra::DMatrix;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Largest accepted budget.
+pub const MAX_BUDGET: usize = 100_000;
+/// From this many uncertain inputs on, the first design is the paper's rule
+/// for order 2 (2·C(n + 2, 2) runs) and the order-p surrogate is fitted
+/// sparsely on it: fewer runs than basis terms (495 at n = 8, p = 4).
+pub const SPARSE_FROM_DIMS: usize = 4;
+
+/// `wheelrail pce --adaptive` output: the fields of `pce` (Sobol indices
+/// null at times reported from direct runs), plus the adaptive ones.
+#[derive(Debug, Clone, Serialize)]
+pub struct AdaptiveReport {
+    pub t: Vec<f64>,
+    pub output: String,
+    pub unit: String,
+    pub deterministic: Vec<f64>,
+    pub mean: Vec<f64>,
+    pub std: Vec<f64>,
+    pub quantiles: Quantiles,
+    /// From the surrogate where it validates; null ("not available here")
+    /// where the PDF comes from direct runs.
+    pub sobol_first: BTreeMap<String, Vec<Option<f64>>>,
+    pub sobol_total: BTreeMap<String, Vec<Option<f64>>>,
+    /// The paper's surrogate's leave-one-out error on the design (for the chart).
+    pub loo_error: Vec<f64>,
+    pub pdf: PdfReport,
+    pub collocation: CollocationReport,
+    /// Every simulation: nominal, design and fresh runs.
+    pub runs: usize,
+    /// The stated KS error of each time's PDF (≈ 95 % confidence).
+    pub pdf_error: Vec<f64>,
+    /// `surrogate` or `sampling`, per time.
+    pub pdf_method: Vec<&'static str>,
+    pub target_error: f64,
+    pub max_runs: usize,
+    /// Fresh runs per round of validation and refinement.
+    pub rounds: Vec<usize>,
+    /// What is shown, in words (the CLI prints them as warnings).
+    pub notes: Vec<String>,
+}
+
+/// Refuses a bad adaptive setting (naming the field) before any run.
+pub fn check_adaptive(config: &StudyConfig) -> Result<()> {
+    let t = config.target_error;
+    if !(t > 0.0 && t < 1.0) {
+        return Err(Error::new(
+            "target_error",
+            format!("{t} is outside the allowed range (0, 1)"),
+        ));
+    }
+    if config.max_runs > MAX_BUDGET {
+        return Err(Error::new(
+            "max_runs",
+            format!("{} is above the maximum {MAX_BUDGET}", config.max_runs),
+        ));
+    }
+    if let Some(q) = config.points {
+        let s = basis_size(uncertain_count(config), config.order);
+        if q < s {
+            return Err(Error::new(
+                "points",
+                format!(
+                    "{q} is below the {s} basis terms; the adaptive study's first surrogate needs Q >= S"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The plan of the first design: the config's, except that from
+/// [`SPARSE_FROM_DIMS`] inputs on (points not given) it is the paper's
+/// design for order min(p, 2).
+pub fn adaptive_plan(config: &StudyConfig) -> Result<StudyPlan> {
+    check_adaptive(config)?;
+    let mut design = config.clone();
+    if uncertain_count(config) >= SPARSE_FROM_DIMS && config.points.is_none() {
+        design.order = config.order.min(2);
+    }
+    let plan = StudyPlan::new(design)?;
+    if config.max_runs < plan.n_points() + 1 {
+        return Err(Error::new(
+            "max_runs",
+            format!(
+                "{} is below the design's {} runs plus the nominal one",
+                config.max_runs,
+                plan.n_points()
+            ),
+        ));
+    }
+    Ok(plan)
+}
+
+/// The whole adaptive study of `config` (whose `adaptive` flag is not read).
+pub fn adaptive_study(config: &StudyConfig, progress: &dyn Progress) -> Result<AdaptiveReport> {
+    let plan = adaptive_plan(config)?;
+    let output = plan.output();
+    let q0 = plan.n_points();
+    let done = AtomicUsize::new(0);
+    let det = plan.run_deterministic()?;
+    progress.runs(done.fetch_add(1, Ordering::Relaxed) + 1, q0 + 1);
+    let design_runs = run_parallel(q0, progress, &done, q0 + 1, |i| plan.run_point(i))?;
+    let design_y = rows(&design_runs, output);
+    drop(design_runs);
+    let opts = RefineOptions {
+        target: config.target_error,
+        budget: config.max_runs - q0 - 1,
+        samples: config.samples,
+        seed: config.seed,
+        order: config.order,
+    };
+    let dims = plan.basis().dims().to_vec();
+    let mut run_batch = |pts: &[Vec<f64>], planned: usize| -> Result<DMatrix<f64>> {
+        let total = q0 + 1 + planned;
+        let trajs = run_parallel(pts.len(), progress, &done, total, |i| {
+            super::monte_carlo::run_at(&plan, &pts[i])
+        })?;
+        Ok(rows(&trajs, output))
+    };
+    let refined = refine(&dims, plan.points(), &design_y, &opts, &mut run_batch)?;
+    assemble(&plan, config, &det, &design_y, &refined, output)
+}
+
+/// Runs `count` simulations (natively in parallel), counting each in `done`.
+fn run_parallel(
+    count: usize,
+    progress: &dyn Progress,
+    done: &AtomicUsize,
+    total: usize,
+    run: impl Fn(usize) -> Result<Trajectory> + Sync,
+) -> Result<Vec<Trajectory>> {
+    let one = |i: usize| {
+        if progress.cancelled() {
+            return Err(Error::new("cancelled", "the study was cancelled"));
+        }
+        let r = run(i)?;
+        progress.runs(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+        Ok(r)
+    };
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    {
+        use rayon::prelude::*;
+        (0..count).into_par_iter().map(one).collect()
+    }
+    #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
+    {
+        (0..count).map(one).collect()
+    }
+}
+
+/// The runs × T matrix of one output.
+fn rows(runs: &[Trajectory], output: Output) -> DMatrix<f64> {
+    let t_len = runs.first().map_or(0, |r| r.t.len());
+    DMatrix::from_fn(runs.len(), t_len, |i, k| runs[i].get(output)[k])
+}
+
+fn uncertain_count(config: &StudyConfig) -> usize {
+    match (&config.preset, config.uncertain.len()) {
+        (Some(name), 0) => preset(name).map_or(0, |ids| ids.len()),
+        (_, n) => n,
+    }
+}
+
+/// Per-time statistics from each time's own source.
+fn assemble(
+    plan: &StudyPlan,
+    config: &StudyConfig,
+    det: &Trajectory,
+    design_y: &DMatrix<f64>,
+    r: &Refined,
+    output: Output,
+) -> Result<AdaptiveReport> {
+    let t_len = design_y.ncols();
+    let ids = plan.parameter_ids();
+    let base = config.pdf_options();
+    // The value range: given, or the pooled quantiles of every model run.
+    let range = match base.range {
+        Some(range) => range,
+        None => {
+            let all = stack(design_y, &r.fresh);
+            let e = empirical_pdf(&all, &PdfOptions { range: None, ..base })?.edges;
+            (e[0], e[e.len() - 1])
+        }
+    };
+    let opts = PdfOptions {
+        samples: base.samples.max(MIN_SAMPLES),
+        range: Some(range),
+        ..base
+    };
+    let mut mean = vec![0.0; t_len];
+    let mut std = vec![0.0; t_len];
+    let mut density = vec![Vec::new(); t_len];
+    let (mut p05, mut p50, mut p95) = (vec![0.0; t_len], vec![0.0; t_len], vec![0.0; t_len]);
+    let mut first: Vec<Vec<Option<f64>>> = vec![vec![None; t_len]; ids.len()];
+    let mut total: Vec<Vec<Option<f64>>> = vec![vec![None; t_len]; ids.len()];
+    let (mut clipped, mut samples) = (0, 0);
+    let mut pdf_edges = Vec::new();
+    let mut place = |times: &[usize], pdf: PdfOverTime| {
+        pdf_edges = pdf.edges;
+        for (c, &t) in times.iter().enumerate() {
+            density[t] = pdf.density[c].clone();
+            p05[t] = pdf.p05[c];
+            p50[t] = pdf.p50[c];
+            p95[t] = pdf.p95[c];
+        }
+        clipped += pdf.clipped;
+        samples += pdf.samples_total;
+    };
+    for (k, s) in r.surrogates.iter().enumerate() {
+        let times: Vec<usize> = (0..t_len)
+            .filter(|&t| r.source[t] == Source::Surrogate(k))
+            .collect();
+        if times.is_empty() {
+            continue;
+        }
+        let coef = s.coef.select_columns(&times);
+        place(&times, surrogate_pdf(&s.basis, &coef, &opts)?);
+        moments_and_sobol(
+            &s.basis, &coef, &times, &mut mean, &mut std, &mut first, &mut total,
+        );
+    }
+    let sampled: Vec<usize> = (0..t_len).filter(|&t| r.source[t] == Source::Sampling).collect();
+    if !sampled.is_empty() {
+        let direct = r.fresh.select_columns(&sampled);
+        place(&sampled, empirical_pdf(&direct, &opts)?);
+        let n = direct.nrows() as f64;
+        for (c, &t) in sampled.iter().enumerate() {
+            let col = direct.column(c);
+            let m = col.mean();
+            mean[t] = m;
+            std[t] = (col.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
+        }
+    }
+    let paper_coef = plan.collocation().fit(design_y)?;
+    let pdf_method: Vec<&'static str> = r
+        .source
+        .iter()
+        .map(|s| match s {
+            Source::Sampling => "sampling",
+            Source::Surrogate(_) => "surrogate",
+        })
+        .collect();
+    let runs = 1 + plan.n_points() + r.fresh_runs();
+    let mut report = AdaptiveReport {
+        t: det.t.clone(),
+        output: output.id().into(),
+        unit: output.unit().into(),
+        deterministic: det.get(output).to_vec(),
+        mean,
+        std,
+        quantiles: Quantiles { p05, p50, p95 },
+        sobol_first: ids.iter().cloned().zip(first).collect(),
+        sobol_total: ids.iter().cloned().zip(total).collect(),
+        loo_error: loo_error(plan.collocation(), design_y, &paper_coef)?,
+        pdf: PdfReport {
+            edges: pdf_edges,
+            density,
+            clipped,
+            samples,
+        },
+        collocation: CollocationReport {
+            s: plan.basis_size(),
+            q: plan.n_points(),
+            cond: plan.cond(),
+            order: plan.config().order,
+            scheme: plan.config().scheme.clone(),
+            parameters: ids,
+            points: plan.points().to_vec(),
+        },
+        runs,
+        pdf_error: r.pdf_error.clone(),
+        pdf_method,
+        target_error: config.target_error,
+        max_runs: config.max_runs,
+        rounds: r.rounds.clone(),
+        notes: Vec::new(),
+    };
+    report.notes = notes(&report, r.fresh_runs());
+    Ok(report)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn moments_and_sobol(
+    basis: &PceBasis,
+    coef: &DMatrix<f64>,
+    times: &[usize],
+    mean: &mut [f64],
+    std: &mut [f64],
+    first: &mut [Vec<Option<f64>>],
+    total: &mut [Vec<Option<f64>>],
+) {
+    let m = crate::uq::statistics::mean(coef);
+    let s = crate::uq::statistics::std(coef);
+    let (f, tt) = sobol_indices(basis, coef);
+    for (c, &t) in times.iter().enumerate() {
+        mean[t] = m[c];
+        std[t] = s[c];
+        for k in 0..f.len() {
+            first[k][t] = Some(f[k][c]);
+            total[k][t] = Some(tt[k][c]);
+        }
+    }
+}
+
+fn stack(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
+    let mut out = DMatrix::zeros(a.nrows() + b.nrows(), a.ncols());
+    out.rows_mut(0, a.nrows()).copy_from(a);
+    out.rows_mut(a.nrows(), b.nrows()).copy_from(b);
+    out
+}
+
+/// What is shown, in words: which times come from direct runs, and which
+/// miss the target.
+pub fn notes(report: &AdaptiveReport, fresh_runs: usize) -> Vec<String> {
+    let t = &report.t;
+    let mut out = Vec::new();
+    let sampled: Vec<usize> = (0..t.len())
+        .filter(|&k| report.pdf_method[k] == "sampling")
+        .collect();
+    if let (Some(&a), Some(&b)) = (sampled.first(), sampled.last()) {
+        let worst = sampled.iter().map(|&k| report.pdf_error[k]).fold(0.0, f64::max);
+        out.push(format!(
+            "the PDF {} comes from {fresh_runs} direct runs (error ≤ {worst:.3})",
+            span(t, &sampled, a, b)
+        ));
+    }
+    let missed: Vec<usize> = (0..t.len())
+        .filter(|&k| report.pdf_error[k] > report.target_error)
+        .collect();
+    if let (Some(&a), Some(&b)) = (missed.first(), missed.last()) {
+        let worst = missed.iter().map(|&k| report.pdf_error[k]).fold(0.0, f64::max);
+        out.push(format!(
+            "the PDF {} misses the target {} (error up to {worst:.3}) after {} runs: raise --max-runs",
+            span(t, &missed, a, b),
+            report.target_error,
+            report.runs
+        ));
+    }
+    out
+}
+
+/// "from 1.2 s to 4 s", or "at 40 of the times from 1.2 s to 4 s" when not all in between.
+fn span(t: &[f64], times: &[usize], a: usize, b: usize) -> String {
+    if times.len() == b - a + 1 {
+        format!("from {} s to {} s", round(t[a]), round(t[b]))
+    } else {
+        format!(
+            "at {} of the times from {} s to {} s",
+            times.len(),
+            round(t[a]),
+            round(t[b])
+        )
+    }
+}
+
+fn round(x: f64) -> f64 {
+    (x * 1000.0).round() / 1000.0
+}

@@ -1,0 +1,206 @@
+//! The adaptive study on the real model and through the CLI.
+#![cfg(not(target_arch = "wasm32"))]
+
+use serde_json::{json, Value};
+use std::collections::BTreeMap;
+use std::process::Command;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use wheelrail::study::{adaptive_study, analyse, run_all, Progress, Silent, StudyConfig, StudyPlan};
+
+fn config(v: Value) -> StudyConfig {
+    StudyConfig::from_json(v).unwrap()
+}
+
+#[test]
+fn marr_stays_with_its_surrogate_and_certifies_it_in_at_most_150_runs() {
+    let r = adaptive_study(&config(json!({"preset": "marr", "adaptive": true})), &Silent).unwrap();
+    assert!(r.runs <= 150, "{} runs", r.runs);
+    assert_eq!(r.runs, 1 + 15 + r.rounds.iter().sum::<usize>());
+    assert!(r.pdf_method.iter().all(|m| *m == "surrogate"));
+    let worst = r.pdf_error.iter().copied().fold(0.0, f64::max);
+    assert!(worst <= 0.05, "largest stated error {worst}");
+    assert!(r.notes.is_empty(), "{:?}", r.notes);
+    let t = r.t.len();
+    for v in [
+        &r.mean,
+        &r.std,
+        &r.pdf_error,
+        &r.quantiles.p05,
+        &r.quantiles.p95,
+        &r.loo_error,
+    ] {
+        assert_eq!(v.len(), t);
+        assert!(v.iter().all(|x| x.is_finite()));
+    }
+    assert!(r.sobol_first["marr"].iter().all(|s| s.is_some()));
+    assert_eq!(r.pdf.density.len(), t);
+    for row in &r.pdf.density {
+        let sum: f64 = row.iter().sum();
+        assert!(sum == 0.0 || (sum - 1.0).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn bad_adaptive_settings_are_refused_naming_the_field() {
+    for (v, field) in [
+        (json!({"preset": "marr", "target_error": 0.0}), "target_error"),
+        (json!({"preset": "marr", "target_error": 1.0}), "target_error"),
+        (json!({"preset": "marr", "target_error": -0.2}), "target_error"),
+        (json!({"preset": "marr", "max_runs": 15}), "max_runs"),
+        (json!({"preset": "marr", "max_runs": 100_001}), "max_runs"),
+        (json!({"preset": "marr", "points": 4}), "points"),
+        (json!({"preset": "a+b", "points": 14}), "points"),
+    ] {
+        let e = adaptive_study(&config(v.clone()), &Silent).unwrap_err();
+        assert_eq!(e.field, field, "{v}: {e}");
+    }
+}
+
+/// Counts what the study reports and can cancel after `stop_after` runs.
+struct Counter {
+    done: AtomicUsize,
+    total_max: AtomicUsize,
+    stop_after: usize,
+    bad: AtomicBool,
+}
+
+impl Progress for Counter {
+    fn runs(&self, done: usize, total: usize) {
+        if done > total {
+            self.bad.store(true, Ordering::Relaxed);
+        }
+        self.done.fetch_max(done, Ordering::Relaxed);
+        self.total_max.fetch_max(total, Ordering::Relaxed);
+    }
+    fn cancelled(&self) -> bool {
+        self.done.load(Ordering::Relaxed) >= self.stop_after
+    }
+}
+
+fn counter(stop_after: usize) -> Counter {
+    Counter {
+        done: AtomicUsize::new(0),
+        total_max: AtomicUsize::new(0),
+        stop_after,
+        bad: AtomicBool::new(false),
+    }
+}
+
+#[test]
+fn progress_counts_every_run_and_cancel_stops_the_study() {
+    let c = config(json!({"preset": "marr", "set": {"t_end": 0.5}}));
+    let p = counter(usize::MAX);
+    let r = adaptive_study(&c, &p).unwrap();
+    assert_eq!(p.done.load(Ordering::Relaxed), r.runs);
+    assert_eq!(p.total_max.load(Ordering::Relaxed), r.runs);
+    assert!(!p.bad.load(Ordering::Relaxed), "done above total");
+    let e = adaptive_study(&c, &counter(20)).unwrap_err();
+    assert_eq!(e.field, "cancelled");
+}
+
+#[test]
+fn all_eight_at_once_from_fewer_runs_than_basis_terms() {
+    let c = config(json!({"preset": "all", "set": {"t_end": 0.4}, "max_runs": 400}));
+    let r = adaptive_study(&c, &Silent).unwrap();
+    assert_eq!(r.collocation.parameters.len(), 8);
+    // 90 design runs (the paper's rule at order 2) for an order-4 basis of 495 terms.
+    assert_eq!(r.collocation.q, 90);
+    assert!(r.runs <= 400);
+    for k in 0..r.t.len() {
+        for id in &r.collocation.parameters {
+            match (r.sobol_first[id][k], r.sobol_total[id][k]) {
+                (Some(s1), Some(st)) => assert!(r.pdf_method[k] == "surrogate" && s1 <= st + 1e-12),
+                (None, None) => assert_eq!(r.pdf_method[k], "sampling"),
+                other => panic!("{id} at {k}: {other:?}"),
+            }
+        }
+    }
+    assert!(r.pdf_error.iter().all(|e| (0.0..=1.0).contains(e)));
+}
+
+#[test]
+fn all_eight_sobol_indices_over_time_are_consistent() {
+    let c = config(json!({"preset": "all", "order": 2, "set": {"t_end": 0.4}}));
+    let plan = StudyPlan::new(c).unwrap();
+    assert_eq!((plan.basis_size(), plan.n_points()), (45, 90));
+    let det = plan.run_deterministic().unwrap();
+    let r = analyse(&plan, &det, &run_all(&plan).unwrap(), None).unwrap();
+    for k in 0..r.t.len() {
+        let mut sum_first = 0.0;
+        for id in &r.collocation.parameters {
+            let (s1, st) = (r.sobol_first[id][k], r.sobol_total[id][k]);
+            assert!(
+                (0.0..=1.0 + 1e-12).contains(&s1) && s1 <= st + 1e-12 && st <= 1.0 + 1e-12,
+                "{id} at {k}"
+            );
+            sum_first += s1;
+        }
+        assert!(sum_first <= 1.0 + 1e-9, "ΣS1 = {sum_first} at {k}");
+    }
+}
+
+fn wheelrail(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_wheelrail"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+#[test]
+fn the_cli_adds_runs_pdf_error_and_pdf_method_and_says_what_is_shown() {
+    let out = wheelrail(&[
+        "pce",
+        "--preset",
+        "sleeper_distance",
+        "--adaptive",
+        "--max-runs",
+        "300",
+        "--set",
+        "t_end=1",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let t = v["t"].as_array().unwrap().len();
+    assert!(v["runs"].as_u64().unwrap() <= 300);
+    assert_eq!(v["pdf_error"].as_array().unwrap().len(), t);
+    let methods: BTreeMap<String, usize> =
+        v["pdf_method"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .fold(BTreeMap::new(), |mut m, x| {
+                *m.entry(x.as_str().unwrap().to_string()).or_default() += 1;
+                m
+            });
+    assert!(
+        methods.keys().all(|k| k == "surrogate" || k == "sampling"),
+        "{methods:?}"
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("leave-one-out"), "{err}");
+    if methods.contains_key("sampling") {
+        assert!(err.contains("direct runs (error ≤"), "{err}");
+    }
+    for (args, field) in [
+        (
+            vec!["pce", "--preset", "marr", "--adaptive", "--target-error", "1.5"],
+            "target_error",
+        ),
+        (
+            vec!["pce", "--preset", "marr", "--adaptive", "--max-runs", "10"],
+            "max_runs",
+        ),
+        (
+            vec!["pce", "--preset", "marr", "--adaptive", "--points", "3"],
+            "points",
+        ),
+    ] {
+        let out = wheelrail(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && err.contains(field) && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    }
+}
