@@ -6,7 +6,8 @@
 //! Every run, point and stated error follows from bit-identical model runs
 //! (see tests/wasm_engine.rs); the fits go through nalgebra's products,
 //! which natively use FMA kernels picked at run time and in wasm do not, so
-//! the statistics get the same relative tolerance as the marr preset there.
+//! the statistics get the same relative tolerance as the marr preset there,
+//! and the stated errors a few sample counts (see below).
 
 use serde_json::Value;
 use wheelrail::study::{adaptive_study, Silent, StudyConfig};
@@ -71,8 +72,8 @@ fn adaptive_marr_matches_native() {
     assert_eq!(r.pdf_method, methods);
     assert_eq!(r.t, floats(&fx["t"]));
     assert_eq!(r.deterministic, floats(&fx["deterministic"]));
+    let mut over = Vec::new();
     for (what, got, want) in [
-        ("pdf_error", &r.pdf_error, floats(&fx["pdf_error"])),
         ("mean", &r.mean, floats(&fx["mean"])),
         ("std", &r.std, floats(&fx["std"])),
         ("p05", &r.quantiles.p05, floats(&fx["quantiles"]["p05"])),
@@ -81,6 +82,22 @@ fn adaptive_marr_matches_native() {
         ("pdf.edges", &r.pdf.edges, floats(&fx["pdf"]["edges"])),
     ] {
         let d = max_rel(got, &want);
-        assert!(d <= 1e-10, "{what}: relative difference {d}");
+        if d > 1e-10 {
+            over.push((what, d));
+        }
     }
+    // A stated error counts surrogate samples in a band of width ε: a
+    // sample on a bucket's edge may fall either side with the fits'
+    // rounding, one count in 50 000 (2e-5). Measured: 2.1e-5 at most.
+    let want = floats(&fx["pdf_error"]);
+    let d = r
+        .pdf_error
+        .iter()
+        .zip(&want)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    if d > 1e-4 {
+        over.push(("pdf_error", d));
+    }
+    assert!(over.is_empty(), "beyond the linear algebra's rounding: {over:?}");
 }
