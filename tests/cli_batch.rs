@@ -505,15 +505,21 @@ fn a_bad_study_file_is_refused_naming_the_field() {
         refused(&["pce", "--config", s(&file)], field);
         refused(&["url", s(&file)], field);
     }
+    // The page's adaptive mode runs from its study file too (a short run keeps it quick).
     let mut state = page_default_state();
     state["adaptive"] = json!(true);
+    state["set"] = json!({"t_end": 0.5});
     let file = write_json(&dir, "adaptive.json", &state);
-    let out = wheelrail(&["pce", "--config", s(&file)]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    // A build whose study knows the adaptive fields runs it; this one must say it cannot.
-    if !out.status.success() {
-        assert_eq!(err.trim(), "error: adaptive: not available in this build");
-    }
+    let out = wheelrail(&["pce", "--config", s(&file), "--quiet"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let t = report["t"].as_array().unwrap().len();
+    assert!(report["runs"].as_u64().unwrap() > 0);
+    assert_eq!(report["pdf_error"].as_array().unwrap().len(), t);
+    assert_eq!(report["pdf_method"].as_array().unwrap().len(), t);
+    state["target_error"] = json!(1.5);
+    let file = write_json(&dir, "adaptive_bad.json", &state);
+    refused(&["pce", "--config", s(&file)], "target_error");
     refused(&["pce", "--config", s(&dir.join("missing.json"))], "config");
     std::fs::write(dir.join("broken.json"), "{").unwrap();
     refused(&["pce", "--config", s(&dir.join("broken.json"))], "config");

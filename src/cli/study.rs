@@ -11,8 +11,9 @@ use std::time::Instant;
 use wheelrail::error::{Error, Result};
 use wheelrail::model::simulate;
 use wheelrail::study::{
-    analyse, fft_csv, fft_report, heatmap_csv, mc_stats_csv, monte_carlo_with, pce_stats_csv, run_all_with,
-    FftConfig, StudyConfig, StudyPlan, UncertainSpec, LOO_WARNING,
+    adaptive_stats_csv, adaptive_study, analyse, fft_csv, fft_report, heatmap_csv, mc_stats_csv,
+    monte_carlo_with, pce_stats_csv, run_all_with, FftConfig, StudyConfig, StudyPlan, UncertainSpec,
+    LOO_WARNING,
 };
 
 /// The study config: the `--config` file's (or the defaults), then every
@@ -70,6 +71,9 @@ fn with_flags(mut c: StudyConfig, uq: &UqArgs, model: &ModelArgs) -> Result<Stud
     }
     c.rtol = model.rtol.or(c.rtol);
     c.atol = model.atol.or(c.atol);
+    c.adaptive |= uq.adaptive;
+    c.target_error = uq.target_error.unwrap_or(c.target_error);
+    c.max_runs = uq.max_runs.unwrap_or(c.max_runs);
     Ok(c)
 }
 
@@ -97,7 +101,11 @@ fn write_report(args: &StudyArgs, report: String, pdf_csv: Option<String>) -> Re
 }
 
 pub fn pce(args: &StudyArgs, ui: Ui) -> Result<()> {
-    let plan = StudyPlan::new(config_from(&args.uq, &args.model)?)?;
+    let config = config_from(&args.uq, &args.model)?;
+    if config.adaptive {
+        return pce_adaptive(&config, args, ui);
+    }
+    let plan = StudyPlan::new(config)?;
     let bar = ui.bar("pce", plan.n_points());
     let det = plan.run_deterministic()?;
     let runs = run_all_with(&plan, &bar.stage(0, 0))?;
@@ -107,6 +115,24 @@ pub fn pce(args: &StudyArgs, ui: Ui) -> Result<()> {
     let text = match args.format {
         ReportFormat::Json => json(&report),
         ReportFormat::Csv => pce_stats_csv(&report),
+    };
+    let pdf = args.pdf_csv.as_ref().map(|_| heatmap_csv(&report.t, &report.pdf));
+    write_report(args, text, pdf)
+}
+
+/// `pce --adaptive`: warnings say what the picture is made of; the LOO
+/// stays in the report (its chart), not in the warnings. The bar's total
+/// grows as the study adds runs.
+fn pce_adaptive(config: &StudyConfig, args: &StudyArgs, ui: Ui) -> Result<()> {
+    let bar = ui.bar("pce --adaptive", config.max_runs);
+    let report = adaptive_study(config, &bar.stage(0, 0))?;
+    drop(bar);
+    for note in &report.notes {
+        eprintln!("warning: {note}");
+    }
+    let text = match args.format {
+        ReportFormat::Json => json(&report),
+        ReportFormat::Csv => adaptive_stats_csv(&report),
     };
     let pdf = args.pdf_csv.as_ref().map(|_| heatmap_csv(&report.t, &report.pdf));
     write_report(args, text, pdf)

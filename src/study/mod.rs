@@ -5,6 +5,7 @@
 //! natively, web workers in the page); [`analyse`] turns the finished runs
 //! into a [`PceReport`].
 
+mod adaptive;
 mod analysis;
 pub mod chart_data;
 mod chart_text;
@@ -20,6 +21,7 @@ mod tables;
 mod uncertain;
 mod view_state;
 
+pub use adaptive::{adaptive_plan, adaptive_study, check_adaptive, AdaptiveReport, MAX_BUDGET};
 pub use analysis::{
     analyse, analyse_with_pdf, pdf_inputs, pdf_part, response_matrix, PceReport, PdfInputs, LOO_WARNING,
 };
@@ -33,6 +35,6 @@ pub use presets::{preset, PRESETS};
 pub use progress::{Progress, Silent};
 pub use spectrum::{fft_report, plan_fft, FftReport};
 pub use table::{describe, parameter_table, uncertain_table, Description, ParamRow, UncertainRow};
-pub use tables::{fft_csv, heatmap_csv, mc_stats_csv, pce_stats_csv};
+pub use tables::{adaptive_stats_csv, fft_csv, heatmap_csv, mc_stats_csv, pce_stats_csv};
 pub use uncertain::{UncertainInput, UNCERTAIN_QUANTITIES};
 pub use view_state::{js_number, ViewFft, ViewInput, ViewState};

@@ -10,9 +10,11 @@
 //! values), so a table holds exactly the report's values; a non-finite value
 //! is an empty cell, as JSON's `null` is.
 
+use super::adaptive::AdaptiveReport;
 use super::analysis::{PceReport, PdfReport};
 use super::monte_carlo::McReport;
 use super::spectrum::FftReport;
+use std::collections::BTreeMap;
 
 /// Named columns of equal length, written as CSV.
 struct Table<'a> {
@@ -84,6 +86,33 @@ pub fn pce_stats_csv(r: &PceReport) -> String {
         .column("loo_error", &r.loo_error)
         .per_parameter("sobol_first", &r.sobol_first)
         .per_parameter("sobol_total", &r.sobol_total)
+        .csv()
+}
+
+/// The adaptive study's statistics over time: the columns of
+/// [`pce_stats_csv`] with `pdf_error` after the quantiles; a Sobol index
+/// that is not available at a time (its PDF comes from direct runs) is an
+/// empty cell, as it is `null` in the JSON.
+pub fn adaptive_stats_csv(r: &AdaptiveReport) -> String {
+    let nulls_empty = |by_id: &BTreeMap<String, Vec<Option<f64>>>| -> BTreeMap<String, Vec<f64>> {
+        by_id
+            .iter()
+            .map(|(id, v)| (id.clone(), v.iter().map(|x| x.unwrap_or(f64::NAN)).collect()))
+            .collect()
+    };
+    let (first, total) = (nulls_empty(&r.sobol_first), nulls_empty(&r.sobol_total));
+    Table::new()
+        .column("t", &r.t)
+        .column("deterministic", &r.deterministic)
+        .column("mean", &r.mean)
+        .column("std", &r.std)
+        .column("p05", &r.quantiles.p05)
+        .column("p50", &r.quantiles.p50)
+        .column("p95", &r.quantiles.p95)
+        .column("pdf_error", &r.pdf_error)
+        .column("loo_error", &r.loo_error)
+        .per_parameter("sobol_first", &first)
+        .per_parameter("sobol_total", &total)
         .csv()
 }
 

@@ -285,13 +285,7 @@ impl ViewState {
 
     /// The study this view runs (what the page sends its workers).
     pub fn to_config(&self) -> Result<StudyConfig> {
-        StudyConfig::from_json(self.to_config_json()).map_err(|e| {
-            if e.field == "adaptive" && e.message == "unknown field" {
-                Error::new("adaptive", "not available in this build")
-            } else {
-                e
-            }
-        })
+        StudyConfig::from_json(self.to_config_json())
     }
 }
 
@@ -722,11 +716,9 @@ mod tests {
         assert!(s
             .to_query()
             .ends_with("&adaptive=1&target_error=0.05&max_runs=1000"));
-        match s.to_config() {
-            // A build whose study knows the adaptive fields takes them.
-            Ok(_) => {}
-            Err(e) => assert_eq!(e.to_string(), "adaptive: not available in this build"),
-        }
+        let c = s.to_config().unwrap();
+        assert!(c.adaptive);
+        assert_eq!((c.target_error, c.max_runs), (0.05, 1000));
     }
 
     #[test]
