@@ -148,6 +148,7 @@ fn worst_mu_change(model: &Model, options: SolverOptions) -> f64 {
         &SolverOptions {
             rtol: options.rtol / 2.0,
             atol: options.atol / 2.0,
+            ..options
         },
     )
     .unwrap();

@@ -232,9 +232,26 @@ fn default_trajectory_is_bit_identical_to_native() {
     let stats = &fx["stats"];
     let path = |k: &str| num(&stats[k]) as u64;
     assert_eq!(
-        (path("steps"), path("rejected"), path("rhs_evals")),
-        (tr.stats.steps, tr.stats.rejected, tr.stats.rhs_evals),
-        "accepted steps, rejected steps, right-hand-side evaluations (native, wasm)"
+        (
+            path("steps"),
+            path("rejected"),
+            path("rhs_evals"),
+            path("jacobians"),
+            path("lu")
+        ),
+        (
+            tr.stats.steps,
+            tr.stats.rejected,
+            tr.stats.rhs_evals,
+            tr.stats.jacobians,
+            tr.stats.lu
+        ),
+        "accepted and rejected steps, right-hand sides, Jacobians, LUs (native, wasm)"
+    );
+    assert_eq!(
+        stats["method"].as_str(),
+        Some(tr.stats.method.id()),
+        "the method (native, wasm)"
     );
     assert_identical("default run", diffs);
 }

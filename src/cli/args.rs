@@ -71,6 +71,9 @@ pub struct ModelArgs {
 pub struct SimulateArgs {
     #[command(flatten)]
     pub model: ModelArgs,
+    /// The integrator: rodas5p (the default, L-stable) or dopri5 (Dormand–Prince 5(4), the paper's ode45).
+    #[arg(long)]
+    pub method: Option<String>,
     /// Comma-separated output ids (default: all).
     #[arg(long, value_delimiter = ',')]
     pub series: Vec<String>,

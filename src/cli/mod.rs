@@ -1,6 +1,7 @@
 //! Argument parsing (clap) and dispatch to the subcommands.
 
 mod args;
+mod bench;
 mod output;
 mod params;
 mod simulate;
@@ -21,7 +22,7 @@ pub fn run() -> i32 {
         args::Command::Pce(a) => study::pce(&a),
         args::Command::Mc(a) => study::mc(&a),
         args::Command::Fft(a) => study::fft(&a),
-        args::Command::Bench(a) => study::bench(&a),
+        args::Command::Bench(a) => bench::bench(&a),
     };
     match result {
         Ok(()) => 0,

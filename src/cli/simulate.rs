@@ -5,10 +5,14 @@ use super::output::write_out;
 use super::parse_assignment;
 use serde_json::{json, Map, Value};
 use wheelrail::error::{Error, Result};
-use wheelrail::model::{simulate, ContactFactors, Model, Output, Params, SolverOptions};
+use wheelrail::model::{simulate, ContactFactors, Method, Model, Output, Params, SolverOptions};
 
 pub fn run(args: &SimulateArgs) -> Result<()> {
-    let (model, options) = model_from(&args.model)?;
+    let method = match &args.method {
+        Some(id) => SolverOptions::parse_method("method", id.trim())?,
+        None => SolverOptions::DEFAULT.method,
+    };
+    let (model, options) = model_for(method, &args.model)?;
     let outputs = selected_outputs(&args.series)?;
     let traj = simulate(&model, &options)?;
     let text = match args.format {
@@ -38,22 +42,28 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     write_out(args.out.as_deref(), &text)
 }
 
-/// The parameters of `--set` and the tolerances, validated.
+/// The parameters of `--set` and the tolerances, validated, for the default method.
 pub fn model_from(args: &ModelArgs) -> Result<(Model, SolverOptions)> {
+    model_for(SolverOptions::DEFAULT.method, args)
+}
+
+/// The same for `method`: its default tolerances unless `--rtol`/`--atol` say otherwise.
+pub fn model_for(method: Method, args: &ModelArgs) -> Result<(Model, SolverOptions)> {
     let mut params = Params::default();
     for a in &args.set {
         let (id, v) = parse_assignment(a)?;
         params.set(&id, v)?;
     }
-    let options = solver_options(args)?;
+    let options = solver_options(method, args)?;
     Ok((Model::new(params, ContactFactors::default())?, options))
 }
 
-pub fn solver_options(args: &ModelArgs) -> Result<SolverOptions> {
-    let d = SolverOptions::default();
+pub fn solver_options(method: Method, args: &ModelArgs) -> Result<SolverOptions> {
+    let d = SolverOptions::for_method(method);
     let options = SolverOptions {
         rtol: args.rtol.unwrap_or(d.rtol),
         atol: args.atol.unwrap_or(d.atol),
+        ..d
     };
     options.validate()?;
     Ok(options)

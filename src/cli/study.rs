@@ -1,11 +1,10 @@
-//! `wheelrail pce`, `mc`, `fft` and `bench`: flags become a StudyConfig, the
+//! `wheelrail pce`, `mc` and `fft`: flags become a StudyConfig, the
 //! library does the rest.
 
-use super::args::{BenchArgs, FftArgs, McArgs, ModelArgs, StudyArgs, UqArgs};
-use super::output::{say, write_out};
+use super::args::{FftArgs, McArgs, ModelArgs, StudyArgs, UqArgs};
+use super::output::write_out;
 use super::parse_assignment;
 use super::simulate::model_from;
-use std::time::Instant;
 use wheelrail::error::{Error, Result};
 use wheelrail::model::simulate;
 use wheelrail::study::{
@@ -106,84 +105,4 @@ pub fn fft(args: &FftArgs) -> Result<()> {
         fft_report(&fft, &det, Some(&run_all(&plan)?))?
     };
     write_out(args.study.out.as_deref(), &json(&report))
-}
-
-fn median_ms(mut times: Vec<f64>) -> f64 {
-    times.sort_by(f64::total_cmp);
-    times[times.len() / 2]
-}
-
-fn time_ms<T>(f: impl FnOnce() -> Result<T>) -> Result<(f64, T)> {
-    let start = Instant::now();
-    let v = f()?;
-    Ok((start.elapsed().as_secs_f64() * 1e3, v))
-}
-
-/// Median wall times of the default run and of a PCE study, with the
-/// integrator's counts: the figures the README and closing notes quote.
-pub fn bench(args: &BenchArgs) -> Result<()> {
-    let repeat = args.repeat.max(1);
-    let (model, options) = model_from(&args.model)?;
-    let mut times = Vec::new();
-    let mut stats = None;
-    for _ in 0..repeat {
-        let (ms, traj) = time_ms(|| simulate(&model, &options))?;
-        times.push(ms);
-        stats = Some(traj.stats);
-    }
-    let stats = stats.expect("repeat ≥ 1");
-    say(&format!("default run ({} samples): median {:.2} ms over {repeat} runs; {} steps, {} rejected, {} rhs evals ({:.0} ns per rhs)",
-        model.params.t_end * model.params.sample_rate + 1.0, median_ms(times.clone()), stats.steps, stats.rejected, stats.rhs_evals,
-        median_ms(times) * 1e6 / stats.rhs_evals as f64))?;
-    let config = StudyConfig {
-        preset: Some(args.preset.clone()),
-        rtol: args.model.rtol,
-        atol: args.model.atol,
-        ..StudyConfig::default()
-    };
-    let (mut total, mut runs_t, mut fit_t) = (Vec::new(), Vec::new(), Vec::new());
-    let mut shape = (0, 0);
-    let mut fit_only = Vec::new();
-    for _ in 0..repeat.min(5) {
-        let (ms_total, (ms_runs, ms_fit)) = time_ms(|| {
-            let plan = StudyPlan::new(config.clone())?;
-            shape = (plan.basis_size(), plan.n_points());
-            let (ms_runs, (det, runs)) = time_ms(|| Ok((plan.run_deterministic()?, run_all(&plan)?)))?;
-            let (ms_fit, _) = time_ms(|| analyse(&plan, &det, &runs, None))?;
-            let (ms_coef, _) = time_ms(|| fit_and_moments(&plan, &runs))?;
-            fit_only.push(ms_coef);
-            Ok((ms_runs, ms_fit))
-        })?;
-        total.push(ms_total);
-        runs_t.push(ms_runs);
-        fit_t.push(ms_fit);
-    }
-    say(&format!("pce --preset {} (S = {}, Q = {}, {} threads): median {:.1} ms end to end; runs {:.1} ms, fit + statistics + PDF {:.1} ms (of which fit + moments + Sobol + LOO {:.1} ms)",
-        args.preset, shape.0, shape.1, threads(), median_ms(total), median_ms(runs_t), median_ms(fit_t), median_ms(fit_only)))
-}
-
-/// The coefficients and what follows from them alone, without the PDF sampling.
-fn fit_and_moments(plan: &StudyPlan, runs: &[wheelrail::model::Trajectory]) -> Result<()> {
-    use wheelrail::uq::statistics::{loo_error, mean, sobol_first, sobol_total, std};
-    let y = wheelrail::study::response_matrix(runs, plan.output())?;
-    let coef = plan.collocation().fit(&y)?;
-    std::hint::black_box((
-        mean(&coef),
-        std(&coef),
-        sobol_first(plan.basis(), &coef),
-        sobol_total(plan.basis(), &coef),
-        loo_error(plan.collocation(), &y, &coef)?,
-    ));
-    Ok(())
-}
-
-fn threads() -> usize {
-    #[cfg(feature = "parallel")]
-    {
-        rayon::current_num_threads()
-    }
-    #[cfg(not(feature = "parallel"))]
-    {
-        1
-    }
 }

@@ -1,5 +1,8 @@
-//! Adaptive Dormand–Prince 5(4) with dense output (SPEC.md section 10; what
-//! the paper's ode45 is).
+//! Adaptive Dormand–Prince 5(4) with dense output (docs/MODEL.md §10; what
+//! the paper's ode45 is), `--method dopri5`, and the types every
+//! integrator shares (tolerances, counts, failures, the method's name).
+//! The default is Rodas5P (`rosenbrock.rs`): this method stays for the
+//! paper's ode45 and as the reference the default is checked against.
 //!
 //! Written by hand rather than taken from a crate: the run must sample at
 //! fixed times through the continuous extension without allocating, count
@@ -21,14 +24,46 @@ pub struct Tolerances {
     pub atol: f64,
 }
 
+/// The integrators a run can use, by the name the CLI and JSON give them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Adaptive Dormand–Prince 5(4) (explicit; the paper's ode45).
+    Dopri5,
+    /// Rodas5P, linearly implicit and L-stable (the default).
+    #[default]
+    Rodas5p,
+}
+
+impl Method {
+    pub const ALL: &'static [Method] = &[Method::Dopri5, Method::Rodas5p];
+
+    pub fn id(self) -> &'static str {
+        match self {
+            Method::Dopri5 => "dopri5",
+            Method::Rodas5p => "rodas5p",
+        }
+    }
+
+    pub fn from_id(id: &str) -> Option<Method> {
+        Method::ALL.iter().copied().find(|m| m.id() == id)
+    }
+}
+
 /// What a run cost.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 pub struct SolverStats {
+    pub method: Method,
     /// Accepted steps.
     pub steps: u64,
     /// Rejected steps.
     pub rejected: u64,
+    /// Right-hand sides, those of the Jacobians included.
     pub rhs_evals: u64,
+    /// Jacobians (0 for an explicit method).
+    pub jacobians: u64,
+    /// LU factorisations (0 for an explicit method).
+    pub lu: u64,
 }
 
 /// Why integration stopped early.
@@ -40,6 +75,9 @@ pub enum Failure {
     TooManySteps { t: f64 },
     /// The observer refused the solution (e.g. it left the physical range).
     Rejected { t: f64 },
+    /// The implicit method's matrix stayed singular or non-finite at `t`
+    /// however small the step.
+    Singular { t: f64 },
 }
 
 const C2: f64 = 1.0 / 5.0;
@@ -90,7 +128,7 @@ const MAX_STEPS: u64 = 20_000_000;
 /// starting at or after `t0`), calling `observe(k, samples[k], y)` once per
 /// sample in order. `observe` returns false to stop with
 /// [`Failure::Rejected`].
-pub fn integrate<const N: usize>(
+pub fn integrate_dopri5<const N: usize>(
     mut f: impl FnMut(f64, &[f64; N], &mut [f64; N]),
     t0: f64,
     y0: [f64; N],
@@ -98,7 +136,10 @@ pub fn integrate<const N: usize>(
     tol: Tolerances,
     mut observe: impl FnMut(usize, f64, &[f64; N]) -> bool,
 ) -> Result<SolverStats, Failure> {
-    let mut stats = SolverStats::default();
+    let mut stats = SolverStats {
+        method: Method::Dopri5,
+        ..SolverStats::default()
+    };
     let Some(&t_end) = samples.last() else {
         return Ok(stats);
     };
@@ -361,7 +402,7 @@ mod tests {
     fn exponential_decay_is_exact_to_the_tolerance() {
         let samples: Vec<f64> = (0..=20).map(|k| k as f64 * 0.1).collect();
         let mut worst: f64 = 0.0;
-        let stats = integrate(
+        let stats = integrate_dopri5(
             |_, y: &[f64; 1], dy| dy[0] = -y[0],
             0.0,
             [1.0],
@@ -387,7 +428,7 @@ mod tests {
             rtol: 1e-8,
             atol: 1e-10,
         };
-        let stats = integrate(
+        let stats = integrate_dopri5(
             |_, y: &[f64; 2], dy| {
                 dy[0] = y[1];
                 dy[1] = -w * w * y[0];
@@ -414,7 +455,7 @@ mod tests {
         // Halving the tolerance by 32 should cut the error by roughly the same order.
         let run = |rtol: f64| {
             let mut end = 0.0;
-            integrate(
+            integrate_dopri5(
                 |t, y: &[f64; 1], dy| dy[0] = y[0] * t.cos(),
                 0.0,
                 [1.0],
@@ -438,7 +479,7 @@ mod tests {
     #[test]
     fn a_blow_up_fails_instead_of_returning_garbage() {
         // y' = y² from y = 1 explodes at t = 1.
-        let r = integrate(
+        let r = integrate_dopri5(
             |_, y: &[f64; 1], dy| dy[0] = y[0] * y[0],
             0.0,
             [1.0],
@@ -455,7 +496,7 @@ mod tests {
     #[test]
     fn observer_can_stop_the_run() {
         let samples = [0.0, 0.5, 1.0];
-        let r = integrate(
+        let r = integrate_dopri5(
             |_, _: &[f64; 1], dy| dy[0] = 1.0,
             0.0,
             [0.0],

@@ -4,7 +4,8 @@
 //! the paper's algorithm: [`excitation`], [`geometry`], [`hertz`],
 //! [`contact_ellipse`], [`kalker`], [`creep`], assembled per instant by
 //! [`contact`], then [`friction`] (the CoF, which does not feed back),
-//! [`equations`] of motion and the [`integrator`].
+//! [`equations`] of motion and the integrators: [`rosenbrock`] (Rodas5P, the
+//! default) and [`integrator`] (Dormand–Prince).
 //!
 //! Every transcendental function here is the `libm` crate's, not the
 //! platform's (`f64::sin` is glibc's natively and Rust's port in wasm):
@@ -27,13 +28,14 @@ pub mod integrator;
 pub mod kalker;
 pub mod outputs;
 pub mod parameters;
+pub mod rosenbrock;
 pub mod select;
 pub mod simulation;
 pub mod state;
 pub mod system;
 pub mod twentieth_root;
 
-pub use integrator::SolverStats;
+pub use integrator::{Method, SolverStats};
 pub use outputs::Output;
 pub use parameters::{ParamSpec, Params};
 pub use simulation::{sample_times, simulate, SolverOptions, Trajectory};

@@ -1,34 +1,79 @@
 //! A deterministic run: integrate, sample, record every output
-//! (SPEC.md section 10).
+//! (docs/MODEL.md §10).
+
+use nalgebra::SMatrix;
 
 use super::contact::{evaluate, Normal};
-use super::equations::derivatives;
+use super::equations::{derivatives, jacobian};
+use super::excitation::roughness;
 use super::friction::{coefficient_of_friction, CofInputs};
-use super::integrator::{integrate, Failure, SolverStats, Tolerances};
+use super::integrator::{integrate_dopri5, Failure, Method, SolverStats, Tolerances};
 use super::outputs::{Output, Sample};
+use super::rosenbrock::{integrate_rodas5p, Problem};
 use super::state::State;
+use super::state::DIM;
 use super::system::Model;
 use crate::error::{Error, Result};
 
 /// Solver settings of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverOptions {
+    pub method: Method,
     pub rtol: f64,
     pub atol: f64,
 }
 
 impl SolverOptions {
-    /// Chosen by measurement (`tests/model_paper.rs` checks it): halving
-    /// both changes μ_total by at most 1.0e-4 at any sample of the default
-    /// run and of every paper quantity pushed to ±50 %, ten times inside
-    /// the 1e-3 asked for. Looser settings save few steps (3e-4 takes
-    /// 14 400 steps against 17 400 here; 1e-3 sits on the explicit
+    /// The default method at its default tolerances, chosen by
+    /// measurement (`tests/model_integrator.rs` checks them):
+    /// against Dormand–Prince at rtol 1e-10 the default run and the 8
+    /// paper quantities at ζ = ±1 (δ = 0.5) keep |Δμ_total| ≤ 5.5e-4 at
+    /// every sample, and halving both tolerances moves μ_total by at most
+    /// 3.9e-4 (the worst case both times: the sleeper distance halved, at
+    /// the sample just after the wheel regains contact, t = 13 ms). The
+    /// rest of the run is ten times inside that. A looser atol is what
+    /// pays: μ follows the approach h_o ~ 1e-5 m, so rtol matters less than
+    /// atol on the displacements. Measured (`examples/tolerance_sweep.rs`):
+    /// 3e-4/3e-7 takes 3 160 steps (8.2e-4 against the reference), 1e-3/1e-5
+    /// 1 810 steps but 2.0e-3, 1e-3/1e-6 2 460 steps and 2.7e-3.
+    pub const DEFAULT: SolverOptions = SolverOptions::RODAS5P;
+
+    /// Rodas5P at its default tolerances (see [`DEFAULT`](Self::DEFAULT)).
+    pub const RODAS5P: SolverOptions = SolverOptions {
+        method: Method::Rodas5p,
+        rtol: 1e-4,
+        atol: 1e-6,
+    };
+
+    /// Dormand–Prince at the tolerances chosen for it by measurement
+    /// (`tests/model_paper.rs` checked them while it was the default):
+    /// halving both changes μ_total by at most 1.0e-4 at any sample of the
+    /// default run and of every paper quantity pushed to ±50 %, ten times
+    /// inside the 1e-3 asked for. Looser settings save few steps (3e-4
+    /// takes 14 400 steps against 17 400 here; 1e-3 sits on the explicit
     /// stability floor near 11 700) and have less margin (5e-4 already
     /// misses 1e-3 with the sleeper distance halved).
-    pub const DEFAULT: SolverOptions = SolverOptions {
+    pub const DOPRI5: SolverOptions = SolverOptions {
+        method: Method::Dopri5,
         rtol: 1e-4,
         atol: 1e-7,
     };
+
+    /// `method` at its default tolerances.
+    pub fn for_method(method: Method) -> SolverOptions {
+        match method {
+            Method::Dopri5 => Self::DOPRI5,
+            Method::Rodas5p => Self::RODAS5P,
+        }
+    }
+
+    /// The method named `id` (`field` names the input in the error).
+    pub fn parse_method(field: &str, id: &str) -> Result<Method> {
+        Method::from_id(id).ok_or_else(|| {
+            let names: Vec<&str> = Method::ALL.iter().map(|m| m.id()).collect();
+            Error::new(field, format!("\"{id}\" is not one of {}", names.join(", ")))
+        })
+    }
 
     pub fn validate(&self) -> Result<()> {
         let check = |id: &str, v: f64| {
@@ -66,14 +111,20 @@ impl Trajectory {
         &self.series[output as usize]
     }
 
-    /// All series back to back in `Output::ALL` order, then steps, rejected
-    /// and rhs_evals: one buffer a web worker can transfer.
+    /// All series back to back in `Output::ALL` order, then the stats:
+    /// steps, rejected, rhs_evals, jacobians, lu and the method's index in
+    /// `Method::ALL`: one buffer a web worker can transfer.
     pub fn to_flat(&self) -> Vec<f64> {
         let mut flat: Vec<f64> = self.series.iter().flatten().copied().collect();
+        let s = &self.stats;
+        let method = Method::ALL.iter().position(|&m| m == s.method).unwrap_or(0);
         flat.extend([
-            self.stats.steps as f64,
-            self.stats.rejected as f64,
-            self.stats.rhs_evals as f64,
+            s.steps as f64,
+            s.rejected as f64,
+            s.rhs_evals as f64,
+            s.jacobians as f64,
+            s.lu as f64,
+            method as f64,
         ]);
         flat
     }
@@ -81,7 +132,7 @@ impl Trajectory {
     /// The inverse of [`to_flat`](Self::to_flat) for sample times `t`.
     pub fn from_flat(t: Vec<f64>, flat: &[f64]) -> Result<Trajectory> {
         let n = t.len();
-        let expected = n * Output::ALL.len() + 3;
+        let expected = n * Output::ALL.len() + STATS_LEN;
         if flat.len() != expected {
             return Err(Error::new(
                 "trajectory",
@@ -93,14 +144,24 @@ impl Trajectory {
             .map(<[f64]>::to_vec)
             .collect();
         let s = &flat[n * Output::ALL.len()..];
+        let method = Method::ALL
+            .get(s[5] as usize)
+            .copied()
+            .ok_or_else(|| Error::new("trajectory", format!("{} is not a method's index", s[5])))?;
         let stats = SolverStats {
+            method,
             steps: s[0] as u64,
             rejected: s[1] as u64,
             rhs_evals: s[2] as u64,
+            jacobians: s[3] as u64,
+            lu: s[4] as u64,
         };
         Ok(Trajectory { t, series, stats })
     }
 }
+
+/// The stats at the end of [`Trajectory::to_flat`].
+const STATS_LEN: usize = 6;
 
 /// Sample times 0, 1/f_s, …, up to T_end (2101 for the default 4 s at 525 Hz).
 pub fn sample_times(t_end: f64, sample_rate: f64) -> Vec<f64> {
@@ -124,30 +185,63 @@ pub fn simulate(model: &Model, options: &SolverOptions) -> Result<Trajectory> {
         atol: options.atol,
     };
     let mut bad_output = None;
-    let outcome = integrate(
-        |time, x, dx| derivatives(model, time, &State(*x), dx),
-        0.0,
-        p.initial_state(),
-        &t,
-        tol,
-        |k, time, x| {
-            let state = State(*x);
-            if !physical(&state) {
-                return false;
+    let observe = |k: usize, time: f64, x: &[f64; DIM]| {
+        let state = State(*x);
+        if !physical(&state) {
+            return false;
+        }
+        let normal = if k == 0 { Normal::Static } else { Normal::Dynamic };
+        match record(model, time, &state, normal, &mut series, k) {
+            Ok(()) => true,
+            Err(output) => {
+                bad_output = Some(output);
+                false
             }
-            let normal = if k == 0 { Normal::Static } else { Normal::Dynamic };
-            match record(model, time, &state, normal, &mut series, k) {
-                Ok(()) => true,
-                Err(output) => {
-                    bad_output = Some(output);
-                    false
-                }
-            }
-        },
-    );
+        }
+    };
+    let x0 = p.initial_state();
+    let outcome = match options.method {
+        Method::Dopri5 => integrate_dopri5(
+            |time, x, dx| derivatives(model, time, &State(*x), dx),
+            0.0,
+            x0,
+            &t,
+            tol,
+            observe,
+        ),
+        Method::Rodas5p => integrate_rodas5p(&mut Equations(model), 0.0, x0, &t, tol, observe),
+    };
     match outcome {
         Ok(stats) => Ok(Trajectory { t, series, stats }),
         Err(failure) => Err(diverged(failure, bad_output)),
+    }
+}
+
+/// The equations of motion as Rodas5P sees them: the right-hand side and
+/// its Jacobian (`equations::jacobian`).
+struct Equations<'a>(&'a Model);
+
+impl Problem<DIM> for Equations<'_> {
+    fn rhs(&mut self, t: f64, y: &[f64; DIM], dy: &mut [f64; DIM]) {
+        derivatives(self.0, t, &State(*y), dy);
+    }
+
+    /// In contact (h_o > 0) or not: Hertz's force has a kink at h_o = 0.
+    fn mode(&mut self, t: f64, y: &[f64; DIM]) -> u32 {
+        let (p, d) = (&self.0.params, &self.0.derived);
+        let x = State(*y);
+        u32::from(x.z_w() - x.z_r() + roughness(p.marr, d.roughness_frequency, t) > 0.0)
+    }
+
+    fn jacobian(
+        &mut self,
+        t: f64,
+        y: &[f64; DIM],
+        f0: &[f64; DIM],
+        jac: &mut SMatrix<f64, DIM, DIM>,
+        f_t: &mut [f64; DIM],
+    ) -> u64 {
+        jacobian(self.0, t, &State(*y), f0, jac, f_t)
     }
 }
 
@@ -219,6 +313,11 @@ fn diverged(failure: Failure, bad_output: Option<Output>) -> Error {
         }
         (Failure::TooManySteps { t }, _) => {
             format!("the step budget ran out at t = {t:.4} s (the solution is blowing up)")
+        }
+        (Failure::Singular { t }, _) => {
+            format!(
+                "the implicit method's matrix became singular at t = {t:.4} s (the solution is not finite)"
+            )
         }
     };
     Error::new(

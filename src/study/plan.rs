@@ -167,6 +167,7 @@ fn solver_options(config: &StudyConfig) -> Result<SolverOptions> {
     let o = SolverOptions {
         rtol: config.rtol.unwrap_or(d.rtol),
         atol: config.atol.unwrap_or(d.atol),
+        ..d
     };
     o.validate()?;
     Ok(o)

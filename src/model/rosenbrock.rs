@@ -1,0 +1,977 @@
+//! Rosenbrock (linearly implicit) methods; the default integrator of a run
+//! is Rodas5P (Steinebach 2023): eight stages, order 5 with an embedded
+//! order-4 estimate, L-stable and stiffly accurate, with a fourth-order
+//! dense output, built to keep its order on Prothero–Robinson-type
+//! problems, a stiff component driven in time, which the rail on its
+//! Hertz spring under the roughness and the sleeper-periodic track is
+//! (docs/MODEL.md §10; docs/integrator.md says how it was chosen against
+//! Rodas4 and Rodas4P2, whose coefficients stay here for measurements).
+//!
+//! Why an implicit method: the rail on its Hertz spring has an eigenvalue
+//! near |λ| ≈ 1e4 s⁻¹, which holds an explicit method (Dormand–Prince, in
+//! `integrator.rs`) at a step near 0.3 ms whatever the tolerance. A
+//! Rosenbrock step costs one LU of the 10×10 matrix I/(hγ) − J and one
+//! right-hand side and back-substitution per stage, no Newton iteration.
+//!
+//! Why by hand: the crates that offer Rosenbrock methods (diffsol,
+//! differential-equations) are built around heap vectors and their own
+//! output grids; a run here must sample at fixed times through the dense
+//! output, allocate nothing per step (the state and the matrices are
+//! nalgebra's fixed-size types on the stack), count every right-hand side,
+//! Jacobian and LU, be bit-identical natively and in wasm (plain IEEE
+//! arithmetic: no `mul_add`, no platform functions; nalgebra's LU has
+//! neither), and stop with a reason, never a hang, when a run cannot go on.
+//!
+//! The Jacobian comes from the problem ([`Problem::jacobian`]), with
+//! ∂f/∂t, at the start of every step: these are not W-methods, and with a
+//! stale Jacobian their order and their error estimate degrade. The
+//! step-size control is RODAS's: safety 0.9, the step at most six times
+//! larger or five times smaller than the one before, and Gustafsson's
+//! predictive controller after an accepted step. A step that crosses a
+//! kink of f (contact lost or regained) is retried shorter until the kink
+//! is located to [`MODE_RESOLUTION`] of the span ([`Problem::mode`]): the
+//! error estimate does not see a kink inside a step, and when contact
+//! returns μ jumps, so the time it returns decides the samples after it.
+
+use nalgebra::{Const, DimMin, SMatrix, SVector, LU};
+
+use super::integrator::{Failure, Method, SolverStats, Tolerances};
+use super::select::{larger, smaller};
+
+/// What a Rosenbrock method needs of an ODE ẏ = f(t, y).
+pub trait Problem<const N: usize> {
+    /// dy = f(t, y).
+    fn rhs(&mut self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
+
+    /// Which smooth piece of f holds at (t, y) (for the model: contact or
+    /// not). A step that ends on another piece than it started is retried
+    /// shorter until it is below [`MODE_RESOLUTION`] of the span: the
+    /// linearisation of one piece says nothing of the other, and the error
+    /// estimate does not see a kink inside a step. The default: one piece.
+    fn mode(&mut self, _t: f64, _y: &[f64; N]) -> u32 {
+        0
+    }
+
+    /// Fills `jac` with ∂f/∂y and `f_t` with ∂f/∂t at (t, y), where `f0`
+    /// is f(t, y); returns how many right-hand sides (or their equivalent
+    /// in work) it spent. The default is forward differences on every
+    /// column and on t: N + 1 right-hand sides.
+    fn jacobian(
+        &mut self,
+        t: f64,
+        y: &[f64; N],
+        f0: &[f64; N],
+        jac: &mut SMatrix<f64, N, N>,
+        f_t: &mut [f64; N],
+    ) -> u64 {
+        finite_difference_jacobian(|t, y, dy| self.rhs(t, y, dy), t, y, f0, jac, f_t)
+    }
+}
+
+/// Forward differences of `f` around (t, y) with Hairer's increments
+/// √(u·max(1e-5, |y_j|)) (u the unit roundoff), each taken as the
+/// difference the rounding actually made; returns N + 1, the evaluations.
+pub fn finite_difference_jacobian<const N: usize>(
+    mut f: impl FnMut(f64, &[f64; N], &mut [f64; N]),
+    t: f64,
+    y: &[f64; N],
+    f0: &[f64; N],
+    jac: &mut SMatrix<f64, N, N>,
+    f_t: &mut [f64; N],
+) -> u64 {
+    let mut shifted = *y;
+    let mut df = [0.0; N];
+    for j in 0..N {
+        shifted[j] = y[j] + increment(y[j]);
+        let delta = shifted[j] - y[j];
+        f(t, &shifted, &mut df);
+        for i in 0..N {
+            jac[(i, j)] = (df[i] - f0[i]) / delta;
+        }
+        shifted[j] = y[j];
+    }
+    let later = t + increment(t);
+    f(later, y, &mut df);
+    let dt = later - t;
+    for i in 0..N {
+        f_t[i] = (df[i] - f0[i]) / dt;
+    }
+    N as u64 + 1
+}
+
+/// Hairer's finite-difference increment for a variable of value `v`.
+pub fn increment(v: f64) -> f64 {
+    (f64::EPSILON * larger(1e-5, v.abs())).sqrt()
+}
+
+/// A stiffly accurate Rosenbrock method in Hairer's transformed form:
+/// stage i starts from y + Σ_j a[i][j]·k_j at t + c[i]·h and solves
+/// (I/(hγ) − J)·k_i = f(stage) + Σ_j (C[i][j]/h)·k_j + h·d[i]·∂f/∂t. The
+/// solution is the last stage's point plus its k, and that k is the error
+/// estimate (the solution less the embedded one). The dense output is
+/// y(θ) = (1 − θ)·y0 + θ·(y1 + (1 − θ)·(r0 + θ·(r1 + θ·r2))), r_m = Σ_j H[m][j]·k_j.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tableau {
+    pub name: &'static str,
+    pub stages: usize,
+    /// Order of the solution (the embedded one is one less).
+    pub order: u32,
+    pub gamma: f64,
+    pub c: [f64; 8],
+    pub d: [f64; 8],
+    pub a: [[f64; 8]; 8],
+    pub cc: [[f64; 8]; 8],
+    pub h: [[f64; 8]; 3],
+}
+
+const Z8: [f64; 8] = [0.0; 8];
+
+/// Pads a row to eight entries.
+const fn row<const K: usize>(v: [f64; K]) -> [f64; 8] {
+    let mut r = [0.0; 8];
+    let mut i = 0;
+    while i < K {
+        r[i] = v[i];
+        i += 1;
+    }
+    r
+}
+
+/// Rodas4 (Hairer & Wanner's RODAS, its first coefficient set).
+// The coefficients as published, digit for digit.
+#[allow(clippy::excessive_precision)]
+pub const RODAS4: Tableau = Tableau {
+    name: "Rodas4",
+    stages: 6,
+    order: 4,
+    gamma: 0.25,
+    c: row([0.0, 0.386, 0.21, 0.63, 1.0, 1.0]),
+    d: row([0.25, -0.1043, 0.1035, -0.036_200_000_000_000_23]),
+    a: [
+        Z8,
+        row([1.544]),
+        row([0.946_678_528_081_582_6, 0.255_701_169_898_328_4]),
+        row([
+            3.314_825_187_068_521,
+            2.896_124_015_972_201,
+            0.998_641_913_997_781_7,
+        ]),
+        row([
+            1.221_224_509_226_641,
+            6.019_134_481_288_629,
+            12.537_083_329_320_87,
+            -0.687_886_036_105_895,
+        ]),
+        row([
+            1.221_224_509_226_641,
+            6.019_134_481_288_629,
+            12.537_083_329_320_87,
+            -0.687_886_036_105_895,
+            1.0,
+        ]),
+        Z8,
+        Z8,
+    ],
+    cc: [
+        Z8,
+        row([-5.6688]),
+        row([-2.430_093_356_833_875, -0.206_359_915_709_191_5]),
+        row([
+            -0.107_352_905_815_137_5,
+            -9.594_562_251_023_355,
+            -20.470_286_148_096_16,
+        ]),
+        row([
+            7.496_443_313_967_647,
+            -10.246_804_314_643_52,
+            -33.999_903_528_199_05,
+            11.708_908_932_061_6,
+        ]),
+        row([
+            8.083_246_795_921_522,
+            -7.981_132_988_064_893,
+            -31.521_594_328_743_71,
+            16.319_305_431_231_36,
+            -6.058_818_238_834_054,
+        ]),
+        Z8,
+        Z8,
+    ],
+    h: [
+        row([
+            10.126_235_083_445_86,
+            -7.487_995_877_610_167,
+            -34.800_918_615_557_47,
+            -7.992_771_707_568_823,
+            1.025_137_723_295_662,
+        ]),
+        row([
+            -0.676_280_339_280_125_3,
+            6.087_714_651_680_015,
+            16.430_843_208_924_78,
+            24.767_225_114_183_86,
+            -6.594_389_125_716_872,
+        ]),
+        Z8,
+    ],
+};
+
+/// Rodas4P2 (Steinebach 2020, "Improvement of Rosenbrock–Wanner method
+/// RODASP"): Rodas4's structure, order 4 also on Prothero–Robinson-type
+/// problems (a stiff component forced in time, like the rail here) and a
+/// dense output without order reduction there.
+// The coefficients as published, digit for digit.
+#[allow(clippy::excessive_precision)]
+pub const RODAS4P2: Tableau = Tableau {
+    name: "Rodas4P2",
+    stages: 6,
+    order: 4,
+    gamma: 0.25,
+    c: row([0.0, 0.75, 0.321_448_134_013_046, 0.519_745_732_277_726, 1.0, 1.0]),
+    d: row([0.25, -0.5, -0.189_532_918_363_016, 0.085_612_108_792_769]),
+    a: [
+        Z8,
+        row([3.0]),
+        row([0.906_377_755_268_814, -0.189_707_390_391_685]),
+        row([
+            3.758_617_027_739_064,
+            1.161_741_776_019_525,
+            -0.849_258_085_312_803,
+        ]),
+        row([
+            7.089_566_927_282_776,
+            4.573_591_406_461_604,
+            -8.423_496_976_860_259,
+            -0.959_280_113_459_775,
+        ]),
+        row([
+            7.089_566_927_282_776,
+            4.573_591_406_461_604,
+            -8.423_496_976_860_259,
+            -0.959_280_113_459_775,
+            1.0,
+        ]),
+        Z8,
+        Z8,
+    ],
+    cc: [
+        Z8,
+        row([-12.0]),
+        row([-6.354_581_592_719_008, 0.338_972_550_544_623]),
+        row([
+            -8.575_016_317_114_033,
+            -7.606_483_992_117_508,
+            12.224_997_650_124_82,
+        ]),
+        row([
+            -5.888_975_457_523_102,
+            -8.157_396_617_841_821,
+            24.805_546_872_612_922,
+            12.790_401_512_796_979,
+        ]),
+        row([
+            -4.408_651_676_063_871,
+            -6.692_003_137_674_639,
+            24.625_568_527_593_117,
+            16.627_521_966_636_085,
+            -5.714_285_714_285_718,
+        ]),
+        Z8,
+        Z8,
+    ],
+    h: [
+        row([
+            -5.323_528_268_423_303,
+            -10.042_123_754_867_493,
+            17.175_254_928_256_965,
+            -5.079_931_171_878_093,
+            -0.016_185_991_706_112,
+        ]),
+        row([
+            6.984_505_741_529_879,
+            6.914_061_169_603_662,
+            -0.849_178_943_070_653,
+            18.104_410_789_349_338,
+            -3.516_963_011_559_032,
+        ]),
+        Z8,
+    ],
+};
+
+/// Rodas5P (Steinebach 2023): eight stages, order 5, built for
+/// Prothero–Robinson-type problems, with a fourth-order dense output.
+// The coefficients as published, digit for digit.
+#[allow(clippy::excessive_precision)]
+pub const RODAS5P: Tableau = {
+    const A6: [f64; 5] = [
+        -7.502_846_399_306_121,
+        2.561_846_144_803_919,
+        -11.627_539_656_261_098,
+        -0.182_687_676_599_422_56,
+        0.030_198_172_008_377_946,
+    ];
+    Tableau {
+        name: "Rodas5P",
+        stages: 8,
+        order: 5,
+        gamma: 0.211_937_563_194_290_14,
+        c: row([
+            0.0,
+            0.635_812_689_582_870_4,
+            0.409_579_839_339_753_5,
+            0.976_930_672_506_071_6,
+            0.428_840_360_955_866_4,
+            1.0,
+            1.0,
+            1.0,
+        ]),
+        d: row([
+            0.211_937_563_194_290_14,
+            -0.423_875_126_388_580_27,
+            -0.338_462_712_623_592_4,
+            1.804_645_287_288_273_4,
+            2.325_825_639_765_069,
+        ]),
+        a: [
+            Z8,
+            row([3.0]),
+            row([2.849_394_379_747_939, 0.458_422_422_044_639_23]),
+            row([
+                -6.954_028_509_809_101,
+                2.489_845_061_869_568,
+                -10.358_996_098_473_584,
+            ]),
+            row([
+                2.802_998_627_562_896_4,
+                0.507_246_473_622_820_6,
+                -0.398_831_254_177_052_4,
+                -0.047_211_872_304_046_41,
+            ]),
+            row(A6),
+            row([A6[0], A6[1], A6[2], A6[3], A6[4], 1.0]),
+            row([A6[0], A6[1], A6[2], A6[3], A6[4], 1.0, 1.0]),
+        ],
+        cc: [
+            Z8,
+            row([-14.155_112_264_123_755]),
+            row([-17.972_960_358_859_52, -2.859_693_295_451_294]),
+            row([
+                147.121_502_757_117_16,
+                -1.412_214_027_182_13,
+                71.689_402_513_023_58,
+            ]),
+            row([
+                165.435_170_248_716_76,
+                -0.459_282_345_649_112_6,
+                42.909_383_369_586_03,
+                -5.961_986_721_573_306,
+            ]),
+            row([
+                24.854_864_614_690_072,
+                -3.000_922_700_283_218_6,
+                47.493_111_002_076_8,
+                5.581_419_782_155_812_5,
+                -0.661_069_182_524_947_1,
+            ]),
+            row([
+                30.912_732_140_285_99,
+                -3.120_824_334_993_797_4,
+                77.799_546_460_708_92,
+                34.286_460_282_947_83,
+                -19.097_331_116_725_623,
+                -28.087_943_162_872_662,
+            ]),
+            row([
+                37.802_771_233_905_63,
+                -3.257_196_902_907_227_6,
+                112.269_188_494_963_27,
+                66.934_723_124_404_7,
+                -40.066_189_370_910_02,
+                -54.667_802_628_779_68,
+                -9.488_616_523_096_27,
+            ]),
+        ],
+        h: [
+            row([
+                25.948_786_856_663_858,
+                -2.557_972_484_584_623_5,
+                10.433_815_404_888_879,
+                -2.367_925_102_268_520_4,
+                0.524_948_541_321_073,
+                1.124_108_831_045_040_4,
+                0.427_287_619_443_187_4,
+                -0.172_022_210_701_554_93,
+            ]),
+            row([
+                -9.915_688_506_951_71,
+                -0.968_994_459_411_515_4,
+                3.043_803_724_297_845_3,
+                -24.495_224_566_215_796,
+                20.176_138_334_709_044,
+                15.980_663_614_246_51,
+                -6.789_040_303_419_874,
+                -6.710_236_069_923_372,
+            ]),
+            row([
+                11.419_903_575_922_262,
+                2.887_964_514_613_699_4,
+                72.921_379_959_960_29,
+                80.125_118_346_226_43,
+                -52.072_871_366_152_654,
+                -59.789_936_252_667_29,
+                -0.155_826_842_827_519_13,
+                4.883_087_185_713_722,
+            ]),
+        ],
+    }
+};
+
+/// Step-size controller (RODAS's defaults).
+const SAFETY: f64 = 0.9;
+/// The step shrinks at most by this factor …
+const FAC_SHRINK: f64 = 5.0;
+/// … and grows at most by this one.
+const FAC_GROW: f64 = 6.0;
+const MAX_STEPS: u64 = 2_000_000;
+/// Steps shorter than this fraction of the span may cross from one piece
+/// of f to another (see [`Problem::mode`]).
+pub const MODE_RESOLUTION: f64 = 1e-9;
+/// LU failures in a row (each halves the step) before the run is given up.
+const MAX_SINGULAR: u32 = 60;
+
+/// Integrates ẏ = f(t, y) from `t0` to the last of `samples` (sorted,
+/// starting at or after `t0`) with Rodas5P, calling `observe(k, samples[k],
+/// y)` once per sample in order, from the dense output. `observe` returns
+/// false to stop with [`Failure::Rejected`].
+pub fn integrate_rodas5p<const N: usize>(
+    problem: &mut impl Problem<N>,
+    t0: f64,
+    y0: [f64; N],
+    samples: &[f64],
+    tol: Tolerances,
+    observe: impl FnMut(usize, f64, &[f64; N]) -> bool,
+) -> Result<SolverStats, Failure>
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
+    integrate_rosenbrock(&DEFAULT_TABLEAU, problem, t0, y0, samples, tol, observe)
+}
+
+/// The tableau of [`Method::Rodas5p`] (see docs/integrator.md for the measurements).
+pub const DEFAULT_TABLEAU: Tableau = RODAS5P;
+
+/// [`integrate_rodas5p`] with any of the tableaux here (to measure them).
+pub fn integrate_rosenbrock<const N: usize>(
+    tableau: &Tableau,
+    problem: &mut impl Problem<N>,
+    t0: f64,
+    y0: [f64; N],
+    samples: &[f64],
+    tol: Tolerances,
+    mut observe: impl FnMut(usize, f64, &[f64; N]) -> bool,
+) -> Result<SolverStats, Failure>
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
+    let mut stats = SolverStats {
+        method: Method::Rodas5p,
+        ..SolverStats::default()
+    };
+    let Some(&t_end) = samples.last() else {
+        return Ok(stats);
+    };
+    let mut next = 0;
+    while next < samples.len() && samples[next] <= t0 {
+        if !observe(next, samples[next], &y0) {
+            return Err(Failure::Rejected { t: t0 });
+        }
+        next += 1;
+    }
+    let (mut t, mut y) = (t0, y0);
+    let mut f0 = [0.0; N];
+    problem.rhs(t, &y, &mut f0);
+    stats.rhs_evals += 1;
+    let mut h = initial_step(problem, t, &y, &f0, t_end, tol, &mut stats);
+    let mut jac = SMatrix::<f64, N, N>::zeros();
+    let mut f_t = [0.0; N];
+    let mut stages = Stages::new();
+    let mut fresh_jacobian = false;
+    // Gustafsson's controller remembers the last accepted step and error.
+    let (mut h_acc, mut err_acc) = (0.0, 1e-2);
+    let mut last_rejected = false;
+    let mut singular = 0;
+    let mut mode = problem.mode(t, &y);
+    let mode_step = MODE_RESOLUTION * (t_end - t0);
+    while next < samples.len() {
+        if stats.steps + stats.rejected >= MAX_STEPS {
+            return Err(Failure::TooManySteps { t });
+        }
+        h = smaller(h, t_end - t);
+        if h.is_nan() || h <= 1e-14 * larger(t.abs(), 1.0) {
+            return Err(Failure::StepTooSmall { t });
+        }
+        if !fresh_jacobian {
+            stats.rhs_evals += problem.jacobian(t, &y, &f0, &mut jac, &mut f_t);
+            stats.jacobians += 1;
+            fresh_jacobian = true;
+        }
+        stats.lu += 1;
+        let Some(lu) = factorise(&jac, h * tableau.gamma) else {
+            // I/(hγ) − J is regular for a small enough h unless J is not
+            // finite: halve and retry a bounded number of times.
+            singular += 1;
+            if singular >= MAX_SINGULAR {
+                return Err(Failure::Singular { t });
+            }
+            stats.rejected += 1;
+            h *= 0.5;
+            last_rejected = true;
+            continue;
+        };
+        singular = 0;
+        let err = stages.step(tableau, problem, &lu, t, &y, &f0, &f_t, h, tol);
+        stats.rhs_evals += tableau.stages as u64 - 1;
+        let root = root_of(err, tableau.order);
+        let mut fac = (root / SAFETY).clamp(1.0 / FAC_GROW, FAC_SHRINK);
+        let t_trial = if h >= t_end - t { t_end } else { t + h };
+        let crossed = err <= 1.0 && h > mode_step && problem.mode(t_trial, &stages.y_new) != mode;
+        if crossed {
+            stats.rejected += 1;
+            h *= 0.5;
+            last_rejected = true;
+            continue;
+        }
+        if err <= 1.0 {
+            stats.steps += 1;
+            if stats.steps > 1 {
+                let ratio = root_of(err * err / err_acc, tableau.order);
+                let gustafsson = (h_acc / h * ratio / SAFETY).clamp(1.0 / FAC_GROW, FAC_SHRINK);
+                fac = larger(fac, gustafsson);
+            }
+            h_acc = h;
+            err_acc = larger(1e-2, err);
+            let t_new = t_trial;
+            if samples[next] <= t_new {
+                let dense = stages.dense(tableau, &y);
+                while next < samples.len() && samples[next] <= t_new {
+                    let theta = ((samples[next] - t) / h).clamp(0.0, 1.0);
+                    if !observe(next, samples[next], &dense.at(theta)) {
+                        return Err(Failure::Rejected { t: samples[next] });
+                    }
+                    next += 1;
+                }
+            }
+            t = t_new;
+            y = stages.y_new;
+            mode = problem.mode(t, &y);
+            problem.rhs(t, &y, &mut f0);
+            stats.rhs_evals += 1;
+            fresh_jacobian = false;
+            let mut h_new = h / fac;
+            if last_rejected {
+                h_new = smaller(h_new, h);
+            }
+            last_rejected = false;
+            h = h_new;
+        } else {
+            stats.rejected += 1;
+            // A non-finite error (the trial state overflowed) shrinks hard.
+            h = if err.is_finite() { h / fac } else { h * 0.1 };
+            last_rejected = true;
+        }
+    }
+    Ok(stats)
+}
+
+/// x^(1/order) (for the step-size control); two square roots for order 4:
+/// exact arithmetic, and cheaper than pow.
+fn root_of(x: f64, order: u32) -> f64 {
+    if order == 4 {
+        libm::sqrt(libm::sqrt(x))
+    } else {
+        libm::pow(x, 1.0 / order as f64)
+    }
+}
+
+/// LU of I/(hγ) − J, or None when it is singular or not finite.
+fn factorise<const N: usize>(jac: &SMatrix<f64, N, N>, h_gamma: f64) -> Option<LU<f64, Const<N>, Const<N>>>
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
+    let mut e = -jac;
+    let diagonal = 1.0 / h_gamma;
+    for i in 0..N {
+        e[(i, i)] += diagonal;
+    }
+    let lu = LU::new(e);
+    let u = lu.u();
+    let regular = (0..N).all(|i| {
+        let p = u[(i, i)];
+        p.is_finite() && p != 0.0
+    });
+    regular.then_some(lu)
+}
+
+/// Hairer's starting step for an order-4 method, with one extra
+/// evaluation; a stiff problem starts small and the controller grows the
+/// step sixfold a step.
+fn initial_step<const N: usize>(
+    problem: &mut impl Problem<N>,
+    t: f64,
+    y: &[f64; N],
+    f0: &[f64; N],
+    t_end: f64,
+    tol: Tolerances,
+    stats: &mut SolverStats,
+) -> f64 {
+    let scale = |i: usize| tol.atol + tol.rtol * y[i].abs();
+    let norm = |v: &[f64; N]| {
+        let sum: f64 = (0..N).map(|i| (v[i] / scale(i)) * (v[i] / scale(i))).sum();
+        (sum / N as f64).sqrt()
+    };
+    let (dnf, dny) = (norm(f0), norm(y));
+    let span = t_end - t;
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        0.01 * dny / dnf
+    };
+    h = smaller(h, span);
+    let y1: [f64; N] = std::array::from_fn(|i| y[i] + h * f0[i]);
+    let mut f1 = [0.0; N];
+    problem.rhs(t + h, &y1, &mut f1);
+    stats.rhs_evals += 1;
+    let diff: [f64; N] = std::array::from_fn(|i| f1[i] - f0[i]);
+    let der = larger(dnf, norm(&diff) / h);
+    let h1 = if der <= 1e-15 {
+        larger(1e-6, h * 1e-3)
+    } else {
+        libm::sqrt(libm::sqrt(0.01 / der))
+    };
+    smaller(smaller(100.0 * h, h1), span)
+}
+
+/// The stage vectors of one step, reused from step to step.
+struct Stages<const N: usize> {
+    k: [SVector<f64, N>; 8],
+    y_new: [f64; N],
+}
+
+/// The dense output over one accepted step (see [`Tableau`]).
+struct Dense<const N: usize> {
+    y0: [f64; N],
+    y1: [f64; N],
+    r: [[f64; N]; 3],
+}
+
+impl<const N: usize> Dense<N> {
+    fn at(&self, theta: f64) -> [f64; N] {
+        let theta1 = 1.0 - theta;
+        let r = &self.r;
+        std::array::from_fn(|i| {
+            theta1 * self.y0[i]
+                + theta * (self.y1[i] + theta1 * (r[0][i] + theta * (r[1][i] + theta * r[2][i])))
+        })
+    }
+}
+
+impl<const N: usize> Stages<N>
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
+    fn new() -> Self {
+        Stages {
+            k: [SVector::zeros(); 8],
+            y_new: [0.0; N],
+        }
+    }
+
+    /// One trial step of size h from (t, y) with f0 = f(t, y); returns the
+    /// scaled error norm (≤ 1 accepts). stages − 1 right-hand sides.
+    #[allow(clippy::too_many_arguments)]
+    fn step(
+        &mut self,
+        tab: &Tableau,
+        problem: &mut impl Problem<N>,
+        lu: &LU<f64, Const<N>, Const<N>>,
+        t: f64,
+        y: &[f64; N],
+        f0: &[f64; N],
+        f_t: &[f64; N],
+        h: f64,
+        tol: Tolerances,
+    ) -> f64 {
+        let inv_h = 1.0 / h;
+        let mut stage = *y;
+        let mut f = *f0;
+        for i in 0..tab.stages {
+            if i > 0 {
+                for (n, s) in stage.iter_mut().enumerate() {
+                    let mut v = y[n];
+                    for j in 0..i {
+                        v += tab.a[i][j] * self.k[j][n];
+                    }
+                    *s = v;
+                }
+                problem.rhs(t + tab.c[i] * h, &stage, &mut f);
+            }
+            let hd = h * tab.d[i];
+            let mut rhs = SVector::<f64, N>::from_fn(|n, _| {
+                let mut v = f[n] + hd * f_t[n];
+                for j in 0..i {
+                    v += tab.cc[i][j] * inv_h * self.k[j][n];
+                }
+                v
+            });
+            lu.solve_mut(&mut rhs);
+            self.k[i] = rhs;
+        }
+        // The solution: the last stage's point plus its k, which is the error.
+        let last = &self.k[tab.stages - 1];
+        let mut sum = 0.0;
+        for n in 0..N {
+            self.y_new[n] = stage[n] + last[n];
+            let sc = tol.atol + tol.rtol * larger(y[n].abs(), self.y_new[n].abs());
+            let e = last[n] / sc;
+            sum += e * e;
+        }
+        let err = (sum / N as f64).sqrt();
+        if err.is_nan() {
+            f64::INFINITY
+        } else {
+            err
+        }
+    }
+
+    fn dense(&self, tab: &Tableau, y: &[f64; N]) -> Dense<N> {
+        let combine = |m: usize, n: usize| {
+            let mut v = 0.0;
+            for j in 0..tab.stages {
+                v += tab.h[m][j] * self.k[j][n];
+            }
+            v
+        };
+        Dense {
+            y0: *y,
+            y1: self.y_new,
+            r: std::array::from_fn(|m| std::array::from_fn(|n| combine(m, n))),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// y' = λ(y − cos t) − sin t, y(0) = 1: the solution is cos t for any λ.
+    struct Prothero {
+        lambda: f64,
+    }
+
+    impl Problem<1> for Prothero {
+        fn rhs(&mut self, t: f64, y: &[f64; 1], dy: &mut [f64; 1]) {
+            dy[0] = self.lambda * (y[0] - t.cos()) - t.sin();
+        }
+
+        fn jacobian(
+            &mut self,
+            t: f64,
+            _: &[f64; 1],
+            _: &[f64; 1],
+            jac: &mut SMatrix<f64, 1, 1>,
+            f_t: &mut [f64; 1],
+        ) -> u64 {
+            jac[(0, 0)] = self.lambda;
+            f_t[0] = self.lambda * t.sin() - t.cos();
+            0
+        }
+    }
+
+    fn tol(rtol: f64) -> Tolerances {
+        Tolerances {
+            rtol,
+            atol: rtol * 1e-2,
+        }
+    }
+
+    fn worst_error(lambda: f64, rtol: f64, samples: &[f64]) -> (f64, SolverStats) {
+        let mut worst: f64 = 0.0;
+        let stats = integrate_rodas5p(
+            &mut Prothero { lambda },
+            0.0,
+            [1.0],
+            samples,
+            tol(rtol),
+            |_, t, y| {
+                worst = worst.max((y[0] - t.cos()).abs());
+                true
+            },
+        )
+        .unwrap();
+        (worst, stats)
+    }
+
+    #[test]
+    fn a_stiff_linear_problem_is_solved_to_the_tolerance_in_few_steps() {
+        let samples: Vec<f64> = (0..=100).map(|k| k as f64 * 0.1).collect();
+        let (err, stats) = worst_error(-1e6, 1e-8, &samples);
+        // The samples come from the dense output, which loses an order or
+        // two at λh ~ −1e5 (measured 6.7e-5; the step ends are at 1e-9).
+        assert!(err < 1e-4, "max error {err:e}");
+        // An explicit method would need ~ 10 / (3.3e-6) steps; L-stable steps are set by cos t.
+        assert!(stats.steps < 2000, "{stats:?}");
+        // The Jacobian once per accepted point (here analytic: no rhs), an
+        // LU per attempt, 7 stages and the next point's f per step.
+        assert_eq!(stats.jacobians, stats.steps);
+        assert_eq!(stats.lu, stats.steps + stats.rejected);
+        assert_eq!(stats.rhs_evals, 2 + 7 * stats.lu + stats.steps);
+    }
+
+    /// Fixed steps through the public loop: tolerances so loose that every
+    /// step is accepted, the step capped by the sample spacing.
+    fn fixed_step_error(lambda: f64, h: f64) -> f64 {
+        let samples: Vec<f64> = (0..=(1.0 / h).round() as usize).map(|k| k as f64 * h).collect();
+        let mut p = Prothero { lambda };
+        let mut worst: f64 = 0.0;
+        let mut y = [1.0];
+        let mut jac = SMatrix::<f64, 1, 1>::zeros();
+        let mut f_t = [0.0];
+        let mut stages = Stages::new();
+        let loose = tol(1e10);
+        for w in samples.windows(2) {
+            let t = w[0];
+            let mut f0 = [0.0];
+            p.rhs(t, &y, &mut f0);
+            p.jacobian(t, &y, &f0, &mut jac, &mut f_t);
+            let lu = factorise(&jac, h * RODAS5P.gamma).unwrap();
+            stages.step(&RODAS5P, &mut p, &lu, t, &y, &f0, &f_t, h, loose);
+            y = stages.y_new;
+            worst = worst.max((y[0] - (t + h).cos()).abs());
+        }
+        worst
+    }
+
+    #[test]
+    fn fifth_order_convergence_and_third_where_the_problem_is_stiff() {
+        // Halving h should cut the error by about 2^5 = 32 where λh is
+        // small; on the stiff Prothero–Robinson problem (λh = −1000) the
+        // order falls, but to 3 (measured 3.07), not to the 1 or 2 of
+        // classical Rosenbrock methods.
+        for (lambda, h, orders) in [(-10.0, 0.1, 4.4..5.8), (-1e4, 0.1, 2.8..4.5)] {
+            let (e1, e2) = (fixed_step_error(lambda, h), fixed_step_error(lambda, h / 2.0));
+            let order = (e1 / e2).log2();
+            assert!(
+                orders.contains(&order),
+                "λ = {lambda}: order {order}: {e1:e} -> {e2:e}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_stiff_limit_is_exact_for_a_stiffly_accurate_method() {
+        // L-stable and stiffly accurate: at λh = −1e8 the error stays tiny
+        // (it is of the size of the smooth solution's derivatives / λ).
+        let e = fixed_step_error(-1e8, 0.05);
+        assert!(e < 1e-7, "error {e:e}");
+    }
+
+    #[test]
+    fn the_dense_output_is_fourth_order_between_steps() {
+        // Error of the dense output inside one step of size h, starting on
+        // the exact solution: it should fall like h^5 (the local error of
+        // a fourth-order interpolant) where λh is small.
+        let mid_error = |h: f64, lambda: f64| {
+            let mut p = Prothero { lambda };
+            let (t, y) = (0.3, [0.3f64.cos()]);
+            let mut f0 = [0.0];
+            p.rhs(t, &y, &mut f0);
+            let mut jac = SMatrix::<f64, 1, 1>::zeros();
+            let mut f_t = [0.0];
+            p.jacobian(t, &y, &f0, &mut jac, &mut f_t);
+            let lu = factorise(&jac, h * RODAS5P.gamma).unwrap();
+            let mut stages = Stages::new();
+            stages.step(&RODAS5P, &mut p, &lu, t, &y, &f0, &f_t, h, tol(1e10));
+            let dense = stages.dense(&RODAS5P, &y);
+            [0.25, 0.5, 0.75]
+                .iter()
+                .map(|&th| (dense.at(th)[0] - (t + th * h).cos()).abs())
+                .fold(0.0, f64::max)
+        };
+        // Stiff (λh = −1000): one order less (measured 3.97).
+        for (lambda, least) in [(-10.0, 4.4), (-1e4, 3.5)] {
+            let (e1, e2) = (mid_error(0.2, lambda), mid_error(0.1, lambda));
+            let order = (e1 / e2).log2();
+            assert!(
+                order > least,
+                "λ = {lambda}: local order {order}: {e1:e} -> {e2:e}"
+            );
+        }
+        // And the ends are the step's end points exactly.
+        let mut p = Prothero { lambda: -10.0 };
+        let y = [1.0];
+        let mut f0 = [0.0];
+        p.rhs(0.0, &y, &mut f0);
+        let mut jac = SMatrix::<f64, 1, 1>::zeros();
+        let mut f_t = [0.0];
+        p.jacobian(0.0, &y, &f0, &mut jac, &mut f_t);
+        let lu = factorise(&jac, 0.1 * RODAS5P.gamma).unwrap();
+        let mut stages = Stages::new();
+        stages.step(&RODAS5P, &mut p, &lu, 0.0, &y, &f0, &f_t, 0.1, tol(1e10));
+        let dense = stages.dense(&RODAS5P, &y);
+        assert_eq!(dense.at(0.0)[0], 1.0);
+        assert_eq!(dense.at(1.0)[0], stages.y_new[0]);
+    }
+
+    #[test]
+    fn sample_times_inside_steps_come_from_the_dense_output() {
+        let samples: Vec<f64> = (0..=1000).map(|k| k as f64 * 0.01).collect();
+        let (err, stats) = worst_error(-1e4, 1e-7, &samples);
+        assert!(stats.steps < 500, "steps {}", stats.steps);
+        assert!(err < 5e-6, "max error {err:e}");
+    }
+
+    /// A problem whose right-hand side turns non-finite past t = 0.5.
+    struct Poisoned;
+
+    impl Problem<1> for Poisoned {
+        fn rhs(&mut self, t: f64, y: &[f64; 1], dy: &mut [f64; 1]) {
+            dy[0] = if t > 0.5 { f64::NAN } else { -y[0] };
+        }
+    }
+
+    #[test]
+    fn a_run_that_cannot_go_on_stops_at_the_time_it_fails() {
+        let r = integrate_rodas5p(&mut Poisoned, 0.0, [1.0], &[0.0, 1.0], tol(1e-6), |_, _, _| true);
+        match r {
+            Err(Failure::StepTooSmall { t }) | Err(Failure::Singular { t }) => {
+                assert!((t - 0.5).abs() < 1e-6, "stopped at {t}")
+            }
+            other => panic!("{other:?}"),
+        }
+        // y' = y² from y = 1 blows up at t = 1.
+        struct Blowup;
+        impl Problem<1> for Blowup {
+            fn rhs(&mut self, _: f64, y: &[f64; 1], dy: &mut [f64; 1]) {
+                dy[0] = y[0] * y[0];
+            }
+        }
+        let r = integrate_rodas5p(&mut Blowup, 0.0, [1.0], &[0.0, 2.0], tol(1e-8), |_, _, _| true);
+        assert!(
+            matches!(r, Err(Failure::StepTooSmall { t }) | Err(Failure::Singular { t }) if (t - 1.0).abs() < 1e-2),
+            "{r:?}"
+        );
+    }
+
+    #[test]
+    fn observer_can_stop_the_run() {
+        let r = integrate_rodas5p(
+            &mut Prothero { lambda: -1.0 },
+            0.0,
+            [1.0],
+            &[0.0, 0.5, 1.0],
+            tol(1e-8),
+            |_, t, _| t < 0.7,
+        );
+        assert!(matches!(r, Err(Failure::Rejected { t }) if t == 1.0));
+    }
+}
