@@ -107,6 +107,9 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
+    /// How many stats follow the series in [`to_flat`](Self::to_flat).
+    pub const FLAT_STATS: usize = 6;
+
     pub fn get(&self, output: Output) -> &[f64] {
         &self.series[output as usize]
     }
@@ -132,7 +135,7 @@ impl Trajectory {
     /// The inverse of [`to_flat`](Self::to_flat) for sample times `t`.
     pub fn from_flat(t: Vec<f64>, flat: &[f64]) -> Result<Trajectory> {
         let n = t.len();
-        let expected = n * Output::ALL.len() + STATS_LEN;
+        let expected = n * Output::ALL.len() + Self::FLAT_STATS;
         if flat.len() != expected {
             return Err(Error::new(
                 "trajectory",
@@ -159,9 +162,6 @@ impl Trajectory {
         Ok(Trajectory { t, series, stats })
     }
 }
-
-/// The stats at the end of [`Trajectory::to_flat`].
-const STATS_LEN: usize = 6;
 
 /// Sample times 0, 1/f_s, …, up to T_end (2101 for the default 4 s at 525 Hz).
 pub fn sample_times(t_end: f64, sample_rate: f64) -> Vec<f64> {

@@ -138,7 +138,7 @@ fn output_row<'a>(field: &str, flat: &'a [f64], output: Output) -> Result<(&'a [
     if !(n.is_finite()
         && n >= 1.0
         && n.fract() == 0.0
-        && flat.len() == 1 + n as usize * (1 + Output::ALL.len()) + 3)
+        && flat.len() == 1 + n as usize * (1 + Output::ALL.len()) + Trajectory::FLAT_STATS)
     {
         return Err(bad());
     }
