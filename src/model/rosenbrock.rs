@@ -17,10 +17,11 @@
 //! differential-equations) are built around heap vectors and their own
 //! output grids; a run here must sample at fixed times through the dense
 //! output, allocate nothing per step (the state and the matrices are
-//! nalgebra's fixed-size types on the stack), count every right-hand side,
-//! Jacobian and LU, be bit-identical natively and in wasm (plain IEEE
-//! arithmetic: no `mul_add`, no platform functions; nalgebra's LU has
-//! neither), and stop with a reason, never a hang, when a run cannot go on.
+//! nalgebra's fixed-size types and plain arrays on the stack), count
+//! every right-hand side, Jacobian and LU, be bit-identical natively and
+//! in wasm (plain IEEE arithmetic: no `mul_add`, no platform functions,
+//! in the LU too), and stop with a reason, never a hang, when a run
+//! cannot go on.
 //!
 //! The Jacobian comes from the problem ([`Problem::jacobian`]), with
 //! ∂f/∂t, at the start of every step: these are not W-methods, and with a
@@ -33,7 +34,7 @@
 //! error estimate does not see a kink inside a step, and when contact
 //! returns μ jumps, so the time it returns decides the samples after it.
 
-use nalgebra::{Const, DimMin, SMatrix, SVector, LU};
+use nalgebra::{Const, DimMin, SMatrix, SVector};
 
 use super::integrator::{Failure, Method, SolverStats, Tolerances};
 use super::select::{larger, smaller};
@@ -594,22 +595,80 @@ fn root_of(x: f64, order: u32) -> f64 {
 }
 
 /// LU of I/(hγ) − J, or None when it is singular or not finite.
-fn factorise<const N: usize>(jac: &SMatrix<f64, N, N>, h_gamma: f64) -> Option<LU<f64, Const<N>, Const<N>>>
-where
-    Const<N>: DimMin<Const<N>, Output = Const<N>>,
-{
-    let mut e = -jac;
+fn factorise<const N: usize>(jac: &SMatrix<f64, N, N>, h_gamma: f64) -> Option<Factors<N>> {
     let diagonal = 1.0 / h_gamma;
-    for i in 0..N {
-        e[(i, i)] += diagonal;
-    }
-    let lu = LU::new(e);
-    let u = lu.u();
-    let regular = (0..N).all(|i| {
-        let p = u[(i, i)];
-        p.is_finite() && p != 0.0
+    let e: [[f64; N]; N] = std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            if i == j {
+                diagonal - jac[(i, j)]
+            } else {
+                -jac[(i, j)]
+            }
+        })
     });
-    regular.then_some(lu)
+    Factors::new(e)
+}
+
+/// Gaussian elimination with partial pivoting on plain row-major arrays.
+/// nalgebra's `LU` does the same through generic column views, which for
+/// a 10×10 matrix factorised every step cost more than the arithmetic
+/// (measured natively, side by side with Dormand–Prince: the default run
+/// 0.73 → 0.63 of its time); the pivot order and the operations are fixed
+/// (no `mul_add`), so the result is the same on every target.
+struct Factors<const N: usize> {
+    lu: [[f64; N]; N],
+    perm: [usize; N],
+}
+
+impl<const N: usize> Factors<N> {
+    fn new(mut a: [[f64; N]; N]) -> Option<Self> {
+        let mut perm: [usize; N] = std::array::from_fn(|i| i);
+        for col in 0..N {
+            let mut pivot = col;
+            for row in col + 1..N {
+                if a[row][col].abs() > a[pivot][col].abs() {
+                    pivot = row;
+                }
+            }
+            let p = a[pivot][col];
+            if !(p.is_finite() && p != 0.0) {
+                return None;
+            }
+            a.swap(col, pivot);
+            perm.swap(col, pivot);
+            let inv = 1.0 / p;
+            for row in col + 1..N {
+                let factor = a[row][col] * inv;
+                a[row][col] = factor;
+                for j in col + 1..N {
+                    a[row][j] -= factor * a[col][j];
+                }
+            }
+        }
+        Some(Factors { lu: a, perm })
+    }
+
+    /// b ← (LU)⁻¹·b.
+    fn solve_mut(&self, b: &mut SVector<f64, N>) {
+        let mut x: [f64; N] = std::array::from_fn(|i| b[self.perm[i]]);
+        for i in 0..N {
+            let mut v = x[i];
+            for j in 0..i {
+                v -= self.lu[i][j] * x[j];
+            }
+            x[i] = v;
+        }
+        for i in (0..N).rev() {
+            let mut v = x[i];
+            for j in i + 1..N {
+                v -= self.lu[i][j] * x[j];
+            }
+            x[i] = v / self.lu[i][i];
+        }
+        for i in 0..N {
+            b[i] = x[i];
+        }
+    }
 }
 
 /// Hairer's starting step for an order-4 method, with one extra
@@ -693,7 +752,7 @@ where
         &mut self,
         tab: &Tableau,
         problem: &mut impl Problem<N>,
-        lu: &LU<f64, Const<N>, Const<N>>,
+        lu: &Factors<N>,
         t: f64,
         y: &[f64; N],
         f0: &[f64; N],
