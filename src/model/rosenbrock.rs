@@ -620,6 +620,8 @@ struct Factors<const N: usize> {
     perm: [usize; N],
 }
 
+// Index loops: the elimination reads like the textbook's, in its order.
+#[allow(clippy::needless_range_loop)]
 impl<const N: usize> Factors<N> {
     fn new(mut a: [[f64; N]; N]) -> Option<Self> {
         let mut perm: [usize; N] = std::array::from_fn(|i| i);
