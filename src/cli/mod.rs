@@ -1,6 +1,7 @@
 //! Argument parsing (clap) and dispatch to the subcommands.
 
 mod args;
+mod bench;
 mod examples;
 mod output;
 mod params;
@@ -37,7 +38,7 @@ pub fn run() -> i32 {
         args::Command::Pce(a) => study::pce(&a, ui),
         args::Command::Mc(a) => study::mc(&a, ui),
         args::Command::Fft(a) => study::fft(&a, ui),
-        args::Command::Bench(a) => study::bench(&a, ui),
+        args::Command::Bench(a) => bench::bench(&a, ui),
         args::Command::Url(a) => view::url(&a),
         args::Command::Config(a) => view::config(&a),
         args::Command::Completions(a) => completions(&a),
