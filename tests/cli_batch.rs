@@ -509,7 +509,7 @@ fn a_bad_study_file_is_refused_naming_the_field() {
     let mut state = page_default_state();
     state["adaptive"] = json!(true);
     state["set"] = json!({"t_end": 0.5});
-    state["fft"] = json!({"series": "z_r", "t0": 0.2, "t1": 0.5, "window": "hann"});
+    state["fft"] = json!({"series": "z_r", "t0": 0.2, "t1": 0.45, "window": "hann"});
     let file = write_json(&dir, "adaptive.json", &state);
     let out = wheelrail(&["pce", "--config", s(&file), "--quiet"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
