@@ -95,12 +95,25 @@ pub fn check_adaptive(config: &StudyConfig) -> Result<()> {
     Ok(())
 }
 
+/// The integrator's absolute tolerance of an adaptive study's runs when the
+/// user sets none (see [`adaptive_plan`]).
+pub const ADAPTIVE_ATOL: f64 = 1e-7;
+
 /// The plan of the first design: the config's, except that from
 /// [`SPARSE_FROM_DIMS`] inputs on (points not given) it is the paper's
 /// design for order min(p, 2).
 pub fn adaptive_plan(config: &StudyConfig) -> Result<StudyPlan> {
     check_adaptive(config)?;
     let mut design = config.clone();
+    // The validation compares the surrogate with fresh runs, so the
+    // integrator's own error enters its residuals and, through ε, every
+    // stated error: at the default integrator's atol (1e-6) marr's
+    // residuals need a second round (274 runs), at 1e-7 one (145 runs, each
+    // ~1.7× the steps: about the same work, a truer picture). A tolerance
+    // the user sets is kept.
+    if design.atol.is_none() && design.rtol.is_none() {
+        design.atol = Some(ADAPTIVE_ATOL);
+    }
     if uncertain_count(config) >= SPARSE_FROM_DIMS && config.points.is_none() {
         design.order = config.order.min(2);
     }
