@@ -47,6 +47,11 @@ pub fn roughness(marr: f64, frequency: f64, t: f64) -> f64 {
     marr * sin_turns(frequency, t)
 }
 
+/// dr/dt = r_max·ω_r·cos(ω_r t), for the Jacobian's ∂f/∂t.
+pub fn roughness_rate(marr: f64, frequency: f64, t: f64) -> f64 {
+    marr * TAU * frequency * cos_turns(frequency, t)
+}
+
 /// Track stiffness and damping under the wheel at time t.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TrackSupport {
@@ -77,6 +82,17 @@ impl Track {
         TrackSupport {
             stiffness: over_sleeper * (self.k_pad + self.k_sleeper) + self.k_ballast,
             damping: over_sleeper * (self.c_pad + self.c_sleeper) + self.c_ballast,
+        }
+    }
+
+    /// d/dt of [`Track::support`]: dK_track/dt and dC_track/dt, for the
+    /// Jacobian's ∂f/∂t.
+    pub fn support_rate(&self, t: f64) -> TrackSupport {
+        let f = self.sleeper_frequency;
+        let d_over_sleeper = -0.5 * TAU * f * sin_turns(f, t);
+        TrackSupport {
+            stiffness: d_over_sleeper * (self.k_pad + self.k_sleeper),
+            damping: d_over_sleeper * (self.c_pad + self.c_sleeper),
         }
     }
 }
