@@ -97,7 +97,7 @@ pub fn check_adaptive(config: &StudyConfig) -> Result<()> {
 
 /// The integrator's absolute tolerance of an adaptive study's runs when the
 /// user sets none (see [`adaptive_plan`]).
-pub const ADAPTIVE_ATOL: f64 = 1e-7;
+pub const ADAPTIVE_ATOL: f64 = 5e-8;
 
 /// The plan of the first design: the config's, except that from
 /// [`SPARSE_FROM_DIMS`] inputs on (points not given) it is the paper's
@@ -107,10 +107,11 @@ pub fn adaptive_plan(config: &StudyConfig) -> Result<StudyPlan> {
     let mut design = config.clone();
     // The validation compares the surrogate with fresh runs, so the
     // integrator's own error enters its residuals and, through ε, every
-    // stated error: at the default integrator's atol (1e-6) marr's
-    // residuals need a second round (274 runs), at 1e-7 one (145 runs, each
-    // ~1.7× the steps: about the same work, a truer picture). A tolerance
-    // the user sets is kept.
+    // stated error. Measured on marr (docs/adaptive.md): at the default
+    // integrator's atol 1e-6 and at 1e-7 it needs a second round (274 runs,
+    // 4.5 s), at 5e-8 one round certifies it with margin (145 runs, largest
+    // stated error 0.039, 3.2 s): fewer, slower runs, less work, a truer
+    // picture. A tolerance the user sets is kept.
     if design.atol.is_none() && design.rtol.is_none() {
         design.atol = Some(ADAPTIVE_ATOL);
     }
