@@ -33,7 +33,11 @@ fi
 # 3. Chromium from Debian (only for the browser tests)
 if [ "${WEB_TOOLS_NO_BROWSER:-0}" != 1 ]; then
   if [ -x /usr/bin/chromium ]; then
-    log "chromium: present ($(/usr/bin/chromium --version 2>/dev/null | head -1))"
+    # Its version from dpkg, not from running it: a `chromium --version` here
+    # was followed, in every fresh clone, by cargo's probe of the wasm32 target
+    # failing (rustc read the wrapper's "ls: cannot access …/extensions/*" as
+    # its source), and cargo caches that failure in target/.rustc_info.json.
+    log "chromium: present ($(dpkg-query -W -f='${Version}' chromium 2>/dev/null || echo '?'))"
   else
     log "installing chromium from Debian"
     SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"
