@@ -128,7 +128,7 @@ pub type RunBatch<'a> = dyn FnMut(&[Vec<f64>], usize) -> Result<DMatrix<f64>> + 
 
 /// Runs the adaptive loop. `run(points, planned)` runs a batch and returns
 /// its responses (len × T); `planned` is the number of fresh runs the loop
-/// now intends in all (it may grow).
+/// now intends in all (it may grow). The driver of [`Refiner`].
 pub fn refine(
     dims: &[Jacobi],
     design: &[Vec<f64>],
@@ -136,101 +136,235 @@ pub fn refine(
     opts: &RefineOptions,
     run: &mut RunBatch<'_>,
 ) -> Result<Refined> {
-    if !(opts.target > 0.0 && opts.target < 1.0) {
-        return Err(Error::new(
-            "target_error",
-            format!("{} is outside the allowed range (0, 1)", opts.target),
-        ));
+    let mut refiner = Refiner::new(dims, design, design_y, opts)?;
+    while let Some((start, count)) = refiner.next_batch()? {
+        let pts = refiner.points(start, count);
+        let y = run(&pts, start + count)?;
+        refiner.feed(&y)?;
     }
-    let t_len = design_y.ncols();
-    let samples = opts.samples.max(MIN_SAMPLES);
-    let sample_points = collocation_points(Scheme::Random, dims, samples, 0, opts.seed)?;
-    let all_times: Vec<usize> = (0..t_len).collect();
-    let first = first_surrogate(dims, opts.order, design, design_y)?;
-    let mut surrogates = vec![first];
-    // Beside the paper's, a richer sparse one from the same design, checked
-    // by the same first batch: where the paper's misses a few times (a
-    // sharp feature), it often holds without a second round.
-    let richer = richer_order(dims.len(), opts.order, 2, design.len());
-    if richer > opts.order {
-        surrogates.push(sparse_surrogate(dims, richer, design, design_y, &all_times)?);
+    Ok(refiner.finish())
+}
+
+/// The loop as a state machine, so that a caller which runs its batches
+/// elsewhere (the page: on its workers, between messages) can drive it, and
+/// stop after any round with the best so far: `next_batch` says which fresh
+/// points to run (or that the loop is over), `feed` takes their responses,
+/// `snapshot` is the result so far.
+#[derive(Debug, Clone)]
+pub struct Refiner {
+    dims: Vec<Jacobi>,
+    design: Vec<Vec<f64>>,
+    design_y: DMatrix<f64>,
+    opts: RefineOptions,
+    sample_points: Vec<Vec<f64>>,
+    surrogates: Vec<Surrogate>,
+    /// The surrogates the next batch checks.
+    current: Vec<usize>,
+    fresh_seq: FreshPoints,
+    /// Fresh runs per batch.
+    m: usize,
+    best_err: Vec<f64>,
+    source: Vec<Source>,
+    hopeless: Vec<u8>,
+    fresh_points: Vec<Vec<f64>>,
+    fresh: DMatrix<f64>,
+    rounds: Vec<usize>,
+    /// Times not yet within the target.
+    pending: Vec<usize>,
+    /// A round was fed and the loop goes on: the next batch checks a richer surrogate.
+    refit_due: bool,
+}
+
+impl Refiner {
+    /// The first surrogates, fitted on the design; no run yet.
+    pub fn new(
+        dims: &[Jacobi],
+        design: &[Vec<f64>],
+        design_y: &DMatrix<f64>,
+        opts: &RefineOptions,
+    ) -> Result<Refiner> {
+        if !(opts.target > 0.0 && opts.target < 1.0) {
+            return Err(Error::new(
+                "target_error",
+                format!("{} is outside the allowed range (0, 1)", opts.target),
+            ));
+        }
+        let t_len = design_y.ncols();
+        let samples = opts.samples.max(MIN_SAMPLES);
+        let sample_points = collocation_points(Scheme::Random, dims, samples, 0, opts.seed)?;
+        let all_times: Vec<usize> = (0..t_len).collect();
+        let first = first_surrogate(dims, opts.order, design, design_y)?;
+        let mut surrogates = vec![first];
+        // Beside the paper's, a richer sparse one from the same design, checked
+        // by the same first batch: where the paper's misses a few times (a
+        // sharp feature), it often holds without a second round.
+        let richer = richer_order(dims.len(), opts.order, 2, design.len());
+        if richer > opts.order {
+            surrogates.push(sparse_surrogate(dims, richer, design, design_y, &all_times)?);
+        }
+        Ok(Refiner {
+            dims: dims.to_vec(),
+            design: design.to_vec(),
+            design_y: design_y.clone(),
+            opts: opts.clone(),
+            sample_points,
+            current: (0..surrogates.len()).collect(),
+            surrogates,
+            fresh_seq: FreshPoints::new(dims, design.len(), opts.seed),
+            m: batch_size(opts.target, samples),
+            best_err: vec![f64::INFINITY; t_len],
+            source: vec![Source::Sampling; t_len],
+            hopeless: vec![0u8; t_len],
+            fresh_points: Vec::new(),
+            fresh: DMatrix::<f64>::zeros(0, t_len),
+            rounds: Vec::new(),
+            pending: all_times,
+            refit_due: false,
+        })
     }
-    let mut current: Vec<usize> = (0..surrogates.len()).collect();
-    let fresh_seq = FreshPoints::new(dims, design.len(), opts.seed);
-    let m = batch_size(opts.target, samples);
-    let mut best_err = vec![f64::INFINITY; t_len];
-    let mut source = vec![Source::Sampling; t_len];
-    let mut hopeless = vec![0u8; t_len];
-    let mut fresh_points: Vec<Vec<f64>> = Vec::new();
-    let mut fresh = DMatrix::<f64>::zeros(0, t_len);
-    let mut rounds = Vec::new();
-    let mut pending: Vec<usize> = all_times.clone();
-    while !pending.is_empty() && fresh_points.len() < opts.budget {
-        let batch = m.min(opts.budget - fresh_points.len());
-        let pts = fresh_seq.take(fresh_points.len(), batch);
-        let y = run(&pts, fresh_points.len() + batch)?;
-        if y.nrows() != batch || y.ncols() != t_len {
+
+    /// The next batch, `(first fresh index, count)`, or `None` when every
+    /// time is within the target or the budget is spent. Fits the richer
+    /// surrogate the batch checks first, if one is due.
+    pub fn next_batch(&mut self) -> Result<Option<(usize, usize)>> {
+        let done = self.fresh_points.len();
+        if self.pending.is_empty() || done >= self.opts.budget {
+            return Ok(None);
+        }
+        if self.refit_due {
+            self.refit_due = false;
+            self.refit()?;
+        }
+        Ok(Some((done, self.m.min(self.opts.budget - done))))
+    }
+
+    /// Fresh points `start..start + count` (any caller computes the same).
+    pub fn points(&self, start: usize, count: usize) -> Vec<Vec<f64>> {
+        self.fresh_seq.take(start, count)
+    }
+
+    /// Fresh runs so far.
+    pub fn fresh_runs(&self) -> usize {
+        self.fresh_points.len()
+    }
+
+    /// The largest stated error so far (1 before any round).
+    pub fn max_error(&self) -> f64 {
+        self.best_err.iter().fold(0.0f64, |m, &e| m.max(e.min(1.0)))
+    }
+
+    /// The responses (rows × T) of the next fresh points, in order: a whole
+    /// batch of `next_batch`, or fewer (a batch cut short keeps what ran).
+    pub fn feed(&mut self, y: &DMatrix<f64>) -> Result<()> {
+        let t_len = self.best_err.len();
+        let start = self.fresh_points.len();
+        let batch = y.nrows();
+        if batch == 0 || start + batch > self.opts.budget || y.ncols() != t_len {
             return Err(Error::new(
                 "runs",
                 "a batch returned responses of the wrong shape",
             ));
         }
+        let pts = self.points(start, batch);
         let mut round_best = vec![f64::INFINITY; t_len];
-        for &k in &current {
-            let errs = surrogate_errors(&surrogates[k], &sample_points, &pts, &y, &pending);
-            for (&t, e) in pending.iter().zip(errs) {
-                if e < best_err[t] {
-                    best_err[t] = e;
-                    source[t] = Source::Surrogate(k);
+        for &k in &self.current {
+            let errs = surrogate_errors(&self.surrogates[k], &self.sample_points, &pts, y, &self.pending);
+            for (&t, e) in self.pending.iter().zip(errs) {
+                if e < self.best_err[t] {
+                    self.best_err[t] = e;
+                    self.source[t] = Source::Surrogate(k);
                 }
                 round_best[t] = round_best[t].min(e);
             }
         }
-        if !current.is_empty() {
-            for &t in &pending {
-                hopeless[t] = if round_best[t] >= HOPELESS {
-                    hopeless[t] + 1
+        if !self.current.is_empty() {
+            for &t in &self.pending {
+                self.hopeless[t] = if round_best[t] >= HOPELESS {
+                    self.hopeless[t] + 1
                 } else {
                     0
                 };
             }
         }
-        fresh = stack(&fresh, &y);
-        fresh_points.extend(pts);
-        rounds.push(batch);
-        let e_samp = sampling_error(fresh_points.len());
+        self.fresh = stack(&self.fresh, y);
+        self.fresh_points.extend(pts);
+        self.rounds.push(batch);
+        let e_samp = sampling_error(self.fresh_points.len());
         for t in 0..t_len {
-            if e_samp < best_err[t] {
-                best_err[t] = e_samp;
-                source[t] = Source::Sampling;
+            if e_samp < self.best_err[t] {
+                self.best_err[t] = e_samp;
+                self.source[t] = Source::Sampling;
             }
         }
-        pending.retain(|&t| best_err[t] > opts.target);
-        if pending.is_empty() || fresh_points.len() >= opts.budget {
-            break;
-        }
-        let refit: Vec<usize> = pending.iter().copied().filter(|&t| hopeless[t] < 2).collect();
-        current = if refit.is_empty() {
+        let target = self.opts.target;
+        let best = &self.best_err;
+        self.pending.retain(|&t| best[t] > target);
+        self.refit_due = !self.pending.is_empty() && self.fresh_points.len() < self.opts.budget;
+        Ok(())
+    }
+
+    /// Where some time still misses the target: a richer sparse surrogate
+    /// on every run so far, for the times not yet hopeless.
+    fn refit(&mut self) -> Result<()> {
+        let refit: Vec<usize> = self
+            .pending
+            .iter()
+            .copied()
+            .filter(|&t| self.hopeless[t] < 2)
+            .collect();
+        self.current = if refit.is_empty() {
             Vec::new()
         } else {
-            let mut train = design.to_vec();
-            train.extend(fresh_points.iter().cloned());
-            let y_train = stack(design_y, &fresh);
-            let order = richer_order(dims.len(), opts.order, rounds.len() + 1, train.len());
-            surrogates.push(sparse_surrogate(dims, order, &train, &y_train, &refit)?);
-            vec![surrogates.len() - 1]
+            let mut train = self.design.clone();
+            train.extend(self.fresh_points.iter().cloned());
+            let y_train = stack(&self.design_y, &self.fresh);
+            let order = richer_order(
+                self.dims.len(),
+                self.opts.order,
+                self.rounds.len() + 1,
+                train.len(),
+            );
+            self.surrogates
+                .push(sparse_surrogate(&self.dims, order, &train, &y_train, &refit)?);
+            vec![self.surrogates.len() - 1]
         };
+        Ok(())
     }
-    let pdf_error = best_err.iter().map(|e| e.min(1.0)).collect();
-    Ok(Refined {
-        surrogates,
-        source,
-        pdf_error,
-        fresh_points,
-        fresh,
-        sample_points,
-        rounds,
-    })
+
+    /// The result so far. Before any round nothing is validated: every time
+    /// shows the first surrogate with the stated error 1 (no statement).
+    pub fn snapshot(&self) -> Refined {
+        let unchecked = self.rounds.is_empty();
+        Refined {
+            surrogates: self.surrogates.clone(),
+            source: if unchecked {
+                vec![Source::Surrogate(0); self.source.len()]
+            } else {
+                self.source.clone()
+            },
+            pdf_error: self.best_err.iter().map(|e| e.min(1.0)).collect(),
+            fresh_points: self.fresh_points.clone(),
+            fresh: self.fresh.clone(),
+            sample_points: self.sample_points.clone(),
+            rounds: self.rounds.clone(),
+        }
+    }
+
+    /// The result, once `next_batch` says the loop is over (or to stop it).
+    pub fn finish(self) -> Refined {
+        if self.rounds.is_empty() {
+            return self.snapshot();
+        }
+        Refined {
+            pdf_error: self.best_err.iter().map(|e| e.min(1.0)).collect(),
+            surrogates: self.surrogates,
+            source: self.source,
+            fresh_points: self.fresh_points,
+            fresh: self.fresh,
+            sample_points: self.sample_points,
+            rounds: self.rounds,
+        }
+    }
 }
 
 /// The paper's least squares when the design allows it, else sparse.
@@ -348,4 +482,215 @@ fn stack(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
     out.rows_mut(0, a.nrows()).copy_from(a);
     out.rows_mut(a.nrows(), b.nrows()).copy_from(b);
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::uq::design::Scheme;
+
+    const TIMES: usize = 21;
+
+    /// The loop as it was written before [`Refiner`] (one function over a
+    /// batch runner), kept as the reference the state machine must equal.
+    fn reference_refine(
+        dims: &[Jacobi],
+        design: &[Vec<f64>],
+        design_y: &DMatrix<f64>,
+        opts: &RefineOptions,
+        run: &mut RunBatch<'_>,
+    ) -> Result<Refined> {
+        if !(opts.target > 0.0 && opts.target < 1.0) {
+            return Err(Error::new(
+                "target_error",
+                format!("{} is outside the allowed range (0, 1)", opts.target),
+            ));
+        }
+        let t_len = design_y.ncols();
+        let samples = opts.samples.max(MIN_SAMPLES);
+        let sample_points = collocation_points(Scheme::Random, dims, samples, 0, opts.seed)?;
+        let all_times: Vec<usize> = (0..t_len).collect();
+        let first = first_surrogate(dims, opts.order, design, design_y)?;
+        let mut surrogates = vec![first];
+        // Beside the paper's, a richer sparse one from the same design, checked
+        // by the same first batch: where the paper's misses a few times (a
+        // sharp feature), it often holds without a second round.
+        let richer = richer_order(dims.len(), opts.order, 2, design.len());
+        if richer > opts.order {
+            surrogates.push(sparse_surrogate(dims, richer, design, design_y, &all_times)?);
+        }
+        let mut current: Vec<usize> = (0..surrogates.len()).collect();
+        let fresh_seq = FreshPoints::new(dims, design.len(), opts.seed);
+        let m = batch_size(opts.target, samples);
+        let mut best_err = vec![f64::INFINITY; t_len];
+        let mut source = vec![Source::Sampling; t_len];
+        let mut hopeless = vec![0u8; t_len];
+        let mut fresh_points: Vec<Vec<f64>> = Vec::new();
+        let mut fresh = DMatrix::<f64>::zeros(0, t_len);
+        let mut rounds = Vec::new();
+        let mut pending: Vec<usize> = all_times.clone();
+        while !pending.is_empty() && fresh_points.len() < opts.budget {
+            let batch = m.min(opts.budget - fresh_points.len());
+            let pts = fresh_seq.take(fresh_points.len(), batch);
+            let y = run(&pts, fresh_points.len() + batch)?;
+            if y.nrows() != batch || y.ncols() != t_len {
+                return Err(Error::new(
+                    "runs",
+                    "a batch returned responses of the wrong shape",
+                ));
+            }
+            let mut round_best = vec![f64::INFINITY; t_len];
+            for &k in &current {
+                let errs = surrogate_errors(&surrogates[k], &sample_points, &pts, &y, &pending);
+                for (&t, e) in pending.iter().zip(errs) {
+                    if e < best_err[t] {
+                        best_err[t] = e;
+                        source[t] = Source::Surrogate(k);
+                    }
+                    round_best[t] = round_best[t].min(e);
+                }
+            }
+            if !current.is_empty() {
+                for &t in &pending {
+                    hopeless[t] = if round_best[t] >= HOPELESS {
+                        hopeless[t] + 1
+                    } else {
+                        0
+                    };
+                }
+            }
+            fresh = stack(&fresh, &y);
+            fresh_points.extend(pts);
+            rounds.push(batch);
+            let e_samp = sampling_error(fresh_points.len());
+            for t in 0..t_len {
+                if e_samp < best_err[t] {
+                    best_err[t] = e_samp;
+                    source[t] = Source::Sampling;
+                }
+            }
+            pending.retain(|&t| best_err[t] > opts.target);
+            if pending.is_empty() || fresh_points.len() >= opts.budget {
+                break;
+            }
+            let refit: Vec<usize> = pending.iter().copied().filter(|&t| hopeless[t] < 2).collect();
+            current = if refit.is_empty() {
+                Vec::new()
+            } else {
+                let mut train = design.to_vec();
+                train.extend(fresh_points.iter().cloned());
+                let y_train = stack(design_y, &fresh);
+                let order = richer_order(dims.len(), opts.order, rounds.len() + 1, train.len());
+                surrogates.push(sparse_surrogate(dims, order, &train, &y_train, &refit)?);
+                vec![surrogates.len() - 1]
+            };
+        }
+        let pdf_error = best_err.iter().map(|e| e.min(1.0)).collect();
+        Ok(Refined {
+            surrogates,
+            source,
+            pdf_error,
+            fresh_points,
+            fresh,
+            sample_points,
+            rounds,
+        })
+    }
+
+    /// sin(ω t (1 + δ ζ)): smooth early, a phase spread over ζ late, so the
+    /// loop validates, refits and ends up sampling some times (several rounds).
+    fn response(z: f64, k: usize) -> f64 {
+        let t = 4.0 * k as f64 / (TIMES - 1) as f64;
+        (2.0 * std::f64::consts::PI * 1.5 * t * (1.0 + 0.5 * z)).sin()
+    }
+
+    fn setup(budget: usize) -> (Vec<Jacobi>, Vec<Vec<f64>>, DMatrix<f64>, RefineOptions) {
+        let dims = vec![Jacobi::new(1.0, 1.0).unwrap()];
+        let design = collocation_points(Scheme::Hammersley, &dims, 15, 4, 0).unwrap();
+        let y = DMatrix::from_fn(15, TIMES, |i, k| response(design[i][0], k));
+        let opts = RefineOptions {
+            target: 0.05,
+            budget,
+            samples: 5000,
+            seed: 3,
+            order: 4,
+        };
+        (dims, design, y, opts)
+    }
+
+    fn runner() -> impl FnMut(&[Vec<f64>], usize) -> Result<DMatrix<f64>> {
+        |pts: &[Vec<f64>], _| Ok(DMatrix::from_fn(pts.len(), TIMES, |i, k| response(pts[i][0], k)))
+    }
+
+    fn assert_same(a: &Refined, b: &Refined) {
+        assert_eq!(a.source, b.source);
+        assert_eq!(a.pdf_error, b.pdf_error);
+        assert_eq!(a.rounds, b.rounds);
+        assert_eq!(a.fresh_points, b.fresh_points);
+        assert_eq!(a.fresh, b.fresh);
+        assert_eq!(a.sample_points, b.sample_points);
+        assert_eq!(a.surrogates.len(), b.surrogates.len());
+        for (s, r) in a.surrogates.iter().zip(&b.surrogates) {
+            assert_eq!(s.coef, r.coef);
+            assert_eq!(s.fitted_on, r.fitted_on);
+            assert_eq!(s.basis.size(), r.basis.size());
+        }
+    }
+
+    #[test]
+    fn the_state_machine_gives_the_old_loops_result() {
+        let (dims, design, y, opts) = setup(600);
+        let want = reference_refine(&dims, &design, &y, &opts, &mut runner()).unwrap();
+        assert!(
+            want.rounds.len() >= 3,
+            "rounds {:?}: the case should refine",
+            want.rounds
+        );
+        assert!(want.source.contains(&Source::Sampling) && want.source.contains(&Source::Surrogate(0)));
+        let got = refine(&dims, &design, &y, &opts, &mut runner()).unwrap();
+        assert_same(&got, &want);
+    }
+
+    #[test]
+    fn a_snapshot_after_a_round_is_the_loop_stopped_by_its_budget_there() {
+        let (dims, design, y, opts) = setup(600);
+        let mut r = Refiner::new(&dims, &design, &y, &opts).unwrap();
+        let before = r.snapshot();
+        assert!(before.source.iter().all(|s| *s == Source::Surrogate(0)));
+        assert!(before.pdf_error.iter().all(|&e| e == 1.0));
+        assert_eq!(r.max_error(), 1.0);
+        let mut run = runner();
+        let mut spent = 0;
+        for _ in 0..2 {
+            let (start, count) = r.next_batch().unwrap().expect("a batch");
+            assert_eq!(start, spent);
+            r.feed(&run(&r.points(start, count), 0).unwrap()).unwrap();
+            spent += count;
+            let stopped = reference_refine(
+                &dims,
+                &design,
+                &y,
+                &RefineOptions {
+                    budget: spent,
+                    ..opts.clone()
+                },
+                &mut runner(),
+            )
+            .unwrap();
+            assert_same(&r.snapshot(), &stopped);
+            assert!(r.max_error() > 0.0 && r.max_error() <= 1.0);
+        }
+    }
+
+    #[test]
+    fn a_batch_of_the_wrong_shape_is_refused_naming_runs() {
+        let (dims, design, y, opts) = setup(100);
+        let mut r = Refiner::new(&dims, &design, &y, &opts).unwrap();
+        let e = r.feed(&DMatrix::zeros(3, TIMES + 1)).unwrap_err();
+        assert_eq!(e.field, "runs");
+        let e = r.feed(&DMatrix::zeros(101, TIMES)).unwrap_err();
+        assert_eq!(e.field, "runs");
+        let e = Refiner::new(&dims, &design, &y, &RefineOptions { target: 1.0, ..opts }).unwrap_err();
+        assert_eq!(e.field, "target_error");
+    }
 }
