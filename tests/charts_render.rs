@@ -67,6 +67,7 @@ fn mu_heatmap<'a>(t: &'a [f64], det: &'a [f64], e: &'a [f64], density: &'a [Vec<
         unit: "-",
         style: Style::default(),
         cells_as_image: false,
+        over_target: &[],
     }
 }
 
@@ -154,6 +155,37 @@ fn heatmap_draws_realistic_study() {
         let rects = svg.matches("<rect").count();
         assert!(rects < 10 * w as usize, "{rects} rectangles");
     }
+}
+
+#[test]
+fn heatmap_marks_the_times_above_the_target_along_its_top() {
+    let t = times();
+    let det = mu_deterministic(&t);
+    let e = edges(0.14, 0.36, 10);
+    let density = mu_density(&t, &det, &e);
+    let none = render("heatmap_unmarked", W, H, |a| {
+        heatmap::draw(a, &mu_heatmap(&t, &det, &e, &density))
+    })
+    .unwrap();
+    // two runs of marked times: two strips, each a filled and an outlined rectangle
+    let over: Vec<bool> = t.iter().map(|&x| (1.0..1.5).contains(&x) || x > 3.5).collect();
+    let chart = Heatmap {
+        over_target: &over,
+        ..mu_heatmap(&t, &det, &e, &density)
+    };
+    let marked = render("heatmap_marked", W, H, |a| heatmap::draw(a, &chart)).unwrap();
+    assert!(has_text(&marked, "stated error above the target"));
+    assert!(!has_text(&none, "stated error above the target"));
+    let rects = |svg: &str| svg.matches("<rect").count();
+    // the legend's swatch, then two strips of two rectangles
+    assert_eq!(rects(&marked), rects(&none) + 1 + 4, "strips");
+    let short = vec![true; 3];
+    let bad = Heatmap {
+        over_target: &short,
+        ..mu_heatmap(&t, &det, &e, &density)
+    };
+    let err = render("heatmap_bad_marks", W, H, |a| heatmap::draw(a, &bad)).unwrap_err();
+    assert!(err.contains("over_target"), "{err}");
 }
 
 /// A backend that records what is drawn: how many rectangles, paths and
@@ -551,6 +583,7 @@ fn degenerate_inputs_do_not_panic() {
         unit: "",
         style: Style::default(),
         cells_as_image: false,
+        over_target: &[],
     };
     assert!(draw("d_hm_empty", &|a| heatmap::draw(a, &hm))
         .unwrap()

@@ -204,3 +204,70 @@ fn the_cli_adds_runs_pdf_error_and_pdf_method_and_says_what_is_shown() {
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     }
 }
+
+/// The page's path (src/wasm/adaptive.rs, natively): the loop driven one
+/// batch at a time, each fresh point run by its index (`run_fresh`, as a
+/// pool worker does), the report from `adaptive_report`, gives the CLI's
+/// report; the charts of it carry the stated errors and survive the trip
+/// between threads.
+#[test]
+fn the_loop_driven_point_by_point_gives_the_studys_report() {
+    use wheelrail::study::chart_data::ChartData;
+    use wheelrail::study::{
+        adaptive_plan, adaptive_report, plan_fft, refine_options, response_matrix, run_fresh,
+    };
+    use wheelrail::uq::refine::Refiner;
+    // the sleeper passing: more than one round, sampled times, null Sobol indices
+    let cfg = config(
+        json!({"preset": "sleeper_distance", "adaptive": true, "max_runs": 400, "set": {"t_end": 0.5}}),
+    );
+    let want = adaptive_study(&cfg, &Silent).unwrap();
+    let plan = adaptive_plan(&cfg).unwrap();
+    let output = wheelrail::model::Output::from_id(&cfg.output).unwrap();
+    let det = plan.run_deterministic().unwrap();
+    let runs = run_all(&plan).unwrap();
+    let design_y = response_matrix(&runs, output).unwrap();
+    let dims = plan.basis().dims().to_vec();
+    let mut r = Refiner::new(&dims, plan.points(), &design_y, &refine_options(&cfg, &plan)).unwrap();
+    while let Some((start, count)) = r.next_batch().unwrap() {
+        let rows: Vec<Vec<f64>> = (start..start + count)
+            .map(|k| run_fresh(&plan, k).unwrap().get(output).to_vec())
+            .collect();
+        let y = nalgebra::DMatrix::from_fn(count, design_y.ncols(), |i, t| rows[i][t]);
+        r.feed(&y).unwrap();
+    }
+    assert!(r.is_over());
+    let got = adaptive_report(&plan, &cfg, &det, &design_y, &r.finish(), output).unwrap();
+    assert_eq!(
+        serde_json::to_value(&got).unwrap(),
+        serde_json::to_value(&want).unwrap()
+    );
+    assert!(want.rounds.len() >= 2, "rounds {:?}", want.rounds);
+    let fft = plan_fft(&plan, &det, &runs).unwrap();
+    let charts = ChartData::from_adaptive(output, &got, &fft);
+    assert_eq!(charts.pdf_error, got.pdf_error);
+    let over = charts.over_target();
+    assert_eq!(
+        over.iter().filter(|&&o| o).count(),
+        got.pdf_error.iter().filter(|&&e| e > 0.05).count()
+    );
+    let (meta, data) = charts.pack();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let back = ChartData::unpack(&meta, &data).unwrap().pack();
+    assert_eq!(
+        (back.0, bits(&back.1)),
+        (meta, bits(&data)),
+        "pack ∘ unpack is the identity"
+    );
+    // a time from direct runs has no Sobol index: a gap (NaN) in the chart, drawn
+    if let Some(k) = got.pdf_method.iter().position(|m| *m == "sampling") {
+        assert!(charts.first[0][k].is_nan());
+    }
+    let mut svg = String::new();
+    {
+        use plotters::prelude::*;
+        let area = SVGBackend::with_string(&mut svg, (600, 300)).into_drawing_area();
+        charts.draw_sobol(&area, 1.0).unwrap();
+        charts.draw_heatmap_cells(&area, 1.0, false).unwrap();
+    }
+}

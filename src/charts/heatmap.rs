@@ -16,6 +16,9 @@ use super::style::{
 /// out on every cell, dark purple and bright yellow alike, without the halo a
 /// white line would need (a halo turns a 40 Hz ripple into a black smear).
 const DETERMINISTIC_ON_MAP: RGBColor = RGBColor(0xff, 0x3b, 0x3b);
+/// The strip over the times whose stated error exceeds the target: white,
+/// which no viridis cell is, with the plot's frame below it.
+const OVER_TARGET: RGBColor = RGBColor(0xff, 0xff, 0xff);
 
 /// The data of the heatmap; all slices are borrowed from the study's report.
 #[derive(Debug, Clone, Copy)]
@@ -44,6 +47,9 @@ pub struct Heatmap<'a> {
     /// parses a CSS colour string); plotters' default blit and SVG's draw
     /// pixel by pixel. The pixels are the same either way.
     pub cells_as_image: bool,
+    /// An adaptive study's times whose stated error exceeds its target
+    /// (T flags, or empty for none): a strip along the plot's top over them.
+    pub over_target: &'a [bool],
 }
 
 /// Draws the heatmap on `area`: one cell per (time, bin) coloured by its
@@ -100,6 +106,15 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &Heatmap) 
                 dashed: false,
             },
             text: "deterministic".into(),
+        });
+    }
+    if chart.over_target.contains(&true) {
+        legend.push(LegendEntry {
+            mark: Mark::Band {
+                color: OVER_TARGET,
+                opacity: 1.0,
+            },
+            text: "stated error above the target".into(),
         });
     }
     legend.push(LegendEntry {
@@ -173,7 +188,48 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &Heatmap) 
         }
     }
 
+    draw_over_target(plot, chart, (x_lo, x_hi), (y_lo, y_hi))?;
     draw_colour_bar(&bar, style, p_max, top, x_area, bar_w)
+}
+
+/// A strip along the top of the plot, 4 % of its height, over each run of
+/// times whose stated error exceeds the target (each time's cell reaches
+/// halfway to its neighbours, as the cells do), outlined in black.
+fn draw_over_target<DB: DrawingBackend>(
+    plot: &Plot<DB>,
+    chart: &Heatmap,
+    (x_lo, x_hi): (f64, f64),
+    (y_lo, y_hi): (f64, f64),
+) -> Result<(), String> {
+    let t = chart.t;
+    let n = t.len();
+    if chart.over_target.len() != n {
+        return Ok(()); // none marked (validate refused any other length)
+    }
+    let left = |i: usize| if i == 0 { x_lo } else { 0.5 * (t[i - 1] + t[i]) };
+    let right = |i: usize| if i + 1 == n { x_hi } else { 0.5 * (t[i] + t[i + 1]) };
+    let y0 = y_hi - 0.04 * (y_hi - y_lo);
+    let mut i = 0;
+    while i < n {
+        if !chart.over_target[i] {
+            i += 1;
+            continue;
+        }
+        let mut end = i;
+        while end + 1 < n && chart.over_target[end + 1] {
+            end += 1;
+        }
+        let corners = [(left(i), y_hi), (right(end), y0)];
+        plot.draw(&Rectangle::new(corners, OVER_TARGET.filled()))
+            .map_err(err)?;
+        plot.draw(&Rectangle::new(
+            corners,
+            BLACK.stroke_width(chart.style.stroke(1.0)),
+        ))
+        .map_err(err)?;
+        i = end + 1;
+    }
+    Ok(())
 }
 
 type Plot<DB> = DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
@@ -294,6 +350,9 @@ fn validate(chart: &Heatmap, n_t: usize, n_bins: usize) -> Result<(), String> {
                 "density[{i}]: probability {p} is not a finite non-negative number"
             ));
         }
+    }
+    if !chart.over_target.is_empty() {
+        check_len("over_target", chart.over_target.len(), n_t)?;
     }
     if let Some(det) = chart.deterministic {
         check_len("deterministic", det.len(), n_t)?;

@@ -26,8 +26,10 @@ pub struct SobolChart<'a> {
 
 /// Draws the Sobol indices on `area`, y in [0, 1]: one colour per parameter,
 /// first order solid, total dashed. Values a hair outside [0, 1] (rounding
-/// in the PCE) are clipped at the axis. Mismatched shapes or non-finite
-/// values are refused; no parameters or no samples draw a message.
+/// in the PCE) are clipped at the axis. NaN is "not available here" (an
+/// adaptive study's times shown from direct runs): a gap in the line.
+/// Mismatched shapes or infinite values are refused; no parameters or no
+/// samples draw a message.
 pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SobolChart) -> Result<(), String> {
     let style = &chart.style;
     let n = chart.t.len();
@@ -39,7 +41,9 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SobolChar
         for (i, row) in rows.iter().enumerate() {
             let name = format!("{field}[{i}]");
             check_len(&name, row.len(), n)?;
-            check_finite(&name, row)?;
+            if let Some(x) = row.iter().find(|x| x.is_infinite()) {
+                return Err(format!("{name}: {x} is not a finite index"));
+            }
         }
     }
     if n == 0 || dims == 0 {
@@ -104,17 +108,24 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SobolChar
 
     let plot = ctx.plotting_area();
     let t = chart.t;
-    let line = |values: &[f64]| curve(t, values);
+    // the finite runs of a row, each clipped to [0, 1]
+    let line = |values: &[f64]| -> Vec<Vec<(f64, f64)>> {
+        curve(t, values)
+            .split(|p| p.1.is_nan())
+            .filter(|run| !run.is_empty())
+            .flat_map(|run| clip_y(run, 0.0, 1.0))
+            .collect()
+    };
     // Totals first so the first-order lines, the main message, stay on top.
     for (i, row) in chart.total.iter().enumerate() {
         let s = ShapeStyle::from(&color(i).mix(0.85)).stroke_width(style.stroke(1.5));
-        for piece in clip_y(&line(row), 0.0, 1.0) {
+        for piece in line(row) {
             draw_dashed(plot, &piece, s, style)?;
         }
     }
     for (i, row) in chart.first.iter().enumerate() {
         let s = ShapeStyle::from(&color(i)).stroke_width(style.stroke(1.8));
-        for piece in clip_y(&line(row), 0.0, 1.0) {
+        for piece in line(row) {
             plot.draw(&PathElement::new(piece, s)).map_err(err)?;
         }
     }

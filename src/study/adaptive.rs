@@ -17,6 +17,7 @@ use super::progress::Progress;
 use crate::error::{Error, Result};
 use crate::model::{Output, Trajectory};
 use crate::uq::basis::PceBasis;
+use crate::uq::fresh_points::FreshPoints;
 use crate::uq::multi_index::basis_size;
 use crate::uq::pdf::{empirical_pdf, surrogate_pdf, PdfOptions, PdfOverTime};
 use crate::uq::refine::{refine, RefineOptions, Refined, Source, MIN_SAMPLES};
@@ -143,13 +144,7 @@ pub fn adaptive_study(config: &StudyConfig, progress: &dyn Progress) -> Result<A
     let design_runs = run_parallel(q0, progress, &done, q0 + 1, |i| plan.run_point(i))?;
     let design_y = rows(&design_runs, output);
     drop(design_runs);
-    let opts = RefineOptions {
-        target: config.target_error,
-        budget: config.max_runs - q0 - 1,
-        samples: config.samples,
-        seed: config.seed,
-        order: config.order,
-    };
+    let opts = refine_options(config, &plan);
     let dims = plan.basis().dims().to_vec();
     let mut run_batch = |pts: &[Vec<f64>], planned: usize| -> Result<DMatrix<f64>> {
         let total = q0 + 1 + planned;
@@ -160,6 +155,41 @@ pub fn adaptive_study(config: &StudyConfig, progress: &dyn Progress) -> Result<A
     };
     let refined = refine(&dims, plan.points(), &design_y, &opts, &mut run_batch)?;
     assemble(&plan, config, &det, &design_y, &refined, output)
+}
+
+/// What the loop needs of `config`, whose first design is `plan`'s
+/// ([`adaptive_plan`]): the budget left after the nominal run and the design.
+pub fn refine_options(config: &StudyConfig, plan: &StudyPlan) -> RefineOptions {
+    RefineOptions {
+        target: config.target_error,
+        budget: config.max_runs.saturating_sub(plan.n_points() + 1),
+        samples: config.samples,
+        seed: config.seed,
+        order: config.order,
+    }
+}
+
+/// Runs fresh point `k` of the loop (the Halton sequence continued past
+/// the design, `uq::fresh_points`): any worker computes the same point from
+/// the seed, so a batch can be shared out by index.
+pub fn run_fresh(plan: &StudyPlan, k: usize) -> Result<Trajectory> {
+    let dims = plan.basis().dims();
+    let fresh = FreshPoints::new(dims, plan.n_points(), plan.config().seed);
+    let point = fresh.take(k, 1).pop().unwrap_or_default();
+    super::monte_carlo::run_at(plan, &point)
+}
+
+/// The report of a loop driven elsewhere (the page's): `det` the nominal
+/// run, `design_y` the design's runs of `output` (rows in the plan's order).
+pub fn adaptive_report(
+    plan: &StudyPlan,
+    config: &StudyConfig,
+    det: &Trajectory,
+    design_y: &DMatrix<f64>,
+    refined: &Refined,
+    output: Output,
+) -> Result<AdaptiveReport> {
+    assemble(plan, config, det, design_y, refined, output)
 }
 
 /// Runs `count` simulations (natively in parallel), counting each in `done`.

@@ -19,7 +19,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::{FftReport, PceReport};
+use super::{AdaptiveReport, FftReport, PceReport};
 use crate::charts;
 use crate::error::{Error, Result};
 use crate::model::Output;
@@ -109,6 +109,12 @@ pub struct ChartMeta {
     pub fft_unit: String,
     pub peaks: Vec<(f64, f64)>,
     pub fft_stochastic: bool,
+    /// An adaptive study's target for the stated errors (`pdf_error`).
+    #[serde(default)]
+    pub target_error: Option<f64>,
+    /// Every simulation an adaptive study used.
+    #[serde(default)]
+    pub runs: Option<usize>,
 }
 
 /// Everything the heatmap, time series, spectrum, Sobol and LOO charts draw.
@@ -131,6 +137,8 @@ pub struct ChartData {
     pub fft_mean: Vec<f64>,
     pub fft_p05: Vec<f64>,
     pub fft_p95: Vec<f64>,
+    /// An adaptive study's stated KS error per time (empty otherwise).
+    pub pdf_error: Vec<f64>,
 }
 
 impl ChartData {
@@ -154,6 +162,8 @@ impl ChartData {
                 fft_unit: f.unit.clone(),
                 peaks: f.peaks.iter().map(|p| (p.f, p.amplitude)).collect(),
                 fft_stochastic: st.is_some(),
+                target_error: None,
+                runs: None,
             },
             t: r.t.clone(),
             deterministic: r.deterministic.clone(),
@@ -169,6 +179,45 @@ impl ChartData {
             fft_mean: st.map(|s| s.mean.clone()).unwrap_or_default(),
             fft_p05: st.map(|s| s.p05.clone()).unwrap_or_default(),
             fft_p95: st.map(|s| s.p95.clone()).unwrap_or_default(),
+            pdf_error: Vec::new(),
+        }
+    }
+
+    /// The charts of an adaptive study (docs/adaptive.md): each time's PDF,
+    /// statistics and Sobol indices from its own source (no Sobol index
+    /// where it comes from direct runs: drawn as a gap), the paper's
+    /// surrogate's LOO, the spectrum of the design's runs `f`, and the
+    /// stated errors for the heatmap's marks.
+    pub fn from_adaptive(output: Output, r: &AdaptiveReport, f: &FftReport) -> ChartData {
+        let gaps = |v: &Vec<Option<f64>>| v.iter().map(|x| x.unwrap_or(f64::NAN)).collect();
+        let pce = PceReport {
+            t: r.t.clone(),
+            output: r.output.clone(),
+            unit: r.unit.clone(),
+            deterministic: r.deterministic.clone(),
+            mean: r.mean.clone(),
+            std: r.std.clone(),
+            quantiles: r.quantiles.clone(),
+            sobol_first: r.sobol_first.iter().map(|(k, v)| (k.clone(), gaps(v))).collect(),
+            sobol_total: r.sobol_total.iter().map(|(k, v)| (k.clone(), gaps(v))).collect(),
+            loo_error: r.loo_error.clone(),
+            pdf: r.pdf.clone(),
+            collocation: r.collocation.clone(),
+        };
+        let mut c = ChartData::from_reports(output, &pce, f);
+        c.meta.target_error = Some(r.target_error);
+        c.meta.runs = Some(r.runs);
+        c.pdf_error = r.pdf_error.clone();
+        c
+    }
+
+    /// The times whose stated error exceeds the target (empty when not adaptive).
+    pub fn over_target(&self) -> Vec<bool> {
+        match self.meta.target_error {
+            Some(target) if self.pdf_error.len() == self.t.len() => {
+                self.pdf_error.iter().map(|&e| e > target).collect()
+            }
+            _ => Vec::new(),
         }
     }
 
@@ -195,6 +244,7 @@ impl ChartData {
             &self.fft_mean,
             &self.fft_p05,
             &self.fft_p95,
+            &self.pdf_error,
         ] {
             w.vec(v);
         }
@@ -220,6 +270,7 @@ impl ChartData {
             fft_mean: r.vec()?,
             fft_p05: r.vec()?,
             fft_p95: r.vec()?,
+            pdf_error: r.vec()?,
         };
         r.end()?;
         let n = c.t.len();
@@ -229,6 +280,7 @@ impl ChartData {
             || c.density.len() != n
             || c.first.len() != c.meta.names.len()
             || c.total.len() != c.meta.names.len()
+            || !(c.pdf_error.is_empty() || c.pdf_error.len() == n)
         {
             return Err(bad("inconsistent lengths"));
         }
@@ -265,6 +317,7 @@ impl ChartData {
             density: self.density[start..end].to_vec(),
             first: self.first.iter().map(|r| cut(r)).collect(),
             total: self.total.iter().map(|r| cut(r)).collect(),
+            pdf_error: cut(&self.pdf_error),
             ..self.clone()
         })
     }
@@ -294,6 +347,7 @@ impl ChartData {
                 unit: &self.meta.unit,
                 style: style(dpr),
                 cells_as_image,
+                over_target: &self.over_target(),
             },
         )
         .map_err(|m| Error::new("pdf-heatmap", m))

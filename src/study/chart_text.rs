@@ -128,6 +128,16 @@ impl ChartData {
                 );
             }
         }
+        if let Some(target) = self.meta.target_error {
+            let over = self.over_target().iter().filter(|&&o| o).count();
+            let worst = self.pdf_error.iter().copied().fold(0.0, f64::max);
+            s += &format!(
+                " Adaptive study: the largest stated error is {}; {over} of {} times exceed the target {} (marked along the top).",
+                num(worst),
+                self.t.len(),
+                num(target)
+            );
+        }
         if self.meta.clipped > 0 {
             s += &format!(
                 " {} of {} samples lie outside the range.",

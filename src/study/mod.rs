@@ -21,7 +21,10 @@ mod tables;
 mod uncertain;
 mod view_state;
 
-pub use adaptive::{adaptive_plan, adaptive_study, check_adaptive, AdaptiveReport, MAX_BUDGET};
+pub use adaptive::{
+    adaptive_plan, adaptive_report, adaptive_study, check_adaptive, refine_options, run_fresh,
+    AdaptiveReport, MAX_BUDGET,
+};
 pub use analysis::{
     analyse, analyse_with_pdf, pdf_inputs, pdf_part, response_matrix, PceReport, PdfInputs, LOO_WARNING,
 };
