@@ -248,6 +248,16 @@ impl Refiner {
         self.fresh_points.len()
     }
 
+    /// Fresh runs per round so far.
+    pub fn rounds(&self) -> &[usize] {
+        &self.rounds
+    }
+
+    /// Whether the loop is over: every time within the target, or the budget spent.
+    pub fn is_over(&self) -> bool {
+        self.pending.is_empty() || self.fresh_points.len() >= self.opts.budget
+    }
+
     /// The largest stated error so far (1 before any round).
     pub fn max_error(&self) -> f64 {
         self.best_err.iter().fold(0.0f64, |m, &e| m.max(e.min(1.0)))

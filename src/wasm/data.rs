@@ -225,6 +225,7 @@ impl Provisional {
                 unit: self.output.unit(),
                 style: charts::Style { scale: dpr },
                 cells_as_image: true, // the page's Canvas blits in one call
+                over_target: &[],
             },
         )
         .map_err(|m| Error::new("pdf-heatmap", m))?;

@@ -15,6 +15,7 @@
 //! message is the crate error's `"{field}: {message}"`. Nothing here unwraps
 //! on input; `console_error_panic_hook` reports any bug that still panics.
 
+mod adaptive;
 mod canvas;
 pub mod charts;
 mod config;
@@ -68,8 +69,19 @@ pub fn describe() -> JsResult<JsValue> {
 pub fn check_config(config: JsValue) -> JsResult<JsValue> {
     let cfg = config::config_from_js(config).map_err(js_err)?;
     // The plan refuses every setting, PDF and FFT ones included, before any run.
-    StudyPlan::new(cfg.clone()).map_err(js_err)?;
+    plan_of(&cfg).map_err(js_err)?;
     to_js(&cfg)
+}
+
+/// The plan of a config: an adaptive study's first design is its own
+/// (`study::adaptive_plan`: its integrator tolerance, its checks of
+/// target_error and max_runs), so the page runs what the CLI runs.
+fn plan_of(cfg: &StudyConfig) -> Result<StudyPlan, Error> {
+    if cfg.adaptive {
+        study::adaptive_plan(cfg)
+    } else {
+        StudyPlan::new(cfg.clone())
+    }
 }
 
 /// One study: the plan (same in every worker, deterministic), the
@@ -90,6 +102,10 @@ pub struct Study {
     mc_points: Option<Vec<Vec<f64>>>,
     /// The chosen output of the runs the main thread has seen (`note*`).
     provisional: Provisional,
+    /// An adaptive study's loop under way (the fit worker, after the first fit).
+    refining: Option<adaptive::Refining>,
+    /// Its result: then the charts and exports show it.
+    refined: Option<adaptive::Refined>,
 }
 
 fn output_of(id: &str) -> Result<Output, Error> {
@@ -171,7 +187,7 @@ impl Study {
     pub fn new(config: JsValue) -> JsResult<Study> {
         let cfg = config::config_from_js(config).map_err(js_err)?;
         let output = output_of(&cfg.output).map_err(js_err)?;
-        let plan = StudyPlan::new(cfg.clone()).map_err(js_err)?;
+        let plan = plan_of(&cfg).map_err(js_err)?;
         let q = plan.n_points();
         let provisional = Provisional::new(cfg.clone(), output, q);
         Ok(Study {
@@ -185,6 +201,8 @@ impl Study {
             mc: None,
             mc_points: None,
             provisional,
+            refining: None,
+            refined: None,
         })
     }
 
@@ -373,6 +391,9 @@ impl Study {
         self.fitted = Some(fitted);
         // a Monte Carlo check compares one output: it does not carry over
         self.mc = None;
+        // nor does an adaptive study's refinement (it refined one output)
+        self.refining = None;
+        self.refined = None;
         to_js(&summary)
     }
 
@@ -418,7 +439,10 @@ impl Study {
     /// to transfer) for [`Charts`] on the main thread.
     #[wasm_bindgen(js_name = chartData)]
     pub fn chart_data(&self) -> JsResult<JsValue> {
-        let (meta, data) = self.fitted()?.charts.pack();
+        let (meta, data) = match &self.refined {
+            Some(r) => r.charts.pack(),
+            None => self.fitted()?.charts.pack(),
+        };
         packed(&meta, &data)
     }
 
@@ -434,7 +458,11 @@ impl Study {
     }
 
     /// The whole PCE report (docs/MODEL.md §15 JSON) as a JS object.
+    /// An adaptive study's report (`pce --adaptive` JSON) once refined.
     pub fn report(&self) -> JsResult<JsValue> {
+        if let Some(r) = &self.refined {
+            return to_js(&r.report);
+        }
         to_js(&self.fitted()?.report)
     }
     /// The Monte Carlo report (the CLI's `mc` JSON) of the last check, or null.
@@ -453,11 +481,17 @@ impl Study {
     /// Statistics over time as CSV (t, deterministic, mean, std, quantiles, LOO, Sobol).
     #[wasm_bindgen(js_name = statsCsv)]
     pub fn stats_csv(&self) -> JsResult<String> {
+        if let Some(r) = &self.refined {
+            return Ok(study::adaptive_stats_csv(&r.report));
+        }
         Ok(self.fitted()?.stats_csv())
     }
     /// The heatmap as CSV: one row per time, one column per bin.
     #[wasm_bindgen(js_name = heatmapCsv)]
     pub fn heatmap_csv(&self) -> JsResult<String> {
+        if let Some(r) = &self.refined {
+            return Ok(study::heatmap_csv(&r.report.t, &r.report.pdf));
+        }
         Ok(self.fitted()?.heatmap_csv())
     }
 
