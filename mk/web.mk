@@ -91,7 +91,7 @@ web-test-wasm: web-fixtures
 	  $(WEB_CARGO) test --release --target wasm32-unknown-unknown $(WEB_CARGO_ARGS) $(WEB_WASM_TESTS)
 
 # The browser tests run on dist/, the site as published, served by a plain static server.
-web-test-e2e: dist
+web-test-e2e: dist web-fixtures
 	cd tests/e2e && WHEELRAIL_WWW=$(abspath $(DIST)) $(WEB_NODE) --test --test-concurrency=1 *.test.mjs
 
 web-test: web-test-wasm web-test-e2e

@@ -118,7 +118,9 @@ function wireEvents() {
       running.cancel();
       running = null;
     }
-    if (lastRun && !running) refitOutput($('output').value).catch(() => {});
+    // an adaptive study refined one output: another one is a study of its own
+    if (lastRun && !running && lastRun.summary && lastRun.summary.adaptive) runState(readControls(state)).catch(() => {});
+    else if (lastRun && !running) refitOutput($('output').value).catch(() => {});
   });
   // a typed value previews once it is complete (on change, not on every keystroke)
   form.addEventListener('change', (e) => {
@@ -285,7 +287,7 @@ async function runState(s) {
  *  Error. The runner (runner.js) runs the simulations on the pool and the fit in the fit worker;
  *  this thread keeps each run's chosen output for the provisional heatmap, and draws. */
 async function runConfig(config, { fromApi = false, viewState = null } = {}) {
-  if (running) running.cancel();
+  if (running) (running.abort || running.cancel)(); // a newer run: the older stops at once
   clearError();
   let study; // this thread's: checks the config, S, Q, cond, the provisional picture
   try {
@@ -306,7 +308,11 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   const t0 = performance.now();
   const Q = study.nPoints;
   const total = Q + 1;
+  const adaptive = config.adaptive === true;
   let done = 0;
+  let firstCharts = null; // an adaptive study's first picture, shown while it refines
+  let refineAt = null; // the last progress of the refinement
+  let freshDone = 0;
   let firstPicture = null;
   let drawScheduled = false;
   let progressAt = -Infinity;
@@ -324,6 +330,10 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   $('sum-cond').textContent = fmt(study.cond);
   $('sum-loo').textContent = '…';
   $('sum-time').textContent = '…';
+  $('sum-runs-box').hidden = !adaptive;
+  $('sum-err-box').hidden = !adaptive;
+  $('sum-runs').textContent = '…';
+  $('sum-err').textContent = '…';
   $('quality').textContent = '';
   $('quality').className = 'quality';
   setStatus(`Running ${total} simulations on ${pool.size} worker${pool.size > 1 ? 's' : ''}…`);
@@ -374,8 +384,42 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     onPartsOut: () => {
       if (performance.now() - provisionalAt >= PROVISIONAL_MS) provisional();
     },
+    // an adaptive study: the paper's picture now, then the refinement's progress
+    onFirstPicture: (reply) => {
+      over = true; // no provisional picture after this one
+      firstCharts = chartsOf(reply);
+      drawAll(firstCharts);
+      if (firstPicture === null) firstPicture = performance.now() - t0;
+      $('heatmap-note').textContent = `the paper's surrogate (${total} runs); checking it with fresh runs…`;
+      $('heatmap-note').className = 'note provisional';
+      $('progress').max = state.max_runs;
+      $('progress').value = total;
+      setStatus(`refining: ${total} of ≤ ${state.max_runs} runs, validating the surrogate (target error ${state.target_error})`);
+    },
+    onRefine: (p) => {
+      refineAt = p;
+      showRefining();
+    },
+    onFresh: () => {
+      freshDone += 1;
+      const now = performance.now();
+      if (now - progressAt >= PROGRESS_MS) {
+        progressAt = now;
+        showRefining();
+      }
+    },
   });
-  running = { cancel: handle.cancel, job };
+  // "refining: 320 of ≤ 1000 runs, error 0.07 → 0.05" (the error once a batch has stated one)
+  const showRefining = () => {
+    const p = refineAt;
+    if (!p) return;
+    const runs = total + freshDone; // the fed ones and those of the batch out
+    $('progress').max = p.max_runs;
+    $('progress').value = runs;
+    const err = p.rounds.length ? `error ${fmt(p.error)} → ${p.target_error}` : `validating the surrogate (target error ${p.target_error})`;
+    setStatus(`refining: ${runs} of ≤ ${p.max_runs} runs, ${err}`);
+  };
+  running = { cancel: handle.cancel, abort: handle.abort, job };
   const cleanUp = () => {
     over = true;
     if (running && running.job === job) running = null;
@@ -389,6 +433,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     result = await handle.promise;
   } catch (err) {
     cleanUp();
+    if (firstCharts) firstCharts.free();
     if (running) throw err; // a newer run or check took over the page: leave its status alone
     $('cancel').disabled = true;
     if (lastRun) {
@@ -406,11 +451,12 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   }
   cleanUp();
   $('cancel').disabled = true;
-  const { reply } = result;
+  const { reply, refined } = result;
   let summary;
   try {
-    const charts = chartsOf(reply);
-    summary = reply.summary;
+    const charts = chartsOf(refined || reply);
+    if (firstCharts) firstCharts.free();
+    summary = refined ? { ...reply.summary, ...refined.summary } : reply.summary;
     if (lastRun) lastRun.charts.free();
     lastRun = { job, gen, charts, config, summary: null };
     fitter.call('keep', { job }).catch(() => {});
@@ -435,7 +481,9 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   lastRun.summary = summary;
   showSummary(summary);
   showStale();
-  setStatus(`Done: ${total} simulations and the fit in ${(elapsed / 1000).toFixed(2)} s.`);
+  if (!refined) setStatus(`Done: ${total} simulations and the fit in ${(elapsed / 1000).toFixed(2)} s.`);
+  else if (summary.complete) setStatus(`Done: adaptive study, ${summary.runs} simulations in ${(elapsed / 1000).toFixed(2)} s, largest stated error ${fmt(summary.pdf_error_max)}.`);
+  else setStatus(`Cancelled while refining: the best so far, ${summary.runs} simulations, largest stated error ${fmt(summary.pdf_error_max)}.`);
   $('mc-run').disabled = false;
   setDownloads(true);
   return summary;
@@ -447,6 +495,9 @@ function showSummary(s) {
   $('sum-cond').textContent = fmt(s.cond);
   $('sum-loo').textContent = fmt(s.loo_max);
   $('sum-time').textContent = `${(s.elapsed_ms / 1000).toFixed(2)} s`;
+  $('sum-runs-box').hidden = !s.adaptive;
+  $('sum-err-box').hidden = !s.adaptive;
+  if (s.adaptive) return showAdaptiveSummary(s);
   const notes = [];
   if (s.loo_max > LOO_WARN) notes.push(`The surrogate is poor where the leave-one-out error exceeds ${LOO_WARN} (max ${fmt(s.loo_max)} at t = ${fmt(s.loo_max_t)} s): raise the order or check with Monte Carlo.`);
   if (s.cond > 1e6) notes.push(`cond(A) = ${fmt(s.cond)} is large: the design is nearly singular.`);
@@ -454,6 +505,22 @@ function showSummary(s) {
   $('quality').className = notes.length ? 'quality bad' : 'quality';
   const clip = s.clipped ? `, ${s.clipped} of ${s.samples_total} samples outside the range (clipped)` : '';
   $('heatmap-note').textContent = `surrogate, ${s.samples} samples per time${clip}`;
+  $('heatmap-note').className = 'note';
+}
+
+/** An adaptive study's summary: its runs and largest stated error; the warnings are the report's
+ *  notes (what is shown: which times come from direct runs, which miss the target). */
+function showAdaptiveSummary(s) {
+  $('sum-runs').textContent = s.runs;
+  $('sum-err').textContent = fmt(s.pdf_error_max);
+  const within = s.over_target === 0;
+  $('quality').textContent = s.notes.length
+    ? s.notes.map((n) => n.charAt(0).toUpperCase() + n.slice(1).replace('--max-runs', 'the budget') + '.').join(' ')
+    : `Every time's PDF is within the stated error ≤ ${fmt(s.pdf_error_max)} (target ${s.target_error}).`;
+  $('quality').className = within ? 'quality' : 'quality bad';
+  const from = s.sampled ? `, ${s.sampled} times from direct runs` : '';
+  const marked = within ? '' : `; ${s.over_target} times above the target, marked along the top`;
+  $('heatmap-note').textContent = `adaptive: ${s.runs} runs${from}, stated error ≤ ${fmt(s.pdf_error_max)} (target ${s.target_error})${marked}`;
   $('heatmap-note').className = 'note';
 }
 

@@ -1,7 +1,7 @@
 // The simulator's settings form: built from the engine's describe() table, read into and written
 // from the view state (www/state.js), and the status line and error box beside it.
 import { $, el } from './dom.js';
-import { normalize, basisSize, defaultPoints } from './state.js';
+import { DEFAULTS, normalize, basisSize, defaultPoints } from './state.js';
 import { GROUPS, sliderRange, valueControls, toPosition, groupFactor } from './sliders.js';
 
 export const PAPER_UNCERTAIN = ['marr', 'a_over_b', 'a', 'b', 'lateral', 'track_stiffness', 'track_damping', 'sleeper_distance'];
@@ -88,10 +88,10 @@ export function readControls(state) {
     output: $('output').value,
     fft: { series: $('fft-series').value, t0: n('t0'), t1: n('t1'), window: $('window').value },
     set: readSet(state.set),
-    // no controls of their own yet: carried from the view state (URL, setState)
-    adaptive: state.adaptive,
-    target_error: state.target_error,
-    max_runs: state.max_runs,
+    adaptive: $('adaptive').checked,
+    // an empty field is the default; anything else goes to the engine, which names a bad one
+    target_error: n('target-error') ?? DEFAULTS.target_error,
+    max_runs: n('max-runs') ?? DEFAULTS.max_runs,
     embed: state.embed,
   });
 }
@@ -131,6 +131,9 @@ export function writeControls(s, presets) {
   setv('t0', s.fft.t0);
   setv('t1', s.fft.t1);
   setv('window', s.fft.window);
+  put($('adaptive'), 'checked', !!s.adaptive);
+  setv('target-error', s.target_error);
+  setv('max-runs', s.max_runs);
   updateBasisInfo();
 }
 
@@ -231,7 +234,7 @@ export function clearError() {
 /** The control an engine error's field names (the first setting at fault). */
 export function controlFor(field) {
   const f = String(field).replace(/^(fft|config)\./, '');
-  const direct = { order: 'order', points: 'points', scheme: 'scheme', seed: 'seed', bins: 'bins', samples: 'samples', range: 'range-lo', output: 'output', series: 'fft-series', t0: 't0', t1: 't1', window: 'window', preset: 'preset', uncertain: 'uncertain' };
+  const direct = { order: 'order', points: 'points', scheme: 'scheme', seed: 'seed', bins: 'bins', samples: 'samples', range: 'range-lo', output: 'output', series: 'fft-series', t0: 't0', t1: 't1', window: 'window', preset: 'preset', uncertain: 'uncertain', adaptive: 'adaptive', target_error: 'target-error', max_runs: 'max-runs' };
   if (direct[f]) return $(direct[f]);
   const set = f.match(/^set\.([A-Za-z0-9_]+)$/);
   if (set && $(`v-${set[1]}`)) return $(`v-${set[1]}`);

@@ -42,7 +42,8 @@ export function stopper() {
   let stop;
   const p = new Promise((_, reject) => (stop = reject));
   p.catch(() => {});
-  return { promise: p, stop: (err) => stop(err) };
+  const s = { promise: p, stopped: false, stop: (err) => ((s.stopped = true), stop(err)) };
+  return s;
 }
 
 /** The field an engine error names: its message is "field: what is wrong". */

@@ -6,6 +6,9 @@
 // (`Study.chartData()`: a small JSON meta and one transferred Float64Array),
 // so the main thread never blocks on the fit and only draws.
 //
+// An adaptive study's refinement (refine-*, fresh) is held here too: runner.js's refineStudy
+// carries the batches between it and the pool.
+//
 // Requests: {rid, op, job, ...}; replies: {rid, value} or {rid, error}.
 // Messages are handled one at a time in arrival order, so the trajectories a
 // run forwards are all in before its `fit`. Studies are kept by job: the one
@@ -52,6 +55,26 @@ const ops = {
     const s = get(job);
     const t0 = performance.now();
     const summary = s.finishFit(output, parts);
+    summary.finish_ms = performance.now() - t0;
+    return fitted(s, summary);
+  },
+  // an adaptive study's refinement (src/wasm/adaptive.rs), after the first fit
+  'refine-begin'({ job }) {
+    return { value: get(job).refineBegin() };
+  },
+  'refine-next'({ job }) {
+    return { value: get(job).refineNext() };
+  },
+  fresh({ job, k, flat }) {
+    get(job).refineAdd(k, flat);
+  },
+  'refine-feed'({ job }) {
+    return { value: get(job).refineFeed() };
+  },
+  'refine-finish'({ job }) {
+    const s = get(job);
+    const t0 = performance.now();
+    const summary = s.refineFinish();
     summary.finish_ms = performance.now() - t0;
     return fitted(s, summary);
   },

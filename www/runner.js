@@ -25,10 +25,19 @@ export function studyTasks(Q) {
  *   onRun(task):       after it went on to the fit worker (progress)
  *   onFitting():       every run is in, the fit starts
  *   onPartsOut():      the fit's PDF parts are out on the pool (this thread is free to draw)
+ * An adaptive study (config.adaptive) goes on after that first fit (refineStudy): then
+ *   onFirstPicture(reply):  the paper's design and surrogate, {summary, charts} (draw it now)
+ *   onRefine(progress):     after each batch, {runs, max_runs, error, target_error, rounds}
+ *   onFresh():              each fresh run in
+ * and the promise resolves with `refined` ({summary, charts} of the adaptive report) too; a
+ * cancel() while refining stops the runs and resolves with the best so far (refined.summary
+ * .complete false) instead of rejecting.
  */
-export function startStudy({ pool, fitter, config, job, Q, note = () => {}, onRun = () => {}, onFitting = () => {}, onPartsOut = () => {} }) {
+export function startStudy({ pool, fitter, config, job, Q, note = () => {}, onRun = () => {}, onFitting = () => {}, onPartsOut = () => {}, onFirstPicture = () => {}, onRefine = () => {}, onFresh = () => {} }) {
   const stop = stopper();
   const fail = (err) => stop.stop(err);
+  const soft = stopper(); // Cancel while refining: keep the best so far
+  let refining = false;
   const t0 = performance.now();
   const runMs = []; // each simulation's own time in its worker
   fitter.call('begin', { job, config }).catch(fail);
@@ -45,7 +54,13 @@ export function startStudy({ pool, fitter, config, job, Q, note = () => {}, onRu
       const simulations_ms = performance.now() - t0;
       onFitting();
       const reply = await fitSpread({ pool, fitter, job, config, stop, onPoolJob: (id) => ((poolJob = id), onPartsOut()) });
-      return { reply, simulations_ms, run_ms: runMs };
+      if (!config.adaptive) return { reply, simulations_ms, run_ms: runMs };
+      refining = true;
+      onFirstPicture(reply);
+      const t1 = performance.now();
+      const refined = await refineStudy({ pool, fitter, job, config, stop, soft, onRefine, onFresh, runMs, onPoolJob: (id) => (poolJob = id) });
+      refined.summary.refine_ms = performance.now() - t1;
+      return { reply, refined, simulations_ms, run_ms: runMs };
     } catch (err) {
       pool.cancelJob(poolJob); // a failed fit or a forwarding error: stop the simulations too
       fitter.call('drop', { job }).catch(() => {});
@@ -57,7 +72,13 @@ export function startStudy({ pool, fitter, config, job, Q, note = () => {}, onRu
     promise,
     cancel: () => {
       pool.cancelJob(poolJob); // rejects the simulations (or the PDF parts) with an AbortError
-      fail(abortError()); // and stops waiting for the fit, if it is under way (the worker's result is dropped)
+      if (refining) soft.stop(abortError()); // the refinement ends with what it has
+      else fail(abortError()); // and stops waiting for the fit, if it is under way (the worker's result is dropped)
+    },
+    /** Stops at once, refining or not (a newer run takes over): the promise rejects. */
+    abort: () => {
+      pool.cancelJob(poolJob);
+      fail(abortError());
     },
   };
 }
@@ -85,4 +106,36 @@ export async function fitSpread({ pool, fitter, job, config, output, stop, onPoo
   reply.summary.inputs_ms = t1 - t0;
   reply.summary.parts_ms = t2 - t1;
   return reply;
+}
+
+/** An adaptive study's refinement after its first fit (docs/adaptive.md; the loop is held by the fit
+ *  worker's Study, src/wasm/adaptive.rs): the fit worker names the next batch of fresh points,
+ *  the pool runs them (each worker computes point k from the seed), each run goes on, transferred,
+ *  to the fit worker, which feeds the batch and decides the next, until it says the loop is over.
+ *  `soft` stopped (Cancel): the runs stop and the fit worker assembles the best so far from what
+ *  arrived. `stop` stopped (a failure, a newer run): rejects. Resolves to the fit worker's
+ *  {summary, charts} of the adaptive report. */
+export async function refineStudy({ pool, fitter, job, config, stop, soft, onRefine = () => {}, onFresh = () => {}, runMs = [], onPoolJob = () => {} }) {
+  const race = (p) => Promise.race([p, stop.promise, soft.promise]);
+  const fail = (err) => stop.stop(err);
+  try {
+    onRefine(await race(fitter.call('refine-begin', { job })));
+    for (;;) {
+      const next = await race(fitter.call('refine-next', { job }));
+      if (!next) break;
+      const tasks = Array.from({ length: next.count }, (_, k) => ({ kind: 'fresh', i: next.start + k }));
+      const sims = pool.run(config, tasks, (task, flat, ms) => {
+        runMs.push(ms);
+        fitter.call('fresh', { job, k: task.i, flat }, [flat.buffer]).catch(fail);
+        onFresh(task);
+      });
+      onPoolJob(pool.job);
+      await race(sims);
+      onRefine(await race(fitter.call('refine-feed', { job })));
+    }
+  } catch (err) {
+    if (err.name !== 'AbortError' || !soft.stopped) throw err;
+  }
+  // not raced against `soft`: the fit worker answers once what it holds is assembled
+  return Promise.race([fitter.call('refine-finish', { job }), stop.promise]);
 }

@@ -1,0 +1,146 @@
+// The adaptive study in the page (docs/adaptive.md): window.wheelrail.run({adaptive: true, ...}) and
+// the form's controls run the paper's picture first, then the refinement on the workers; the result
+// must equal the native CLI's (`pce --preset marr --adaptive --set t_end=1`, the fixture
+// target/web-fixtures/pce_marr_adaptive.json that `make web-fixtures` writes) within the tolerance
+// tests/wasm_adaptive.rs uses; Cancel while refining keeps the best so far; bad settings are named.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { start, openPage, inkedPixels, here } from './lib.mjs';
+
+const FIXTURE = path.resolve(here, '../../target/web-fixtures/pce_marr_adaptive.json');
+const MARR_1S = { preset: 'marr', adaptive: true, set: { t_end: 1 } };
+
+let env;
+before(async () => {
+  env = await start();
+});
+after(async () => {
+  if (env) await env.close();
+});
+
+async function ready(page) {
+  await page.waitForFunction(() => window.wheelrail && window.wheelrail.ready);
+  await page.evaluate(() => window.wheelrail.ready);
+  // the first picture without a click, so that a run below is the only one
+  await page.waitForFunction(() => /^Done/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
+}
+
+/** Records every text the status line shows from now on. */
+async function recordStatus(page) {
+  await page.evaluate(() => {
+    window.__status = [];
+    new MutationObserver(() => window.__status.push(document.getElementById('status').textContent)).observe(document.getElementById('status'), { childList: true, characterData: true, subtree: true });
+  });
+}
+
+const maxRel = (got, want) => {
+  assert.equal(got.length, want.length);
+  const scale = Math.max(1e-300, ...want.map(Math.abs));
+  return Math.max(...got.map((g, i) => Math.abs(g - want[i]) / scale));
+};
+
+test('an adaptive run equals the native CLI and shows its runs and largest stated error', { timeout: 180000 }, async () => {
+  assert.ok(fs.existsSync(FIXTURE), `${FIXTURE} is missing: run make web-fixtures`);
+  const fx = JSON.parse(fs.readFileSync(FIXTURE, 'utf8'));
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  await recordStatus(page);
+  const summary = await page.evaluate((c) => window.wheelrail.run(c), MARR_1S);
+  const statuses = await page.evaluate(() => window.__status);
+  assert.ok(statuses.some((s) => /^refining: \d+ of ≤ 1000 runs/.test(s)), `progress while refining: ${statuses.join(' | ')}`);
+  assert.equal(summary.adaptive, true);
+  assert.equal(summary.complete, true);
+  assert.equal(summary.runs, fx.runs, 'the same runs as the CLI');
+  assert.deepEqual(summary.rounds, fx.rounds);
+  const worst = Math.max(...fx.pdf_error);
+  assert.ok(Math.abs(summary.pdf_error_max - worst) <= 1e-4, `largest stated error ${summary.pdf_error_max} vs ${worst}`);
+  assert.equal(await page.textContent('#sum-runs'), String(fx.runs));
+  assert.ok(!(await page.isHidden('#sum-err')));
+  assert.ok(Math.abs(Number(await page.textContent('#sum-err')) - worst) <= 1e-3, 'the summary shows the largest stated error');
+  assert.match(await page.textContent('#status'), /^Done: adaptive study/);
+  // the URL carries the mode and its settings
+  const url = new URL(page.url());
+  assert.equal(url.searchParams.get('adaptive'), '1');
+  assert.equal(url.searchParams.get('target_error'), '0.05');
+  assert.equal(url.searchParams.get('max_runs'), '1000');
+  assert.equal(await page.isChecked('#adaptive'), true);
+  // the whole result (the JSON download) is the adaptive report, the CLI's numbers
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.click('[data-download=json]')]);
+  const got = JSON.parse(fs.readFileSync(await dl.path(), 'utf8')).pce;
+  assert.equal(got.runs, fx.runs);
+  assert.deepEqual(got.pdf_method, fx.pdf_method);
+  assert.deepEqual(got.t, fx.t);
+  assert.deepEqual(got.deterministic, fx.deterministic, 'the nominal run bit for bit');
+  for (const [what, g, w] of [
+    ['mean', got.mean, fx.mean],
+    ['std', got.std, fx.std],
+    ['p05', got.quantiles.p05, fx.quantiles.p05],
+    ['p50', got.quantiles.p50, fx.quantiles.p50],
+    ['p95', got.quantiles.p95, fx.quantiles.p95],
+    ['pdf.edges', got.pdf.edges, fx.pdf.edges],
+  ]) {
+    const d = maxRel(g, w);
+    assert.ok(d <= 1e-10, `${what}: ${d} beyond the linear algebra's rounding`);
+  }
+  const d = Math.max(...got.pdf_error.map((e, i) => Math.abs(e - fx.pdf_error[i])));
+  assert.ok(d <= 1e-4, `pdf_error differs by ${d}`);
+  const px = await inkedPixels(page, 'pdf-heatmap');
+  assert.ok(px.inked > 0.01 * px.w * px.h && px.colours > 2, 'the heatmap is drawn');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('Cancel while refining keeps a picture and the report of the best so far', { timeout: 180000 }, async () => {
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  // a target no batch reaches soon: the study refines for long
+  const run = page.evaluate((c) => window.wheelrail.run(c), { ...MARR_1S, target_error: 0.01, max_runs: 5000 });
+  await page.waitForFunction(() => /^refining: \d+/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
+  await page.waitForFunction(() => Number(document.getElementById('status').textContent.match(/^refining: (\d+)/)?.[1]) > 40, null, { timeout: 60000 });
+  await page.click('#cancel');
+  const summary = await run;
+  assert.equal(summary.adaptive, true);
+  assert.equal(summary.complete, false, 'stopped, not finished');
+  assert.ok(summary.runs > 17 && summary.runs < 5000, `runs ${summary.runs}`);
+  assert.ok(summary.pdf_error_max > 0.01 && summary.pdf_error_max <= 1, `largest stated error ${summary.pdf_error_max}`);
+  assert.match(await page.textContent('#status'), /^Cancelled while refining/);
+  assert.equal(await page.textContent('#sum-runs'), String(summary.runs));
+  assert.ok(summary.over_target > 0, 'times above the target');
+  assert.match(await page.textContent('#heatmap-note'), /marked along the top/);
+  assert.match(await page.textContent('#quality'), /misses the target/, 'the warnings speak of what is shown');
+  const px = await inkedPixels(page, 'pdf-heatmap');
+  assert.ok(px.inked > 0.01 * px.w * px.h, 'a picture stays');
+  const loo = await inkedPixels(page, 'loo-plot');
+  assert.ok(loo.inked > 0.01 * loo.w * loo.h, 'the LOO chart stays');
+  // its report is there to download
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.click('[data-download=json]')]);
+  const pce = JSON.parse(fs.readFileSync(await dl.path(), 'utf8')).pce;
+  assert.equal(pce.runs, summary.runs);
+  assert.equal(pce.pdf_error.length, pce.t.length);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('bad adaptive settings are refused naming the field', { timeout: 120000 }, async () => {
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  for (const [bad, field] of [
+    [{ target_error: 1.5 }, 'target_error'],
+    [{ target_error: 0 }, 'target_error'],
+    [{ max_runs: 5 }, 'max_runs'],
+    [{ max_runs: 200000 }, 'max_runs'],
+  ]) {
+    const msg = await page.evaluate((c) => window.wheelrail.run(c).then(() => 'ran', (e) => e.message), { ...MARR_1S, ...bad });
+    assert.ok(msg.startsWith(`${field}:`), `${JSON.stringify(bad)}: ${msg}`);
+  }
+  // from the form: the control at fault is marked
+  await page.check('#adaptive');
+  await page.fill('#target-error', '1');
+  await page.click('#run');
+  await page.waitForFunction(() => !document.getElementById('error').hidden);
+  assert.match(await page.textContent('#error'), /^target_error:/);
+  assert.equal(await page.getAttribute('#target-error', 'aria-invalid'), 'true');
+  await page.close();
+});
