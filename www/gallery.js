@@ -120,14 +120,14 @@ function simulatorLink(f) {
 /** The deterministic run (every parameter at its default), once: all 41 outputs. */
 function deterministicRun() {
   if (!deterministic) {
-    deterministic = (queue = queue.then(async () => {
+    deterministic = enqueue(async () => {
       const config = toConfig(normalize({ preset: 'marr' }));
       let flat;
       await workers.pool.run(config, [{ kind: 'det' }], (_, f) => (flat = f));
       const n = flat[0];
       const t = flat.subarray(1, 1 + n);
       return { t, series: (o) => flat.subarray(1 + n + n * outputIds.indexOf(o), 1 + 2 * n + n * outputIds.indexOf(o)) };
-    }));
+    });
     deterministic.catch(() => (deterministic = null));
   }
   return deterministic;
@@ -147,7 +147,7 @@ function outputsOfCase(preset) {
 function caseOfPreset(preset, firstOutput) {
   if (!cases.has(preset)) {
     const entry = { charts: new Map(), left: new Set(outputsOfCase(preset)), ms: 0 };
-    entry.ready = queue = queue.then(async () => {
+    entry.ready = enqueue(async () => {
       const t0 = performance.now();
       const config = toConfig(normalize({ preset, uncertain: presets[preset].map((id) => ({ id, delta: 0.5, alpha: 1 })), output: firstOutput }));
       const { pool, fitter } = workers;
@@ -161,6 +161,7 @@ function caseOfPreset(preset, firstOutput) {
       const fft = await fitter.call('export', { job, kind: 'fft' });
       entry.ms = performance.now() - t0;
       status(`${caseWords(preset)}: ${Q + 1} runs and the fit in ${(entry.ms / 1000).toFixed(1)} s.`);
+      if (outputsOfCase(preset).length && FIGURES.some((f) => f.kind === 'pdf' && f.preset === preset)) scheduleRefine(preset, firstOutput);
       return { job, config, fft, first: chartsOf(reply) };
     });
     entry.charts.set(firstOutput, entry.ready.then((r) => r.first));
@@ -174,14 +175,14 @@ function caseOfPreset(preset, firstOutput) {
 async function caseCharts(preset, output) {
   const entry = caseOfPreset(preset, output);
   if (!entry.charts.has(output)) {
-    const p = (queue = queue.then(async () => {
+    const p = enqueue(async () => {
       const r = await entry.ready;
       const { pool, fitter } = workers;
       const t0 = performance.now();
       const charts = chartsOf(await fitSpread({ pool, fitter, job: r.job, config: r.config, output, stop: stopper() }));
       entry.ms += performance.now() - t0;
       return charts;
-    }));
+    });
     p.catch(() => entry.charts.delete(output));
     entry.charts.set(output, p);
   }
@@ -193,6 +194,114 @@ async function caseCharts(preset, output) {
     workers.fitter.call('drop', { job: r.job }).catch(() => {});
   }
   return { charts, fft: r.fft, ms: entry.ms };
+}
+
+/** Queues work that needs the pool (studies run one after another); a background refinement
+ *  gives way at once (it is run again later from the start). */
+function enqueue(work) {
+  if (background) background.handle.abort();
+  busy += 1;
+  const p = queue.then(work);
+  queue = p.catch(() => {});
+  queue.then(() => {
+    busy -= 1;
+    kick();
+  });
+  return p;
+}
+
+// ---------------------------------------------------------------- adaptive (docs/adaptive.md)
+// Once a case's paper picture is drawn and the pool has been idle for IDLE_MS, the case's adaptive
+// study runs in the background for the output its first card showed; its cards then draw that
+// output from it and say its stated error ("stated error ≤ 0.048 (145 runs)"). Any card that
+// needs the pool stops it (it starts again later): the paper's pictures come first.
+const IDLE_MS = 1500;
+let busy = 0; // pool work queued or running (enqueue)
+const toRefine = []; // [preset, output] waiting for an idle pool
+const refinedCases = new Map(); // preset -> {output, charts, summary} | {error}
+let background = null; // {preset, handle} while a refinement runs
+let idleTimer = null;
+let refinedCount = 0;
+Object.defineProperty(window.wheelrailGallery, 'refined', { get: () => refinedCount });
+
+function scheduleRefine(preset, output) {
+  if (refinedCases.has(preset) || toRefine.some(([p]) => p === preset)) return;
+  toRefine.push([preset, output]);
+  statedText(preset, 'refining…');
+}
+
+function kick() {
+  clearTimeout(idleTimer);
+  if (busy || background || !toRefine.length) return;
+  idleTimer = setTimeout(() => {
+    if (!busy && !background && toRefine.length) refineCase(...toRefine.shift()).catch(() => {});
+  }, IDLE_MS);
+}
+
+async function refineCase(preset, output) {
+  const config = toConfig(normalize({ preset, uncertain: presets[preset].map((id) => ({ id, delta: 0.5, alpha: 1 })), output, adaptive: true }));
+  const { pool, fitter } = workers;
+  const probe = new engine.Study(config);
+  const Q = probe.nPoints;
+  probe.free();
+  const job = nextJob();
+  const handle = startStudy({ pool, fitter, config, job, Q });
+  background = { preset, handle };
+  try {
+    const { refined } = await handle.promise;
+    fitter.call('drop', { job }).catch(() => {});
+    refinedCases.set(preset, { output, charts: chartsOf(refined), summary: refined.summary });
+    refinedCount += 1;
+    for (const f of FIGURES) {
+      if (f.kind === 'pdf' && f.preset === preset && drawn.has(f.id)) await drawn.get(f.id).then(() => drawPdfPanels(f, document.querySelector(`[data-figure="${f.id}"]`), output)).catch(() => {});
+    }
+  } catch (err) {
+    if (err.name === 'AbortError') toRefine.unshift([preset, output]); // gave way: again later
+    else {
+      refinedCases.set(preset, { error: err.message });
+      statedText(preset, `not refined: ${err.message}`);
+    }
+  } finally {
+    background = null;
+    kick();
+  }
+}
+
+/** The stated-error line of a case's PDF cards. */
+function statedText(preset, text) {
+  for (const f of FIGURES) if (f.kind === 'pdf' && f.preset === preset) statedLine(document.querySelector(`[data-figure="${f.id}"]`), text);
+}
+
+/** The stated-error line of one card. */
+function statedLine(c, text) {
+  if (!c) return;
+  let p = c.querySelector('.stated');
+  if (!p) {
+    p = el('p', { class: 'stated', 'aria-live': 'polite' });
+    c.querySelector('.card-state').after(p);
+  }
+  p.textContent = text;
+}
+
+/** Draws a PDF card's panels of `only` (every panel when undefined) from the case's charts:
+ *  the adaptive study's for its output once refined, else the paper's. */
+async function drawPdfPanels(f, c, only) {
+  let ms = 0;
+  const r = refinedCases.get(f.preset);
+  for (const p of panelsOf(f)) {
+    if (only !== undefined && p.output !== only) continue;
+    const adaptive = r && r.charts && r.output === p.output;
+    const s = adaptive ? { charts: r.charts } : await caseCharts(f.preset, p.output);
+    ms = s.ms || ms;
+    const canvas = canvasOf(c, p.key);
+    if (p.zoom) s.charts.drawHeatmapWindow(canvas, fitCanvas(canvas), p.zoom[0], p.zoom[1]);
+    else drawChart(s.charts, 'heatmap', canvas);
+  }
+  if (r && r.summary) {
+    const shows = f.outputs.includes(r.output);
+    statedLine(c, `Adaptive study of ${label(r.output)}: stated error ≤ ${fmt(r.summary.pdf_error_max, 2)} (${r.summary.runs} runs)${shows ? '' : '; this figure shows the paper’s surrogate'}.`);
+  }
+  return ms;
 }
 
 // ---------------------------------------------------------------- drawing
@@ -281,15 +390,7 @@ async function draw(f, c) {
     return studies.reduce((a, s) => a + s.ms, 0);
   }
   // the outputs one after another: the first panel draws as soon as its fit is in
-  let ms = 0;
-  for (const p of panelsOf(f)) {
-    const s = await caseCharts(f.preset, p.output);
-    ms = s.ms;
-    const canvas = canvasOf(c, p.key);
-    if (p.zoom) s.charts.drawHeatmapWindow(canvas, fitCanvas(canvas), p.zoom[0], p.zoom[1]);
-    else drawChart(s.charts, 'heatmap', canvas);
-  }
-  return ms;
+  return drawPdfPanels(f, c);
 }
 
 async function drawEvery() {

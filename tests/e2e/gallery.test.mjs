@@ -73,6 +73,28 @@ test('a deterministic, a PDF (with its zoom) and a spectrum card draw; a case’
   await page.close();
 });
 
+test('once the pool is idle a case is refined by the adaptive study and its cards state its error', { timeout: 180000 }, async () => {
+  const page = await gallery();
+  await page.evaluate(() => window.wheelrailGallery.render('4.26')); // marr, μ_total: the paper's picture first
+  assertDrawn(await cardInk(page, '4.26'), '4.26', 1);
+  assert.equal(await page.evaluate(() => window.wheelrailGallery.refined), 0, 'the paper’s picture does not wait for it');
+  const stated = '[data-figure="4.26"] .stated';
+  assert.match(await page.textContent(stated), /refining/);
+  await page.waitForFunction(() => window.wheelrailGallery.refined === 1, null, { timeout: 120000 });
+  await page.waitForFunction((sel) => /stated error/.test(document.querySelector(sel).textContent), stated, { timeout: 10000 });
+  const text = await page.textContent(stated);
+  const m = text.match(/^Adaptive study of total CoF μ_total: stated error ≤ ([\d.]+) \((\d+) runs\)\.$/);
+  assert.ok(m, text);
+  assert.ok(Number(m[1]) > 0 && Number(m[1]) <= 0.05, `marr is certified within the target: ${text}`);
+  assert.ok(Number(m[2]) > 16 && Number(m[2]) <= 1000, text);
+  assertDrawn(await cardInk(page, '4.26'), '4.26', 1);
+  // a card of the same case drawn afterwards says it too; one of another output says what it shows
+  await page.evaluate(() => window.wheelrailGallery.render('4.21'));
+  assert.match(await page.textContent('[data-figure="4.21"] .stated'), /stated error ≤ [\d.]+ \(\d+ runs\); this figure shows the paper’s surrogate/);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
 test('a card draws when it scrolls into view', async () => {
   const page = await gallery();
   assert.equal(await page.getAttribute('[data-figure="4.9"]', 'data-drawn'), null);
