@@ -118,10 +118,18 @@ export async function fitSpread({ pool, fitter, job, config, output, stop, onPoo
 export async function refineStudy({ pool, fitter, job, config, stop, soft, onRefine = () => {}, onFresh = () => {}, runMs = [], onPoolJob = () => {} }) {
   const race = (p) => Promise.race([p, stop.promise, soft.promise]);
   const fail = (err) => stop.stop(err);
+  // where the time went: the fit worker's steps and the batches' runs, in ms
+  const ms = { begin_ms: 0, next_ms: 0, runs_ms: 0, feed_ms: 0 };
+  const timed = async (key, p) => {
+    const t0 = performance.now();
+    const v = await race(p);
+    ms[key] += performance.now() - t0;
+    return v;
+  };
   try {
-    onRefine(await race(fitter.call('refine-begin', { job })));
+    onRefine(await timed('begin_ms', fitter.call('refine-begin', { job })));
     for (;;) {
-      const next = await race(fitter.call('refine-next', { job }));
+      const next = await timed('next_ms', fitter.call('refine-next', { job }));
       if (!next) break;
       const tasks = Array.from({ length: next.count }, (_, k) => ({ kind: 'fresh', i: next.start + k }));
       const sims = pool.run(config, tasks, (task, flat, ms) => {
@@ -130,12 +138,14 @@ export async function refineStudy({ pool, fitter, job, config, stop, soft, onRef
         onFresh(task);
       });
       onPoolJob(pool.job);
-      await race(sims);
-      onRefine(await race(fitter.call('refine-feed', { job })));
+      await timed('runs_ms', sims);
+      onRefine(await timed('feed_ms', fitter.call('refine-feed', { job })));
     }
   } catch (err) {
     if (err.name !== 'AbortError' || !soft.stopped) throw err;
   }
   // not raced against `soft`: the fit worker answers once what it holds is assembled
-  return Promise.race([fitter.call('refine-finish', { job }), stop.promise]);
+  const reply = await Promise.race([fitter.call('refine-finish', { job }), stop.promise]);
+  Object.assign(reply.summary, ms);
+  return reply;
 }
