@@ -9,6 +9,8 @@
 //   the marr slider is dragged across and back twice in 4 s (a move every animation frame)
 // - gallery: a one-parameter case's card (4.26, marr) drawn after it scrolls into view, and every
 //   figure drawn (Draw every figure), each on a fresh page
+// - adaptive: wheelrail.run({preset, adaptive: true}) for marr and sleeper_distance (the defaults:
+//   target 0.05, budget 1000), its runs, where the time went, the longest main-thread task
 // - the release .wasm, raw and gzipped
 import fs from 'node:fs';
 import os from 'node:os';
@@ -53,6 +55,8 @@ try {
   for (let k = 0; k < 7; k++) marr.push(await run({ preset: 'marr' }));
   const three = [];
   for (let k = 0; k < 3; k++) three.push(await run({ preset: 'marr+track_stiffness+sleeper_distance' }));
+  const adaptive = [];
+  for (const preset of ['marr', 'sleeper_distance']) adaptive.push({ preset, ...(await run({ preset, adaptive: true })) });
   const loadRun = await page.evaluate(() => performance.getEntriesByType('navigation')[0].duration);
   // live preview: single runs, then a scripted drag
   const previews = [];
@@ -114,6 +118,10 @@ try {
   console.log(`  live preview during a drag                ${(draws / dragS).toFixed(1)} redraws/s (${draws} in ${dragS.toFixed(1)} s of ${MOVES + 1} slider moves)   (target >= 30/s, 60 with a faster integrator)`);
   console.log(`  gallery: marr card (4.26) drawn           ${cardMs.toFixed(0)} ms after it scrolled into view   (target <= 1000 ms)`);
   console.log(`  gallery: every figure (77) drawn          ${(allMs / 1000).toFixed(1)} s   (target <= 30 s)${galleryErrors.length ? ` errors: ${galleryErrors}` : ''}`);
+  for (const a of adaptive) {
+    console.log(`  adaptive ${a.preset}: ${a.runs} runs in ${(a.elapsed_ms / 1000).toFixed(1)} s, largest stated error ${a.pdf_error_max.toFixed(4)}, rounds ${a.rounds.join('+')}   (sleeper_distance target <= 6 s)`);
+    console.log(`    fresh runs ${(a.runs_ms / 1000).toFixed(1)} s (one ${a.run_mean_ms.toFixed(0)} ms), feeds ${(a.feed_ms / 1000).toFixed(1)} s, refits ${(a.next_ms / 1000).toFixed(1)} s, report ${(a.finish_ms / 1000).toFixed(1)} s; longest main-thread task ${ms([a.longest_task_ms])} ms`);
+  }
   console.log(`  wheelrail_bg.wasm                         ${(wasm.length / 1024).toFixed(0)} KiB raw, ${(gz / 1024).toFixed(0)} KiB gzipped   (target < 600 KB gzipped)`);
   console.log(
     `  JSON: ${JSON.stringify({
@@ -127,6 +135,7 @@ try {
       preview_redraws_per_s: draws / dragS,
       gallery_card_ms: cardMs,
       gallery_all_ms: allMs,
+      adaptive: adaptive.map((a) => ({ preset: a.preset, runs: a.runs, elapsed_ms: a.elapsed_ms, runs_ms: a.runs_ms, feed_ms: a.feed_ms, next_ms: a.next_ms, finish_ms: a.finish_ms })),
       wasm_bytes: wasm.length,
       wasm_gzip_bytes: gz,
     })}`,
