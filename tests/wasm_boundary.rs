@@ -30,6 +30,23 @@ fn bad_configs() -> Vec<(Value, &'static str)> {
         (json!({"preset": "marr", "fft": {"t0": 3.0, "t1": 2.0}}), "t"),
         (json!({"preset": "marr", "range": [1.0]}), "range"),
         (json!({"preset": "marr", "seed": -3}), "seed"),
+        // the adaptive study's settings, refused before any run (its own plan)
+        (
+            json!({"preset": "marr", "adaptive": true, "target_error": 1.5}),
+            "target_error",
+        ),
+        (
+            json!({"preset": "marr", "adaptive": true, "target_error": 0.0}),
+            "target_error",
+        ),
+        (
+            json!({"preset": "marr", "adaptive": true, "max_runs": 5}),
+            "max_runs",
+        ),
+        (
+            json!({"preset": "marr", "adaptive": true, "max_runs": 200000}),
+            "max_runs",
+        ),
     ]
 }
 
@@ -37,9 +54,15 @@ fn bad_configs() -> Vec<(Value, &'static str)> {
 /// PDF and FFT ones included, before any run, as the boundary relies on.
 #[cfg(not(target_arch = "wasm32"))]
 fn refusal(config: &Value) -> Option<String> {
-    use wheelrail::study::{StudyConfig, StudyPlan};
+    use wheelrail::study::{adaptive_plan, StudyConfig, StudyPlan};
     StudyConfig::from_json(config.clone())
-        .and_then(StudyPlan::new)
+        .and_then(|c| {
+            if c.adaptive {
+                adaptive_plan(&c)
+            } else {
+                StudyPlan::new(c)
+            }
+        })
         .err()
         .map(|e| e.to_string())
 }
@@ -334,5 +357,96 @@ mod js_only {
             assert!(m.starts_with(field), "{json}: {m}");
         }
         assert!(message(run_preview(set("{}"), "nothing").err().unwrap()).starts_with("output"));
+    }
+
+    /// JSON values equal as numbers (a JS number crosses back as an integer where it is one).
+    fn same(a: &serde_json::Value, b: &serde_json::Value) -> bool {
+        use serde_json::Value::*;
+        match (a, b) {
+            (Number(x), Number(y)) => x.as_f64() == y.as_f64(),
+            (Array(x), Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(p, q)| same(p, q)),
+            (Object(x), Object(y)) => {
+                x.len() == y.len() && x.iter().all(|(k, v)| y.get(k).is_some_and(|w| same(v, w)))
+            }
+            _ => a == b,
+        }
+    }
+
+    /// The adaptive study driven through the boundary as the page drives it (the pool's
+    /// `runFresh`, the fit worker's `refine*`) gives the study's own report; out-of-turn calls
+    /// are refused by name.
+    #[wasm_bindgen_test]
+    fn the_adaptive_study_through_the_boundary_is_the_studys() {
+        use wheelrail::study::{adaptive_study, Silent, StudyConfig};
+        let cfg = r#"{"preset": "marr", "adaptive": true, "set": {"t_end": 1}}"#;
+        let mut s = Study::new(js_sys::JSON::parse(cfg).unwrap()).expect("adaptive marr");
+        assert!(message(s.refine_next().err().expect("not begun")).starts_with("adaptive:"));
+        let det = s.run_deterministic().unwrap().to_vec();
+        s.add_deterministic(&det).unwrap();
+        assert!(message(s.refine_begin().err().expect("runs missing")).starts_with("points:"));
+        for i in 0..s.n_points() {
+            let p = s.run_point(i).unwrap().to_vec();
+            s.add_point(i, &p).unwrap();
+        }
+        s.fit().expect("the first picture");
+        s.refine_begin().expect("begin");
+        let mut batches = 0;
+        loop {
+            let next = s.refine_next().expect("next");
+            if next.is_null() {
+                break;
+            }
+            let start = get(&next, "start").as_f64().unwrap() as usize;
+            let count = get(&next, "count").as_f64().unwrap() as usize;
+            assert!(message(s.refine_feed().err().expect("runs missing")).starts_with("runs:"));
+            let stray = s.run_fresh(start + count).unwrap().to_vec();
+            assert!(message(
+                s.refine_add(start + count, &stray)
+                    .err()
+                    .expect("outside the batch")
+            )
+            .starts_with("point:"));
+            // in any order, as two workers deliver them
+            for k in (start..start + count).rev() {
+                let y = s.run_fresh(k).unwrap().to_vec();
+                s.refine_add(k, &y).unwrap();
+            }
+            s.refine_feed().expect("feed");
+            batches += 1;
+        }
+        let summary = s.refine_finish().expect("finish");
+        assert_eq!(get(&summary, "complete").as_bool(), Some(true));
+        assert!(s.is_refined());
+        let got: serde_json::Value = serde_wasm_bindgen::from_value(s.report().unwrap()).unwrap();
+        let want = adaptive_study(
+            &StudyConfig::from_json(serde_json::from_str(cfg).unwrap()).unwrap(),
+            &Silent,
+        )
+        .unwrap();
+        let want = serde_json::to_value(&want).unwrap();
+        let differ: Vec<&String> = want
+            .as_object()
+            .unwrap()
+            .keys()
+            .filter(|k| !same(&got[k.as_str()], &want[k.as_str()]))
+            .collect();
+        assert!(
+            differ.is_empty(),
+            "the boundary's report is the study's, but not in {differ:?}"
+        );
+        assert_eq!(batches, want["rounds"].as_array().unwrap().len());
+        assert_eq!(get(&summary, "runs").as_f64(), want["runs"].as_f64());
+        // the charts now draw the adaptive report, with its stated errors
+        let cd = s.chart_data().unwrap();
+        let meta = get(&cd, "meta").as_string().unwrap();
+        let c = wheelrail::wasm::charts::ChartData::unpack(
+            &meta,
+            &js_sys::Float64Array::from(get(&cd, "data")).to_vec(),
+        )
+        .unwrap();
+        assert_eq!(c.pdf_error.len(), c.t.len());
+        // a study that is not adaptive runs no fresh point
+        let plain = Study::new(js_sys::JSON::parse(r#"{"preset": "marr"}"#).unwrap()).unwrap();
+        assert!(message(plain.run_fresh(0).err().expect("not adaptive")).starts_with("adaptive:"));
     }
 }
