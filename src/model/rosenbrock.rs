@@ -34,7 +34,7 @@
 //! error estimate does not see a kink inside a step, and when contact
 //! returns μ jumps, so the time it returns decides the samples after it.
 
-use nalgebra::{Const, DimMin, SMatrix, SVector};
+use nalgebra::SMatrix;
 
 use super::integrator::{Failure, Method, SolverStats, Tolerances};
 use super::select::{larger, smaller};
@@ -43,6 +43,13 @@ use super::select::{larger, smaller};
 pub trait Problem<const N: usize> {
     /// dy = f(t, y).
     fn rhs(&mut self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
+
+    /// True when the state is pairs (q_i, q̇_i): component 2i is a
+    /// position whose derivative is exactly component 2i + 1 (f_{2i}(t, y)
+    /// = y_{2i+1}, so row 2i of the Jacobian is that unit vector and only
+    /// rows 2i + 1, the accelerations, are read from [`Problem::jacobian`]).
+    /// The stage systems then reduce to N/2 unknowns ([`StageMatrix`]).
+    const SECOND_ORDER: bool = false;
 
     /// Which smooth piece of f holds at (t, y) (for the model: contact or
     /// not). A step that ends on another piece than it started is retried
@@ -451,10 +458,7 @@ pub fn integrate_rodas5p<const N: usize>(
     samples: &[f64],
     tol: Tolerances,
     observe: impl FnMut(usize, f64, &[f64; N]) -> bool,
-) -> Result<SolverStats, Failure>
-where
-    Const<N>: DimMin<Const<N>, Output = Const<N>>,
-{
+) -> Result<SolverStats, Failure> {
     integrate_rosenbrock(&DEFAULT_TABLEAU, problem, t0, y0, samples, tol, observe)
 }
 
@@ -462,18 +466,15 @@ where
 pub const DEFAULT_TABLEAU: Tableau = RODAS5P;
 
 /// [`integrate_rodas5p`] with any of the tableaux here (to measure them).
-pub fn integrate_rosenbrock<const N: usize>(
+pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
     tableau: &Tableau,
-    problem: &mut impl Problem<N>,
+    problem: &mut P,
     t0: f64,
     y0: [f64; N],
     samples: &[f64],
     tol: Tolerances,
     mut observe: impl FnMut(usize, f64, &[f64; N]) -> bool,
-) -> Result<SolverStats, Failure>
-where
-    Const<N>: DimMin<Const<N>, Output = Const<N>>,
-{
+) -> Result<SolverStats, Failure> {
     let mut stats = SolverStats {
         method: Method::Rodas5p,
         ..SolverStats::default()
@@ -496,6 +497,7 @@ where
     let mut jac = SMatrix::<f64, N, N>::zeros();
     let mut f_t = [0.0; N];
     let mut stages = Stages::new();
+    let mut matrix = StageMatrix::new(P::SECOND_ORDER);
     let mut fresh_jacobian = false;
     // Gustafsson's controller remembers the last accepted step and error.
     let (mut h_acc, mut err_acc) = (0.0, 1e-2);
@@ -517,7 +519,7 @@ where
             fresh_jacobian = true;
         }
         stats.lu += 1;
-        let Some(lu) = factorise(&jac, h * tableau.gamma) else {
+        if !matrix.factorise(&jac, h * tableau.gamma) {
             // I/(hγ) − J is regular for a small enough h unless J is not
             // finite: halve and retry a bounded number of times.
             singular += 1;
@@ -528,9 +530,9 @@ where
             h *= 0.5;
             last_rejected = true;
             continue;
-        };
+        }
         singular = 0;
-        let err = stages.step(tableau, problem, &lu, t, &y, &f0, &f_t, h, tol);
+        let err = stages.step(tableau, problem, &matrix, t, &y, &f0, &f_t, h, tol);
         stats.rhs_evals += tableau.stages as u64 - 1;
         let root = root_of(err, tableau.order);
         let mut fac = (root / SAFETY).clamp(1.0 / FAC_GROW, FAC_SHRINK);
@@ -594,82 +596,153 @@ fn root_of(x: f64, order: u32) -> f64 {
     }
 }
 
-/// LU of I/(hγ) − J, or None when it is singular or not finite.
-fn factorise<const N: usize>(jac: &SMatrix<f64, N, N>, h_gamma: f64) -> Option<Factors<N>> {
-    let diagonal = 1.0 / h_gamma;
-    let e: [[f64; N]; N] = std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
-            if i == j {
-                diagonal - jac[(i, j)]
-            } else {
-                -jac[(i, j)]
-            }
-        })
-    });
-    Factors::new(e)
+/// The iteration matrix E = I/(hγ) − J of one step attempt, factorised,
+/// and the solves E·k = r of its stages. Kept in place from step to step
+/// (no copy of the matrices per attempt).
+///
+/// For a second-order problem ([`Problem::SECOND_ORDER`]) row 2i of J is
+/// the unit vector of component 2i + 1, so with s = 1/(hγ), K = ∂a/∂q and
+/// C = ∂a/∂q̇ (a the accelerations, rows 2i + 1 of f) the system
+/// s·k_q − k_v = r_q, −K·k_q + (s·I − C)·k_v = r_v is exactly
+/// (s·I − C − hγ·K)·k_v = r_v + hγ·K·r_q, then k_q = hγ·(r_q + k_v):
+/// one LU of N/2 unknowns instead of N (an eighth of the work) and solves
+/// a quarter of the size, the Schur complement of the velocity block
+/// (Hairer & Wanner, Solving ODEs II, §IV.7 on second-order problems). In
+/// exact arithmetic the same k; the rounding differs.
+struct StageMatrix<const N: usize> {
+    /// The LU factors (of the reduced matrix in its top-left N/2 × N/2
+    /// corner when `second_order`).
+    lu: [[f64; N]; N],
+    perm: [usize; N],
+    second_order: bool,
+    /// hγ and hγ·K (top-left N/2 × N/2), for the second-order form.
+    h_gamma: f64,
+    scaled_stiffness: [[f64; N]; N],
 }
 
-/// Gaussian elimination with partial pivoting on plain row-major arrays.
+// Index loops: the elimination reads like the textbook's, in its order.
+#[allow(clippy::needless_range_loop)]
+impl<const N: usize> StageMatrix<N> {
+    fn new(second_order: bool) -> Self {
+        assert!(!second_order || N % 2 == 0, "a second-order state has pairs");
+        StageMatrix {
+            lu: [[0.0; N]; N],
+            perm: [0; N],
+            second_order,
+            h_gamma: 0.0,
+            scaled_stiffness: [[0.0; N]; N],
+        }
+    }
+
+    /// Factorises I/(hγ) − J; false when it is singular or not finite.
+    fn factorise(&mut self, jac: &SMatrix<f64, N, N>, h_gamma: f64) -> bool {
+        let diagonal = 1.0 / h_gamma;
+        self.h_gamma = h_gamma;
+        if self.second_order {
+            let m = N / 2;
+            for i in 0..m {
+                for j in 0..m {
+                    let k = h_gamma * jac[(2 * i + 1, 2 * j)];
+                    self.scaled_stiffness[i][j] = k;
+                    let c = jac[(2 * i + 1, 2 * j + 1)];
+                    self.lu[i][j] = if i == j { diagonal - c - k } else { -c - k };
+                }
+            }
+            lu_in_place(&mut self.lu, &mut self.perm, m)
+        } else {
+            for i in 0..N {
+                for j in 0..N {
+                    self.lu[i][j] = if i == j {
+                        diagonal - jac[(i, j)]
+                    } else {
+                        -jac[(i, j)]
+                    };
+                }
+            }
+            lu_in_place(&mut self.lu, &mut self.perm, N)
+        }
+    }
+
+    /// b ← (I/(hγ) − J)⁻¹·b.
+    fn solve_mut(&self, b: &mut [f64; N]) {
+        if self.second_order {
+            let m = N / 2;
+            let mut v = [0.0; N];
+            for i in 0..m {
+                let mut sum = b[2 * i + 1];
+                for j in 0..m {
+                    sum += self.scaled_stiffness[i][j] * b[2 * j];
+                }
+                v[i] = sum;
+            }
+            lu_solve(&self.lu, &self.perm, m, &mut v);
+            for i in 0..m {
+                b[2 * i] = self.h_gamma * (b[2 * i] + v[i]);
+                b[2 * i + 1] = v[i];
+            }
+        } else {
+            lu_solve(&self.lu, &self.perm, N, b);
+        }
+    }
+}
+
+/// Gaussian elimination with partial pivoting on the top-left m × m of a
+/// plain row-major array; false when a pivot is zero or not finite.
 /// nalgebra's `LU` does the same through generic column views, which for
 /// a 10×10 matrix factorised every step cost more than the arithmetic
 /// (measured natively, side by side with Dormand–Prince: the default run
 /// 0.73 → 0.63 of its time); the pivot order and the operations are fixed
 /// (no `mul_add`), so the result is the same on every target.
-struct Factors<const N: usize> {
-    lu: [[f64; N]; N],
-    perm: [usize; N],
+#[allow(clippy::needless_range_loop)]
+fn lu_in_place<const N: usize>(a: &mut [[f64; N]; N], perm: &mut [usize; N], m: usize) -> bool {
+    for (i, p) in perm.iter_mut().enumerate() {
+        *p = i;
+    }
+    for col in 0..m {
+        let mut pivot = col;
+        for row in col + 1..m {
+            if a[row][col].abs() > a[pivot][col].abs() {
+                pivot = row;
+            }
+        }
+        let p = a[pivot][col];
+        if !(p.is_finite() && p != 0.0) {
+            return false;
+        }
+        a.swap(col, pivot);
+        perm.swap(col, pivot);
+        let inv = 1.0 / p;
+        for row in col + 1..m {
+            let factor = a[row][col] * inv;
+            a[row][col] = factor;
+            for j in col + 1..m {
+                a[row][j] -= factor * a[col][j];
+            }
+        }
+    }
+    true
 }
 
-// Index loops: the elimination reads like the textbook's, in its order.
+/// x ← (LU)⁻¹·x on the first m components, with the factors of [`lu_in_place`].
 #[allow(clippy::needless_range_loop)]
-impl<const N: usize> Factors<N> {
-    fn new(mut a: [[f64; N]; N]) -> Option<Self> {
-        let mut perm: [usize; N] = std::array::from_fn(|i| i);
-        for col in 0..N {
-            let mut pivot = col;
-            for row in col + 1..N {
-                if a[row][col].abs() > a[pivot][col].abs() {
-                    pivot = row;
-                }
-            }
-            let p = a[pivot][col];
-            if !(p.is_finite() && p != 0.0) {
-                return None;
-            }
-            a.swap(col, pivot);
-            perm.swap(col, pivot);
-            let inv = 1.0 / p;
-            for row in col + 1..N {
-                let factor = a[row][col] * inv;
-                a[row][col] = factor;
-                for j in col + 1..N {
-                    a[row][j] -= factor * a[col][j];
-                }
-            }
-        }
-        Some(Factors { lu: a, perm })
+fn lu_solve<const N: usize>(lu: &[[f64; N]; N], perm: &[usize; N], m: usize, x: &mut [f64; N]) {
+    let b = *x;
+    for i in 0..m {
+        x[i] = b[perm[i]];
     }
-
-    /// b ← (LU)⁻¹·b.
-    fn solve_mut(&self, b: &mut SVector<f64, N>) {
-        let mut x: [f64; N] = std::array::from_fn(|i| b[self.perm[i]]);
-        for i in 0..N {
-            let mut v = x[i];
-            for j in 0..i {
-                v -= self.lu[i][j] * x[j];
-            }
-            x[i] = v;
+    for i in 0..m {
+        let mut v = x[i];
+        for j in 0..i {
+            v -= lu[i][j] * x[j];
         }
-        for i in (0..N).rev() {
-            let mut v = x[i];
-            for j in i + 1..N {
-                v -= self.lu[i][j] * x[j];
-            }
-            x[i] = v / self.lu[i][i];
+        x[i] = v;
+    }
+    for i in (0..m).rev() {
+        let mut v = x[i];
+        for j in i + 1..m {
+            v -= lu[i][j] * x[j];
         }
-        for i in 0..N {
-            b[i] = x[i];
-        }
+        x[i] = v / lu[i][i];
     }
 }
 
@@ -714,7 +787,7 @@ fn initial_step<const N: usize>(
 
 /// The stage vectors of one step, reused from step to step.
 struct Stages<const N: usize> {
-    k: [SVector<f64, N>; 8],
+    k: [[f64; N]; 8],
     y_new: [f64; N],
 }
 
@@ -736,13 +809,10 @@ impl<const N: usize> Dense<N> {
     }
 }
 
-impl<const N: usize> Stages<N>
-where
-    Const<N>: DimMin<Const<N>, Output = Const<N>>,
-{
+impl<const N: usize> Stages<N> {
     fn new() -> Self {
         Stages {
-            k: [SVector::zeros(); 8],
+            k: [[0.0; N]; 8],
             y_new: [0.0; N],
         }
     }
@@ -754,7 +824,7 @@ where
         &mut self,
         tab: &Tableau,
         problem: &mut impl Problem<N>,
-        lu: &Factors<N>,
+        matrix: &StageMatrix<N>,
         t: f64,
         y: &[f64; N],
         f0: &[f64; N],
@@ -765,26 +835,30 @@ where
         let inv_h = 1.0 / h;
         let mut stage = *y;
         let mut f = *f0;
+        // Sums over the earlier stages j in the outer loop, over the
+        // components in the inner one (the same order of additions per
+        // component as the formula's, so the same bits, but loops of
+        // fixed length that the compiler unrolls and vectorises).
         for i in 0..tab.stages {
             if i > 0 {
-                for (n, s) in stage.iter_mut().enumerate() {
-                    let mut v = y[n];
-                    for j in 0..i {
-                        v += tab.a[i][j] * self.k[j][n];
+                stage = *y;
+                for j in 0..i {
+                    let a = tab.a[i][j];
+                    for (s, k) in stage.iter_mut().zip(&self.k[j]) {
+                        *s += a * k;
                     }
-                    *s = v;
                 }
                 problem.rhs(t + tab.c[i] * h, &stage, &mut f);
             }
             let hd = h * tab.d[i];
-            let mut rhs = SVector::<f64, N>::from_fn(|n, _| {
-                let mut v = f[n] + hd * f_t[n];
-                for j in 0..i {
-                    v += tab.cc[i][j] * inv_h * self.k[j][n];
+            let mut rhs: [f64; N] = std::array::from_fn(|n| f[n] + hd * f_t[n]);
+            for j in 0..i {
+                let c = tab.cc[i][j] * inv_h;
+                for (r, k) in rhs.iter_mut().zip(&self.k[j]) {
+                    *r += c * k;
                 }
-                v
-            });
-            lu.solve_mut(&mut rhs);
+            }
+            matrix.solve_mut(&mut rhs);
             self.k[i] = rhs;
         }
         // The solution: the last stage's point plus its k, which is the error.
@@ -805,17 +879,19 @@ where
     }
 
     fn dense(&self, tab: &Tableau, y: &[f64; N]) -> Dense<N> {
-        let combine = |m: usize, n: usize| {
-            let mut v = 0.0;
-            for j in 0..tab.stages {
-                v += tab.h[m][j] * self.k[j][n];
+        // r_m = Σ_j H[m][j]·k_j, summed in j's order as in `step`.
+        let mut r = [[0.0; N]; 3];
+        for (r_m, h_m) in r.iter_mut().zip(&tab.h) {
+            for (h, k) in h_m.iter().zip(&self.k).take(tab.stages) {
+                for (r, k) in r_m.iter_mut().zip(k) {
+                    *r += h * k;
+                }
             }
-            v
-        };
+        }
         Dense {
             y0: *y,
             y1: self.y_new,
-            r: std::array::from_fn(|m| std::array::from_fn(|n| combine(m, n))),
+            r,
         }
     }
 }
@@ -904,7 +980,8 @@ mod tests {
             let mut f0 = [0.0];
             p.rhs(t, &y, &mut f0);
             p.jacobian(t, &y, &f0, &mut jac, &mut f_t);
-            let lu = factorise(&jac, h * RODAS5P.gamma).unwrap();
+            let mut lu = StageMatrix::new(false);
+            assert!(lu.factorise(&jac, h * RODAS5P.gamma));
             stages.step(&RODAS5P, &mut p, &lu, t, &y, &f0, &f_t, h, loose);
             y = stages.y_new;
             worst = worst.max((y[0] - (t + h).cos()).abs());
@@ -949,7 +1026,8 @@ mod tests {
             let mut jac = SMatrix::<f64, 1, 1>::zeros();
             let mut f_t = [0.0];
             p.jacobian(t, &y, &f0, &mut jac, &mut f_t);
-            let lu = factorise(&jac, h * RODAS5P.gamma).unwrap();
+            let mut lu = StageMatrix::new(false);
+            assert!(lu.factorise(&jac, h * RODAS5P.gamma));
             let mut stages = Stages::new();
             stages.step(&RODAS5P, &mut p, &lu, t, &y, &f0, &f_t, h, tol(1e10));
             let dense = stages.dense(&RODAS5P, &y);
@@ -975,7 +1053,8 @@ mod tests {
         let mut jac = SMatrix::<f64, 1, 1>::zeros();
         let mut f_t = [0.0];
         p.jacobian(0.0, &y, &f0, &mut jac, &mut f_t);
-        let lu = factorise(&jac, 0.1 * RODAS5P.gamma).unwrap();
+        let mut lu = StageMatrix::new(false);
+        assert!(lu.factorise(&jac, 0.1 * RODAS5P.gamma));
         let mut stages = Stages::new();
         stages.step(&RODAS5P, &mut p, &lu, 0.0, &y, &f0, &f_t, 0.1, tol(1e10));
         let dense = stages.dense(&RODAS5P, &y);
@@ -1034,5 +1113,104 @@ mod tests {
             |_, t, _| t < 0.7,
         );
         assert!(matches!(r, Err(Failure::Rejected { t }) if t == 1.0));
+    }
+
+    /// Two masses on a stiff nonlinear spring and a damper between them
+    /// (overdamped: eigenvalues near −1.2e4 s⁻¹) and soft ones to the
+    /// ground, a varying damper on the first: x = [q1, q̇1, q2, q̇2].
+    /// The flag says whether the integrator may use the pairs.
+    struct TwoMasses<const PAIRS: bool>;
+
+    impl<const PAIRS: bool> Problem<4> for TwoMasses<PAIRS> {
+        const SECOND_ORDER: bool = PAIRS;
+
+        fn rhs(&mut self, t: f64, y: &[f64; 4], dy: &mut [f64; 4]) {
+            let stretch = y[2] - y[0];
+            let spring = 1e6 * stretch * (1.0 + 1e3 * stretch * stretch) + 1e4 * (y[3] - y[1]);
+            dy[0] = y[1];
+            dy[1] = spring - 10.0 * y[0] - (50.0 + 20.0 * t.sin()) * y[1];
+            dy[2] = y[3];
+            dy[3] = (-spring - 40.0 * y[2] - 3.0 * y[3]) / 4.0 + t.cos();
+        }
+    }
+
+    /// A matrix with the second-order structure: rows 2i the unit vector
+    /// of component 2i + 1, the rest spread over several decades.
+    fn second_order_jacobian<const N: usize>() -> SMatrix<f64, N, N> {
+        SMatrix::from_fn(|i, j| {
+            if i % 2 == 0 {
+                f64::from(u8::from(j == i + 1))
+            } else {
+                let u = libm::sin(1.3 * (i * N + j) as f64 + 0.7);
+                u * 10f64.powi(((i + 3 * j) % 7) as i32)
+            }
+        })
+    }
+
+    #[test]
+    fn the_second_order_form_solves_the_same_stage_systems() {
+        let jac = second_order_jacobian::<10>();
+        for h_gamma in [1e-6, 2e-4, 1e-2, 1.0] {
+            let (mut full, mut reduced) = (StageMatrix::new(false), StageMatrix::new(true));
+            assert!(full.factorise(&jac, h_gamma) && reduced.factorise(&jac, h_gamma));
+            for k in 0..5 {
+                let r: [f64; 10] = std::array::from_fn(|n| libm::cos((7 * k + n) as f64));
+                let (mut a, mut b) = (r, r);
+                full.solve_mut(&mut a);
+                reduced.solve_mut(&mut b);
+                // Both solve (I/(hγ) − J)·x = r: check b by its residual,
+                // and against a, to rounding.
+                let inv = 1.0 / h_gamma;
+                for i in 0..10 {
+                    let mut row = inv * b[i];
+                    let mut size = (inv * b[i]).abs() + r[i].abs();
+                    for j in 0..10 {
+                        row -= jac[(i, j)] * b[j];
+                        size += (jac[(i, j)] * b[j]).abs();
+                    }
+                    assert!((row - r[i]).abs() <= 1e-12 * size, "hγ = {h_gamma}, row {i}");
+                    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                    assert!((a[i] - b[i]).abs() <= 1e-9 * scale, "hγ = {h_gamma}: {a:?} {b:?}");
+                }
+            }
+        }
+        // A singular reduced matrix is reported as such: C = I/(hγ), K = 0.
+        let mut jac = SMatrix::<f64, 2, 2>::zeros();
+        jac[(0, 1)] = 1.0;
+        jac[(1, 1)] = 4.0;
+        assert!(!StageMatrix::new(true).factorise(&jac, 0.25));
+        assert!(!StageMatrix::new(false).factorise(&jac, 0.25));
+    }
+
+    #[test]
+    fn a_second_order_problem_gives_the_same_run_in_either_form() {
+        let samples: Vec<f64> = (0..=200).map(|k| k as f64 * 0.01).collect();
+        let run = |pairs: bool| {
+            let mut out = Vec::new();
+            let y0 = [1e-3, 0.0, 0.0, 0.1];
+            let observe = |_: usize, _: f64, y: &[f64; 4]| {
+                out.push(*y);
+                true
+            };
+            let stats = if pairs {
+                integrate_rodas5p(&mut TwoMasses::<true>, 0.0, y0, &samples, tol(1e-8), observe)
+            } else {
+                integrate_rodas5p(&mut TwoMasses::<false>, 0.0, y0, &samples, tol(1e-8), observe)
+            }
+            .unwrap();
+            (out, stats)
+        };
+        let ((a, sa), (b, sb)) = (run(false), run(true));
+        // The stiff coupling is stepped over: an L-stable method's steps
+        // follow the slow motion.
+        assert!(sa.steps < 300, "{sa:?}");
+        // Same steps; the states differ by rounding only.
+        assert!(sa.steps.abs_diff(sb.steps) <= sa.steps / 100, "{sa:?} {sb:?}");
+        for (p, q) in a.iter().zip(&b) {
+            for n in 0..4 {
+                let scale = [1e-3, 1e-1, 1e-3, 1e-1][n];
+                assert!((p[n] - q[n]).abs() <= 1e-9 * scale, "{p:?} {q:?}");
+            }
+        }
     }
 }

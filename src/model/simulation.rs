@@ -222,6 +222,11 @@ pub fn simulate(model: &Model, options: &SolverOptions) -> Result<Trajectory> {
 struct Equations<'a>(&'a Model);
 
 impl Problem<DIM> for Equations<'_> {
+    /// x = [z_b, ż_b, z_w, ż_w, z_r, ż_r, y, ẏ, ψ, ψ̇] (docs/MODEL.md §1):
+    /// every position's derivative is its velocity, so Rodas5P solves its
+    /// stages for the 5 velocity increments alone.
+    const SECOND_ORDER: bool = true;
+
     fn rhs(&mut self, t: f64, y: &[f64; DIM], dy: &mut [f64; DIM]) {
         derivatives(self.0, t, &State(*y), dy);
     }
