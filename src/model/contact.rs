@@ -44,10 +44,35 @@ pub enum Normal {
     Static,
 }
 
+/// What the contact needs of the time t: the roughness under the wheel
+/// and the track's support there (docs/MODEL.md §3). A step of the
+/// integrator evaluates several states at one instant (the Jacobian's,
+/// the last stages', the next step's first), so it keeps these.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Excitation {
+    pub roughness: f64,
+    pub support: TrackSupport,
+}
+
+impl Excitation {
+    pub fn at(model: &Model, t: f64) -> Excitation {
+        let (p, d) = (&model.params, &model.derived);
+        Excitation {
+            roughness: roughness(p.marr, d.roughness_frequency, t),
+            support: d.track.support(t),
+        }
+    }
+}
+
 /// Evaluates the contact of `model` at time `t` in state `x`.
 pub fn evaluate(model: &Model, t: f64, x: &State, normal: Normal) -> Contact {
+    evaluate_under(model, &Excitation::at(model, t), x, normal)
+}
+
+/// [`evaluate`] at the instant whose excitation is `excitation`.
+pub fn evaluate_under(model: &Model, excitation: &Excitation, x: &State, normal: Normal) -> Contact {
     let (p, d, f) = (&model.params, &model.derived, &model.factors);
-    let r = roughness(p.marr, d.roughness_frequency, t);
+    let r = excitation.roughness;
     // Step 1: radii at the contact point. **Decision (lateral)**, docs/MODEL.md §11:
     // an uncertain lateral displacement scales the y of the geometry only.
     let y_contact = x.y() * f.lateral;
@@ -88,7 +113,7 @@ pub fn evaluate(model: &Model, t: f64, x: &State, normal: Normal) -> Contact {
     let forces = contact_forces(f_n, &creep, d.sin_conicity, d.cos_conicity);
     Contact {
         roughness: r,
-        support: d.track.support(t),
+        support: excitation.support,
         r_w,
         r_r,
         h_o,

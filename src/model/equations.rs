@@ -3,7 +3,7 @@
 
 use nalgebra::SMatrix;
 
-use super::contact::{evaluate, Contact, Normal};
+use super::contact::{evaluate_under, Contact, Excitation, Normal};
 use super::creep::ContactForces;
 use super::excitation::roughness_rate;
 use super::rosenbrock::increment;
@@ -13,7 +13,12 @@ use super::system::Model;
 /// ẋ = f(t, x). The contact is evaluated once from the same state and
 /// instant, so forces and damping are never lagged by a step (docs/MODEL.md §9).
 pub fn derivatives(model: &Model, t: f64, x: &State, dx: &mut [f64; DIM]) {
-    let contact = evaluate(model, t, x, Normal::Dynamic);
+    derivatives_under(model, &Excitation::at(model, t), x, dx);
+}
+
+/// [`derivatives`] at the instant whose excitation is `excitation`.
+pub fn derivatives_under(model: &Model, excitation: &Excitation, x: &State, dx: &mut [f64; DIM]) {
+    let contact = evaluate_under(model, excitation, x, Normal::Dynamic);
     accelerations(model, x, &contact, dx);
 }
 
@@ -59,16 +64,29 @@ pub fn jacobian(
     jac: &mut SMatrix<f64, DIM, DIM>,
     f_t: &mut [f64; DIM],
 ) -> u64 {
+    jacobian_under(model, &Excitation::at(model, t), t, x, f0, jac, f_t)
+}
+
+/// [`jacobian`] with the excitation at t given.
+pub fn jacobian_under(
+    model: &Model,
+    excitation: &Excitation,
+    t: f64,
+    x: &State,
+    f0: &[f64; DIM],
+    jac: &mut SMatrix<f64, DIM, DIM>,
+    f_t: &mut [f64; DIM],
+) -> u64 {
     let (p, d) = (&model.params, &model.derived);
-    let contact = evaluate(model, t, x, Normal::Dynamic);
+    let contact = evaluate_under(model, excitation, x, Normal::Dynamic);
     let track = contact.support;
-    jac.fill(0.0);
+    *jac = SMatrix::zeros();
     let mut shifted = *x;
     let mut df = [0.0; DIM];
     for j in [6, 8] {
         shifted.0[j] = x.0[j] + increment(x.0[j]);
         let delta = shifted.0[j] - x.0[j];
-        derivatives(model, t, &shifted, &mut df);
+        derivatives_under(model, excitation, &shifted, &mut df);
         for i in 0..DIM {
             jac[(i, j)] = (df[i] - f0[i]) / delta;
         }

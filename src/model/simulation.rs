@@ -3,9 +3,8 @@
 
 use nalgebra::SMatrix;
 
-use super::contact::{evaluate, Normal};
-use super::equations::{derivatives, jacobian};
-use super::excitation::roughness;
+use super::contact::{evaluate, Excitation, Normal};
+use super::equations::{derivatives, derivatives_under, jacobian_under};
 use super::friction::{coefficient_of_friction, CofInputs};
 use super::integrator::{integrate_dopri5, Failure, Method, SolverStats, Tolerances};
 use super::outputs::{Output, Sample};
@@ -209,7 +208,7 @@ pub fn simulate(model: &Model, options: &SolverOptions) -> Result<Trajectory> {
             tol,
             observe,
         ),
-        Method::Rodas5p => integrate_rodas5p(&mut Equations(model), 0.0, x0, &t, tol, observe),
+        Method::Rodas5p => integrate_rodas5p(&mut Equations::new(model), 0.0, x0, &t, tol, observe),
     };
     match outcome {
         Ok(stats) => Ok(Trajectory { t, series, stats }),
@@ -218,8 +217,35 @@ pub fn simulate(model: &Model, options: &SolverOptions) -> Result<Trajectory> {
 }
 
 /// The equations of motion as Rodas5P sees them: the right-hand side and
-/// its Jacobian (`equations::jacobian`).
-struct Equations<'a>(&'a Model);
+/// its Jacobian (`equations::jacobian`), with the excitation of the last
+/// instant asked for. A step evaluates f at t + c_i·h, and its last three
+/// stages, the next step's first f and its Jacobian (3 evaluations) are all
+/// at t + h: 5 excitations per step attempt instead of 11 (each a sine
+/// and a cosine), the same values.
+struct Equations<'a> {
+    model: &'a Model,
+    /// The instant (its bits) of `excitation`.
+    instant: u64,
+    excitation: Excitation,
+}
+
+impl<'a> Equations<'a> {
+    fn new(model: &'a Model) -> Self {
+        Equations {
+            model,
+            instant: f64::NAN.to_bits(),
+            excitation: Excitation::at(model, f64::NAN),
+        }
+    }
+
+    fn excitation(&mut self, t: f64) -> Excitation {
+        if t.to_bits() != self.instant {
+            self.instant = t.to_bits();
+            self.excitation = Excitation::at(self.model, t);
+        }
+        self.excitation
+    }
+}
 
 impl Problem<DIM> for Equations<'_> {
     /// x = [z_b, ż_b, z_w, ż_w, z_r, ż_r, y, ẏ, ψ, ψ̇] (docs/MODEL.md §1):
@@ -228,14 +254,14 @@ impl Problem<DIM> for Equations<'_> {
     const SECOND_ORDER: bool = true;
 
     fn rhs(&mut self, t: f64, y: &[f64; DIM], dy: &mut [f64; DIM]) {
-        derivatives(self.0, t, &State(*y), dy);
+        let excitation = self.excitation(t);
+        derivatives_under(self.model, &excitation, &State(*y), dy);
     }
 
     /// In contact (h_o > 0) or not: Hertz's force has a kink at h_o = 0.
     fn mode(&mut self, t: f64, y: &[f64; DIM]) -> u32 {
-        let (p, d) = (&self.0.params, &self.0.derived);
         let x = State(*y);
-        u32::from(x.z_w() - x.z_r() + roughness(p.marr, d.roughness_frequency, t) > 0.0)
+        u32::from(x.z_w() - x.z_r() + self.excitation(t).roughness > 0.0)
     }
 
     fn jacobian(
@@ -246,7 +272,8 @@ impl Problem<DIM> for Equations<'_> {
         jac: &mut SMatrix<f64, DIM, DIM>,
         f_t: &mut [f64; DIM],
     ) -> u64 {
-        jacobian(self.0, t, &State(*y), f0, jac, f_t)
+        let excitation = self.excitation(t);
+        jacobian_under(self.model, &excitation, t, &State(*y), f0, jac, f_t)
     }
 }
 
