@@ -38,6 +38,7 @@ use nalgebra::SMatrix;
 
 use super::integrator::{Failure, Method, SolverStats, Tolerances};
 use super::select::{larger, smaller};
+use super::twentieth_root::twentieth_root;
 
 /// What a Rosenbrock method needs of an ODE ẏ = f(t, y).
 pub trait Problem<const N: usize> {
@@ -586,13 +587,19 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
     Ok(stats)
 }
 
-/// x^(1/order) (for the step-size control); two square roots for order 4:
-/// exact arithmetic, and cheaper than pow.
+/// x^(1/order) (for the step-size control, twice a step); two square
+/// roots for order 4, and for order 5 the square of the square of the
+/// model's table-driven x^(1/20) (within a few ulp): pow was 2.6 % of a
+/// run's instructions, these a tenth of that.
 fn root_of(x: f64, order: u32) -> f64 {
-    if order == 4 {
-        libm::sqrt(libm::sqrt(x))
-    } else {
-        libm::pow(x, 1.0 / order as f64)
+    match order {
+        4 => libm::sqrt(libm::sqrt(x)),
+        5 => {
+            let w = twentieth_root(x);
+            let w2 = w * w;
+            w2 * w2
+        }
+        _ => libm::pow(x, 1.0 / order as f64),
     }
 }
 
