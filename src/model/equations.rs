@@ -197,6 +197,37 @@ mod tests {
     use super::*;
     use crate::model::rosenbrock::finite_difference_jacobian;
 
+    type Jacobian = SMatrix<f64, DIM, DIM>;
+
+    /// Each entry of `jac` within 1e-5 of its row's largest entry of the
+    /// differences `full` (+ 1e-9), and ∂f/∂t within `rel_t` of its
+    /// difference (+ 1e-6); `at` says where, in the message.
+    fn assert_jacobians_agree(
+        (jac, f_t): (&Jacobian, &[f64; DIM]),
+        (full, full_t): (&Jacobian, &[f64; DIM]),
+        rel_t: f64,
+        at: &str,
+    ) {
+        for i in 0..DIM {
+            let scale = (0..DIM).fold(0.0f64, |m, j| m.max(full[(i, j)].abs()));
+            for j in 0..DIM {
+                let d = (jac[(i, j)] - full[(i, j)]).abs();
+                assert!(
+                    d <= 1e-5 * scale + 1e-9,
+                    "{at}: J[{i}][{j}] = {:e}, differences give {:e}",
+                    jac[(i, j)],
+                    full[(i, j)]
+                );
+            }
+            assert!(
+                (f_t[i] - full_t[i]).abs() <= rel_t * full_t[i].abs() + 1e-6,
+                "{at}: ∂f/∂t[{i}] = {:e}, differences give {:e}",
+                f_t[i],
+                full_t[i]
+            );
+        }
+    }
+
     #[test]
     fn the_jacobian_matches_finite_differences_of_the_whole_right_hand_side() {
         let model = Model::paper_default();
@@ -225,24 +256,7 @@ mod tests {
                 &mut full,
                 &mut full_t,
             );
-            for i in 0..DIM {
-                let scale = (0..DIM).fold(0.0f64, |m, j| m.max(full[(i, j)].abs()));
-                for j in 0..DIM {
-                    let d = (jac[(i, j)] - full[(i, j)]).abs();
-                    assert!(
-                        d <= 1e-5 * scale + 1e-9,
-                        "t = {t}: J[{i}][{j}] = {:e}, differences give {:e}",
-                        jac[(i, j)],
-                        full[(i, j)]
-                    );
-                }
-                assert!(
-                    (f_t[i] - full_t[i]).abs() <= 1e-5 * full_t[i].abs() + 1e-6,
-                    "∂f/∂t[{i}]: {:e} against {:e}",
-                    f_t[i],
-                    full_t[i]
-                );
-            }
+            assert_jacobians_agree((&jac, &f_t), (&full, &full_t), 1e-5, &format!("t = {t}"));
         }
     }
     /// Central differences of the whole right-hand side, each step a small
@@ -323,24 +337,8 @@ mod tests {
                 let (mut jac, mut f_t) = (SMatrix::<f64, DIM, DIM>::zeros(), [0.0; DIM]);
                 jacobian(model, t, &x, &f0, &mut jac, &mut f_t);
                 let (full, full_t) = central_jacobian(model, t, &x);
-                for i in 0..DIM {
-                    let scale = (0..DIM).fold(0.0f64, |m, j| m.max(full[(i, j)].abs()));
-                    for j in 0..DIM {
-                        let d = (jac[(i, j)] - full[(i, j)]).abs();
-                        assert!(
-                            d <= 1e-5 * scale + 1e-9,
-                            "k = {k}, h = {h:e}: J[{i}][{j}] = {:e}, differences give {:e}",
-                            jac[(i, j)],
-                            full[(i, j)]
-                        );
-                    }
-                    assert!(
-                        (f_t[i] - full_t[i]).abs() <= 1e-6 * full_t[i].abs() + 1e-6,
-                        "k = {k}, h = {h:e}: ∂f/∂t[{i}] = {:e}, differences give {:e}",
-                        f_t[i],
-                        full_t[i]
-                    );
-                }
+                let at = format!("k = {k}, h = {h:e}");
+                assert_jacobians_agree((&jac, &f_t), (&full, &full_t), 1e-6, &at);
                 checked[usize::from(h > 0.0)] += 1;
             }
         }

@@ -136,25 +136,22 @@ pub fn integrate_dopri5<const N: usize>(
     tol: Tolerances,
     mut observe: impl FnMut(usize, f64, &[f64; N]) -> bool,
 ) -> Result<SolverStats, Failure> {
-    let mut stats = SolverStats {
-        method: Method::Dopri5,
-        ..SolverStats::default()
+    let Some(Start {
+        mut stats,
+        t_end,
+        mut next,
+        f0: mut k1,
+        mut h,
+    }) = start(Method::Dopri5, &mut f, t0, &y0, samples, tol, &mut observe, |x| {
+        libm::pow(x, 0.2)
+    })?
+    else {
+        return Ok(SolverStats {
+            method: Method::Dopri5,
+            ..SolverStats::default()
+        });
     };
-    let Some(&t_end) = samples.last() else {
-        return Ok(stats);
-    };
-    let mut next = 0;
-    while next < samples.len() && samples[next] <= t0 {
-        if !observe(next, samples[next], &y0) {
-            return Err(Failure::Rejected { t: t0 });
-        }
-        next += 1;
-    }
     let (mut t, mut y) = (t0, y0);
-    let mut k1 = [0.0; N];
-    f(t, &y, &mut k1);
-    stats.rhs_evals += 1;
-    let mut h = initial_step(&mut f, t, &y, &k1, t_end, tol, &mut stats);
     let mut stages = Stages::new();
     // ln of the previous accepted error, for the PI term (logs, not powf:
     // the controller runs every step and powf costs two of each).
@@ -214,53 +211,101 @@ pub fn integrate_dopri5<const N: usize>(
     Ok(stats)
 }
 
+/// Where an integrator stands before its first step (see [`start`]).
+pub(crate) struct Start<const N: usize> {
+    pub stats: SolverStats,
+    /// The last sample time.
+    pub t_end: f64,
+    /// The first sample after t0.
+    pub next: usize,
+    /// f(t0, y0).
+    pub f0: [f64; N],
+    /// The first step to try.
+    pub h: f64,
+}
+
+/// What every integrator does before its first step: observes the
+/// samples at t0 (or before), evaluates f(t0, y0) and picks the first step
+/// ([`initial_step`], `root` the method's x^(1/(order + 1)) or the like).
+/// None when there are no samples at all.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn start<const N: usize>(
+    method: Method,
+    f: &mut impl FnMut(f64, &[f64; N], &mut [f64; N]),
+    t0: f64,
+    y0: &[f64; N],
+    samples: &[f64],
+    tol: Tolerances,
+    observe: &mut impl FnMut(usize, f64, &[f64; N]) -> bool,
+    root: impl Fn(f64) -> f64,
+) -> Result<Option<Start<N>>, Failure> {
+    let mut stats = SolverStats {
+        method,
+        ..SolverStats::default()
+    };
+    let Some(&t_end) = samples.last() else {
+        return Ok(None);
+    };
+    let mut next = 0;
+    while next < samples.len() && samples[next] <= t0 {
+        if !observe(next, samples[next], y0) {
+            return Err(Failure::Rejected { t: t0 });
+        }
+        next += 1;
+    }
+    let mut f0 = [0.0; N];
+    f(t0, y0, &mut f0);
+    stats.rhs_evals += 1;
+    let h = initial_step(f, t0, y0, &f0, t_end, tol, &mut stats, root);
+    Ok(Some(Start {
+        stats,
+        t_end,
+        next,
+        f0,
+        h,
+    }))
+}
+
 /// Hairer's starting-step heuristic: a step whose explicit Euler error is
-/// at the tolerance, checked with one extra evaluation.
+/// at the tolerance, checked with one extra evaluation; `root` turns the
+/// estimate 0.01/‖f′‖ into a step (its (order + 1)-th root). A stiff
+/// problem starts small and the controller grows the step.
+#[allow(clippy::too_many_arguments)]
 fn initial_step<const N: usize>(
     f: &mut impl FnMut(f64, &[f64; N], &mut [f64; N]),
     t: f64,
     y: &[f64; N],
-    k1: &[f64; N],
+    f0: &[f64; N],
     t_end: f64,
     tol: Tolerances,
     stats: &mut SolverStats,
+    root: impl Fn(f64) -> f64,
 ) -> f64 {
     let scale = |i: usize| tol.atol + tol.rtol * y[i].abs();
     let norm = |v: &[f64; N]| {
-        (v.iter()
-            .enumerate()
-            .map(|(i, x)| (x / scale(i)).powi(2))
-            .sum::<f64>()
-            / N as f64)
-            .sqrt()
+        let sum: f64 = (0..N).map(|i| (v[i] / scale(i)) * (v[i] / scale(i))).sum();
+        (sum / N as f64).sqrt()
     };
-    let (dnf, dny) = (norm(k1), norm(y));
+    let (dnf, dny) = (norm(f0), norm(y));
     let span = t_end - t;
     let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
         1e-6
     } else {
         0.01 * dny / dnf
     };
-    h = h.min(span);
-    let mut y1 = [0.0; N];
-    for i in 0..N {
-        y1[i] = y[i] + h * k1[i];
-    }
-    let mut k2 = [0.0; N];
-    f(t + h, &y1, &mut k2);
+    h = smaller(h, span);
+    let y1: [f64; N] = std::array::from_fn(|i| y[i] + h * f0[i]);
+    let mut f1 = [0.0; N];
+    f(t + h, &y1, &mut f1);
     stats.rhs_evals += 1;
-    let mut diff = [0.0; N];
-    for i in 0..N {
-        diff[i] = k2[i] - k1[i];
-    }
-    let der2 = norm(&diff) / h;
-    let der = dnf.max(der2);
+    let diff: [f64; N] = std::array::from_fn(|i| f1[i] - f0[i]);
+    let der = larger(dnf, norm(&diff) / h);
     let h1 = if der <= 1e-15 {
-        (h * 1e-3).max(1e-6)
+        larger(1e-6, h * 1e-3)
     } else {
-        libm::pow(0.01 / der, 0.2)
+        root(0.01 / der)
     };
-    (100.0 * h).min(h1).min(span)
+    smaller(smaller(100.0 * h, h1), span)
 }
 
 /// The stage buffers of one step, reused from step to step.

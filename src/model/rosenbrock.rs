@@ -36,7 +36,7 @@
 
 use nalgebra::SMatrix;
 
-use super::integrator::{Failure, Method, SolverStats, Tolerances};
+use super::integrator::{start, Failure, Method, SolverStats, Start, Tolerances};
 use super::select::{larger, smaller};
 use super::twentieth_root::twentieth_root;
 
@@ -476,25 +476,32 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
     tol: Tolerances,
     mut observe: impl FnMut(usize, f64, &[f64; N]) -> bool,
 ) -> Result<SolverStats, Failure> {
-    let mut stats = SolverStats {
-        method: Method::Rodas5p,
-        ..SolverStats::default()
+    let mut rhs = |t: f64, y: &[f64; N], dy: &mut [f64; N]| problem.rhs(t, y, dy);
+    // The fourth root: Hairer's starting step for an order-4 method.
+    let fourth_root = |x: f64| libm::sqrt(libm::sqrt(x));
+    let Some(Start {
+        mut stats,
+        t_end,
+        mut next,
+        mut f0,
+        mut h,
+    }) = start(
+        Method::Rodas5p,
+        &mut rhs,
+        t0,
+        &y0,
+        samples,
+        tol,
+        &mut observe,
+        fourth_root,
+    )?
+    else {
+        return Ok(SolverStats {
+            method: Method::Rodas5p,
+            ..SolverStats::default()
+        });
     };
-    let Some(&t_end) = samples.last() else {
-        return Ok(stats);
-    };
-    let mut next = 0;
-    while next < samples.len() && samples[next] <= t0 {
-        if !observe(next, samples[next], &y0) {
-            return Err(Failure::Rejected { t: t0 });
-        }
-        next += 1;
-    }
     let (mut t, mut y) = (t0, y0);
-    let mut f0 = [0.0; N];
-    problem.rhs(t, &y, &mut f0);
-    stats.rhs_evals += 1;
-    let mut h = initial_step(problem, t, &y, &f0, t_end, tol, &mut stats);
     let mut jac = SMatrix::<f64, N, N>::zeros();
     let mut f_t = [0.0; N];
     let mut stages = Stages::new();
@@ -751,45 +758,6 @@ fn lu_solve<const N: usize>(lu: &[[f64; N]; N], perm: &[usize; N], m: usize, x: 
         }
         x[i] = v / lu[i][i];
     }
-}
-
-/// Hairer's starting step for an order-4 method, with one extra
-/// evaluation; a stiff problem starts small and the controller grows the
-/// step sixfold a step.
-fn initial_step<const N: usize>(
-    problem: &mut impl Problem<N>,
-    t: f64,
-    y: &[f64; N],
-    f0: &[f64; N],
-    t_end: f64,
-    tol: Tolerances,
-    stats: &mut SolverStats,
-) -> f64 {
-    let scale = |i: usize| tol.atol + tol.rtol * y[i].abs();
-    let norm = |v: &[f64; N]| {
-        let sum: f64 = (0..N).map(|i| (v[i] / scale(i)) * (v[i] / scale(i))).sum();
-        (sum / N as f64).sqrt()
-    };
-    let (dnf, dny) = (norm(f0), norm(y));
-    let span = t_end - t;
-    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-        1e-6
-    } else {
-        0.01 * dny / dnf
-    };
-    h = smaller(h, span);
-    let y1: [f64; N] = std::array::from_fn(|i| y[i] + h * f0[i]);
-    let mut f1 = [0.0; N];
-    problem.rhs(t + h, &y1, &mut f1);
-    stats.rhs_evals += 1;
-    let diff: [f64; N] = std::array::from_fn(|i| f1[i] - f0[i]);
-    let der = larger(dnf, norm(&diff) / h);
-    let h1 = if der <= 1e-15 {
-        larger(1e-6, h * 1e-3)
-    } else {
-        libm::sqrt(libm::sqrt(0.01 / der))
-    };
-    smaller(smaller(100.0 * h, h1), span)
 }
 
 /// The stage vectors of one step, reused from step to step.
