@@ -52,6 +52,11 @@ pub trait Problem<const N: usize> {
     /// The stage systems then reduce to N/2 unknowns ([`StageMatrix`]).
     const SECOND_ORDER: bool = false;
 
+    /// Component n's absolute tolerance is atol × `ATOL_SCALE[n]` (for
+    /// components of different units, e.g. positions and velocities).
+    /// The default: atol for every component.
+    const ATOL_SCALE: [f64; N] = [1.0; N];
+
     /// Which smooth piece of f holds at (t, y) (for the model: contact or
     /// not). A step that ends on another piece than it started is retried
     /// shorter until it is below [`MODE_RESOLUTION`] of the span: the
@@ -795,10 +800,10 @@ impl<const N: usize> Stages<N> {
     /// One trial step of size h from (t, y) with f0 = f(t, y); returns the
     /// scaled error norm (≤ 1 accepts). stages − 1 right-hand sides.
     #[allow(clippy::too_many_arguments)]
-    fn step(
+    fn step<P: Problem<N>>(
         &mut self,
         tab: &Tableau,
-        problem: &mut impl Problem<N>,
+        problem: &mut P,
         matrix: &StageMatrix<N>,
         t: f64,
         y: &[f64; N],
@@ -841,7 +846,7 @@ impl<const N: usize> Stages<N> {
         let mut sum = 0.0;
         for n in 0..N {
             self.y_new[n] = stage[n] + last[n];
-            let sc = tol.atol + tol.rtol * larger(y[n].abs(), self.y_new[n].abs());
+            let sc = tol.atol * P::ATOL_SCALE[n] + tol.rtol * larger(y[n].abs(), self.y_new[n].abs());
             let e = last[n] / sc;
             sum += e * e;
         }
