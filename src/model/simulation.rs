@@ -26,15 +26,18 @@ impl SolverOptions {
     /// The default method at its default tolerances, chosen by
     /// measurement (`tests/model_integrator.rs` checks them):
     /// against Dormand–Prince at rtol 1e-10 the default run and the 8
-    /// paper quantities at ζ = ±1 (δ = 0.5) keep |Δμ_total| ≤ 5.5e-4 at
+    /// paper quantities at ζ = ±1 (δ = 0.5) keep |Δμ_total| ≤ 2.4e-4 at
     /// every sample, and halving both tolerances moves μ_total by at most
-    /// 3.9e-4 (the worst case both times: the sleeper distance halved, at
-    /// the sample just after the wheel regains contact, t = 13 ms). The
-    /// rest of the run is ten times inside that. A looser atol is what
-    /// pays: μ follows the approach h_o ~ 1e-5 m, so rtol matters less than
-    /// atol on the displacements. Measured (`examples/tolerance_sweep.rs`):
-    /// 3e-4/3e-7 takes 3 160 steps (8.2e-4 against the reference), 1e-3/1e-5
-    /// 1 810 steps but 2.0e-3, 1e-3/1e-6 2 460 steps and 2.7e-3.
+    /// 2.7e-4 (the worst case both times: the sleeper distance halved, at
+    /// the sample just after the wheel regains contact, t = 13 ms). A
+    /// looser atol is what pays, but on the velocities: μ follows the
+    /// approach h_o ~ 1e-5 m, so rtol and the velocities' atol (ten times
+    /// the displacements', `Equations::ATOL_SCALE`) matter less than atol
+    /// on the displacements. Measured (`examples/tolerance_sweep.rs`, with
+    /// the velocities' atol ×10): 7e-7 takes 2 040 steps (4.0e-4 against
+    /// the reference, halving 3.3e-4); 5e-7 2 170 steps. Without the
+    /// scaling: 1e-6 2 830 steps, 3e-4/3e-7 3 160 steps (8.2e-4),
+    /// 1e-3/1e-5 1 810 steps but 2.0e-3, 1e-3/1e-6 2 460 steps and 2.7e-3.
     pub const DEFAULT: SolverOptions = SolverOptions::RODAS5P;
 
     /// Rodas5P at its default tolerances (see [`DEFAULT`](Self::DEFAULT)).
