@@ -12,9 +12,9 @@ const moduleGiven = new Promise((resolve) => (resolveModule = resolve));
 const ready = moduleGiven.then((module) => init(module ? { module_or_path: module } : undefined)).then(warmUp);
 
 // The browser runs a wasm function in its baseline tier until it has run a while, and the
-// optimised code serves only its later calls: without this the first study after page load ran
-// its simulations in baseline code. A short run (0.1 s of model time) before the worker says
-// it is ready gets the simulation and the right-hand side optimised.
+// optimised code serves only its later calls: without this a worker's first simulation after
+// page load ran in baseline code. A short run (0.1 s of model time) before the worker says it
+// is ready gets the simulation and the right-hand side optimised.
 function warmUp() {
   try {
     runPreview({ t_end: 0.1 }, 'mu_total');

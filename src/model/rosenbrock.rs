@@ -10,8 +10,10 @@
 //! Why an implicit method: the rail on its Hertz spring has an eigenvalue
 //! near |λ| ≈ 1e4 s⁻¹, which holds an explicit method (Dormand–Prince, in
 //! `integrator.rs`) at a step near 0.3 ms whatever the tolerance. A
-//! Rosenbrock step costs one LU of the 10×10 matrix I/(hγ) − J and one
-//! right-hand side and back-substitution per stage, no Newton iteration.
+//! Rosenbrock step costs one LU of the matrix I/(hγ) − J (for the model,
+//! a second-order system, of its 5×5 velocity block: [`StageMatrix`]) and
+//! one right-hand side and back-substitution per stage, no Newton
+//! iteration.
 //!
 //! Why by hand: the crates that offer Rosenbrock methods (diffsol,
 //! differential-equations) are built around heap vectors and their own
@@ -25,7 +27,9 @@
 //!
 //! The Jacobian comes from the problem ([`Problem::jacobian`]), with
 //! ∂f/∂t, at the start of every step: these are not W-methods, and with a
-//! stale Jacobian their order and their error estimate degrade. The
+//! stale Jacobian their order and their error estimate degrade (measured:
+//! the Jacobian kept over every other step took the default run from
+//! 2 833 steps to 21 324, docs/integrator.md). The
 //! step-size control is RODAS's: safety 0.9, the step at most six times
 //! larger or five times smaller than the one before, and Gustafsson's
 //! predictive controller after an accepted step. A step that crosses a
