@@ -6,16 +6,7 @@ import init, { runPreview } from './pkg/wheelrail.js';
 // The page's first message is {module}: the engine it compiled (instantiating it is quick).
 let resolveModule;
 const moduleGiven = new Promise((resolve) => (resolveModule = resolve));
-const ready = moduleGiven.then((module) => init(module ? { module_or_path: module } : undefined)).then(warmUp);
-
-// As in worker.js: a short run optimises the simulation's code before the first preview.
-function warmUp() {
-  try {
-    runPreview({ t_end: 0.1 }, 'mu_total');
-  } catch {
-    // only a warm-up
-  }
-}
+const ready = moduleGiven.then((module) => init(module ? { module_or_path: module } : undefined));
 
 self.onmessage = async (ev) => {
   if (ev.data && 'module' in ev.data && !('rid' in ev.data)) return resolveModule(ev.data.module);

@@ -3,25 +3,13 @@
 // given one by one, posting each result back as a transferred Float64Array:
 // a trajectory, or (once the runs are in) a block of times of the fit's PDF.
 // Cancel = the page terminates this worker and starts a fresh one.
-import init, { Study, runPreview } from './pkg/wheelrail.js';
+import init, { Study } from './pkg/wheelrail.js';
 
 // The page's first message is {module}: the engine it compiled (instantiating it is quick);
 // with module undefined the worker fetches and compiles it itself.
 let resolveModule;
 const moduleGiven = new Promise((resolve) => (resolveModule = resolve));
-const ready = moduleGiven.then((module) => init(module ? { module_or_path: module } : undefined)).then(warmUp);
-
-// The browser runs a wasm function in its baseline tier until it has run a while, and the
-// optimised code serves only its later calls: without this a worker's first simulation after
-// page load ran in baseline code. A short run (0.1 s of model time) before the worker says it
-// is ready gets the simulation and the right-hand side optimised.
-function warmUp() {
-  try {
-    runPreview({ t_end: 0.1 }, 'mu_total');
-  } catch {
-    // only a warm-up: a real task reports its own errors
-  }
-}
+const ready = moduleGiven.then((module) => init(module ? { module_or_path: module } : undefined));
 let cached = { key: null, study: null };
 
 function studyFor(config) {
