@@ -3,7 +3,7 @@
 
 use nalgebra::SMatrix;
 
-use super::contact::{evaluate, Contact, Normal};
+use super::contact::{evaluate_under, Contact, Excitation, Normal};
 use super::creep::ContactForces;
 use super::excitation::roughness_rate;
 use super::rosenbrock::increment;
@@ -13,7 +13,12 @@ use super::system::Model;
 /// ẋ = f(t, x). The contact is evaluated once from the same state and
 /// instant, so forces and damping are never lagged by a step (docs/MODEL.md §9).
 pub fn derivatives(model: &Model, t: f64, x: &State, dx: &mut [f64; DIM]) {
-    let contact = evaluate(model, t, x, Normal::Dynamic);
+    derivatives_under(model, &Excitation::at(model, t), x, dx);
+}
+
+/// [`derivatives`] at the instant whose excitation is `excitation`.
+pub fn derivatives_under(model: &Model, excitation: &Excitation, x: &State, dx: &mut [f64; DIM]) {
+    let contact = evaluate_under(model, excitation, x, Normal::Dynamic);
     accelerations(model, x, &contact, dx);
 }
 
@@ -59,16 +64,29 @@ pub fn jacobian(
     jac: &mut SMatrix<f64, DIM, DIM>,
     f_t: &mut [f64; DIM],
 ) -> u64 {
+    jacobian_under(model, &Excitation::at(model, t), t, x, f0, jac, f_t)
+}
+
+/// [`jacobian`] with the excitation at t given.
+pub fn jacobian_under(
+    model: &Model,
+    excitation: &Excitation,
+    t: f64,
+    x: &State,
+    f0: &[f64; DIM],
+    jac: &mut SMatrix<f64, DIM, DIM>,
+    f_t: &mut [f64; DIM],
+) -> u64 {
     let (p, d) = (&model.params, &model.derived);
-    let contact = evaluate(model, t, x, Normal::Dynamic);
+    let contact = evaluate_under(model, excitation, x, Normal::Dynamic);
     let track = contact.support;
-    jac.fill(0.0);
+    *jac = SMatrix::zeros();
     let mut shifted = *x;
     let mut df = [0.0; DIM];
     for j in [6, 8] {
         shifted.0[j] = x.0[j] + increment(x.0[j]);
         let delta = shifted.0[j] - x.0[j];
-        derivatives(model, t, &shifted, &mut df);
+        derivatives_under(model, excitation, &shifted, &mut df);
         for i in 0..DIM {
             jac[(i, j)] = (df[i] - f0[i]) / delta;
         }
@@ -179,6 +197,37 @@ mod tests {
     use super::*;
     use crate::model::rosenbrock::finite_difference_jacobian;
 
+    type Jacobian = SMatrix<f64, DIM, DIM>;
+
+    /// Each entry of `jac` within 1e-5 of its row's largest entry of the
+    /// differences `full` (+ 1e-9), and ∂f/∂t within `rel_t` of its
+    /// difference (+ 1e-6); `at` says where, in the message.
+    fn assert_jacobians_agree(
+        (jac, f_t): (&Jacobian, &[f64; DIM]),
+        (full, full_t): (&Jacobian, &[f64; DIM]),
+        rel_t: f64,
+        at: &str,
+    ) {
+        for i in 0..DIM {
+            let scale = (0..DIM).fold(0.0f64, |m, j| m.max(full[(i, j)].abs()));
+            for j in 0..DIM {
+                let d = (jac[(i, j)] - full[(i, j)]).abs();
+                assert!(
+                    d <= 1e-5 * scale + 1e-9,
+                    "{at}: J[{i}][{j}] = {:e}, differences give {:e}",
+                    jac[(i, j)],
+                    full[(i, j)]
+                );
+            }
+            assert!(
+                (f_t[i] - full_t[i]).abs() <= rel_t * full_t[i].abs() + 1e-6,
+                "{at}: ∂f/∂t[{i}] = {:e}, differences give {:e}",
+                f_t[i],
+                full_t[i]
+            );
+        }
+    }
+
     #[test]
     fn the_jacobian_matches_finite_differences_of_the_whole_right_hand_side() {
         let model = Model::paper_default();
@@ -207,24 +256,7 @@ mod tests {
                 &mut full,
                 &mut full_t,
             );
-            for i in 0..DIM {
-                let scale = (0..DIM).fold(0.0f64, |m, j| m.max(full[(i, j)].abs()));
-                for j in 0..DIM {
-                    let d = (jac[(i, j)] - full[(i, j)]).abs();
-                    assert!(
-                        d <= 1e-5 * scale + 1e-9,
-                        "t = {t}: J[{i}][{j}] = {:e}, differences give {:e}",
-                        jac[(i, j)],
-                        full[(i, j)]
-                    );
-                }
-                assert!(
-                    (f_t[i] - full_t[i]).abs() <= 1e-5 * full_t[i].abs() + 1e-6,
-                    "∂f/∂t[{i}]: {:e} against {:e}",
-                    f_t[i],
-                    full_t[i]
-                );
-            }
+            assert_jacobians_agree((&jac, &f_t), (&full, &full_t), 1e-5, &format!("t = {t}"));
         }
     }
     /// Central differences of the whole right-hand side, each step a small
@@ -305,24 +337,8 @@ mod tests {
                 let (mut jac, mut f_t) = (SMatrix::<f64, DIM, DIM>::zeros(), [0.0; DIM]);
                 jacobian(model, t, &x, &f0, &mut jac, &mut f_t);
                 let (full, full_t) = central_jacobian(model, t, &x);
-                for i in 0..DIM {
-                    let scale = (0..DIM).fold(0.0f64, |m, j| m.max(full[(i, j)].abs()));
-                    for j in 0..DIM {
-                        let d = (jac[(i, j)] - full[(i, j)]).abs();
-                        assert!(
-                            d <= 1e-5 * scale + 1e-9,
-                            "k = {k}, h = {h:e}: J[{i}][{j}] = {:e}, differences give {:e}",
-                            jac[(i, j)],
-                            full[(i, j)]
-                        );
-                    }
-                    assert!(
-                        (f_t[i] - full_t[i]).abs() <= 1e-6 * full_t[i].abs() + 1e-6,
-                        "k = {k}, h = {h:e}: ∂f/∂t[{i}] = {:e}, differences give {:e}",
-                        f_t[i],
-                        full_t[i]
-                    );
-                }
+                let at = format!("k = {k}, h = {h:e}");
+                assert_jacobians_agree((&jac, &f_t), (&full, &full_t), 1e-6, &at);
                 checked[usize::from(h > 0.0)] += 1;
             }
         }

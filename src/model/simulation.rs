@@ -3,9 +3,8 @@
 
 use nalgebra::SMatrix;
 
-use super::contact::{evaluate, Normal};
-use super::equations::{derivatives, jacobian};
-use super::excitation::roughness;
+use super::contact::{evaluate, Excitation, Normal};
+use super::equations::{derivatives, derivatives_under, jacobian_under};
 use super::friction::{coefficient_of_friction, CofInputs};
 use super::integrator::{integrate_dopri5, Failure, Method, SolverStats, Tolerances};
 use super::outputs::{Output, Sample};
@@ -27,22 +26,25 @@ impl SolverOptions {
     /// The default method at its default tolerances, chosen by
     /// measurement (`tests/model_integrator.rs` checks them):
     /// against Dormand–Prince at rtol 1e-10 the default run and the 8
-    /// paper quantities at ζ = ±1 (δ = 0.5) keep |Δμ_total| ≤ 5.5e-4 at
+    /// paper quantities at ζ = ±1 (δ = 0.5) keep |Δμ_total| ≤ 2.4e-4 at
     /// every sample, and halving both tolerances moves μ_total by at most
-    /// 3.9e-4 (the worst case both times: the sleeper distance halved, at
-    /// the sample just after the wheel regains contact, t = 13 ms). The
-    /// rest of the run is ten times inside that. A looser atol is what
-    /// pays: μ follows the approach h_o ~ 1e-5 m, so rtol matters less than
-    /// atol on the displacements. Measured (`examples/tolerance_sweep.rs`):
-    /// 3e-4/3e-7 takes 3 160 steps (8.2e-4 against the reference), 1e-3/1e-5
-    /// 1 810 steps but 2.0e-3, 1e-3/1e-6 2 460 steps and 2.7e-3.
+    /// 2.7e-4 (the worst case both times: the sleeper distance halved, at
+    /// the sample just after the wheel regains contact, t = 13 ms). A
+    /// looser atol is what pays, but on the velocities: μ follows the
+    /// approach h_o ~ 1e-5 m, so rtol and the velocities' atol (ten times
+    /// the displacements', `Equations::ATOL_SCALE`) matter less than atol
+    /// on the displacements. Measured (`examples/tolerance_sweep.rs`, with
+    /// the velocities' atol ×10): 7e-7 takes 2 040 steps (4.0e-4 against
+    /// the reference, halving 3.3e-4); 5e-7 2 170 steps. Without the
+    /// scaling: 1e-6 2 830 steps, 3e-4/3e-7 3 160 steps (8.2e-4),
+    /// 1e-3/1e-5 1 810 steps but 2.0e-3, 1e-3/1e-6 2 460 steps and 2.7e-3.
     pub const DEFAULT: SolverOptions = SolverOptions::RODAS5P;
 
     /// Rodas5P at its default tolerances (see [`DEFAULT`](Self::DEFAULT)).
     pub const RODAS5P: SolverOptions = SolverOptions {
         method: Method::Rodas5p,
         rtol: 1e-4,
-        atol: 1e-6,
+        atol: 5e-7,
     };
 
     /// Dormand–Prince at the tolerances chosen for it by measurement
@@ -209,7 +211,7 @@ pub fn simulate(model: &Model, options: &SolverOptions) -> Result<Trajectory> {
             tol,
             observe,
         ),
-        Method::Rodas5p => integrate_rodas5p(&mut Equations(model), 0.0, x0, &t, tol, observe),
+        Method::Rodas5p => integrate_rodas5p(&mut Equations::new(model), 0.0, x0, &t, tol, observe),
     };
     match outcome {
         Ok(stats) => Ok(Trajectory { t, series, stats }),
@@ -218,19 +220,62 @@ pub fn simulate(model: &Model, options: &SolverOptions) -> Result<Trajectory> {
 }
 
 /// The equations of motion as Rodas5P sees them: the right-hand side and
-/// its Jacobian (`equations::jacobian`).
-struct Equations<'a>(&'a Model);
+/// its Jacobian (`equations::jacobian`), with the excitation of the last
+/// instant asked for. A step evaluates f at t + c_i·h, and its last three
+/// stages, the next step's first f and its Jacobian (3 evaluations) are all
+/// at t + h: 5 excitations per step attempt instead of 11 (each a sine
+/// and a cosine), the same values.
+struct Equations<'a> {
+    model: &'a Model,
+    /// The instant (its bits) of `excitation`.
+    instant: u64,
+    excitation: Excitation,
+}
+
+impl<'a> Equations<'a> {
+    fn new(model: &'a Model) -> Self {
+        Equations {
+            model,
+            instant: f64::NAN.to_bits(),
+            excitation: Excitation::at(model, f64::NAN),
+        }
+    }
+
+    fn excitation(&mut self, t: f64) -> Excitation {
+        if t.to_bits() != self.instant {
+            self.instant = t.to_bits();
+            self.excitation = Excitation::at(self.model, t);
+        }
+        self.excitation
+    }
+}
 
 impl Problem<DIM> for Equations<'_> {
+    /// x = [z_b, ż_b, z_w, ż_w, z_r, ż_r, y, ẏ, ψ, ψ̇] (docs/MODEL.md §1):
+    /// every position's derivative is its velocity, so Rodas5P solves its
+    /// stages for the 5 velocity increments alone.
+    const SECOND_ORDER: bool = true;
+
+    /// **Decision (velocity tolerance)**, docs/MODEL.md §10: atol holds for
+    /// the displacements (m, rad), ten times atol for the velocities (m/s,
+    /// rad/s): a velocity error of 10·atol held for 0.1 s moves a
+    /// displacement by atol. μ follows the approach h_o ~ 1e-5 m, so the
+    /// displacements' atol is what the accuracy criterion needs; measured
+    /// (`examples/tolerance_sweep.rs`), the default run takes 2 167 steps
+    /// at atol 5e-7 so scaled against 2 833 at 1e-6 on every component,
+    /// with the criterion's worst cases 2.4e-4 and 2.7e-4 against 2.4e-4
+    /// and 8.8e-5.
+    const ATOL_SCALE: [f64; DIM] = [1.0, 10.0, 1.0, 10.0, 1.0, 10.0, 1.0, 10.0, 1.0, 10.0];
+
     fn rhs(&mut self, t: f64, y: &[f64; DIM], dy: &mut [f64; DIM]) {
-        derivatives(self.0, t, &State(*y), dy);
+        let excitation = self.excitation(t);
+        derivatives_under(self.model, &excitation, &State(*y), dy);
     }
 
     /// In contact (h_o > 0) or not: Hertz's force has a kink at h_o = 0.
     fn mode(&mut self, t: f64, y: &[f64; DIM]) -> u32 {
-        let (p, d) = (&self.0.params, &self.0.derived);
         let x = State(*y);
-        u32::from(x.z_w() - x.z_r() + roughness(p.marr, d.roughness_frequency, t) > 0.0)
+        u32::from(x.z_w() - x.z_r() + self.excitation(t).roughness > 0.0)
     }
 
     fn jacobian(
@@ -241,7 +286,8 @@ impl Problem<DIM> for Equations<'_> {
         jac: &mut SMatrix<f64, DIM, DIM>,
         f_t: &mut [f64; DIM],
     ) -> u64 {
-        jacobian(self.0, t, &State(*y), f0, jac, f_t)
+        let excitation = self.excitation(t);
+        jacobian_under(self.model, &excitation, t, &State(*y), f0, jac, f_t)
     }
 }
 
