@@ -13,7 +13,7 @@ import { startStudy, fitSpread, nextJob } from './runner.js';
 import { chartsOf, drawSimulator, drawChart, SIMULATOR_CANVASES } from './charts.js';
 import { download, setDownloads } from './exports.js';
 import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig } from './state.js';
-import './embed.js';
+import { embedChart } from './embed.js';
 import { describeCharts } from './chart-text.js';
 
 // The run's progress bar and status are updated at most this often (ms): 10 Hz reads as smooth.
@@ -75,7 +75,9 @@ async function main() {
 }
 
 function syncUrl() {
-  const url = location.pathname + toQuery(state) + location.hash;
+  // an embedded single chart (embed.js) is the frame's layout, fixed at load: keep it in the URL
+  const chart = state.embed && embedChart ? `&chart=${embedChart}` : '';
+  const url = location.pathname + toQuery(state) + chart + location.hash;
   // a replaceState costs the browser a navigation-entry update and a redraw of its own UI
   // (~15 ms of CPU measured, mostly outside this thread), so an unchanged URL is left alone
   if (url !== location.pathname + location.search + location.hash) history.replaceState(null, '', url);

@@ -50,6 +50,10 @@ test('an iframe with ?embed=1&chart=pdf-heatmap shows that chart and sizes itsel
   for (const id of ['time-series', 'fft-plot', 'sobol-plot', 'loo-plot', 'controls']) assert.equal(await frame.isVisible(`#${id}`), false, `#${id} hidden`);
   const px = await inkedPixels(frame, 'pdf-heatmap');
   assert.ok(px.inked > 0.05 * px.w * px.h && px.colours > 2, `the heatmap is drawn (${JSON.stringify(px)})`);
+  // the run rewrote the frame's URL with its view state, and kept the chart it embeds (a reload shows the same)
+  const search = new URLSearchParams(await frame.evaluate(() => location.search));
+  assert.equal(search.get('chart'), 'pdf-heatmap', `chart= kept in ${search}`);
+  assert.equal(search.get('embed'), '1');
   // the parent was told the height, and the iframe now fits the chart without scrolling
   await page.waitForFunction(() => window.heights.length > 0);
   const fit = async () => {
