@@ -106,15 +106,34 @@ fn all_eight_at_once_from_fewer_runs_than_basis_terms() {
     // 90 design runs (the paper's rule at order 2) for an order-4 basis of 495 terms.
     assert_eq!(r.collocation.q, 90);
     assert!(r.runs <= 400);
+    let mut sampled = 0;
     for k in 0..r.t.len() {
+        let mut sum_first = 0.0;
         for id in &r.collocation.parameters {
+            let interval = r.sobol_first_interval[id][k];
             match (r.sobol_first[id][k], r.sobol_total[id][k]) {
-                (Some(s1), Some(st)) => assert!(r.pdf_method[k] == "surrogate" && s1 <= st + 1e-12),
-                (None, None) => assert_eq!(r.pdf_method[k], "sampling"),
+                (Some(s1), Some(st)) => {
+                    assert!(r.pdf_method[k] == "surrogate" && interval.is_none());
+                    assert!((0.0..=1.0).contains(&s1) && s1 <= st + 1e-12 && st <= 1.0 + 1e-12);
+                    sum_first += s1;
+                }
+                // From the direct runs: first-order only, inside its interval.
+                (Some(s1), None) => {
+                    let [lo, hi] = interval.expect("an interval");
+                    assert_eq!(r.pdf_method[k], "sampling");
+                    assert!(
+                        0.0 <= lo && lo <= s1 && s1 <= hi && hi <= 1.0,
+                        "{id} at {k}: {lo} {s1} {hi}"
+                    );
+                    sum_first += s1;
+                    sampled += 1;
+                }
                 other => panic!("{id} at {k}: {other:?}"),
             }
         }
+        assert!(sum_first <= 1.0 + 1e-9, "ΣS1 = {sum_first} at {k}");
     }
+    assert!(sampled > 0, "the test needs times shown from direct runs");
     assert!(r.pdf_error.iter().all(|e| (0.0..=1.0).contains(e)));
 }
 
@@ -178,8 +197,28 @@ fn the_cli_adds_runs_pdf_error_and_pdf_method_and_says_what_is_shown() {
     );
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!err.contains("leave-one-out"), "{err}");
-    if methods.contains_key("sampling") {
-        assert!(err.contains("direct runs (error ≤"), "{err}");
+    assert!(
+        methods.contains_key("sampling"),
+        "the test needs times from direct runs: {methods:?}"
+    );
+    assert!(err.contains("direct runs (error ≤"), "{err}");
+    // One uncertain input: where its PDF comes from direct runs, all the
+    // variance is that input's, S1 = ST = 1 exactly.
+    for (k, m) in v["pdf_method"].as_array().unwrap().iter().enumerate() {
+        let (s1, st) = (
+            &v["sobol_first"]["sleeper_distance"][k],
+            &v["sobol_total"]["sleeper_distance"][k],
+        );
+        let interval = &v["sobol_first_interval"]["sleeper_distance"][k];
+        if m == "sampling" && v["std"][k].as_f64().unwrap() > 0.0 {
+            assert_eq!(
+                (s1, st, interval),
+                (&json!(1.0), &json!(1.0), &json!([1.0, 1.0])),
+                "at {k}"
+            );
+        } else if m == "surrogate" {
+            assert!(s1.is_number() && st.is_number() && interval.is_null(), "at {k}");
+        }
     }
     for (args, field) in [
         (

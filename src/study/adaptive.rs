@@ -20,6 +20,7 @@ use crate::uq::basis::PceBasis;
 use crate::uq::multi_index::basis_size;
 use crate::uq::pdf::{empirical_pdf, surrogate_pdf, PdfOptions, PdfOverTime};
 use crate::uq::refine::{refine, RefineOptions, Refined, Source, MIN_SAMPLES};
+use crate::uq::sobol_sampling::{first_order_given_data, MIN_RUNS};
 use crate::uq::statistics::{loo_error, sobol_indices};
 use nalgebra::DMatrix;
 use serde::Serialize;
@@ -44,8 +45,9 @@ pub struct AdaptiveReport {
     pub mean: Vec<f64>,
     pub std: Vec<f64>,
     pub quantiles: Quantiles,
-    /// From the surrogate where it validates; null ("not available here")
-    /// where the PDF comes from direct runs.
+    /// From the surrogate where it validates; where the PDF comes from
+    /// direct runs, first-order indices estimated from those runs (exactly 1
+    /// with one uncertain input), total indices null ("not available here").
     pub sobol_first: BTreeMap<String, Vec<Option<f64>>>,
     pub sobol_total: BTreeMap<String, Vec<Option<f64>>>,
     /// The paper's surrogate's leave-one-out error on the design (for the chart).
@@ -62,6 +64,10 @@ pub struct AdaptiveReport {
     pub max_runs: usize,
     /// Fresh runs per round of validation and refinement.
     pub rounds: Vec<usize>,
+    /// The 95 % interval [lo, hi] of `sobol_first` where it is estimated
+    /// from direct runs (`uq::sobol_sampling`); null where it comes from the
+    /// surrogate, which states none.
+    pub sobol_first_interval: BTreeMap<String, Vec<Option<[f64; 2]>>>,
     /// What is shown, in words (the CLI prints them as warnings).
     pub notes: Vec<String>,
 }
@@ -234,6 +240,7 @@ fn assemble(
     let (mut p05, mut p50, mut p95) = (vec![0.0; t_len], vec![0.0; t_len], vec![0.0; t_len]);
     let mut first: Vec<Vec<Option<f64>>> = vec![vec![None; t_len]; ids.len()];
     let mut total: Vec<Vec<Option<f64>>> = vec![vec![None; t_len]; ids.len()];
+    let mut interval: Vec<Vec<Option<[f64; 2]>>> = vec![vec![None; t_len]; ids.len()];
     let (mut clipped, mut samples) = (0, 0);
     let mut pdf_edges = Vec::new();
     let mut place = |times: &[usize], pdf: PdfOverTime| {
@@ -271,6 +278,12 @@ fn assemble(
             mean[t] = m;
             std[t] = (col.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
         }
+        let mut sobol = SampledSobol {
+            first: &mut first,
+            total: &mut total,
+            interval: &mut interval,
+        };
+        sobol.place(&r.fresh_points, &direct, &sampled, config.seed)?;
     }
     let paper_coef = plan.collocation().fit(design_y)?;
     let pdf_method: Vec<&'static str> = r
@@ -314,6 +327,7 @@ fn assemble(
         target_error: config.target_error,
         max_runs: config.max_runs,
         rounds: r.rounds.clone(),
+        sobol_first_interval: plan.parameter_ids().into_iter().zip(interval).collect(),
         notes: Vec::new(),
     };
     report.notes = notes(&report, r.fresh_runs());
@@ -340,6 +354,56 @@ fn moments_and_sobol(
             first[k][t] = Some(f[k][c]);
             total[k][t] = Some(tt[k][c]);
         }
+    }
+}
+
+/// The Sobol indices of the times shown from direct runs, `[dim][t]`.
+struct SampledSobol<'a> {
+    first: &'a mut [Vec<Option<f64>>],
+    total: &'a mut [Vec<Option<f64>>],
+    interval: &'a mut [Vec<Option<[f64; 2]>>],
+}
+
+impl SampledSobol<'_> {
+    /// With one uncertain input all the variance is its own: S1 = ST = 1
+    /// exactly (0 where the runs are constant to round-off, as the
+    /// surrogate's). With more, first-order indices from the runs
+    /// themselves, no run added; total indices stay null. Fewer runs than
+    /// an estimate needs leave them all null.
+    fn place(
+        &mut self,
+        points: &[Vec<f64>],
+        direct: &DMatrix<f64>,
+        times: &[usize],
+        seed: u64,
+    ) -> Result<()> {
+        if self.first.len() == 1 {
+            for (c, &t) in times.iter().enumerate() {
+                let col = direct.column(c);
+                let m = col.mean();
+                let var = col.iter().map(|v| (v - m) * (v - m)).sum::<f64>();
+                let s = if var <= 1e-24 * (m * m * col.len() as f64 + var) {
+                    0.0
+                } else {
+                    1.0
+                };
+                self.first[0][t] = Some(s);
+                self.total[0][t] = Some(s);
+                self.interval[0][t] = Some([s, s]);
+            }
+            return Ok(());
+        }
+        if points.len() < MIN_RUNS {
+            return Ok(());
+        }
+        let est = first_order_given_data(points, direct, seed)?;
+        for (k, first) in self.first.iter_mut().enumerate() {
+            for (c, &t) in times.iter().enumerate() {
+                first[t] = Some(est.first[k][c]);
+                self.interval[k][t] = Some([est.lo[k][c], est.hi[k][c]]);
+            }
+        }
+        Ok(())
     }
 }
 

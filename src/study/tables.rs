@@ -90,9 +90,10 @@ pub fn pce_stats_csv(r: &PceReport) -> String {
 }
 
 /// The adaptive study's statistics over time: the columns of
-/// [`pce_stats_csv`] with `pdf_error` after the quantiles; a Sobol index
-/// that is not available at a time (its PDF comes from direct runs) is an
-/// empty cell, as it is `null` in the JSON.
+/// [`pce_stats_csv`] with `pdf_error` after the quantiles, then
+/// `sobol_first_lo:ID` and `sobol_first_hi:ID`, the interval of a
+/// first-order index estimated from direct runs; a value that is not
+/// available at a time is an empty cell, as it is `null` in the JSON.
 pub fn adaptive_stats_csv(r: &AdaptiveReport) -> String {
     let nulls_empty = |by_id: &BTreeMap<String, Vec<Option<f64>>>| -> BTreeMap<String, Vec<f64>> {
         by_id
@@ -101,6 +102,13 @@ pub fn adaptive_stats_csv(r: &AdaptiveReport) -> String {
             .collect()
     };
     let (first, total) = (nulls_empty(&r.sobol_first), nulls_empty(&r.sobol_total));
+    let end = |e: usize| -> BTreeMap<String, Vec<Option<f64>>> {
+        r.sobol_first_interval
+            .iter()
+            .map(|(id, v)| (id.clone(), v.iter().map(|x| x.map(|i| i[e])).collect()))
+            .collect()
+    };
+    let (lo, hi) = (nulls_empty(&end(0)), nulls_empty(&end(1)));
     Table::new()
         .column("t", &r.t)
         .column("deterministic", &r.deterministic)
@@ -113,6 +121,8 @@ pub fn adaptive_stats_csv(r: &AdaptiveReport) -> String {
         .column("loo_error", &r.loo_error)
         .per_parameter("sobol_first", &first)
         .per_parameter("sobol_total", &total)
+        .per_parameter("sobol_first_lo", &lo)
+        .per_parameter("sobol_first_hi", &hi)
         .csv()
 }
 

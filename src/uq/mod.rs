@@ -14,6 +14,7 @@ pub mod ks_bound;
 pub mod multi_index;
 pub mod pdf;
 pub mod refine;
+pub mod sobol_sampling;
 pub mod sparse;
 pub mod statistics;
 
