@@ -66,6 +66,19 @@ pub fn surrogate_error(samples: &[f64], eps: f64, m: usize) -> f64 {
     (widest_band(samples, eps) + p + d).min(1.0)
 }
 
+/// [`surrogate_error`] of a surrogate that is `value` at each of its
+/// `n_samples` samples, the same number without them.
+pub fn surrogate_error_constant(value: f64, n_samples: usize, eps: f64, m: usize) -> f64 {
+    let p = clopper_pearson_none(m, RISK / 2.0);
+    let d = dkw(n_samples, RISK / 2.0);
+    let band = if n_samples == 0 {
+        1.0
+    } else {
+        band_without_counting(value, value, eps).unwrap_or(1.0)
+    };
+    (band + p + d).min(1.0)
+}
+
 /// p + D of [`surrogate_error`]: its part that no surrogate can avoid.
 pub fn surrogate_floor(m: usize, n_samples: usize) -> f64 {
     clopper_pearson_none(m, RISK / 2.0) + dkw(n_samples, RISK / 2.0)
@@ -88,17 +101,10 @@ pub fn widest_band(samples: &[f64], eps: f64) -> f64 {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
             (l.min(v), h.max(v))
         });
-    if !(lo.is_finite() && hi.is_finite() && eps.is_finite()) {
-        return 1.0;
+    if let Some(band) = band_without_counting(lo, hi, eps) {
+        return band;
     }
-    let res = resolution(lo.abs().max(hi.abs()));
-    if eps <= res && hi - lo <= res {
-        return 0.0; // one value to round-off, in the model as in the surrogate
-    }
-    let eps = eps.max(res);
-    if eps >= hi - lo {
-        return 1.0;
-    }
+    let eps = eps.max(resolution(lo.abs().max(hi.abs())));
     const PER_EPS: f64 = 16.0;
     const MAX_BUCKETS: usize = 1 << 16;
     let buckets = (((hi - lo) / eps * PER_EPS).ceil() as usize).clamp(1, MAX_BUCKETS);
@@ -116,6 +122,20 @@ pub fn widest_band(samples: &[f64], eps: f64) -> f64 {
         widest = widest.max(window);
     }
     widest as f64 / n as f64
+}
+
+/// W(ε) of samples spanning [lo, hi] where it needs no counting: 0 for one
+/// value and a residual both within round-off, 1 for ε at least the span
+/// (or anything non-finite); `None` otherwise.
+fn band_without_counting(lo: f64, hi: f64, eps: f64) -> Option<f64> {
+    if !(lo.is_finite() && hi.is_finite() && eps.is_finite()) {
+        return Some(1.0);
+    }
+    let res = resolution(lo.abs().max(hi.abs()));
+    if eps <= res && hi - lo <= res {
+        return Some(0.0); // one value to round-off, in the model as in the surrogate
+    }
+    (eps.max(res) >= hi - lo).then_some(1.0)
 }
 
 #[cfg(test)]
@@ -156,6 +176,21 @@ mod tests {
             );
         }
         assert_eq!(widest_band(&[1.0; 10], 0.0), 0.0);
+        // A constant surrogate's error without its samples is the one with them.
+        for (value, eps) in [
+            (0.0, 0.0),
+            (0.0, 1e-10),
+            (0.0, 0.3),
+            (2.5, 1e-9),
+            (2.5, 1.0),
+            (0.0, f64::NAN),
+        ] {
+            assert_eq!(
+                surrogate_error_constant(value, 500, eps, 129),
+                surrogate_error(&[value; 500], eps, 129),
+                "{value} {eps}"
+            );
+        }
         assert_eq!(widest_band(&v, 2.0), 1.0);
     }
 }

@@ -23,7 +23,10 @@ use super::design::{collocation_points, Scheme};
 use super::fit::Collocation;
 use super::fresh_points::FreshPoints;
 use super::jacobi::Jacobi;
-use super::ks_bound::{clopper_pearson_none, dkw, sampling_error, surrogate_error, surrogate_floor, RISK};
+use super::ks_bound::{
+    clopper_pearson_none, dkw, sampling_error, surrogate_error, surrogate_error_constant, surrogate_floor,
+    RISK,
+};
 use super::multi_index::basis_size;
 use super::sparse::sparse_fit;
 use crate::error::{Error, Result};
@@ -326,16 +329,36 @@ fn surrogate_errors(
             })
             .collect()
     };
-    let chunks: Vec<&[usize]> = times.chunks(TIME_BLOCK).collect();
+    // A column of zeros (a time the surrogate was not fitted for, see
+    // `Surrogate`, or one fitted as exactly 0) has all its N samples 0: its
+    // error follows from ε alone, without the N × S product that is most
+    // of the work, and is the same number.
+    let fitted: Vec<usize> = times
+        .iter()
+        .copied()
+        .filter(|&t| s.coef.column(t).iter().any(|&c| c != 0.0))
+        .collect();
+    let n = sample_points.len();
+    let constant = |t: usize| -> f64 {
+        let eps = (0..m).map(|i| y[(i, t)].abs()).fold(0.0, f64::max);
+        surrogate_error_constant(0.0, n, eps, m)
+    };
+    let chunks: Vec<&[usize]> = fitted.chunks(TIME_BLOCK).collect();
     #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
-    {
+    let errs: Vec<f64> = {
         use rayon::prelude::*;
         chunks.par_iter().flat_map_iter(|c| block(c)).collect()
-    }
+    };
     #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
-    {
-        chunks.iter().flat_map(|c| block(c)).collect()
-    }
+    let errs: Vec<f64> = chunks.iter().flat_map(|c| block(c)).collect();
+    let mut errs = fitted.iter().zip(errs).peekable();
+    times
+        .iter()
+        .map(|&t| match errs.next_if(|(&f, _)| f == t) {
+            Some((_, e)) => e,
+            None => constant(t),
+        })
+        .collect()
 }
 
 /// The smallest error a surrogate can state after a batch of `m` runs.
