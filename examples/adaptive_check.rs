@@ -1,8 +1,5 @@
-//! The adaptive study measured (not in CI: minutes of simulation).
-//!
-//! `cargo run --release --example adaptive_check -- bench`: runs, seconds,
-//! largest stated error and sampled times of the adaptive study for the
-//! paper's twelve presets and `all`.
+//! The adaptive study measured (not in CI: minutes of simulation; the
+//! per-preset figures are `wheelrail bench --adaptive`).
 //!
 //! `cargo run --release --example adaptive_check -- ks PRESET [N]`: the
 //! adaptive study against N (default 2000) direct runs at independent
@@ -10,36 +7,17 @@
 //! (t ≥ 1.5 s), and how often the stated error is below it.
 use serde_json::json;
 use std::time::Instant;
-use wheelrail::study::{adaptive_plan, adaptive_study, mc_points, run_at, Silent, StudyConfig, PRESETS};
+use wheelrail::study::{adaptive_plan, adaptive_study, mc_points, run_at, Silent, StudyConfig};
 use wheelrail::uq::pdf::{empirical_pdf, PdfOptions};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
-        Some("bench") => bench(),
         Some("ks") => ks(
             args.get(1).map_or("marr", String::as_str),
             args.get(2).and_then(|s| s.parse().ok()).unwrap_or(2000),
         ),
-        _ => eprintln!("usage: adaptive_check bench | ks PRESET [N]"),
-    }
-}
-
-fn bench() {
-    let names: Vec<&str> = PRESETS.iter().map(|(n, _)| *n).chain(["all"]).collect();
-    println!("preset\truns\tseconds\tmax_error\tsampled_times");
-    for name in names {
-        let config = StudyConfig::from_json(json!({"preset": name, "adaptive": true})).unwrap();
-        let start = Instant::now();
-        let r = adaptive_study(&config, &Silent).unwrap();
-        let secs = start.elapsed().as_secs_f64();
-        let worst = r.pdf_error.iter().copied().fold(0.0, f64::max);
-        let sampled = r.pdf_method.iter().filter(|m| **m == "sampling").count();
-        println!(
-            "{name}\t{}\t{secs:.2}\t{worst:.4}\t{sampled}/{}",
-            r.runs,
-            r.t.len()
-        );
+        _ => eprintln!("usage: adaptive_check ks PRESET [N]"),
     }
 }
 

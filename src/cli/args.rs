@@ -220,6 +220,9 @@ pub struct BenchArgs {
     /// The PCE preset to time end to end.
     #[arg(long, default_value = "marr+track_stiffness+sleeper_distance")]
     pub preset: String,
+    /// Instead: the adaptive study of every paper preset and `all`, once each (minutes).
+    #[arg(long)]
+    pub adaptive: bool,
     #[command(flatten)]
     pub model: ModelArgs,
 }

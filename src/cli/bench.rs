@@ -13,6 +13,9 @@ use wheelrail::model::{simulate, Method, SolverOptions, SolverStats};
 use wheelrail::study::{analyse, run_all_with, StudyConfig, StudyPlan};
 
 pub fn bench(args: &BenchArgs, ui: Ui) -> Result<()> {
+    if args.adaptive {
+        return super::bench_adaptive::bench_adaptive(args, ui);
+    }
     let repeat = args.repeat.max(1);
     let mut runs = Vec::new();
     for &method in Method::ALL {

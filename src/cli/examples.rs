@@ -35,7 +35,8 @@ Examples:
 pub const BENCH: &str = "\
 Examples:
   wheelrail bench
-  wheelrail bench --repeat 5 --preset marr";
+  wheelrail bench --repeat 5 --preset marr
+  wheelrail bench --adaptive                   # every paper preset and all, adaptive (minutes)";
 
 pub const URL: &str = "\
 Examples:

@@ -2,6 +2,7 @@
 
 mod args;
 mod bench;
+mod bench_adaptive;
 mod examples;
 mod output;
 mod params;
