@@ -11,7 +11,7 @@
 //! is an empty cell, as JSON's `null` is.
 
 use super::adaptive::AdaptiveReport;
-use super::analysis::{PceReport, PdfReport};
+use super::analysis::{PceReport, PdfReport, Quantiles};
 use super::monte_carlo::McReport;
 use super::spectrum::FftReport;
 use std::collections::BTreeMap;
@@ -29,6 +29,15 @@ impl<'a> Table<'a> {
     fn column(mut self, name: impl Into<String>, values: &'a [f64]) -> Self {
         self.columns.push((name.into(), values));
         self
+    }
+
+    /// `mean, std, p05, p50, p95`: the statistics every table of a study has.
+    fn moments(self, mean: &'a [f64], std: &'a [f64], q: &'a Quantiles) -> Self {
+        self.column("mean", mean)
+            .column("std", std)
+            .column("p05", &q.p05)
+            .column("p50", &q.p50)
+            .column("p95", &q.p95)
     }
 
     /// One column per parameter, named `prefix:id`, in the report's (sorted) order.
@@ -78,11 +87,7 @@ pub fn pce_stats_csv(r: &PceReport) -> String {
     Table::new()
         .column("t", &r.t)
         .column("deterministic", &r.deterministic)
-        .column("mean", &r.mean)
-        .column("std", &r.std)
-        .column("p05", &r.quantiles.p05)
-        .column("p50", &r.quantiles.p50)
-        .column("p95", &r.quantiles.p95)
+        .moments(&r.mean, &r.std, &r.quantiles)
         .column("loo_error", &r.loo_error)
         .per_parameter("sobol_first", &r.sobol_first)
         .per_parameter("sobol_total", &r.sobol_total)
@@ -112,11 +117,7 @@ pub fn adaptive_stats_csv(r: &AdaptiveReport) -> String {
     Table::new()
         .column("t", &r.t)
         .column("deterministic", &r.deterministic)
-        .column("mean", &r.mean)
-        .column("std", &r.std)
-        .column("p05", &r.quantiles.p05)
-        .column("p50", &r.quantiles.p50)
-        .column("p95", &r.quantiles.p95)
+        .moments(&r.mean, &r.std, &r.quantiles)
         .column("pdf_error", &r.pdf_error)
         .column("loo_error", &r.loo_error)
         .per_parameter("sobol_first", &first)
@@ -133,11 +134,7 @@ pub fn mc_stats_csv(r: &McReport) -> String {
     let c = &r.comparison;
     Table::new()
         .column("t", &r.t)
-        .column("mean", &r.mean)
-        .column("std", &r.std)
-        .column("p05", &r.quantiles.p05)
-        .column("p50", &r.quantiles.p50)
-        .column("p95", &r.quantiles.p95)
+        .moments(&r.mean, &r.std, &r.quantiles)
         .column("pce_mean", &c.pce_mean)
         .column("pce_std", &c.pce_std)
         .column("wasserstein", &c.wasserstein)
