@@ -9,7 +9,7 @@
 //! the result into the report, every time's statistics from the same source
 //! as its PDF.
 
-use super::analysis::{CollocationReport, PdfReport, Quantiles};
+use super::analysis::{CollocationReport, PceReport, PdfReport, Quantiles};
 use super::config::StudyConfig;
 use super::plan::StudyPlan;
 use super::presets::preset;
@@ -34,26 +34,17 @@ pub const MAX_BUDGET: usize = 100_000;
 /// sparsely on it: fewer runs than basis terms (495 at n = 8, p = 4).
 pub const SPARSE_FROM_DIMS: usize = 4;
 
-/// `wheelrail pce --adaptive` output: the fields of `pce` (Sobol indices
-/// null at times reported from direct runs), plus the adaptive ones.
+/// `wheelrail pce --adaptive` output: the fields of `pce` (in the same
+/// places of the JSON), then the adaptive ones.
 #[derive(Debug, Clone, Serialize)]
 pub struct AdaptiveReport {
-    pub t: Vec<f64>,
-    pub output: String,
-    pub unit: String,
-    pub deterministic: Vec<f64>,
-    pub mean: Vec<f64>,
-    pub std: Vec<f64>,
-    pub quantiles: Quantiles,
-    /// From the surrogate where it validates; where the PDF comes from
-    /// direct runs, first-order indices estimated from those runs (exactly 1
-    /// with one uncertain input), total indices null ("not available here").
-    pub sobol_first: BTreeMap<String, Vec<Option<f64>>>,
-    pub sobol_total: BTreeMap<String, Vec<Option<f64>>>,
-    /// The paper's surrogate's leave-one-out error on the design (for the chart).
-    pub loo_error: Vec<f64>,
-    pub pdf: PdfReport,
-    pub collocation: CollocationReport,
+    /// Sobol indices from the surrogate where it validates; where the PDF
+    /// comes from direct runs, first-order indices estimated from those runs
+    /// (exactly 1 with one uncertain input), total indices null ("not
+    /// available here"). `loo_error` is the paper's surrogate's on the design
+    /// (for the chart).
+    #[serde(flatten)]
+    pub pce: PceReport<Option<f64>>,
     /// Every simulation: nominal, design and fresh runs.
     pub runs: usize,
     /// The stated KS error of each time's PDF (≈ 95 % confidence).
@@ -70,6 +61,16 @@ pub struct AdaptiveReport {
     pub sobol_first_interval: BTreeMap<String, Vec<Option<[f64; 2]>>>,
     /// What is shown, in words (the CLI prints them as warnings).
     pub notes: Vec<String>,
+}
+
+/// The shared fields read as the report's own (`report.t`, `report.mean`),
+/// as they were before they were shared.
+impl std::ops::Deref for AdaptiveReport {
+    type Target = PceReport<Option<f64>>;
+
+    fn deref(&self) -> &Self::Target {
+        &self.pce
+    }
 }
 
 /// Refuses a bad adaptive setting (naming the field) before any run.
@@ -296,30 +297,32 @@ fn assemble(
         .collect();
     let runs = 1 + plan.n_points() + r.fresh_runs();
     let mut report = AdaptiveReport {
-        t: det.t.clone(),
-        output: output.id().into(),
-        unit: output.unit().into(),
-        deterministic: det.get(output).to_vec(),
-        mean,
-        std,
-        quantiles: Quantiles { p05, p50, p95 },
-        sobol_first: ids.iter().cloned().zip(first).collect(),
-        sobol_total: ids.iter().cloned().zip(total).collect(),
-        loo_error: loo_error(plan.collocation(), design_y, &paper_coef)?,
-        pdf: PdfReport {
-            edges: pdf_edges,
-            density,
-            clipped,
-            samples,
-        },
-        collocation: CollocationReport {
-            s: plan.basis_size(),
-            q: plan.n_points(),
-            cond: plan.cond(),
-            order: plan.config().order,
-            scheme: plan.config().scheme.clone(),
-            parameters: ids,
-            points: plan.points().to_vec(),
+        pce: PceReport {
+            t: det.t.clone(),
+            output: output.id().into(),
+            unit: output.unit().into(),
+            deterministic: det.get(output).to_vec(),
+            mean,
+            std,
+            quantiles: Quantiles { p05, p50, p95 },
+            sobol_first: ids.iter().cloned().zip(first).collect(),
+            sobol_total: ids.iter().cloned().zip(total).collect(),
+            loo_error: loo_error(plan.collocation(), design_y, &paper_coef)?,
+            pdf: PdfReport {
+                edges: pdf_edges,
+                density,
+                clipped,
+                samples,
+            },
+            collocation: CollocationReport {
+                s: plan.basis_size(),
+                q: plan.n_points(),
+                cond: plan.cond(),
+                order: plan.config().order,
+                scheme: plan.config().scheme.clone(),
+                parameters: ids,
+                points: plan.points().to_vec(),
+            },
         },
         runs,
         pdf_error: r.pdf_error.clone(),

@@ -46,9 +46,11 @@ pub struct CollocationReport {
     pub points: Vec<Vec<f64>>,
 }
 
-/// `wheelrail pce` output (docs/MODEL.md §15).
+/// `wheelrail pce` output (docs/MODEL.md §15). `S` is a Sobol index: a
+/// number here; in the adaptive study's report (which shares these fields)
+/// `Option<f64>`, null where none is available.
 #[derive(Debug, Clone, Serialize)]
-pub struct PceReport {
+pub struct PceReport<S = f64> {
     pub t: Vec<f64>,
     pub output: String,
     pub unit: String,
@@ -56,8 +58,8 @@ pub struct PceReport {
     pub mean: Vec<f64>,
     pub std: Vec<f64>,
     pub quantiles: Quantiles,
-    pub sobol_first: BTreeMap<String, Vec<f64>>,
-    pub sobol_total: BTreeMap<String, Vec<f64>>,
+    pub sobol_first: BTreeMap<String, Vec<S>>,
+    pub sobol_total: BTreeMap<String, Vec<S>>,
     /// Relative leave-one-out error per time (closed form from the hat matrix).
     pub loo_error: Vec<f64>,
     pub pdf: PdfReport,
