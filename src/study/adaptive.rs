@@ -9,7 +9,7 @@
 //! the result into the report, every time's statistics from the same source
 //! as its PDF.
 
-use super::analysis::{CollocationReport, PdfReport, Quantiles};
+use super::analysis::{CollocationReport, PceReport, PdfReport, Quantiles};
 use super::config::StudyConfig;
 use super::plan::StudyPlan;
 use super::presets::preset;
@@ -21,6 +21,7 @@ use crate::uq::fresh_points::FreshPoints;
 use crate::uq::multi_index::basis_size;
 use crate::uq::pdf::{empirical_pdf, surrogate_pdf, PdfOptions, PdfOverTime};
 use crate::uq::refine::{refine, RefineOptions, Refined, Source, MIN_SAMPLES};
+use crate::uq::sobol_sampling::{first_order_given_data, MIN_RUNS};
 use crate::uq::statistics::{loo_error, sobol_indices};
 use nalgebra::DMatrix;
 use serde::Serialize;
@@ -34,25 +35,17 @@ pub const MAX_BUDGET: usize = 100_000;
 /// sparsely on it: fewer runs than basis terms (495 at n = 8, p = 4).
 pub const SPARSE_FROM_DIMS: usize = 4;
 
-/// `wheelrail pce --adaptive` output: the fields of `pce` (Sobol indices
-/// null at times reported from direct runs), plus the adaptive ones.
+/// `wheelrail pce --adaptive` output: the fields of `pce` (in the same
+/// places of the JSON), then the adaptive ones.
 #[derive(Debug, Clone, Serialize)]
 pub struct AdaptiveReport {
-    pub t: Vec<f64>,
-    pub output: String,
-    pub unit: String,
-    pub deterministic: Vec<f64>,
-    pub mean: Vec<f64>,
-    pub std: Vec<f64>,
-    pub quantiles: Quantiles,
-    /// From the surrogate where it validates; null ("not available here")
-    /// where the PDF comes from direct runs.
-    pub sobol_first: BTreeMap<String, Vec<Option<f64>>>,
-    pub sobol_total: BTreeMap<String, Vec<Option<f64>>>,
-    /// The paper's surrogate's leave-one-out error on the design (for the chart).
-    pub loo_error: Vec<f64>,
-    pub pdf: PdfReport,
-    pub collocation: CollocationReport,
+    /// Sobol indices from the surrogate where it validates; where the PDF
+    /// comes from direct runs, first-order indices estimated from those runs
+    /// (exactly 1 with one uncertain input), total indices null ("not
+    /// available here"). `loo_error` is the paper's surrogate's on the design
+    /// (for the chart).
+    #[serde(flatten)]
+    pub pce: PceReport<Option<f64>>,
     /// Every simulation: nominal, design and fresh runs.
     pub runs: usize,
     /// The stated KS error of each time's PDF (≈ 95 % confidence).
@@ -63,8 +56,22 @@ pub struct AdaptiveReport {
     pub max_runs: usize,
     /// Fresh runs per round of validation and refinement.
     pub rounds: Vec<usize>,
+    /// The 95 % interval [lo, hi] of `sobol_first` where it is estimated
+    /// from direct runs (`uq::sobol_sampling`); null where it comes from the
+    /// surrogate, which states none.
+    pub sobol_first_interval: BTreeMap<String, Vec<Option<[f64; 2]>>>,
     /// What is shown, in words (the CLI prints them as warnings).
     pub notes: Vec<String>,
+}
+
+/// The shared fields read as the report's own (`report.t`, `report.mean`),
+/// as they were before they were shared.
+impl std::ops::Deref for AdaptiveReport {
+    type Target = PceReport<Option<f64>>;
+
+    fn deref(&self) -> &Self::Target {
+        &self.pce
+    }
 }
 
 /// Refuses a bad adaptive setting (naming the field) before any run.
@@ -264,6 +271,7 @@ fn assemble(
     let (mut p05, mut p50, mut p95) = (vec![0.0; t_len], vec![0.0; t_len], vec![0.0; t_len]);
     let mut first: Vec<Vec<Option<f64>>> = vec![vec![None; t_len]; ids.len()];
     let mut total: Vec<Vec<Option<f64>>> = vec![vec![None; t_len]; ids.len()];
+    let mut interval: Vec<Vec<Option<[f64; 2]>>> = vec![vec![None; t_len]; ids.len()];
     let (mut clipped, mut samples) = (0, 0);
     let mut pdf_edges = Vec::new();
     let mut place = |times: &[usize], pdf: PdfOverTime| {
@@ -301,6 +309,12 @@ fn assemble(
             mean[t] = m;
             std[t] = (col.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
         }
+        let mut sobol = SampledSobol {
+            first: &mut first,
+            total: &mut total,
+            interval: &mut interval,
+        };
+        sobol.place(&r.fresh_points, &direct, &sampled, config.seed)?;
     }
     let paper_coef = plan.collocation().fit(design_y)?;
     let pdf_method: Vec<&'static str> = r
@@ -313,30 +327,32 @@ fn assemble(
         .collect();
     let runs = 1 + plan.n_points() + r.fresh_runs();
     let mut report = AdaptiveReport {
-        t: det.t.clone(),
-        output: output.id().into(),
-        unit: output.unit().into(),
-        deterministic: det.get(output).to_vec(),
-        mean,
-        std,
-        quantiles: Quantiles { p05, p50, p95 },
-        sobol_first: ids.iter().cloned().zip(first).collect(),
-        sobol_total: ids.iter().cloned().zip(total).collect(),
-        loo_error: loo_error(plan.collocation(), design_y, &paper_coef)?,
-        pdf: PdfReport {
-            edges: pdf_edges,
-            density,
-            clipped,
-            samples,
-        },
-        collocation: CollocationReport {
-            s: plan.basis_size(),
-            q: plan.n_points(),
-            cond: plan.cond(),
-            order: plan.config().order,
-            scheme: plan.config().scheme.clone(),
-            parameters: ids,
-            points: plan.points().to_vec(),
+        pce: PceReport {
+            t: det.t.clone(),
+            output: output.id().into(),
+            unit: output.unit().into(),
+            deterministic: det.get(output).to_vec(),
+            mean,
+            std,
+            quantiles: Quantiles { p05, p50, p95 },
+            sobol_first: ids.iter().cloned().zip(first).collect(),
+            sobol_total: ids.iter().cloned().zip(total).collect(),
+            loo_error: loo_error(plan.collocation(), design_y, &paper_coef)?,
+            pdf: PdfReport {
+                edges: pdf_edges,
+                density,
+                clipped,
+                samples,
+            },
+            collocation: CollocationReport {
+                s: plan.basis_size(),
+                q: plan.n_points(),
+                cond: plan.cond(),
+                order: plan.config().order,
+                scheme: plan.config().scheme.clone(),
+                parameters: ids,
+                points: plan.points().to_vec(),
+            },
         },
         runs,
         pdf_error: r.pdf_error.clone(),
@@ -344,6 +360,7 @@ fn assemble(
         target_error: config.target_error,
         max_runs: config.max_runs,
         rounds: r.rounds.clone(),
+        sobol_first_interval: plan.parameter_ids().into_iter().zip(interval).collect(),
         notes: Vec::new(),
     };
     report.notes = notes(&report, r.fresh_runs());
@@ -370,6 +387,56 @@ fn moments_and_sobol(
             first[k][t] = Some(f[k][c]);
             total[k][t] = Some(tt[k][c]);
         }
+    }
+}
+
+/// The Sobol indices of the times shown from direct runs, `[dim][t]`.
+struct SampledSobol<'a> {
+    first: &'a mut [Vec<Option<f64>>],
+    total: &'a mut [Vec<Option<f64>>],
+    interval: &'a mut [Vec<Option<[f64; 2]>>],
+}
+
+impl SampledSobol<'_> {
+    /// With one uncertain input all the variance is its own: S1 = ST = 1
+    /// exactly (0 where the runs are constant to round-off, as the
+    /// surrogate's). With more, first-order indices from the runs
+    /// themselves, no run added; total indices stay null. Fewer runs than
+    /// an estimate needs leave them all null.
+    fn place(
+        &mut self,
+        points: &[Vec<f64>],
+        direct: &DMatrix<f64>,
+        times: &[usize],
+        seed: u64,
+    ) -> Result<()> {
+        if self.first.len() == 1 {
+            for (c, &t) in times.iter().enumerate() {
+                let col = direct.column(c);
+                let m = col.mean();
+                let var = col.iter().map(|v| (v - m) * (v - m)).sum::<f64>();
+                let s = if var <= 1e-24 * (m * m * col.len() as f64 + var) {
+                    0.0
+                } else {
+                    1.0
+                };
+                self.first[0][t] = Some(s);
+                self.total[0][t] = Some(s);
+                self.interval[0][t] = Some([s, s]);
+            }
+            return Ok(());
+        }
+        if points.len() < MIN_RUNS {
+            return Ok(());
+        }
+        let est = first_order_given_data(points, direct, seed)?;
+        for (k, first) in self.first.iter_mut().enumerate() {
+            for (c, &t) in times.iter().enumerate() {
+                first[t] = Some(est.first[k][c]);
+                self.interval[k][t] = Some([est.lo[k][c], est.hi[k][c]]);
+            }
+        }
+        Ok(())
     }
 }
 
