@@ -83,6 +83,19 @@ function syncUrl() {
   if (url !== location.pathname + location.search + location.hash) history.replaceState(null, '', url);
 }
 
+// During a drag the URL follows at most every URL_EVERY_MS, the last value always: each
+// replaceState costs the browser ~15 ms of CPU, which on 2 cores the preview's worker needs.
+const URL_EVERY_MS = 250;
+let urlSyncedAt = -Infinity;
+let urlTimer = 0;
+function syncUrlThrottled() {
+  clearTimeout(urlTimer);
+  const wait = urlSyncedAt + URL_EVERY_MS - performance.now();
+  const sync = () => ((urlSyncedAt = performance.now()), syncUrl());
+  if (wait <= 0) sync();
+  else urlTimer = setTimeout(sync, wait);
+}
+
 function wireEvents() {
   const form = $('controls');
   form.addEventListener('submit', (e) => {
@@ -217,7 +230,7 @@ function showPreview(req, run, ms) {
     clearError();
   }
   state = normalize({ ...state, set: req.set });
-  syncUrl();
+  syncUrlThrottled();
   showStale();
   return { elapsed_ms: done - req.t0, steps, run_ms: ms, draw_ms: done - td };
 }
