@@ -146,12 +146,9 @@ impl Study {
             )));
         }
         let tr = study::run_fresh(&self.plan, k).map_err(js_err)?;
-        let y = tr.get(self.output);
-        let mut v = Vec::with_capacity(1 + 2 * tr.t.len());
-        v.push(tr.t.len() as f64);
-        v.extend_from_slice(&tr.t);
-        v.extend_from_slice(y);
-        Ok(Float64Array::from(v.as_slice()))
+        Ok(Float64Array::from(
+            super::data::pack_output(&tr, self.output).as_slice(),
+        ))
     }
 
     /// Starts the refinement (the fit worker, once every design run is in):

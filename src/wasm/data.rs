@@ -281,6 +281,16 @@ fn max_of(a: &[f64]) -> Option<f64> {
     )
 }
 
+/// One output of a run packed for the page as [n, t (n), output (n)]: what
+/// a Monte Carlo or fresh run sends back (only the output the study needs).
+pub fn pack_output(tr: &Trajectory, output: Output) -> Vec<f64> {
+    let mut v = Vec::with_capacity(1 + 2 * tr.t.len());
+    v.push(tr.t.len() as f64);
+    v.extend_from_slice(&tr.t);
+    v.extend_from_slice(tr.get(output));
+    v
+}
+
 /// A trajectory that holds only `output` (the other series empty).
 pub fn only(output: Output, tr: Trajectory) -> Trajectory {
     let mut series: Vec<Vec<f64>> = vec![Vec::new(); tr.series.len()];

@@ -521,12 +521,7 @@ impl Study {
         }
         let pts = self.mc_points.as_deref().unwrap_or_default();
         let tr = data::run_mc_sample(&self.plan, pts, k).map_err(js_err)?;
-        let y = tr.get(self.output);
-        let mut v = Vec::with_capacity(1 + 2 * tr.t.len());
-        v.push(tr.t.len() as f64);
-        v.extend_from_slice(&tr.t);
-        v.extend_from_slice(y);
-        Ok(Float64Array::from(v.as_slice()))
+        Ok(Float64Array::from(data::pack_output(&tr, self.output).as_slice()))
     }
     #[wasm_bindgen(js_name = startMonteCarlo)]
     pub fn start_monte_carlo(&mut self, runs: f64) -> JsResult<()> {
