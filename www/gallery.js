@@ -161,7 +161,10 @@ function caseOfPreset(preset, firstOutput) {
       const fft = await fitter.call('export', { job, kind: 'fft' });
       entry.ms = performance.now() - t0;
       status(`${caseWords(preset)}: ${Q + 1} runs and the fit in ${(entry.ms / 1000).toFixed(1)} s.`);
-      if (outputsOfCase(preset).length && FIGURES.some((f) => f.kind === 'pdf' && f.preset === preset)) scheduleRefine(preset, firstOutput);
+      if (FIGURES.some((f) => f.kind === 'pdf' && f.preset === preset)) {
+        // every output the case's PDF figures show, the one first asked for first
+        for (const o of [firstOutput, ...outputsOfCase(preset).filter((o) => o !== firstOutput)]) scheduleRefine(preset, o);
+      }
       return { job, config, fft, first: chartsOf(reply) };
     });
     entry.charts.set(firstOutput, entry.ready.then((r) => r.first));
@@ -212,22 +215,25 @@ function enqueue(work) {
 
 // ---------------------------------------------------------------- adaptive (docs/adaptive.md)
 // Once a case's paper picture is drawn and the pool has been idle for IDLE_MS, the case's adaptive
-// study runs in the background for the output its first card showed; its cards then draw that
-// output from it and say its stated error ("stated error ≤ 0.048 (145 runs)"). Any card that
-// needs the pool stops it (it starts again later): the paper's pictures come first.
+// study runs in the background, one output after another (the one its first card showed first,
+// then every other output its PDF figures show: the loop refines one output); the cards then
+// draw each refined output from it and say its stated error ("μ_total: stated error ≤ 0.048
+// (145 runs)"). Any card that needs the pool stops it (it starts again later): the paper's
+// pictures come first.
 const IDLE_MS = 1500;
 let busy = 0; // pool work queued or running (enqueue)
 const toRefine = []; // [preset, output] waiting for an idle pool
-const refinedCases = new Map(); // preset -> {output, charts, summary} | {error}
+const refinedCases = new Map(); // refineKey(preset, output) -> {charts, summary} | {error}
+const refineKey = (preset, output) => `${preset}|${output}`;
 let background = null; // {preset, handle} while a refinement runs
 let idleTimer = null;
 let refinedCount = 0;
 Object.defineProperty(window.wheelrailGallery, 'refined', { get: () => refinedCount });
 
 function scheduleRefine(preset, output) {
-  if (refinedCases.has(preset) || toRefine.some(([p]) => p === preset)) return;
+  if (refinedCases.has(refineKey(preset, output)) || toRefine.some(([p, o]) => p === preset && o === output)) return;
   toRefine.push([preset, output]);
-  statedText(preset, 'refining…');
+  statedText(preset);
 }
 
 function kick() {
@@ -246,20 +252,21 @@ async function refineCase(preset, output) {
   probe.free();
   const job = nextJob();
   const handle = startStudy({ pool, fitter, config, job, Q });
-  background = { preset, handle };
+  background = { preset, output, handle };
   try {
     const { refined } = await handle.promise;
     fitter.call('drop', { job }).catch(() => {});
-    refinedCases.set(preset, { output, charts: chartsOf(refined), summary: refined.summary });
+    refinedCases.set(refineKey(preset, output), { charts: chartsOf(refined), summary: refined.summary });
     refinedCount += 1;
+    statedText(preset);
     for (const f of FIGURES) {
-      if (f.kind === 'pdf' && f.preset === preset && drawn.has(f.id)) await drawn.get(f.id).then(() => drawPdfPanels(f, document.querySelector(`[data-figure="${f.id}"]`), output)).catch(() => {});
+      if (f.kind === 'pdf' && f.preset === preset && f.outputs.includes(output) && drawn.has(f.id)) await drawn.get(f.id).then(() => drawPdfPanels(f, document.querySelector(`[data-figure="${f.id}"]`), output)).catch(() => {});
     }
   } catch (err) {
     if (err.name === 'AbortError') toRefine.unshift([preset, output]); // gave way: again later
     else {
-      refinedCases.set(preset, { error: err.message });
-      statedText(preset, `not refined: ${err.message}`);
+      refinedCases.set(refineKey(preset, output), { error: err.message });
+      statedText(preset);
     }
   } finally {
     background = null;
@@ -267,9 +274,27 @@ async function refineCase(preset, output) {
   }
 }
 
-/** The stated-error line of a case's PDF cards. */
-function statedText(preset, text) {
-  for (const f of FIGURES) if (f.kind === 'pdf' && f.preset === preset) statedLine(document.querySelector(`[data-figure="${f.id}"]`), text);
+/** Whether the adaptive study of a case's output is done, failed, running or waiting. */
+function refineKnown(preset, output) {
+  const running = background && background.preset === preset && background.output === output;
+  return running || refinedCases.has(refineKey(preset, output)) || toRefine.some(([p, o]) => p === preset && o === output);
+}
+
+/** The stated-error line of every PDF card of a case. */
+function statedText(preset) {
+  for (const f of FIGURES) if (f.kind === 'pdf' && f.preset === preset) statedLine(document.querySelector(`[data-figure="${f.id}"]`), statedOf(f));
+}
+
+/** What a PDF card says of its outputs' adaptive studies, e.g. "Adaptive study: total CoF
+ *  μ_total: stated error ≤ 0.043 (145 runs); stick CoF μ_stick: refining…." */
+function statedOf(f) {
+  const parts = [...new Set(f.outputs)].map((o) => {
+    const r = refinedCases.get(refineKey(f.preset, o));
+    if (r && r.summary) return `${label(o)}: stated error ≤ ${fmt(r.summary.pdf_error_max, 2)} (${r.summary.runs} runs)`;
+    if (r && r.error) return `${label(o)}: not refined (${r.error})`;
+    return `${label(o)}: refining…`;
+  });
+  return `Adaptive study: ${parts.join('; ')}.`;
 }
 
 /** The stated-error line of one card. */
@@ -287,20 +312,16 @@ function statedLine(c, text) {
  *  the adaptive study's for its output once refined, else the paper's. */
 async function drawPdfPanels(f, c, only) {
   let ms = 0;
-  const r = refinedCases.get(f.preset);
   for (const p of panelsOf(f)) {
     if (only !== undefined && p.output !== only) continue;
-    const adaptive = r && r.charts && r.output === p.output;
-    const s = adaptive ? { charts: r.charts } : await caseCharts(f.preset, p.output);
+    const r = refinedCases.get(refineKey(f.preset, p.output));
+    const s = r && r.charts ? { charts: r.charts } : await caseCharts(f.preset, p.output);
     ms = s.ms || ms;
     const canvas = canvasOf(c, p.key);
     if (p.zoom) s.charts.drawHeatmapWindow(canvas, fitCanvas(canvas), p.zoom[0], p.zoom[1]);
     else drawChart(s.charts, 'heatmap', canvas);
   }
-  if (r && r.summary) {
-    const shows = f.outputs.includes(r.output);
-    statedLine(c, `Adaptive study of ${label(r.output)}: stated error ≤ ${fmt(r.summary.pdf_error_max, 2)} (${r.summary.runs} runs)${shows ? '' : '; this figure shows the paper’s surrogate'}.`);
-  }
+  if ([...new Set(f.outputs)].some((o) => refineKnown(f.preset, o))) statedLine(c, statedOf(f));
   return ms;
 }
 

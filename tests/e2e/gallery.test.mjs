@@ -73,7 +73,7 @@ test('a deterministic, a PDF (with its zoom) and a spectrum card draw; a case’
   await page.close();
 });
 
-test('once the pool is idle a case is refined by the adaptive study and its cards state its error', { timeout: 180000 }, async () => {
+test('once the pool is idle a case is refined by the adaptive study, output by output, and its cards state the error', { timeout: 300000 }, async () => {
   const page = await gallery();
   await page.evaluate(() => window.wheelrailGallery.render('4.26')); // marr, μ_total: the paper's picture first
   assertDrawn(await cardInk(page, '4.26'), '4.26', 1);
@@ -83,14 +83,20 @@ test('once the pool is idle a case is refined by the adaptive study and its card
   await page.waitForFunction(() => window.wheelrailGallery.refined === 1, null, { timeout: 120000 });
   await page.waitForFunction((sel) => /stated error/.test(document.querySelector(sel).textContent), stated, { timeout: 10000 });
   const text = await page.textContent(stated);
-  const m = text.match(/^Adaptive study of total CoF μ_total: stated error ≤ ([\d.]+) \((\d+) runs\)\.$/);
+  const m = text.match(/^Adaptive study: total CoF μ_total: stated error ≤ ([\d.]+) \((\d+) runs\)\.$/);
   assert.ok(m, text);
   assert.ok(Number(m[1]) > 0 && Number(m[1]) <= 0.05, `marr is certified within the target: ${text}`);
   assert.ok(Number(m[2]) > 16 && Number(m[2]) <= 1000, text);
   assertDrawn(await cardInk(page, '4.26'), '4.26', 1);
-  // a card of the same case drawn afterwards says it too; one of another output says what it shows
+  // a card of another output of the case: its own output is refined next, in the background
   await page.evaluate(() => window.wheelrailGallery.render('4.21'));
-  assert.match(await page.textContent('[data-figure="4.21"] .stated'), /stated error ≤ [\d.]+ \(\d+ runs\); this figure shows the paper’s surrogate/);
+  const hO = '[data-figure="4.21"] .stated';
+  assert.match(await page.textContent(hO), /^Adaptive study: relative wheel–rail displacement h_o: (refining…|stated error)/);
+  await page.waitForFunction(() => window.wheelrailGallery.refined === 2, null, { timeout: 150000 });
+  await page.waitForFunction((sel) => /stated error/.test(document.querySelector(sel).textContent), hO, { timeout: 10000 });
+  const h = (await page.textContent(hO)).match(/^Adaptive study: relative wheel–rail displacement h_o: stated error ≤ ([\d.]+) \((\d+) runs\)\.$/);
+  assert.ok(h && Number(h[1]) > 0 && Number(h[1]) <= 1 && Number(h[2]) > 16, await page.textContent(hO));
+  assertDrawn(await cardInk(page, '4.21'), '4.21', 2);
   assert.deepEqual(page.errors, []);
   await page.close();
 });
