@@ -298,9 +298,14 @@ fn the_loop_driven_point_by_point_gives_the_studys_report() {
         (meta, bits(&data)),
         "pack ∘ unpack is the identity"
     );
-    // a time from direct runs has no Sobol index: a gap (NaN) in the chart, drawn
+    // a time from direct runs: the chart shows the report's index there (with
+    // one input it is 1 exactly), and a gap (NaN) where the report has none
     if let Some(k) = got.pdf_method.iter().position(|m| *m == "sampling") {
-        assert!(charts.first[0][k].is_nan());
+        let id = &got.collocation.parameters[0];
+        match got.sobol_first[id][k] {
+            Some(s) => assert_eq!(charts.first[0][k], s),
+            None => assert!(charts.first[0][k].is_nan()),
+        }
     }
     let mut svg = String::new();
     {
