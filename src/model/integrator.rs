@@ -1,7 +1,7 @@
 //! Adaptive Dormand–Prince 5(4) with dense output (docs/MODEL.md §10; what
 //! the paper's ode45 is), `--method dopri5`, and the types every
 //! integrator shares (tolerances, counts, failures, the method's name).
-//! The default is Rodas5P (`rosenbrock.rs`): this method stays for the
+//! The default is Rodas5P (`rosenbrock/`): this method stays for the
 //! paper's ode45 and as the reference the default is checked against.
 //!
 //! Written by hand rather than taken from a crate: the run must sample at
