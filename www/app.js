@@ -3,7 +3,7 @@
 // sliders rerun the deterministic model), the Monte Carlo check, the downloads (exports.js) and
 // window.wheelrail (api.js). Drawing stays on this thread, the one job
 // it keeps, since plotters-canvas measures text through the document.
-import { engine, loadEngine, startWorkers } from './engine.js';
+import { engine, engineModule, loadEngine, startWorkers } from './engine.js';
 import { $, fmt, fitCanvas, abortError, stopper, fieldOf } from './dom.js';
 import { installApi } from './api.js';
 import { buildControls, readControls, writeControls, updateBasisInfo, matchPreset, setStatus, showError, clearError, readSet, writeSet, applyGroup, paramOf } from './controls.js';
@@ -30,7 +30,8 @@ let fitter = null; // the fit worker (www/fit-worker.js)
 let state = normalize(DEFAULTS);
 let lastRun = null; // { job, charts, config, summary, mc } of the last finished run (its data lives in the fit worker)
 let running = null; // { cancel } while a run (simulations and fit) or a Monte Carlo check is in flight
-let previewer = null; // the preview worker (preview.js)
+let previewer = null; // the preview worker (preview.js), started by startPreviewer()
+let startPreviewer = () => null;
 // The preview's picture: the run the time-series chart shows ({run, set, output}), the pinned one,
 // and whether the chart shows the preview or the study.
 const preview = { shown: null, pinned: null, owner: 'study', draws: 0, error: false };
@@ -53,7 +54,12 @@ main().catch((err) => {
 
 async function main() {
   const t0 = performance.now();
-  const loaded = await loadEngine();
+  // the engine's compile and the workers were started by boot.js as the page began to load
+  performance.mark('wheelrail-main');
+  const compiling = engineModule();
+  compiling.then(() => performance.mark('wheelrail-compiled'));
+  ({ pool, fitter } = startWorkers(compiling));
+  const loaded = await loadEngine(compiling);
   presets = loaded.presets;
   if (Number.isFinite(loaded.info.loo_warning)) LOO_WARN = loaded.info.loo_warning;
   buildControls(loaded.info);
@@ -61,17 +67,26 @@ async function main() {
   state = normalize({ ...q.partial, ...(q.hasView ? q.partial : {}) });
   document.body.classList.toggle('embed', state.embed);
   writeControls(state, presets);
-  ({ pool, fitter } = startWorkers(loaded.module));
-  previewer = new Previewer(loaded.module, showPreview);
-  Object.defineProperty(window.wheelrail, 'previewShown', { get: () => (preview.owner === 'preview' && preview.shown ? { set: clone(preview.shown.set), output: preview.shown.output, idle: previewer.idle } : null) });
+  // the preview worker starts once the first run is over (or at the first preview asked before):
+  // its start-up would take a core from the first run's simulations
+  startPreviewer = () => (previewer ||= new Previewer(loaded.module, showPreview));
+  Object.defineProperty(window.wheelrail, 'previewShown', { get: () => (preview.owner === 'preview' && preview.shown ? { set: clone(preview.shown.set), output: preview.shown.output, idle: !previewer || previewer.idle } : null) });
   Object.defineProperty(window.wheelrail, 'previewDraws', { get: () => preview.draws });
+  Object.defineProperty(window.wheelrail, 'workerStartup', { get: () => pool.startup });
   wireEvents();
   window.wheelrail.startup_ms = performance.now() - t0;
   window.wheelrail.interactive_at_ms = performance.now(); // since navigation start
   setStatus('Ready.');
   api.resolve();
-  // A first picture (or the view the link describes) without a click.
-  runState(state).catch(() => {});
+  // A first picture (or the view the link describes) without a click; its summary is
+  // wheelrail.firstRun (null if something newer took over), its span marked for traces.
+  performance.mark('wheelrail-first-run-start');
+  const first = runState(state);
+  window.wheelrail.firstRun = first.then(
+    (s) => (performance.mark('wheelrail-first-run-end'), s),
+    () => null,
+  );
+  window.wheelrail.firstRun.then(startPreviewer);
 }
 
 function syncUrl() {
@@ -202,7 +217,7 @@ function onSlide(slider) {
 /** Asks the preview worker for a run with `set`; a bad value is shown at its field and rejects. */
 async function requestPreview(set) {
   try {
-    return await previewer.request(set, state.output);
+    return await startPreviewer().request(set, state.output);
   } catch (err) {
     if (err.name !== 'AbortError') {
       const field = fieldOf(err.message);

@@ -3,10 +3,13 @@
 // engine's Error). Requests are answered in the order they were sent. If the
 // engine traps (a bug: a panic), the worker is replaced by a fresh one and
 // `generation` goes up: the studies the old one held are gone.
+import { bootWorker } from './boot.js';
+
 export class Fitter {
-  /** `module`: the compiled engine (WebAssembly.Module), so the worker only instantiates it. */
+  /** `module`: the compiled engine (WebAssembly.Module, or a promise of it), so the worker only
+   *  instantiates it. */
   constructor(module) {
-    this.module = module;
+    this.module = Promise.resolve(module);
     this.rid = 0;
     this.generation = 0;
     this.pending = new Map();
@@ -14,7 +17,7 @@ export class Fitter {
   }
 
   spawn() {
-    const w = new Worker(new URL('./fit-worker.js', import.meta.url), { type: 'module', name: 'wheelrail-fit' });
+    const { worker: w } = bootWorker('fit-worker.js', 'wheelrail-fit'); // boot.js's, at first
     w.onmessage = (ev) => {
       const m = ev.data;
       if (m.ready) return;
@@ -28,7 +31,7 @@ export class Fitter {
       if (m.trap) this.restart(new Error(`fit worker: the engine failed (${m.error}); its data is gone, run again`));
     };
     w.onerror = (e) => this.restart(new Error(`fit worker: ${e.message || 'failed'}`));
-    w.postMessage({ module: this.module });
+    this.module.then((module) => w.postMessage({ module }), () => w.postMessage({ module: undefined }));
     this.worker = w;
   }
 

@@ -2,28 +2,43 @@
 // Tasks are dealt round-robin (worker w gets tasks w, w+n, ...); results arrive
 // in any order. cancel() terminates the workers at once and starts fresh ones,
 // so the page never waits for a simulation to finish.
+//
+// Several jobs may be out at once when the caller says so (`keep`): an adaptive
+// study runs the next batch's fresh points speculatively on one worker while the
+// fit worker feeds the batch before (runner.js). A job started without `keep`
+// replaces the ones running: it stops them (the workers are restarted), except
+// `spare` ones (speculation), which are only dropped: their run in flight ends by
+// itself and nobody hears of it.
+import { bootWorker } from './boot.js';
 
 export class Pool {
-  /** `module`: the compiled engine (WebAssembly.Module), posted to each worker so none compiles it again. */
+  /** `module`: the compiled engine (WebAssembly.Module, or a promise of it), posted to each worker
+   *  so none compiles it again. */
   constructor(size, module) {
     this.size = Math.max(1, size | 0);
-    this.module = module;
+    this.module = Promise.resolve(module);
     this.job = 0;
-    this.current = null;
+    this.jobs = new Map(); // job id -> {onResult, resolve, reject, pending, spare}
     this.workers = [];
     this.readyPromise = this.spawn();
   }
 
   spawn() {
     this.workers = [];
+    this.startup = []; // per worker {created, script, module, ready}: ms since navigation start
     const readies = [];
     for (let k = 0; k < this.size; k++) {
-      const w = new Worker(new URL('./worker.js', import.meta.url), { type: 'module', name: `wheelrail-${k}` });
+      // the first workers were started by boot.js, as the page began to load
+      const { worker: w, created, failed } = bootWorker('worker.js', `wheelrail-${k}`);
       readies.push(
         new Promise((resolve, reject) => {
           const first = (ev) => {
             if (ev.data && ev.data.ready) {
               w.removeEventListener('message', first);
+              // when the worker's script ran, got the module and was ready, on this thread's clock
+              const t = (at) => at - performance.timeOrigin;
+              const s = ev.data.startup || {};
+              this.startup[k] = { created, script: t(s.script), module: t(s.module), ready: t(s.ready) };
               resolve();
             } else if (ev.data && ev.data.error && ev.data.job === undefined) {
               w.removeEventListener('message', first);
@@ -31,79 +46,95 @@ export class Pool {
             }
           };
           w.addEventListener('message', first);
-          w.addEventListener('error', (e) => reject(new Error(`worker: ${e.message || 'failed to start'}`)), { once: true });
+          const fail = (e) => reject(new Error(`worker: ${e.message || 'failed to start'}`));
+          if (failed) fail(failed);
+          else w.addEventListener('error', fail, { once: true });
         }),
       );
       w.onmessage = (ev) => this.onMessage(ev.data);
-      w.postMessage({ module: this.module });
+      this.module.then((module) => w.postMessage({ module }), () => w.postMessage({ module: undefined }));
       this.workers.push(w);
     }
     return Promise.all(readies);
   }
 
-  /** Runs tasks; onResult(task, Float64Array, ms) for each; resolves when all are done. */
-  run(config, tasks, onResult) {
-    if (this.current) this.cancel();
+  /** Runs tasks; onResult(task, Float64Array, ms) for each; resolves when all are done.
+   *  `workers`: the indices of the workers to deal them to (all by default); `keep`: leave the jobs
+   *  already out running (else they are replaced); `spare`: a job that a later one may drop.
+   *  Typed arrays in a task are transferred to its worker, not copied. */
+  run(config, tasks, onResult, { workers = null, keep = false, spare = false } = {}) {
+    if (!keep) this.replace();
     const job = ++this.job;
+    const on = workers || this.workers.map((_, k) => k);
     return new Promise((resolve, reject) => {
-      const share = this.workers.map(() => []);
-      tasks.forEach((t, k) => share[k % this.workers.length].push(t));
+      const share = on.map(() => []);
+      tasks.forEach((t, k) => share[k % on.length].push(t));
       const busy = share.filter((s) => s.length).length;
-      this.current = { job, onResult, resolve, reject, pending: busy };
-      if (busy === 0) {
-        this.current = null;
-        resolve();
-        return;
-      }
-      this.workers.forEach((w, k) => {
-        if (share[k].length) w.postMessage({ job, config, tasks: share[k] });
+      if (busy === 0) return resolve();
+      this.jobs.set(job, { onResult, resolve, reject, pending: busy, spare });
+      on.forEach((w, k) => {
+        if (!share[k].length) return;
+        const transfer = share[k].flatMap((t) => Object.values(t).filter((v) => ArrayBuffer.isView(v)).map((v) => v.buffer));
+        this.workers[w].postMessage({ job, config, tasks: share[k] }, transfer);
       });
     });
   }
 
+  /** The jobs out give way to a new one: spare ones are dropped, any other stops them all. */
+  replace() {
+    if ([...this.jobs.values()].some((j) => !j.spare)) return this.cancel();
+    for (const [id, j] of this.jobs) {
+      this.jobs.delete(id);
+      j.reject(abort());
+    }
+  }
+
   onMessage(msg) {
-    const cur = this.current;
-    if (!cur || msg.job !== cur.job) return; // a stale message from a cancelled job
+    const cur = this.jobs.get(msg.job);
+    if (!cur) return; // a stale message from a cancelled or dropped job
     if (msg.error) {
-      this.current = null;
+      this.jobs.delete(msg.job);
       this.restart();
       cur.reject(new Error(msg.error));
     } else if (msg.done) {
       cur.pending -= 1;
       if (cur.pending === 0) {
-        this.current = null;
+        this.jobs.delete(msg.job);
         cur.resolve();
       }
     } else {
       try {
         cur.onResult(msg.task, msg.flat, msg.ms);
       } catch (err) {
-        this.current = null;
+        this.jobs.delete(msg.job);
         this.restart();
         cur.reject(err);
       }
     }
   }
 
+  /** Terminates every worker (any job still out rejects with an AbortError) and starts fresh ones. */
   restart() {
     for (const w of this.workers) w.terminate();
+    const left = [...this.jobs.values()];
+    this.jobs.clear();
+    for (const j of left) j.reject(abort());
     this.readyPromise = this.spawn();
   }
 
-  /** Stops job `job` (the value of `this.job` right after its run()) if it is still the running one. */
+  /** Stops job `job` (the value of `this.job` right after its run()) if it is still running. */
   cancelJob(job) {
-    if (this.current && this.current.job === job) this.cancel();
+    if (this.jobs.has(job)) this.cancel();
   }
 
-  /** Stops the running job at once (its promise rejects with an AbortError). */
+  /** Stops every job at once (their promises reject with an AbortError). */
   cancel() {
-    const cur = this.current;
-    this.current = null;
     this.restart();
-    if (cur) {
-      const e = new Error('cancelled');
-      e.name = 'AbortError';
-      cur.reject(e);
-    }
   }
+}
+
+function abort() {
+  const e = new Error('cancelled');
+  e.name = 'AbortError';
+  return e;
 }

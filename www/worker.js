@@ -7,8 +7,12 @@ import init, { Study } from './pkg/wheelrail.js';
 
 // The page's first message is {module}: the engine it compiled (instantiating it is quick);
 // with module undefined the worker fetches and compiles it itself.
+// Start-up times (ms on the page's clock: performance.timeOrigin differs per thread) go back with
+// `ready`, so the page can say where its first run's time went.
+const clock = () => performance.timeOrigin + performance.now();
+const startup = { script: clock() };
 let resolveModule;
-const moduleGiven = new Promise((resolve) => (resolveModule = resolve));
+const moduleGiven = new Promise((resolve) => (resolveModule = resolve)).then((m) => ((startup.module = clock()), m));
 const ready = moduleGiven.then((module) => init(module ? { module_or_path: module } : undefined));
 let cached = { key: null, study: null };
 
@@ -36,7 +40,8 @@ self.onmessage = async (ev) => {
       else if (task.kind === 'mc') flat = study.runMonteCarloSeries(task.i); // only the checked output
       else if (task.kind === 'pdf') flat = study.pdfPart(task.coef, task.rows, task.lo, task.hi); // a block of times of a fit's PDF
       else throw new Error(`task: unknown kind ${task.kind}`);
-      self.postMessage({ job, task, flat, ms: performance.now() - t0 }, [flat.buffer]);
+      // the task's name only: its inputs (a PDF block's coefficients) need not travel back
+      self.postMessage({ job, task: { kind: task.kind, i: task.i }, flat, ms: performance.now() - t0 }, [flat.buffer]);
     }
     self.postMessage({ job, done: true });
   } catch (err) {
@@ -45,6 +50,6 @@ self.onmessage = async (ev) => {
 };
 
 ready.then(
-  () => self.postMessage({ ready: true }),
+  () => self.postMessage({ ready: true, startup: { ...startup, ready: clock() } }),
   (err) => self.postMessage({ error: `engine: cannot load the wasm module (${err && err.message ? err.message : err})` }),
 );
