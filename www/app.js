@@ -430,10 +430,11 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
       refineAt = p;
       showRefining();
     },
-    onFresh: () => {
+    onFresh: (last) => {
       freshDone += 1;
       const now = performance.now();
-      if (now - progressAt >= PROGRESS_MS) {
+      // a batch's last run is always shown: the feed that follows takes a while
+      if (last || now - progressAt >= PROGRESS_MS) {
         progressAt = now;
         showRefining();
       }

@@ -28,7 +28,7 @@ export function studyTasks(Q) {
  * An adaptive study (config.adaptive) goes on after that first fit (refineStudy): then
  *   onFirstPicture(reply):  the paper's design and surrogate, {summary, charts} (draw it now)
  *   onRefine(progress):     after each batch, {runs, max_runs, error, target_error, rounds}
- *   onFresh():              each fresh run in
+ *   onFresh(last):          each fresh run in (last: the batch's last, the feed follows)
  * and the promise resolves with `refined` ({summary, charts} of the adaptive report) too; a
  * cancel() while refining stops the runs and resolves with the best so far (refined.summary
  * .complete false) instead of rejecting.
@@ -58,7 +58,7 @@ export function startStudy({ pool, fitter, config, job, Q, note = () => {}, onRu
       refining = true;
       onFirstPicture(reply);
       const t1 = performance.now();
-      const refined = await refineStudy({ pool, fitter, job, config, stop, soft, onRefine, onFresh, runMs, onPoolJob: (id) => (poolJob = id) });
+      const refined = await refineStudy({ pool, fitter, job, config, Q, stop, soft, onRefine, onFresh, runMs, onPoolJob: (id) => (poolJob = id) });
       refined.summary.refine_ms = performance.now() - t1;
       return { reply, refined, simulations_ms, run_ms: runMs };
     } catch (err) {
@@ -112,40 +112,147 @@ export async function fitSpread({ pool, fitter, job, config, output, stop, onPoo
  *  worker's Study, src/wasm/adaptive.rs): the fit worker names the next batch of fresh points,
  *  the pool runs them (each worker computes point k from the seed), each run goes on, transferred,
  *  to the fit worker, which feeds the batch and decides the next, until it says the loop is over.
+ *  While the fit worker feeds a batch (or starts the loop, or refits), one pool worker runs the
+ *  points that follow it ahead (runAhead): the next batch takes those already run and the pool
+ *  runs only the rest; runs no batch asks for are dropped. The fit worker sees exactly the runs
+ *  it asked for, so the report is the same. `Q`: the design's size (to run ahead from the start).
  *  `soft` stopped (Cancel): the runs stop and the fit worker assembles the best so far from what
  *  arrived. `stop` stopped (a failure, a newer run): rejects. Resolves to the fit worker's
  *  {summary, charts} of the adaptive report. */
-export async function refineStudy({ pool, fitter, job, config, stop, soft, onRefine = () => {}, onFresh = () => {}, runMs = [], onPoolJob = () => {} }) {
+export async function refineStudy({ pool, fitter, job, config, Q = null, stop, soft, onRefine = () => {}, onFresh = () => {}, runMs = [], onPoolJob = () => {} }) {
   const race = (p) => Promise.race([p, stop.promise, soft.promise]);
   const fail = (err) => stop.stop(err);
-  // where the time went: the fit worker's steps and the batches' runs, in ms
-  const ms = { begin_ms: 0, next_ms: 0, runs_ms: 0, feed_ms: 0 };
+  // where the time went: the fit worker's steps and the batches' runs, in ms; the runs run ahead
+  // and how many of them a batch took
+  const ms = { begin_ms: 0, next_ms: 0, runs_ms: 0, feed_ms: 0, ahead_runs: 0, ahead_used: 0 };
   const timed = async (key, p) => {
     const t0 = performance.now();
     const v = await race(p);
     ms[key] += performance.now() - t0;
     return v;
   };
+  const ahead = runAhead({ pool, config, counts: ms });
+  // the fresh runs the loop may ask for in all: the budget left after the nominal run and the design
+  let budget = Q === null ? 0 : config.max_runs - 1 - Q;
   try {
-    onRefine(await timed('begin_ms', fitter.call('refine-begin', { job })));
+    ahead.start(0, budget); // the first batch starts at fresh point 0
+    const begun = await timed('begin_ms', fitter.call('refine-begin', { job }));
+    budget = begun.max_runs - begun.runs;
+    onRefine(begun);
     for (;;) {
+      ahead.start(ahead.next, budget); // while the fit worker refits, if it does
       const next = await timed('next_ms', fitter.call('refine-next', { job }));
+      ahead.stop();
       if (!next) break;
-      const tasks = Array.from({ length: next.count }, (_, k) => ({ kind: 'fresh', i: next.start + k }));
-      const sims = pool.run(config, tasks, (task, flat, ms) => {
-        runMs.push(ms);
-        fitter.call('fresh', { job, k: task.i, flat }, [flat.buffer]).catch(fail);
-        onFresh(task);
-      });
-      onPoolJob(pool.job);
-      await timed('runs_ms', sims);
+      const { start, count } = next;
+      await timed('runs_ms', runBatch({ pool, fitter, job, config, ahead, start, count, fail, onFresh, runMs, onPoolJob }));
+      // the next batch follows this one, as large or cut by the budget: run it ahead during the feed
+      ahead.start(start + count, Math.min(budget, start + 2 * count));
       onRefine(await timed('feed_ms', fitter.call('refine-feed', { job })));
     }
   } catch (err) {
     if (err.name !== 'AbortError' || !soft.stopped) throw err;
+  } finally {
+    ahead.stop();
+    ahead.clear();
   }
   // not raced against `soft`: the fit worker answers once what it holds is assembled
   const reply = await Promise.race([fitter.call('refine-finish', { job }), stop.promise]);
   Object.assign(reply.summary, ms);
   return reply;
+}
+
+/** One batch, fresh points start..start+count: the runs already run ahead go to the fit worker
+ *  first (in order, so a batch cut short by Cancel keeps the most), the one in flight when it
+ *  lands, and the pool runs the rest. Resolves once every run of the batch went to the fit worker. */
+function runBatch({ pool, fitter, job, config, ahead, start, count, fail, onFresh, runMs, onPoolJob }) {
+  let left = count;
+  let allIn;
+  const all = new Promise((resolve) => (allIn = resolve));
+  const forward = (k, flat, ms) => {
+    runMs.push(ms);
+    fitter.call('fresh', { job, k, flat }, [flat.buffer]).catch(fail);
+    left -= 1;
+    onFresh(left === 0);
+    if (left === 0) allIn();
+  };
+  const rest = [];
+  for (let k = start; k < start + count; k++) {
+    const run = ahead.take(k);
+    if (run) forward(k, run.flat, run.ms);
+    // (null: the pool was stopped, and with it this batch)
+    else if (ahead.inFlight === k) ahead.claim(k).then((r) => r && forward(k, r.flat, r.ms));
+    else rest.push({ kind: 'fresh', i: k });
+  }
+  if (!rest.length) return all;
+  // the first of the rest to a worker that is not finishing a run ahead
+  const order = pool.workers.map((_, w) => (w + 1) % pool.size);
+  const sims = pool.run(config, rest, (task, flat, ms) => forward(task.i, flat, ms), { keep: true, workers: order });
+  onPoolJob(pool.job);
+  return Promise.all([sims, all]);
+}
+
+/** Fresh runs ahead of the loop on one pool worker (the last), one at a time so that stopping
+ *  costs at most the run in flight: start(from, end) runs from, from + 1, … up to end (or until
+ *  stop()), keeping each run (`take(k)`); a run of the next batch still in flight is `inFlight`,
+ *  and claim(k) resolves to it ({flat, ms}, or null if the pool dropped it). */
+function runAhead({ pool, config, counts }) {
+  const done = new Map(); // k -> {flat, ms}
+  const worker = pool.size - 1;
+  const self = {
+    next: 0,
+    end: 0,
+    on: false,
+    inFlight: null,
+    claimed: null, // the run in flight, once a batch waits for it
+    landed: Promise.resolve(null),
+    start(from, end) {
+      self.next = Math.max(from, self.next);
+      self.end = end;
+      self.on = true;
+      self.pump();
+    },
+    stop() {
+      self.on = false;
+    },
+    clear() {
+      done.clear();
+    },
+    /** The run in flight, k, for a batch: resolves to it once it lands (null if dropped). */
+    claim(k) {
+      self.claimed = k;
+      return self.landed;
+    },
+    take(k) {
+      const run = done.get(k);
+      if (run) {
+        done.delete(k);
+        counts.ahead_used += 1;
+      }
+      return run;
+    },
+    pump() {
+      while (self.on && self.inFlight === null && self.next < self.end) {
+        const k = self.next++;
+        if (done.has(k)) continue;
+        self.inFlight = k;
+        let run = null;
+        const sims = pool.run(config, [{ kind: 'fresh', i: k }], (_, flat, ms) => (run = { flat, ms }), { workers: [worker], keep: true, spare: true });
+        self.landed = sims.then(
+          () => {
+            counts.ahead_runs += 1;
+            self.inFlight = null;
+            if (self.claimed === k) {
+              self.claimed = null; // a batch took it in flight
+              counts.ahead_used += 1;
+            } else done.set(k, run); // kept for a batch
+            self.pump();
+            return run;
+          },
+          () => ((self.inFlight = null), null),
+        );
+      }
+    },
+  };
+  return self;
 }

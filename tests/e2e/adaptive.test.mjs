@@ -6,7 +6,9 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
+import { spawnSync } from 'node:child_process';
 import { start, openPage, inkedPixels, here } from './lib.mjs';
 
 const FIXTURE = path.resolve(here, '../../target/web-fixtures/pce_marr_adaptive.json');
@@ -119,6 +121,78 @@ test('Cancel while refining keeps a picture and the report of the best so far', 
   const pce = JSON.parse(fs.readFileSync(await dl.path(), 'utf8')).pce;
   assert.equal(pce.runs, summary.runs);
   assert.equal(pce.pdf_error.length, pce.t.length);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+/** The CLI's report of an adaptive study (`pce … --adaptive --format json`), computed here. */
+function cliReport(args) {
+  const root = path.resolve(here, '../..');
+  const out = path.join(os.tmpdir(), `wheelrail-adaptive-${process.pid}-${Date.now()}.json`);
+  const r = spawnSync('cargo', ['run', '--release', '--quiet', '--', 'pce', ...args, '--adaptive', '--format', 'json', '--quiet', '--out', out], { cwd: root, encoding: 'utf8' });
+  assert.equal(r.status, 0, `the CLI failed: ${r.stderr}`);
+  const report = JSON.parse(fs.readFileSync(out, 'utf8'));
+  fs.rmSync(out, { force: true });
+  return report;
+}
+
+/** The page's whole result (the JSON download) against the CLI's report: the same runs, rounds and
+ *  sources exactly, the statistics to the linear algebra's rounding. */
+async function sameAsCli(page, fx) {
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.click('[data-download=json]')]);
+  const got = JSON.parse(fs.readFileSync(await dl.path(), 'utf8')).pce;
+  assert.equal(got.runs, fx.runs);
+  assert.deepEqual(got.rounds, fx.rounds);
+  assert.deepEqual(got.pdf_method, fx.pdf_method);
+  for (const [what, g, w] of [
+    ['mean', got.mean, fx.mean],
+    ['std', got.std, fx.std],
+    ['p50', got.quantiles.p50, fx.quantiles.p50],
+  ]) {
+    const d = maxRel(g, w);
+    assert.ok(d <= 1e-10, `${what}: ${d} beyond the linear algebra's rounding`);
+  }
+  const d = Math.max(...got.pdf_error.map((e, i) => Math.abs(e - fx.pdf_error[i])));
+  assert.ok(d <= 1e-4, `pdf_error differs by ${d}`);
+}
+
+// While the fit worker feeds a batch, one pool worker runs the next batch's points ahead
+// (runner.js's runAhead): the fit worker must still see exactly the CLI's runs, over several
+// rounds and with a last batch cut by the budget.
+test('runs ahead over several rounds give the CLI report', { timeout: 240000 }, async () => {
+  const args = ['--preset', 'sleeper_distance', '--set', 't_end=0.5', '--max-runs', '400'];
+  const fx = cliReport(args);
+  assert.ok(fx.rounds.length >= 3 && fx.runs === 400, `a case with several rounds, the last cut: ${fx.rounds}`);
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  const summary = await page.evaluate((c) => window.wheelrail.run(c), { preset: 'sleeper_distance', adaptive: true, set: { t_end: 0.5 }, max_runs: 400 });
+  assert.equal(summary.runs, fx.runs);
+  assert.deepEqual(summary.rounds, fx.rounds);
+  assert.ok(summary.ahead_used > 0, `batches took runs run ahead (${summary.ahead_used} of ${summary.ahead_runs})`);
+  assert.ok(summary.ahead_used <= summary.ahead_runs);
+  await sameAsCli(page, fx);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('Cancel while the feed runs and points run ahead keeps exactly the batches fed', { timeout: 240000 }, async () => {
+  // marr at target 0.03: batches of 241; Cancel during the first feed, while the pool runs the
+  // second batch ahead, must leave the report of one batch: the CLI's with the budget ending there
+  const fx = cliReport(['--preset', 'marr', '--set', 't_end=1', '--target-error', '0.03', '--max-runs', '257']);
+  assert.deepEqual(fx.rounds, [241]);
+  const page = await openPage(env.context, env.url);
+  await ready(page);
+  const run = page.evaluate((c) => window.wheelrail.run(c), { ...MARR_1S, target_error: 0.03, max_runs: 5000 });
+  // every run of the first batch is in and it has no stated error yet: the fit worker is feeding it
+  await page.waitForFunction(() => /^refining: 257 of ≤ 5000 runs, validating/.test(document.getElementById('status').textContent), null, { timeout: 120000, polling: 'raf' });
+  await page.click('#cancel');
+  const summary = await run;
+  assert.equal(summary.complete, false, 'stopped, not finished');
+  assert.equal(summary.runs, 257, 'the runs run ahead are not counted');
+  assert.deepEqual(summary.rounds, [241]);
+  assert.ok(summary.ahead_runs > 0, 'points ran ahead during the feed');
+  assert.match(await page.textContent('#status'), /^Cancelled while refining/);
+  await sameAsCli(page, fx);
   assert.deepEqual(page.errors, []);
   await page.close();
 });

@@ -1,12 +1,16 @@
 // Compares the page's speed between two builds, as a ratio (measured, not asserted):
 //   node tests/e2e/compare.mjs OLD_WWW NEW_WWW        (or: make web-compare OLD=dir [NEW=www])
 //   PRESET=marr+track_stiffness+sleeper_distance ROUNDS=5 node tests/e2e/compare.mjs OLD NEW
+//   ADAPTIVE=1 PRESET=sleeper_distance ROUNDS=3 node tests/e2e/compare.mjs OLD NEW   (adaptive studies)
 // One headless chromium with one page per build; runs of the preset through
 // window.wheelrail.run alternate between the two pages, so both see the same
 // load from the rest of the machine. Absolute times on a noisy 2-core VM move
 // by ±20 % from minute to minute; the ratio of two medians taken side by side
 // moves much less. A build directory is a www/ with its pkg/ (copy www/ after
 // `make web-build` at the commit to compare against).
+//   FIRST=1 node tests/e2e/compare.mjs OLD NEW   the load's own first run instead: alternating loads
+// of `?preset=marr&u=marr:0.5:1`, each in a fresh browser context (empty caches: a first visit),
+// timing the first run (its status line) and navigation start -> its "Done".
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -20,8 +24,15 @@ if (roots.length !== 2 || !roots.every((r) => fs.existsSync(path.join(r, 'pkg', 
   process.exit(2);
 }
 const preset = process.env.PRESET || 'marr';
+// ADAPTIVE=1: the adaptive study of the preset at its defaults (e.g. PRESET=sleeper_distance)
+const adaptive = !!process.env.ADAPTIVE;
+const config = adaptive ? { preset, adaptive: true } : { preset };
 const rounds = Number(process.env.ROUNDS || 9);
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+if (process.env.FIRST) {
+  await compareFirstRuns();
+  process.exit(0);
+}
 const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'wheelrail-compare-'));
 const context = await chromium.launchPersistentContext(dir, { executablePath: CHROMIUM, headless: true, args: ARGS, viewport: { width: 1400, height: 1000 } });
 const servers = await Promise.all(roots.map((root) => serve({ root, port: 0 })));
@@ -31,19 +42,19 @@ try {
     const page = await context.newPage();
     await page.goto(s.url + '?preset=marr');
     await page.waitForFunction(() => /^Done/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
-    await page.evaluate((preset) => window.wheelrail.run({ preset }), preset); // warm
+    await page.evaluate((config) => window.wheelrail.run(config), config); // warm
     pages.push(page);
   }
   const runs = roots.map(() => []);
   for (let k = 0; k < rounds; k++) {
     for (let i = 0; i < pages.length; i++) {
       await pages[i].bringToFront();
-      runs[i].push(await pages[i].evaluate((preset) => window.wheelrail.run({ preset }), preset));
+      runs[i].push(await pages[i].evaluate((config) => window.wheelrail.run(config), config));
     }
   }
-  const fields = ['elapsed_ms', 'simulations_ms', 'run_mean_ms', 'fit_ms', 'draw_ms'];
+  const fields = ['elapsed_ms', 'simulations_ms', 'run_mean_ms', 'fit_ms', 'draw_ms', ...(adaptive ? ['begin_ms', 'runs_ms', 'feed_ms', 'next_ms', 'finish_ms'] : [])];
   const med = runs.map((r) => Object.fromEntries(fields.map((f) => [f, median(r.map((s) => s[f]))])));
-  console.log(`${preset}, ${rounds} alternating runs per build (medians; load average ${os.loadavg().map((x) => x.toFixed(2)).join(' ')})`);
+  console.log(`${preset}${adaptive ? ' adaptive' : ''}, ${rounds} alternating runs per build (medians; load average ${os.loadavg().map((x) => x.toFixed(2)).join(' ')})`);
   for (const f of fields) {
     const [a, b] = med.map((m) => m[f]);
     console.log(`  ${f.padEnd(15)} ${a.toFixed(1).padStart(8)} -> ${b.toFixed(1).padStart(8)}   (× ${(b / a).toFixed(3)})`);
@@ -53,4 +64,47 @@ try {
   await context.close();
   for (const s of servers) await s.close();
   fs.rmSync(dir, { recursive: true, force: true });
+}
+
+/** The load's first run of each build, alternating, each load a fresh context (a first visit). */
+async function compareFirstRuns() {
+  const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ARGS });
+  const servers = await Promise.all(roots.map((root) => serve({ root, port: 0 })));
+  try {
+    const loads = roots.map(() => []);
+    for (let k = 0; k < rounds; k++) {
+      for (let i = 0; i < roots.length; i++) {
+        const context = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
+        const page = await context.newPage();
+        // the time the status first says Done (both builds write "Done: … in X.XX s.")
+        await page.addInitScript(() => {
+          addEventListener('DOMContentLoaded', () => {
+            const status = document.getElementById('status');
+            new MutationObserver(() => {
+              if (window.__done === undefined && /^Done/.test(status.textContent)) window.__done = performance.now();
+            }).observe(status, { childList: true, characterData: true, subtree: true });
+          });
+        });
+        await page.goto(servers[i].url + '?preset=marr&u=marr:0.5:1');
+        await page.waitForFunction(() => window.__done !== undefined, null, { timeout: 60000, polling: 200 });
+        loads[i].push(
+          await page.evaluate(() => ({
+            done_ms: window.__done,
+            ready_ms: window.wheelrail.interactive_at_ms,
+            elapsed_ms: 1000 * Number(/in ([0-9.]+) s/.exec(document.getElementById('status').textContent)[1]),
+          })),
+        );
+        await context.close();
+      }
+    }
+    console.log(`the load's first run (marr), ${rounds} alternating first visits per build (medians; load average ${os.loadavg().map((x) => x.toFixed(2)).join(' ')})`);
+    for (const f of ['elapsed_ms', 'ready_ms', 'done_ms']) {
+      const [a, b] = loads.map((l) => median(l.map((x) => x[f])));
+      console.log(`  ${f.padEnd(15)} ${a.toFixed(0).padStart(8)} -> ${b.toFixed(0).padStart(8)}   (× ${(b / a).toFixed(3)})`);
+    }
+    loads.forEach((l, i) => console.log(`  ${i ? 'new' : 'old'} ${roots[i]}: first run ${l.map((x) => x.elapsed_ms.toFixed(0)).join(' ')}`));
+  } finally {
+    await browser.close();
+    for (const s of servers) await s.close();
+  }
 }
