@@ -112,8 +112,8 @@ export async function fitSpread({ pool, fitter, job, config, output, stop, onPoo
  *  worker's Study, src/wasm/adaptive.rs): the fit worker names the next batch of fresh points,
  *  the pool runs them (each worker computes point k from the seed), each run goes on, transferred,
  *  to the fit worker, which feeds the batch and decides the next, until it says the loop is over.
- *  While the fit worker feeds a batch (or starts the loop, or refits), one pool worker runs the
- *  points that follow it ahead (runAhead): the next batch takes those already run and the pool
+ *  While the fit worker feeds a batch (or starts the loop, or refits), the pool's workers but one
+ *  run the points that follow it ahead (runAhead): the next batch takes those already run and the pool
  *  runs only the rest; runs no batch asks for are dropped. The fit worker sees exactly the runs
  *  it asked for, so the report is the same. `Q`: the design's size (to run ahead from the start).
  *  `soft` stopped (Cancel): the runs stop and the fit worker assembles the best so far from what
@@ -181,31 +181,29 @@ function runBatch({ pool, fitter, job, config, ahead, start, count, fail, onFres
     const run = ahead.take(k);
     if (run) forward(k, run.flat, run.ms);
     // (null: the pool was stopped, and with it this batch)
-    else if (ahead.inFlight === k) ahead.claim(k).then((r) => r && forward(k, r.flat, r.ms));
+    else if (ahead.flying(k)) ahead.claim(k).then((r) => r && forward(k, r.flat, r.ms));
     else rest.push({ kind: 'fresh', i: k });
   }
   if (!rest.length) return all;
-  // the first of the rest to a worker that is not finishing a run ahead
-  const order = pool.workers.map((_, w) => (w + 1) % pool.size);
-  const sims = pool.run(config, rest, (task, flat, ms) => forward(task.i, flat, ms), { keep: true, workers: order });
+  // dealt from the first worker on: the others may be finishing a run ahead
+  const sims = pool.run(config, rest, (task, flat, ms) => forward(task.i, flat, ms), { keep: true });
   onPoolJob(pool.job);
   return Promise.all([sims, all]);
 }
 
-/** Fresh runs ahead of the loop on one pool worker (the last), one at a time so that stopping
- *  costs at most the run in flight: start(from, end) runs from, from + 1, … up to end (or until
- *  stop()), keeping each run (`take(k)`); a run of the next batch still in flight is `inFlight`,
- *  and claim(k) resolves to it ({flat, ms}, or null if the pool dropped it). */
+/** Fresh runs ahead of the loop on every pool worker but the first (whose core the fit worker's
+ *  feed needs; with one worker, none), one run per worker at a time so that stopping costs at most
+ *  the runs in flight: start(from, end) runs from, from + 1, … up to end (or until stop()), keeping
+ *  each run for take(k); a run still in flight is claim(k)ed: a promise of it ({flat, ms}, or null
+ *  if the pool dropped it). */
 function runAhead({ pool, config, counts }) {
   const done = new Map(); // k -> {flat, ms}
-  const worker = pool.size - 1;
+  const flights = new Map(); // k -> {worker, landed, claimed}
+  const workers = pool.workers.map((_, w) => w).slice(1);
   const self = {
     next: 0,
     end: 0,
     on: false,
-    inFlight: null,
-    claimed: null, // the run in flight, once a batch waits for it
-    landed: Promise.resolve(null),
     start(from, end) {
       self.next = Math.max(from, self.next);
       self.end = end;
@@ -218,10 +216,11 @@ function runAhead({ pool, config, counts }) {
     clear() {
       done.clear();
     },
-    /** The run in flight, k, for a batch: resolves to it once it lands (null if dropped). */
+    flying: (k) => flights.has(k),
     claim(k) {
-      self.claimed = k;
-      return self.landed;
+      const f = flights.get(k);
+      f.claimed = true;
+      return f.landed;
     },
     take(k) {
       const run = done.get(k);
@@ -232,25 +231,26 @@ function runAhead({ pool, config, counts }) {
       return run;
     },
     pump() {
-      while (self.on && self.inFlight === null && self.next < self.end) {
+      for (const worker of workers) {
+        if ([...flights.values()].some((f) => f.worker === worker)) continue;
+        while (self.next < self.end && done.has(self.next)) self.next++;
+        if (!self.on || self.next >= self.end) return;
         const k = self.next++;
-        if (done.has(k)) continue;
-        self.inFlight = k;
         let run = null;
+        const f = { worker, claimed: false, landed: null };
         const sims = pool.run(config, [{ kind: 'fresh', i: k }], (_, flat, ms) => (run = { flat, ms }), { workers: [worker], keep: true, spare: true });
-        self.landed = sims.then(
+        f.landed = sims.then(
           () => {
             counts.ahead_runs += 1;
-            self.inFlight = null;
-            if (self.claimed === k) {
-              self.claimed = null; // a batch took it in flight
-              counts.ahead_used += 1;
-            } else done.set(k, run); // kept for a batch
+            flights.delete(k);
+            if (f.claimed) counts.ahead_used += 1; // a batch took it in flight
+            else done.set(k, run); // kept for a batch
             self.pump();
             return run;
           },
-          () => ((self.inFlight = null), null),
+          () => (flights.delete(k), null),
         );
+        flights.set(k, f);
       }
     },
   };
