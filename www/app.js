@@ -509,6 +509,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   summary.simulations_ms = result.simulations_ms;
   summary.run_mean_ms = result.run_ms.reduce((a, b) => a + b, 0) / result.run_ms.length;
   summary.workers = pool.size;
+  summary.boot_runs = result.boot_runs; // simulations started by boot.js as the page loaded
   lastRun.summary = summary;
   showSummary(summary);
   showStale();

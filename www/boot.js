@@ -1,14 +1,20 @@
-// The page's first script: the HTML loads it `async` before everything else, and it imports
-// nothing, so it runs as soon as it is fetched, while the page's other modules still load. It
-// starts what the first run waits for longest: the engine's compile and the workers (their
-// scripts load and start in parallel with this page). Measured on two cores: a worker started
-// once the page's modules had run was ready 250–450 ms into the load's first run.
-// engine.js, pool.js and fit.js take what it started (`compiled`, `bootWorker`; a page that does
-// not load it first gets it through their imports, a little later); workers started later (after a
-// Cancel) are new ones.
+// The page's first module: the HTML loads it `async` before the others, and it imports only the
+// view state's plain functions, so it runs as soon as it is fetched, while the page's other
+// modules still load. It holds what the load's first run waits for longest: the engine's compile,
+// the workers (started by the page's inline script as it is parsed, or here) and, on the
+// simulator, that run's simulations. Measured on two cores: workers started once the page's
+// modules had run were ready 250–450 ms into the load's first run; started by the inline script,
+// their scripts load while the page does.
+// engine.js, pool.js and fit.js take what it holds (`compiled`, `bootWorker`, `bootStudy`);
+// workers started later (after a Cancel) are new ones.
+
+import { fromQuery, normalize, toConfig } from './state.js';
+
+// the workers the page's inline script started (index.html, gallery.html), if it did
+const inline = globalThis.wheelrailBoot || null;
 
 /** The pool's size: one simulation worker per core, 1..8. */
-export const POOL_SIZE = Math.min(Math.max(navigator.hardwareConcurrency || 2, 1), 8);
+export const POOL_SIZE = inline ? inline.size : Math.min(Math.max(navigator.hardwareConcurrency || 2, 1), 8);
 
 /** Compiles the engine; resolves to the WebAssembly.Module. */
 export async function compileEngine() {
@@ -22,27 +28,66 @@ export async function compileEngine() {
 }
 
 function start(script, name) {
-  const created = performance.now();
   const worker = new Worker(new URL(`./${script}`, import.meta.url), { type: 'module', name });
-  const entry = { worker, created, failed: null };
-  worker.addEventListener('error', (e) => (entry.failed = e), { once: true });
-  return entry;
+  const e = { worker, created: performance.now(), failed: null, said: [] };
+  worker.onmessage = (ev) => e.said.push(ev.data);
+  worker.addEventListener('error', (ev) => (e.failed = ev), { once: true });
+  return e;
+}
+
+/** What the worker says before its owner takes it is kept (`said`): take() stops keeping and
+ *  returns a function that tells it again, to the owner's listeners once installed. */
+function takeable(e) {
+  return {
+    ...e,
+    take() {
+      e.worker.onmessage = null;
+      const kept = e.said.splice(0);
+      return () => kept.forEach((data) => e.worker.dispatchEvent(new MessageEvent('message', { data })));
+    },
+  };
 }
 
 // the workers started here, by name, until taken
 const early = new Map();
 /** The engine's compile, started here. */
 export const compiled = compileEngine();
-for (let k = 0; k < POOL_SIZE; k++) early.set(`wheelrail-${k}`, start('worker.js', `wheelrail-${k}`));
-early.set('wheelrail-fit', start('fit-worker.js', 'wheelrail-fit'));
+if (inline) for (const [name, e] of Object.entries(inline.workers)) early.set(name, e);
+else {
+  for (let k = 0; k < POOL_SIZE; k++) early.set(`wheelrail-${k}`, start('worker.js', `wheelrail-${k}`));
+  early.set('wheelrail-fit', start('fit-worker.js', 'wheelrail-fit'));
+}
 
-/** The worker `name` running `script`: the one started here if it is still untaken, else a new one.
- *  Returns {worker, created (ms since navigation start), failed (its error event, if any)}. */
+/** The pool's job id of the first run's simulations started here. */
+export const BOOT_JOB = -1;
+/** On the simulator (its boot script has data-first-run) the study the page will run first, the
+ *  one its link describes: its simulations (the nominal run and the design) start on the pool's
+ *  workers here, each worker its share as pool.js deals them, so they run while the page's
+ *  modules load; the pool hands them to the first run that asks for them (pool.js). */
+export const bootStudy = document.querySelector('script[data-first-run]') ? firstConfig() : null;
+if (bootStudy) {
+  for (let k = 0; k < POOL_SIZE; k++) early.get(`wheelrail-${k}`).worker.postMessage({ job: BOOT_JOB, config: bootStudy, tasks: [{ kind: 'share', of: POOL_SIZE, at: k }] });
+  compiled.then((module) => {
+    for (const e of early.values()) e.worker.postMessage({ module });
+  }, () => {});
+}
+
+function firstConfig() {
+  try {
+    return toConfig(normalize(fromQuery(location.search).partial));
+  } catch {
+    return null; // the page will say what is wrong with the link
+  }
+}
+
+/** The worker `name` running `script`: the one started here if it is still untaken (early), else a
+ *  new one. Returns {worker, created (ms since navigation start), failed (its error event, if any),
+ *  early, take()}: install the listeners between take() and calling what it returns. */
 export function bootWorker(script, name) {
   const e = early.get(name);
   if (e) {
     early.delete(name);
-    return e;
+    return { ...takeable(e), early: true };
   }
-  return start(script, name);
+  return takeable(start(script, name));
 }

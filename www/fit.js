@@ -17,7 +17,9 @@ export class Fitter {
   }
 
   spawn() {
-    const { worker: w } = bootWorker('fit-worker.js', 'wheelrail-fit'); // boot.js's, at first
+    const entry = bootWorker('fit-worker.js', 'wheelrail-fit'); // boot.js's, at first
+    const retell = entry.take();
+    const w = entry.worker;
     w.onmessage = (ev) => {
       const m = ev.data;
       if (m.ready) return;
@@ -33,6 +35,7 @@ export class Fitter {
     w.onerror = (e) => this.restart(new Error(`fit worker: ${e.message || 'failed'}`));
     this.module.then((module) => w.postMessage({ module }), () => w.postMessage({ module: undefined }));
     this.worker = w;
+    retell();
   }
 
   restart(err) {

@@ -9,7 +9,13 @@
 // replaces the ones running: it stops them (the workers are restarted), except
 // `spare` ones (speculation), which are only dropped: their run in flight ends by
 // itself and nobody hears of it.
-import { bootWorker } from './boot.js';
+//
+// On the simulator, boot.js starts the first run's simulations before this module has run (job
+// BOOT_JOB); the first run() of that config takes them (claimAhead): the results already in, and
+// the others as they come, and runs nothing of its own.
+import { bootWorker, bootStudy, BOOT_JOB, POOL_SIZE } from './boot.js';
+
+const idOf = (task) => `${task.kind}:${task.i}`;
 
 export class Pool {
   /** `module`: the compiled engine (WebAssembly.Module, or a promise of it), posted to each worker
@@ -20,7 +26,69 @@ export class Pool {
     this.job = 0;
     this.jobs = new Map(); // job id -> {onResult, resolve, reject, pending, spare}
     this.workers = [];
+    this.ahead = null; // boot.js's first run: {key, results: Map id -> {task, flat, ms}, claim}
+    this.claimed = { job: null, tasks: 0 }; // the last run() that took boot.js's runs, and how many
+    if (bootStudy && this.size === POOL_SIZE) this.adoptBoot();
     this.readyPromise = this.spawn();
+  }
+
+  /** Holds boot.js's first run (its workers are about to be taken): results wait for a claim. */
+  adoptBoot() {
+    const ahead = { key: JSON.stringify(bootStudy), results: new Map(), claim: null };
+    this.ahead = ahead;
+    this.jobs.set(BOOT_JOB, {
+      spare: true,
+      pending: this.size,
+      onResult: (task, flat, ms) => (ahead.claim ? ahead.claim.deliver(task, flat, ms) : ahead.results.set(idOf(task), { task, flat, ms })),
+      resolve: () => {},
+      reject: (err) => {
+        if (this.ahead === ahead) this.ahead = null;
+        if (ahead.claim) ahead.claim.fail(err);
+      },
+    });
+  }
+
+  /** A run of `config` takes boot.js's runs of its tasks; returns {rest (the tasks to run), attach}
+   *  or null. The boot job runs the nominal run and every design point, so while it is out those
+   *  all come from it. */
+  claimAhead(config, tasks) {
+    const a = this.ahead;
+    if (!a || a.key !== JSON.stringify(config)) return null;
+    this.ahead = null;
+    const out = this.jobs.has(BOOT_JOB);
+    const want = new Set(tasks.map(idOf));
+    const served = [...a.results.values()].filter((r) => want.has(idOf(r.task)));
+    const rest = tasks.filter((t) => !(a.results.has(idOf(t)) || (out && (t.kind === 'det' || t.kind === 'point'))));
+    const taken = tasks.length - rest.length;
+    if (taken === 0) return null;
+    return {
+      rest,
+      attach: (job, rec) => {
+        this.claimed = { job, tasks: taken };
+        let left = taken;
+        const deliver = (task, flat, ms) => {
+          if (this.jobs.get(job) !== rec || !want.has(idOf(task))) return;
+          try {
+            rec.onResult(task, flat, ms);
+          } catch (err) {
+            this.jobs.delete(job);
+            this.restart();
+            rec.reject(err);
+            return;
+          }
+          if (--left === 0) this.partDone(job);
+        };
+        a.claim = {
+          deliver,
+          fail: (err) => {
+            if (this.jobs.get(job) !== rec) return;
+            this.jobs.delete(job);
+            rec.reject(err);
+          },
+        };
+        queueMicrotask(() => served.forEach((r) => deliver(r.task, r.flat, r.ms)));
+      },
+    };
   }
 
   spawn() {
@@ -29,7 +97,9 @@ export class Pool {
     const readies = [];
     for (let k = 0; k < this.size; k++) {
       // the first workers were started by boot.js, as the page began to load
-      const { worker: w, created, failed } = bootWorker('worker.js', `wheelrail-${k}`);
+      const entry = bootWorker('worker.js', `wheelrail-${k}`);
+      const { worker: w, created, failed } = entry;
+      const retell = entry.take();
       readies.push(
         new Promise((resolve, reject) => {
           const first = (ev) => {
@@ -54,6 +124,7 @@ export class Pool {
       w.onmessage = (ev) => this.onMessage(ev.data);
       this.module.then((module) => w.postMessage({ module }), () => w.postMessage({ module: undefined }));
       this.workers.push(w);
+      retell();
     }
     return Promise.all(readies);
   }
@@ -63,15 +134,18 @@ export class Pool {
    *  already out running (else they are replaced); `spare`: a job that a later one may drop.
    *  Typed arrays in a task are transferred to its worker, not copied. */
   run(config, tasks, onResult, { workers = null, keep = false, spare = false } = {}) {
-    if (!keep) this.replace();
+    const claim = this.claimAhead(config, tasks);
+    if (!keep) this.replace(claim ? BOOT_JOB : null);
     const job = ++this.job;
     const on = workers || this.workers.map((_, k) => k);
     return new Promise((resolve, reject) => {
       const share = on.map(() => []);
-      tasks.forEach((t, k) => share[k % on.length].push(t));
+      (claim ? claim.rest : tasks).forEach((t, k) => share[k % on.length].push(t));
       const busy = share.filter((s) => s.length).length;
-      if (busy === 0) return resolve();
-      this.jobs.set(job, { onResult, resolve, reject, pending: busy, spare });
+      if (busy === 0 && !claim) return resolve();
+      const rec = { onResult, resolve, reject, pending: busy + (claim ? 1 : 0), spare };
+      this.jobs.set(job, rec);
+      if (claim) claim.attach(job, rec);
       on.forEach((w, k) => {
         if (!share[k].length) return;
         const transfer = share[k].flatMap((t) => Object.values(t).filter((v) => ArrayBuffer.isView(v)).map((v) => v.buffer));
@@ -80,12 +154,25 @@ export class Pool {
     });
   }
 
-  /** The jobs out give way to a new one: spare ones are dropped, any other stops them all. */
-  replace() {
+  /** The jobs out give way to a new one: spare ones are dropped (but `except`), any other stops
+   *  them all. */
+  replace(except = null) {
     if ([...this.jobs.values()].some((j) => !j.spare)) return this.cancel();
     for (const [id, j] of this.jobs) {
+      if (id === except) continue;
       this.jobs.delete(id);
       j.reject(abort());
+    }
+  }
+
+  /** One part of a job is done (a worker's share, or the runs it took from boot.js). */
+  partDone(job) {
+    const cur = this.jobs.get(job);
+    if (!cur) return;
+    cur.pending -= 1;
+    if (cur.pending === 0) {
+      this.jobs.delete(job);
+      cur.resolve();
     }
   }
 
@@ -94,14 +181,11 @@ export class Pool {
     if (!cur) return; // a stale message from a cancelled or dropped job
     if (msg.error) {
       this.jobs.delete(msg.job);
-      this.restart();
+      // boot.js's first run failed (a bad link): the page's own run will say why
+      if (msg.job !== BOOT_JOB) this.restart();
       cur.reject(new Error(msg.error));
     } else if (msg.done) {
-      cur.pending -= 1;
-      if (cur.pending === 0) {
-        this.jobs.delete(msg.job);
-        cur.resolve();
-      }
+      this.partDone(msg.job);
     } else {
       try {
         cur.onResult(msg.task, msg.flat, msg.ms);
@@ -118,6 +202,7 @@ export class Pool {
     for (const w of this.workers) w.terminate();
     const left = [...this.jobs.values()];
     this.jobs.clear();
+    this.ahead = null;
     for (const j of left) j.reject(abort());
     this.readyPromise = this.spawn();
   }

@@ -18,7 +18,7 @@ export function studyTasks(Q) {
 
 /**
  * Starts a study; returns {promise, cancel}. The promise resolves to
- * {reply: {summary, charts}, simulations_ms, run_ms: [...]} once the fit is in, or rejects (an
+ * {reply: {summary, charts}, simulations_ms, run_ms: [...], boot_runs} once the fit is in, or rejects (an
  * AbortError after cancel(), else the engine's Error); on a failure the pool's job is stopped and
  * the fit worker drops the study, on success it holds it (job) for refits and exports.
  *   note(task, flat):  each run as it arrives, before it is transferred away (copy what you keep)
@@ -48,19 +48,21 @@ export function startStudy({ pool, fitter, config, job, Q, note = () => {}, onRu
     onRun(task);
   });
   let poolJob = pool.job; // the simulations, then the fit's PDF parts
+  // the runs boot.js started as the page loaded, which this study took (the load's first run)
+  const boot_runs = pool.claimed.job === pool.job ? pool.claimed.tasks : 0;
   const promise = (async () => {
     try {
       await Promise.race([sims, stop.promise]);
       const simulations_ms = performance.now() - t0;
       onFitting();
       const reply = await fitSpread({ pool, fitter, job, config, stop, onPoolJob: (id) => ((poolJob = id), onPartsOut()) });
-      if (!config.adaptive) return { reply, simulations_ms, run_ms: runMs };
+      if (!config.adaptive) return { reply, simulations_ms, run_ms: runMs, boot_runs };
       refining = true;
       onFirstPicture(reply);
       const t1 = performance.now();
       const refined = await refineStudy({ pool, fitter, job, config, Q, stop, soft, onRefine, onFresh, runMs, onPoolJob: (id) => (poolJob = id) });
       refined.summary.refine_ms = performance.now() - t1;
-      return { reply, refined, simulations_ms, run_ms: runMs };
+      return { reply, refined, simulations_ms, run_ms: runMs, boot_runs };
     } catch (err) {
       pool.cancelJob(poolJob); // a failed fit or a forwarding error: stop the simulations too
       fitter.call('drop', { job }).catch(() => {});

@@ -25,13 +25,20 @@ function studyFor(config) {
   return cached.study;
 }
 
+/** A worker's share of a whole study (boot.js's first run): of the nominal run and the design's
+ *  points, in that order, every `of`-th from `at`, as pool.js deals a study's tasks. */
+function shareOf(study, { of, at }) {
+  const all = [{ kind: 'det' }, ...Array.from({ length: study.nPoints }, (_, i) => ({ kind: 'point', i }))];
+  return all.filter((_, k) => k % of === at);
+}
+
 self.onmessage = async (ev) => {
   if (ev.data && 'module' in ev.data && !('op' in ev.data) && !('job' in ev.data)) return resolveModule(ev.data.module);
-  const { job, config, tasks } = ev.data;
+  const { job, config } = ev.data;
   try {
     await ready;
     const study = studyFor(config);
-    for (const task of tasks) {
+    for (const task of ev.data.tasks.flatMap((t) => (t.kind === 'share' ? shareOf(study, t) : [t]))) {
       const t0 = performance.now();
       let flat;
       if (task.kind === 'det') flat = study.runDeterministic();

@@ -50,6 +50,8 @@ test('the page and the model page load from dist/ without a failed request', { s
   await page.goto(env.url);
   await page.waitForFunction(() => window.wheelrail && window.wheelrail.ready);
   await page.waitForFunction(() => /^Done/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
+  // the preview's worker starts after the first run: a preview answered means its scripts are in
+  await page.evaluate(() => window.wheelrail.preview({ set: {} }));
   await page.goto(env.url + 'model.html#s9');
   await page.waitForFunction(() => document.body.dataset.model === 'shown');
   assert.ok((await page.locator('#model math').count()) > 20);

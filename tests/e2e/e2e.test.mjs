@@ -367,3 +367,27 @@ test('an engine failure in the fit worker is reported, and the next run gets a f
   noErrors(page);
   await page.close();
 });
+
+// boot.js starts the load's first study on the pool's workers while the page's modules load; the
+// page's own first run takes those simulations instead of running them again, and must give what
+// a run from scratch gives. A link with a broken study runs nothing ahead and is still named.
+test('the load\'s first run takes the simulations started at boot and equals a fresh run', { timeout: 120000 }, async () => {
+  const page = await openPage(env.context, env.url + '?preset=marr&u=marr:0.5:1&seed=3');
+  await page.waitForFunction(() => window.wheelrail && window.wheelrail.firstRun, null, { timeout: 60000 });
+  const first = await page.evaluate(() => window.wheelrail.firstRun);
+  assert.equal(first.boot_runs, first.Q + 1, 'every simulation of the first run came from boot');
+  const again = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', seed: 3 }));
+  assert.equal(again.boot_runs, 0);
+  for (const k of ['mean_last', 'std_last', 'loo_max', 'cond']) assert.equal(first[k], again[k], k);
+  await assertChartsDrawn(page);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+
+  const bad = await openPage(env.context, env.url + '?preset=marr&u=marr:5:1');
+  await bad.waitForFunction(() => window.wheelrail && window.wheelrail.firstRun, null, { timeout: 60000 });
+  assert.equal(await bad.evaluate(() => window.wheelrail.firstRun), null);
+  assert.match(await bad.textContent('#error'), /delta/);
+  const ok = await bad.evaluate(() => window.wheelrail.run({ preset: 'marr' }));
+  assert.equal(ok.boot_runs, 0);
+  await bad.close();
+});

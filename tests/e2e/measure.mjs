@@ -2,6 +2,8 @@
 //   node tests/e2e/measure.mjs      (after make web-build; or: make web-measure)
 //   WHEELRAIL_WWW=/other/www node tests/e2e/measure.mjs   (another build, for before/after)
 // - interactive: navigation start -> window.wheelrail.ready resolved
+// - the first run after load: the study the page runs by itself (wheelrail.firstRun), its parts,
+//   and when the pool's workers were ready
 // - marr: wheelrail.run({preset: 'marr'}) elapsed_ms, the median of 7 warm runs (the machine is noisy)
 // - three parameters: marr+track_stiffness+sleeper_distance (70 runs), elapsed and first heatmap
 // - the main thread's longest task during each run (PerformanceObserver 'longtask': tasks > 50 ms)
@@ -38,8 +40,16 @@ try {
   await page.goto(env.url + '?preset=marr&u=marr:0.5:1');
   await page.waitForFunction(() => window.wheelrail && window.wheelrail.interactive_at_ms);
   const interactive = await page.evaluate(() => window.wheelrail.ready.then(() => window.wheelrail.interactive_at_ms));
-  // the load's own run (cold: workers just started), then warm runs
+  // the load's own run (cold: workers just started, the engine's code not yet optimised), then warm runs
   await page.waitForFunction(() => /^Done/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
+  const first = await page.evaluate(async () => {
+    const s = await window.wheelrail.firstRun;
+    const at = (name) => performance.getEntriesByName(name)[0]?.startTime;
+    const start = at('wheelrail-first-run-start');
+    // each pool worker ready, ms after the run started (negative: before)
+    const workers = (window.wheelrail.workerStartup || []).map((w) => w.ready - start);
+    return { ...s, start_at_ms: start, end_at_ms: at('wheelrail-first-run-end'), workers_ready_ms: workers };
+  });
   const run = (config) =>
     page.evaluate(async (config) => {
       const t0 = performance.now();
@@ -107,6 +117,9 @@ try {
   console.log(`  serving ${www}`);
   console.log(`  page interactive (wheelrail.ready)        ${interactive.toFixed(0)} ms after navigation start   (target < 1000 ms)`);
   console.log(`  navigation (load event)                   ${loadRun.toFixed(0)} ms`);
+  console.log(`  first run after load (marr)               ${first.elapsed_ms.toFixed(0)} ms   (target ≤ 400 ms; warm: the median below)`);
+  console.log(`    page ready at ${first.start_at_ms.toFixed(0)} ms, the run done at ${first.end_at_ms.toFixed(0)} ms after navigation start; pool workers ready ${ms(first.workers_ready_ms)} ms after the run began; ${first.boot_runs} of its ${first.Q + 1} simulations started at boot`);
+  console.log(`    simulations all in after ${first.simulations_ms.toFixed(0)} ms (one run ${first.run_mean_ms.toFixed(0)} ms in its worker), fit ${first.fit_ms.toFixed(0)} ms (inputs ${first.inputs_ms.toFixed(0)}, PDF parts ${first.parts_ms.toFixed(0)}, finish ${first.finish_ms.toFixed(0)}), drawing ${first.draw_ms.toFixed(0)} ms`);
   console.log(`  marr preset, 15 runs + fit                ${median(marr.map((s) => s.elapsed_ms)).toFixed(0)} ms median of ${marr.length} (${ms(marr.map((s) => s.elapsed_ms))})   (target < 300 ms)`);
   console.log(`  marr+track_stiffness+sleeper_distance, 70 runs + fit on ${w} workers: ${ms(three.map((s) => s.elapsed_ms))} ms   (target < 1500 ms)`);
   console.log(`    of which fit ${ms(three.map((s) => s.fit_ms))} ms, drawing ${ms(three.map((s) => s.draw_ms))} ms; marr fit ${ms(marr.map((s) => s.fit_ms))} ms`);
@@ -121,11 +134,13 @@ try {
   for (const a of adaptive) {
     console.log(`  adaptive ${a.preset}: ${a.runs} runs in ${(a.elapsed_ms / 1000).toFixed(1)} s, largest stated error ${a.pdf_error_max.toFixed(4)}, rounds ${a.rounds.join('+')}   (sleeper_distance target <= 6 s)`);
     console.log(`    fresh runs ${(a.runs_ms / 1000).toFixed(1)} s (one ${a.run_mean_ms.toFixed(0)} ms), feeds ${(a.feed_ms / 1000).toFixed(1)} s, refits ${(a.next_ms / 1000).toFixed(1)} s, report ${(a.finish_ms / 1000).toFixed(1)} s; longest main-thread task ${ms([a.longest_task_ms])} ms`);
+    if (a.ahead_runs !== undefined) console.log(`    run ahead during the feeds: ${a.ahead_runs} runs, ${a.ahead_used} of them taken by a batch (the fresh runs' time above is what the batches still waited for)`);
   }
   console.log(`  wheelrail_bg.wasm                         ${(wasm.length / 1024).toFixed(0)} KiB raw, ${(gz / 1024).toFixed(0)} KiB gzipped   (target < 600 KB gzipped)`);
   console.log(
     `  JSON: ${JSON.stringify({
       interactive_ms: interactive,
+      first_run: { elapsed_ms: first.elapsed_ms, boot_runs: first.boot_runs, simulations_ms: first.simulations_ms, run_mean_ms: first.run_mean_ms, fit_ms: first.fit_ms, draw_ms: first.draw_ms, start_at_ms: first.start_at_ms, workers_ready_ms: first.workers_ready_ms },
       marr_ms: marr.map((s) => s.elapsed_ms),
       three_ms: three.map((s) => s.elapsed_ms),
       first_picture_ms: three.map((s) => s.first_picture_ms),
@@ -135,7 +150,7 @@ try {
       preview_redraws_per_s: draws / dragS,
       gallery_card_ms: cardMs,
       gallery_all_ms: allMs,
-      adaptive: adaptive.map((a) => ({ preset: a.preset, runs: a.runs, elapsed_ms: a.elapsed_ms, runs_ms: a.runs_ms, feed_ms: a.feed_ms, next_ms: a.next_ms, finish_ms: a.finish_ms })),
+      adaptive: adaptive.map((a) => ({ preset: a.preset, runs: a.runs, elapsed_ms: a.elapsed_ms, runs_ms: a.runs_ms, feed_ms: a.feed_ms, next_ms: a.next_ms, finish_ms: a.finish_ms, ahead_runs: a.ahead_runs, ahead_used: a.ahead_used })),
       wasm_bytes: wasm.length,
       wasm_gzip_bytes: gz,
     })}`,

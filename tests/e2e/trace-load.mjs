@@ -92,6 +92,31 @@ try {
       if (sum >= 1000) console.log(`    (${n}) ${t.map(([m, v]) => `${m} ${(v / 1000).toFixed(1)}`).join(', ')}`);
     }
   }
+  // CPU (the trace's thread time) during the first run by role: on two shared cores, latency moves
+  // with the machine's load, CPU much less
+  const role = {};
+  for (const e of events) {
+    const u = e.args && e.args.data && e.args.data.url;
+    const k = `${e.pid}:${e.tid}`;
+    if (u && !role[k] && /DedicatedWorker/.test(names[k] || '')) {
+      if (/\/worker\.js/.test(u)) role[k] = 'pool workers';
+      else if (/fit-worker\.js/.test(u)) role[k] = 'fit worker';
+      else if (/preview-worker\.js/.test(u)) role[k] = 'preview worker';
+    }
+  }
+  const roleOf = (k) => role[k] || (/CrRendererMain/.test(names[k] || '') ? 'main thread' : /ThreadPoolForegroundWorker/.test(names[k] || '') ? 'background (wasm tier-up, parsing, raster)' : 'browser and compositor');
+  const [a, b] = spans[1].slice(1);
+  if (a && b) {
+    const cpu = {};
+    const tierUp = events.filter((e) => e.name === 'wasm.ExecuteCompilationUnits' && e.ts < b && e.ts + e.dur > a).reduce((t, e) => t + (e.tdur ?? e.dur), 0);
+    for (const e of top) {
+      if (!(e.ts >= a && e.ts < b)) continue;
+      const r = roleOf(`${e.pid}:${e.tid}`);
+      cpu[r] = (cpu[r] || 0) + (e.tdur ?? e.dur);
+    }
+    const total = Object.values(cpu).reduce((x, y) => x + y, 0);
+    console.log(`  CPU during the first run (tasks that began in it): ${(total / 1000).toFixed(0)} ms in all; ` + Object.entries(cpu).sort((x, y) => y[1] - x[1]).map(([r, us]) => `${r} ${(us / 1000).toFixed(0)}`).join(', ') + `; of which wasm tier-up compiling ${(tierUp / 1000).toFixed(0)}`);
+  }
   if (page.errors.length) console.log('  console errors:', page.errors);
 } finally {
   await env.close();
