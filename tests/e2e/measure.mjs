@@ -43,7 +43,8 @@ try {
   // the load's own run (cold: workers just started, the engine's code not yet optimised), then warm runs
   await page.waitForFunction(() => /^Done/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
   const first = await page.evaluate(async () => {
-    const s = await window.wheelrail.firstRun;
+    // a build before wheelrail.firstRun: the figure its status line gives (10 ms steps)
+    const s = (await window.wheelrail.firstRun) || { elapsed_ms: 1000 * Number(/in ([0-9.]+) s/.exec(document.getElementById('status').textContent)[1]) };
     const at = (name) => performance.getEntriesByName(name)[0]?.startTime;
     const start = at('wheelrail-first-run-start');
     // each pool worker ready, ms after the run started (negative: before)
@@ -118,8 +119,10 @@ try {
   console.log(`  page interactive (wheelrail.ready)        ${interactive.toFixed(0)} ms after navigation start   (target < 1000 ms)`);
   console.log(`  navigation (load event)                   ${loadRun.toFixed(0)} ms`);
   console.log(`  first run after load (marr)               ${first.elapsed_ms.toFixed(0)} ms   (target ≤ 400 ms; warm: the median below)`);
+  if (first.simulations_ms !== undefined) {
   console.log(`    page ready at ${first.start_at_ms.toFixed(0)} ms, the run done at ${first.end_at_ms.toFixed(0)} ms after navigation start; pool workers ready ${ms(first.workers_ready_ms)} ms after the run began; ${first.boot_runs} of its ${first.Q + 1} simulations started at boot`);
   console.log(`    simulations all in after ${first.simulations_ms.toFixed(0)} ms (one run ${first.run_mean_ms.toFixed(0)} ms in its worker), fit ${first.fit_ms.toFixed(0)} ms (inputs ${first.inputs_ms.toFixed(0)}, PDF parts ${first.parts_ms.toFixed(0)}, finish ${first.finish_ms.toFixed(0)}), drawing ${first.draw_ms.toFixed(0)} ms`);
+  }
   console.log(`  marr preset, 15 runs + fit                ${median(marr.map((s) => s.elapsed_ms)).toFixed(0)} ms median of ${marr.length} (${ms(marr.map((s) => s.elapsed_ms))})   (target < 300 ms)`);
   console.log(`  marr+track_stiffness+sleeper_distance, 70 runs + fit on ${w} workers: ${ms(three.map((s) => s.elapsed_ms))} ms   (target < 1500 ms)`);
   console.log(`    of which fit ${ms(three.map((s) => s.fit_ms))} ms, drawing ${ms(three.map((s) => s.draw_ms))} ms; marr fit ${ms(marr.map((s) => s.fit_ms))} ms`);
