@@ -70,6 +70,8 @@ try {
 async function compareFirstRuns() {
   const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ARGS });
   const servers = await Promise.all(roots.map((root) => serve({ root, port: 0 })));
+  // the browser's own start-up pages (see measure.mjs) settle first
+  await new Promise((r) => setTimeout(r, 4000));
   try {
     const loads = roots.map(() => []);
     for (let k = 0; k < rounds; k++) {

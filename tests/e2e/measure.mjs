@@ -37,6 +37,9 @@ try {
       window.__longtasks = null; // not supported
     }
   });
+  // a browser just launched runs its own pages for a few seconds (a "WebUI Top Renderer", found
+  // taking ~380 ms of CPU during the page's first run): measure the load as in a browser already open
+  await new Promise((r) => setTimeout(r, 4000));
   await page.goto(env.url + '?preset=marr&u=marr:0.5:1');
   await page.waitForFunction(() => window.wheelrail && window.wheelrail.interactive_at_ms);
   const interactive = await page.evaluate(() => window.wheelrail.ready.then(() => window.wheelrail.interactive_at_ms));

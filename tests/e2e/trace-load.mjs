@@ -13,6 +13,10 @@ const env = await start();
 try {
   const page = await openPage(env.context);
   await page.goto('about:blank');
+  // a browser just launched starts its own pages (a "WebUI Top Renderer": the omnibox popup, found
+  // taking ~380 ms of CPU during the page's first run): let it settle, as a browser already open
+  // would be (SETTLE_MS=0 to see it)
+  await new Promise((r) => setTimeout(r, Number(process.env.SETTLE_MS ?? 4000)));
   const cdp = await env.context.newCDPSession(page);
   const events = [];
   cdp.on('Tracing.dataCollected', (e) => events.push(...e.value));
@@ -104,18 +108,26 @@ try {
       else if (/preview-worker\.js/.test(u)) role[k] = 'preview worker';
     }
   }
-  const roleOf = (k) => role[k] || (/CrRendererMain/.test(names[k] || '') ? 'main thread' : /ThreadPoolForegroundWorker/.test(names[k] || '') ? 'background (wasm tier-up, parsing, raster)' : 'browser and compositor');
+  const roleOf = (k) => role[k] || (/CrRendererMain/.test(names[k] || '') ? 'main thread' : /ThreadPoolForegroundWorker/.test(names[k] || '') ? 'background (wasm tier-up, parsing, raster)' : 'compositor and I/O');
   const [a, b] = spans[1].slice(1);
   if (a && b) {
     const cpu = {};
     const tierUp = events.filter((e) => e.name === 'wasm.ExecuteCompilationUnits' && e.ts < b && e.ts + e.dur > a).reduce((t, e) => t + (e.tdur ?? e.dur), 0);
+    const page = events.find((e) => e.name === 'wheelrail-first-run-start').pid;
     for (const e of top) {
-      if (!(e.ts >= a && e.ts < b)) continue;
+      if (!(e.ts >= a && e.ts < b) || e.pid !== page) continue;
       const r = roleOf(`${e.pid}:${e.tid}`);
       cpu[r] = (cpu[r] || 0) + (e.tdur ?? e.dur);
     }
     const total = Object.values(cpu).reduce((x, y) => x + y, 0);
-    console.log(`  CPU during the first run (tasks that began in it): ${(total / 1000).toFixed(0)} ms in all; ` + Object.entries(cpu).sort((x, y) => y[1] - x[1]).map(([r, us]) => `${r} ${(us / 1000).toFixed(0)}`).join(', ') + `; of which wasm tier-up compiling ${(tierUp / 1000).toFixed(0)}`);
+    // and what other processes of the browser took meanwhile
+    const ours = events.find((e) => e.name === 'wheelrail-first-run-start').pid;
+    const pname = {};
+    for (const e of events) if (e.ph === 'M' && e.name === 'process_name') pname[e.pid] = e.args.name;
+    const other = {};
+    for (const e of events) if (e.ph === 'X' && /toplevel/.test(e.cat) && e.ts >= a && e.ts < b && e.pid !== ours) other[pname[e.pid] || e.pid] = (other[pname[e.pid] || e.pid] || 0) + (e.tdur ?? e.dur);
+    console.log(`  CPU of the browser's other processes meanwhile: ` + Object.entries(other).sort((x, y) => y[1] - x[1]).map(([n, us]) => `${n} ${(us / 1000).toFixed(0)}`).join(', '));
+    console.log(`  CPU of the page's process during the first run (tasks that began in it): ${(total / 1000).toFixed(0)} ms in all; ` + Object.entries(cpu).sort((x, y) => y[1] - x[1]).map(([r, us]) => `${r} ${(us / 1000).toFixed(0)}`).join(', ') + `; of which wasm tier-up compiling ${(tierUp / 1000).toFixed(0)}`);
   }
   if (page.errors.length) console.log('  console errors:', page.errors);
 } finally {
