@@ -67,6 +67,8 @@ export const BOOT_JOB = -1;
 export const bootStudy = document.querySelector('script[data-first-run]') ? firstConfig() : null;
 if (bootStudy) {
   for (let k = 0; k < POOL_SIZE; k++) early.get(`wheelrail-${k}`).worker.postMessage({ job: BOOT_JOB, config: bootStudy, tasks: [{ kind: 'share', of: POOL_SIZE, at: k }] });
+  // the module as soon as it is compiled, so the share starts then (the pool, created later by
+  // the page's modules, posts it again: a worker takes the first and ignores the second)
   compiled.then((module) => {
     for (const e of early.values()) e.worker.postMessage({ module });
   }, () => {});
