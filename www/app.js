@@ -343,6 +343,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   let firstCharts = null; // an adaptive study's first picture, shown while it refines
   let refineAt = null; // the last progress of the refinement
   let freshDone = 0;
+  let checking = false; // a batch is in and being fed
   let firstPicture = null;
   let drawScheduled = false;
   let progressAt = -Infinity;
@@ -428,12 +429,14 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     },
     onRefine: (p) => {
       refineAt = p;
+      checking = false;
       showRefining();
     },
     onFresh: (last) => {
       freshDone += 1;
       const now = performance.now();
-      // a batch's last run is always shown: the feed that follows takes a while
+      // a batch's last run is always shown, and that it is being checked: the feed takes a while
+      checking = last;
       if (last || now - progressAt >= PROGRESS_MS) {
         progressAt = now;
         showRefining();
@@ -448,7 +451,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     $('progress').max = p.max_runs;
     $('progress').value = runs;
     const err = p.rounds.length ? `error ${fmt(p.error)} → ${p.target_error}` : `validating the surrogate (target error ${p.target_error})`;
-    setStatus(`refining: ${runs} of ≤ ${p.max_runs} runs, ${err}`);
+    setStatus(`refining: ${runs} of ≤ ${p.max_runs} runs, ${err}${checking ? '; checking the batch' : ''}`);
   };
   running = { cancel: handle.cancel, abort: handle.abort, job };
   const cleanUp = () => {

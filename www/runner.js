@@ -114,8 +114,8 @@ export async function fitSpread({ pool, fitter, job, config, output, stop, onPoo
  *  worker's Study, src/wasm/adaptive.rs): the fit worker names the next batch of fresh points,
  *  the pool runs them (each worker computes point k from the seed), each run goes on, transferred,
  *  to the fit worker, which feeds the batch and decides the next, until it says the loop is over.
- *  While the fit worker feeds a batch (or starts the loop, or refits), the pool's workers but one
- *  run the points that follow it ahead (runAhead): the next batch takes those already run and the pool
+ *  While the fit worker feeds a batch (from the second on: the first often ends the loop), starts
+ *  the loop or refits, the pool's workers but one run the points that follow ahead (runAhead): the next batch takes those already run and the pool
  *  runs only the rest; runs no batch asks for are dropped. The fit worker sees exactly the runs
  *  it asked for, so the report is the same. `Q`: the design's size (to run ahead from the start).
  *  `soft` stopped (Cancel): the runs stop and the fit worker assembles the best so far from what
@@ -138,19 +138,23 @@ export async function refineStudy({ pool, fitter, job, config, Q = null, stop, s
   let budget = Q === null ? 0 : config.max_runs - 1 - Q;
   try {
     ahead.start(0, budget); // the first batch starts at fresh point 0
-    const begun = await timed('begin_ms', fitter.call('refine-begin', { job }));
-    budget = begun.max_runs - begun.runs;
-    onRefine(begun);
-    for (;;) {
-      ahead.start(ahead.next, budget); // while the fit worker refits, if it does
+    let p = await timed('begin_ms', fitter.call('refine-begin', { job }));
+    budget = p.max_runs - p.runs;
+    onRefine(p);
+    for (let fed = 0; ; fed++) {
+      // while the fit worker refits, if it does, unless the last feed says the loop is over
+      if (p.error > p.target_error && p.runs < p.max_runs) ahead.start(ahead.next, budget);
       const next = await timed('next_ms', fitter.call('refine-next', { job }));
       ahead.stop();
       if (!next) break;
       const { start, count } = next;
       await timed('runs_ms', runBatch({ pool, fitter, job, config, ahead, start, count, fail, onFresh, runMs, onPoolJob }));
-      // the next batch follows this one, as large or cut by the budget: run it ahead during the feed
-      ahead.start(start + count, Math.min(budget, start + 2 * count));
-      onRefine(await timed('feed_ms', fitter.call('refine-feed', { job })));
+      // the next batch follows this one, as large or cut by the budget: run it ahead during the
+      // feed, once a feed has not ended the loop (a study certified by its first batch, as marr,
+      // would lose them all, and on a busy machine they take CPU from the feed)
+      if (fed > 0) ahead.start(start + count, Math.min(budget, start + 2 * count));
+      p = await timed('feed_ms', fitter.call('refine-feed', { job }));
+      onRefine(p);
     }
   } catch (err) {
     if (err.name !== 'AbortError' || !soft.stopped) throw err;

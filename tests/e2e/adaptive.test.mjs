@@ -176,21 +176,21 @@ test('runs ahead over several rounds give the CLI report', { timeout: 240000 }, 
 });
 
 test('Cancel while the feed runs and points run ahead keeps exactly the batches fed', { timeout: 240000 }, async () => {
-  // marr at target 0.03: batches of 241; Cancel during the first feed, while the pool runs the
-  // second batch ahead, must leave the report of one batch: the CLI's with the budget ending there
-  const fx = cliReport(['--preset', 'marr', '--set', 't_end=1', '--target-error', '0.03', '--max-runs', '257']);
-  assert.deepEqual(fx.rounds, [241]);
+  // sleeper_distance to 0.5 s: batches of 129; Cancel during the second feed, while the pool runs
+  // the third batch ahead, must leave the report of two batches: the CLI's with the budget ending there
+  const fx = cliReport(['--preset', 'sleeper_distance', '--set', 't_end=0.5', '--max-runs', '274']);
+  assert.deepEqual(fx.rounds, [129, 129]);
   const page = await openPage(env.context, env.url);
   await ready(page);
-  const run = page.evaluate((c) => window.wheelrail.run(c), { ...MARR_1S, target_error: 0.03, max_runs: 5000 });
-  // every run of the first batch is in and it has no stated error yet: the fit worker is feeding it
-  await page.waitForFunction(() => /^refining: 257 of ≤ 5000 runs, validating/.test(document.getElementById('status').textContent), null, { timeout: 120000, polling: 'raf' });
+  const run = page.evaluate((c) => window.wheelrail.run(c), { preset: 'sleeper_distance', adaptive: true, set: { t_end: 0.5 }, max_runs: 5000 });
+  // every run of the second batch is in and the fit worker is checking (feeding) it
+  await page.waitForFunction(() => /^refining: 274 of ≤ 5000 runs, error .*; checking the batch$/.test(document.getElementById('status').textContent), null, { timeout: 120000, polling: 'raf' });
   await page.click('#cancel');
   const summary = await run;
   assert.equal(summary.complete, false, 'stopped, not finished');
-  assert.equal(summary.runs, 257, 'the runs run ahead are not counted');
-  assert.deepEqual(summary.rounds, [241]);
-  assert.ok(summary.ahead_runs > 0, 'points ran ahead during the feed');
+  assert.equal(summary.runs, 274, 'the runs run ahead are not counted');
+  assert.deepEqual(summary.rounds, [129, 129]);
+  assert.ok(summary.ahead_runs > 0, 'points ran ahead');
   assert.match(await page.textContent('#status'), /^Cancelled while refining/);
   await sameAsCli(page, fx);
   assert.deepEqual(page.errors, []);
