@@ -74,15 +74,25 @@ pub fn sparse_fit(a: &DMatrix<f64>, y: &DMatrix<f64>) -> Result<SparseFit> {
         terms: vec![1; t_len],
     };
     let norms: Vec<f64> = a.column_iter().map(|c| c.norm()).collect();
-    let mut start = 0;
-    while start < t_len {
-        let width = PATH_BLOCK.min(t_len - start);
-        let block = fit_block(a, &norms, &y.columns(start, width).into_owned());
-        out.coef.columns_mut(start, width).copy_from(&block.coef);
-        out.loo[start..start + width].copy_from_slice(&block.loo);
-        out.loo_plain[start..start + width].copy_from_slice(&block.loo_plain);
-        out.terms[start..start + width].copy_from_slice(&block.terms);
-        start += width;
+    let starts: Vec<usize> = (0..t_len).step_by(PATH_BLOCK).collect();
+    let width = |start: usize| PATH_BLOCK.min(t_len - start);
+    let fit = |&start: &usize| fit_block(a, &norms, &y.columns(start, width(start)).into_owned());
+    // The blocks share nothing but `a`: natively they are fitted in
+    // parallel, each exactly as alone, so the result is the same bit for bit
+    // on any number of threads (and in wasm, one block after another).
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    let blocks: Vec<SparseFit> = {
+        use rayon::prelude::*;
+        starts.par_iter().map(fit).collect()
+    };
+    #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
+    let blocks: Vec<SparseFit> = starts.iter().map(fit).collect();
+    for (&start, block) in starts.iter().zip(&blocks) {
+        let w = width(start);
+        out.coef.columns_mut(start, w).copy_from(&block.coef);
+        out.loo[start..start + w].copy_from_slice(&block.loo);
+        out.loo_plain[start..start + w].copy_from_slice(&block.loo_plain);
+        out.terms[start..start + w].copy_from_slice(&block.terms);
     }
     Ok(out)
 }
@@ -376,5 +386,33 @@ mod tests {
         let mut bad = DMatrix::zeros(10, 1);
         bad[(3, 0)] = f64::NAN;
         assert_eq!(sparse_fit(&a, &bad).unwrap_err().field, "output");
+    }
+
+    /// Blocks of times are fitted in parallel natively: the same fit, bit
+    /// for bit, on one thread as on two.
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    #[test]
+    fn the_fit_is_the_same_on_one_thread_as_on_two() {
+        let (_, pts, a) = design(3, 5, 60, 5);
+        let t_len = 2 * PATH_BLOCK + 7;
+        let y = DMatrix::from_fn(60, t_len, |i, t| {
+            let (x, w, v) = (pts[i][0], pts[i][1], pts[i][2]);
+            (0.5 * x + (t as f64 / 40.0) * w).exp() + (3.0 * x * v + t as f64).sin()
+        });
+        let on = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| sparse_fit(&a, &y).unwrap())
+        };
+        let (one, two) = (on(1), on(2));
+        assert_eq!(one.coef, two.coef);
+        assert_eq!(one.loo, two.loo);
+        assert_eq!(one.terms, two.terms);
+        // and each block is the fit of its times alone
+        let last = sparse_fit(&a, &y.columns(2 * PATH_BLOCK, 7).into_owned()).unwrap();
+        assert_eq!(last.coef, two.coef.columns(2 * PATH_BLOCK, 7).into_owned());
+        assert!(two.terms.iter().any(|&k| k > 3), "{:?}", two.terms);
     }
 }
