@@ -96,10 +96,12 @@ pub fn widest_band(samples: &[f64], eps: f64) -> f64 {
     if n == 0 {
         return 1.0;
     }
+    // Written as comparisons (which skip NaN, as f64::min/max do) so that
+    // the loop vectorises: it reads every sample, like the counting below.
     let (lo, hi) = samples
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
-            (l.min(v), h.max(v))
+            (if v < l { v } else { l }, if v > h { v } else { h })
         });
     if let Some(band) = band_without_counting(lo, hi, eps) {
         return band;
@@ -109,16 +111,16 @@ pub fn widest_band(samples: &[f64], eps: f64) -> f64 {
     const MAX_BUCKETS: usize = 1 << 16;
     let buckets = (((hi - lo) / eps * PER_EPS).ceil() as usize).clamp(1, MAX_BUCKETS);
     let w = (hi - lo) / buckets as f64;
-    let mut counts = vec![0usize; buckets];
+    let mut counts = vec![0u32; buckets];
     for &v in samples {
         let b = (((v - lo) / w) as usize).min(buckets - 1);
         counts[b] += 1;
     }
     let span = ((eps / w).floor() as usize + 2).min(buckets);
-    let mut window: usize = counts[..span].iter().sum();
+    let mut window: u64 = counts[..span].iter().map(|&c| u64::from(c)).sum();
     let mut widest = window;
     for i in span..buckets {
-        window = window + counts[i] - counts[i - span];
+        window = window + u64::from(counts[i]) - u64::from(counts[i - span]);
         widest = widest.max(window);
     }
     widest as f64 / n as f64
