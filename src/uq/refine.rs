@@ -14,9 +14,13 @@
 //! 3. Where some time still misses the target, a richer sparse surrogate
 //!    (two orders higher per round) is fitted on every run so far, for those
 //!    times only, and the next batch checks it; times where two surrogates
-//!    in a row were hopeless (bound ≥ ½) are left to sampling.
+//!    in a row were hopeless (bound ≥ ½, or at least twice the direct runs'
+//!    after the same batch) are left to sampling, and no surrogate is fitted
+//!    or sampled for them again.
 //!
 //! It stops when every time is within the target or the budget is spent.
+//! The batch that brings the direct runs to what the target needs by
+//! themselves ([`sampling_runs`]) is cut to that many: it ends the loop.
 
 use super::basis::PceBasis;
 use super::design::{collocation_points, Scheme};
@@ -39,8 +43,15 @@ pub const MIN_SAMPLES: usize = 50_000;
 pub const MAX_CANDIDATES: usize = 500;
 /// Orders a refinement may add to the first surrogate's.
 const MAX_EXTRA_ORDER: usize = 8;
-/// A surrogate whose bound is at least this at a time is hopeless there.
+/// A surrogate whose bound is at least this at a time is hopeless there ...
 const HOPELESS: f64 = 0.5;
+/// ... or at least this many times what the direct runs state after the
+/// same batch. Refitting such times every round was most of `all`'s time
+/// outside the runs (their bounds sit between 0.07 and ½ all along, never
+/// near the target); on the twelve presets and `all` the rule moves at
+/// most 18 of 2101 times between surrogate and direct runs, both ways
+/// (docs/adaptive.md).
+const HOPELESS_VS_SAMPLING: f64 = 2.0;
 /// Times per block when sampling surrogates (N × 64 values at a time).
 const TIME_BLOCK: usize = 64;
 
@@ -123,6 +134,38 @@ pub fn batch_size(target: f64, samples: usize) -> usize {
     (1..=100_000)
         .find(|&m| clopper_pearson_none(m, RISK / 2.0) <= room)
         .unwrap_or(100_000)
+}
+
+/// The error from which a round's surrogates count as hopeless at a time,
+/// when the direct runs state `sampling` after the batch that checked them.
+fn hopeless_from(sampling: f64) -> f64 {
+    HOPELESS.min(HOPELESS_VS_SAMPLING * sampling)
+}
+
+/// The direct runs whose empirical distribution is within `target` at
+/// every time (DKW, [`sampling_error`]): 738 for 0.05.
+pub fn sampling_runs(target: f64) -> usize {
+    // sampling_error(n) = sqrt(ln(2/a) / (2n)): start from the closed form's
+    // n, then step to the exact integer through the same function.
+    let guess = (libm::log(2.0 / RISK) / (2.0 * target * target)).floor().max(1.0) as usize;
+    let mut n = guess.saturating_sub(2).max(1);
+    while sampling_error(n) > target {
+        n += 1;
+    }
+    n
+}
+
+/// Fresh runs of the batch after `done` of them: a whole batch `m`, within
+/// the budget, but no more than the direct runs need to reach `target` by
+/// themselves ([`sampling_runs`]). That batch ends the loop either way
+/// (every time is then within the target from its direct runs), so the
+/// runs a whole batch would add past it buy nothing the target asks for.
+fn batch_count(m: usize, done: usize, budget: usize, target: f64) -> usize {
+    let count = m.min(budget - done);
+    match sampling_runs(target).checked_sub(done) {
+        Some(left) if left > 0 => count.min(left),
+        _ => count,
+    }
 }
 
 /// Runs a batch of points and returns their responses (len × T); the
@@ -238,7 +281,10 @@ impl Refiner {
             self.refit_due = false;
             self.refit()?;
         }
-        Ok(Some((done, self.m.min(self.opts.budget - done))))
+        Ok(Some((
+            done,
+            batch_count(self.m, done, self.opts.budget, self.opts.target),
+        )))
     }
 
     /// Fresh points `start..start + count` (any caller computes the same).
@@ -291,8 +337,9 @@ impl Refiner {
             }
         }
         if !self.current.is_empty() {
+            let hopeless = hopeless_from(sampling_error(start + batch));
             for &t in &self.pending {
-                self.hopeless[t] = if round_best[t] >= HOPELESS {
+                self.hopeless[t] = if round_best[t] >= hopeless {
                     self.hopeless[t] + 1
                 } else {
                     0
@@ -454,24 +501,33 @@ fn surrogate_errors(
 ) -> Vec<f64> {
     let psi_b = s.basis.matrix(pts);
     let psi_s = s.basis.matrix(sample_points);
+    let reach = sample_reach(&s.basis, &psi_s);
     let m = pts.len();
     let block = |chunk: &[usize]| -> Vec<f64> {
         let coef = s.coef.select_columns(chunk);
-        let pred = &psi_b * &coef;
-        let vals = &psi_s * &coef;
-        chunk
+        let pred = product(&psi_b, &coef);
+        let eps: Vec<f64> = chunk
             .iter()
             .enumerate()
             .map(|(c, &t)| {
-                let eps = (0..m)
+                (0..m)
                     .map(|i| (y[(i, t)] - pred[(i, c)]).abs())
-                    .fold(0.0, f64::max);
-                if !eps.is_finite() {
-                    return 1.0;
-                }
-                surrogate_error(vals.column(c).as_slice(), eps, m)
+                    .fold(0.0, f64::max)
             })
-            .collect()
+            .collect();
+        // Only the times whose samples can be narrower than ε need them; at
+        // the others the band is all the samples and the error is 1.
+        let counted: Vec<usize> = (0..chunk.len())
+            .filter(|&c| eps[c].is_finite() && !reach.wider_than(coef.column(c).as_slice(), eps[c]))
+            .collect();
+        let mut errs = vec![1.0; chunk.len()];
+        if !counted.is_empty() {
+            let vals = product(&psi_s, &coef.select_columns(&counted));
+            for (k, &c) in counted.iter().enumerate() {
+                errs[c] = surrogate_error(vals.column(k).as_slice(), eps[c], m);
+            }
+        }
+        errs
     };
     // A column of zeros (a time the surrogate was not fitted for, see
     // `Surrogate`, or one fitted as exactly 0) has all its N samples 0: its
@@ -503,6 +559,67 @@ fn surrogate_errors(
             None => constant(t),
         })
         .collect()
+}
+
+/// `psi` × `coef` over the terms `coef` uses. A sparse surrogate keeps the
+/// union of every time's terms, but neighbouring times share one path
+/// (`sparse::PATH_BLOCK`), so a block of them uses far fewer (for `all`
+/// about 50 of 180). The terms left out are zero in every column, so the
+/// product is the same sums without their zero terms.
+fn product(psi: &DMatrix<f64>, coef: &DMatrix<f64>) -> DMatrix<f64> {
+    let terms: Vec<usize> = (0..coef.nrows())
+        .filter(|&j| coef.row(j).iter().any(|&c| c != 0.0))
+        .collect();
+    if terms.len() == coef.nrows() {
+        psi * coef
+    } else {
+        psi.select_columns(&terms) * coef.select_rows(&terms)
+    }
+}
+
+/// How far each basis term reaches over the surrogate's samples: max |ψ_j|
+/// there, and which terms are the constant.
+struct SampleReach {
+    reach: Vec<f64>,
+    constant: Vec<bool>,
+}
+
+fn sample_reach(basis: &PceBasis, psi: &DMatrix<f64>) -> SampleReach {
+    SampleReach {
+        reach: psi
+            .column_iter()
+            .map(|c| c.iter().fold(0.0f64, |m, v| m.max(v.abs())))
+            .collect(),
+        constant: basis
+            .indices()
+            .iter()
+            .map(|a| a.iter().all(|&d| d == 0))
+            .collect(),
+    }
+}
+
+impl SampleReach {
+    /// Whether a residual `eps` is surely at least the span of the samples
+    /// of the surrogate with coefficients `coef`, so that their widest band
+    /// of width ε holds them all (`ks_bound::widest_band` = 1) and the
+    /// stated error is 1, without the samples. Any two samples differ by at
+    /// most 2 Σ |c_j| max|ψ_j| over the non-constant terms; the margins
+    /// cover the products' rounding (relative S·2⁻⁵³, S ≤ 500) and the
+    /// round-off below which `widest_band` counts values as equal.
+    fn wider_than(&self, coef: &[f64], eps: f64) -> bool {
+        let (mut moving, mut fixed) = (0.0, 0.0);
+        for ((c, r), &k) in coef.iter().zip(&self.reach).zip(&self.constant) {
+            if k {
+                fixed += (c * r).abs();
+            } else {
+                moving += (c * r).abs();
+            }
+        }
+        let scale = fixed + moving;
+        scale.is_finite()
+            && eps > 2.0 * moving + 1e-12 * scale
+            && eps > super::ks_bound::resolution(scale * (1.0 + 1e-12))
+    }
 }
 
 /// The smallest error a surrogate can state after a batch of `m` runs.
@@ -563,7 +680,10 @@ mod tests {
         let mut rounds = Vec::new();
         let mut pending: Vec<usize> = all_times.clone();
         while !pending.is_empty() && fresh_points.len() < opts.budget {
-            let batch = m.min(opts.budget - fresh_points.len());
+            let mut batch = m.min(opts.budget - fresh_points.len());
+            if fresh_points.len() < sampling_runs(opts.target) {
+                batch = batch.min(sampling_runs(opts.target) - fresh_points.len());
+            }
             let pts = fresh_seq.take(fresh_points.len(), batch);
             let y = run(&pts, fresh_points.len() + batch)?;
             if y.nrows() != batch || y.ncols() != t_len {
@@ -584,8 +704,9 @@ mod tests {
                 }
             }
             if !current.is_empty() {
+                let e_after = sampling_error(fresh_points.len() + batch);
                 for &t in &pending {
-                    hopeless[t] = if round_best[t] >= HOPELESS {
+                    hopeless[t] = if round_best[t] >= HOPELESS.min(2.0 * e_after) {
                         hopeless[t] + 1
                     } else {
                         0
@@ -725,5 +846,119 @@ mod tests {
         assert_eq!(e.field, "runs");
         let e = Refiner::new(&dims, &design, &y, &RefineOptions { target: 1.0, ..opts }).unwrap_err();
         assert_eq!(e.field, "target_error");
+    }
+
+    #[test]
+    fn the_last_batch_is_what_the_direct_runs_need_for_the_target() {
+        assert_eq!(sampling_runs(0.05), 738);
+        for target in [0.01, 0.05, 0.1, 0.2, 0.5] {
+            let n = sampling_runs(target);
+            assert!(
+                sampling_error(n) <= target && sampling_error(n - 1) > target,
+                "{target}"
+            );
+        }
+        // At 0.2 a batch has 28 runs and the direct runs need 47: the second
+        // batch is the 19 that remain, and it ends the loop within the target.
+        let (dims, design, y, opts) = setup(600);
+        let opts = RefineOptions { target: 0.2, ..opts };
+        let m = batch_size(0.2, opts.samples);
+        let need = sampling_runs(0.2);
+        assert!(m < need && need < 2 * m, "m {m}, need {need}");
+        let r = refine(&dims, &design, &y, &opts, &mut runner()).unwrap();
+        assert_eq!(r.rounds, vec![m, need - m]);
+        assert!(r.source.contains(&Source::Sampling));
+        assert!(r.pdf_error.iter().all(|&e| e <= 0.2), "{:?}", r.pdf_error);
+        assert_same(
+            &r,
+            &reference_refine(&dims, &design, &y, &opts, &mut runner()).unwrap(),
+        );
+    }
+
+    #[test]
+    fn a_time_left_to_sampling_is_not_fitted_again() {
+        let (dims, design, y, opts) = setup(600);
+        let mut r = Refiner::new(&dims, &design, &y, &opts).unwrap();
+        let mut run = runner();
+        let mut left = 0;
+        while let Some((start, count)) = r.next_batch().unwrap() {
+            // `next_batch` fitted the surrogate this batch checks, if any
+            let given_up: Vec<usize> = r
+                .pending
+                .iter()
+                .copied()
+                .filter(|&t| r.hopeless[t] >= 2)
+                .collect();
+            for &k in &r.current {
+                for &t in &given_up {
+                    assert!(
+                        r.surrogates[k].coef.column(t).iter().all(|&c| c == 0.0),
+                        "time {t}"
+                    );
+                }
+            }
+            left = left.max(given_up.len());
+            r.feed(&run(&r.points(start, count), 0).unwrap()).unwrap();
+        }
+        assert!(left > 0, "the case should leave some time to sampling");
+        // hopeless: ½, or twice what the direct runs state after the batch
+        assert_eq!(hopeless_from(sampling_error(129)), 2.0 * sampling_error(129));
+        assert_eq!(hopeless_from(sampling_error(5)), HOPELESS);
+    }
+
+    #[test]
+    fn the_stated_errors_are_those_of_every_sample_where_the_shortcut_applies() {
+        use crate::uq::ks_bound::widest_band;
+        use crate::uq::test_support::lcg;
+        // Two inputs, order 3 (10 terms); 130 times, two blocks of 64 and one
+        // of 2; some terms unused in a whole block, residuals from tiny to
+        // far wider than the surrogate's spread.
+        let dims = vec![Jacobi::new(1.0, 1.0).unwrap(), Jacobi::new(2.0, 0.5).unwrap()];
+        let basis = PceBasis::new(dims.clone(), 3).unwrap();
+        let t_len = 130;
+        let u = lcg(10 * t_len + 40 * t_len, 11);
+        let coef = DMatrix::from_fn(10, t_len, |j, t| {
+            let spread = [1e-3, 0.1, 1.0, 30.0][t % 4];
+            let unused = t < 64 && (j == 4 || j == 7);
+            if unused {
+                0.0
+            } else if j == 0 {
+                5.0
+            } else {
+                spread * (u[j * t_len + t] - 0.5)
+            }
+        });
+        let s = Surrogate {
+            basis: basis.clone(),
+            coef,
+            fitted_on: 0,
+        };
+        let samples = collocation_points(Scheme::Random, &dims, 5000, 0, 4).unwrap();
+        let pts = collocation_points(Scheme::Random, &dims, 40, 0, 9).unwrap();
+        let psi_b = basis.matrix(&pts);
+        let psi_s = basis.matrix(&samples);
+        let y = DMatrix::from_fn(40, t_len, |i, t| {
+            let g: f64 = (0..10).map(|j| psi_b[(i, j)] * s.coef[(j, t)]).sum();
+            g + [1e-6, 0.05, 3.0, 100.0][(t / 4) % 4] * (u[10 * t_len + i * t_len + t] - 0.5)
+        });
+        let times: Vec<usize> = (0..t_len).collect();
+        let got = surrogate_errors(&s, &samples, &pts, &y, &times);
+        let reach = sample_reach(&basis, &psi_s);
+        let (mut short, mut counted) = (0, 0);
+        for t in 0..t_len {
+            let c = s.coef.column(t).into_owned();
+            let pred = &psi_b * &c;
+            let vals = &psi_s * &c;
+            let eps = (0..40).map(|i| (y[(i, t)] - pred[i]).abs()).fold(0.0, f64::max);
+            let want = surrogate_error(vals.as_slice(), eps, 40);
+            assert_eq!(got[t], want, "time {t}");
+            if reach.wider_than(c.as_slice(), eps) {
+                assert_eq!(widest_band(vals.as_slice(), eps), 1.0, "time {t}");
+                short += 1;
+            } else {
+                counted += 1;
+            }
+        }
+        assert!(short > 10 && counted > 10, "{short} shortcut, {counted} counted");
     }
 }
