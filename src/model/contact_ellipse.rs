@@ -1,8 +1,9 @@
 //! The Hertzian contact ellipse: semi-axes from the normal force and the
 //! curvatures (docs/MODEL.md §6, Eq. 3.20–3.25, Table 3.2).
 
-use super::cube_root::cbrt;
+use super::cube_root::cube_root;
 use super::geometry::Curvatures;
+use super::hertz_polynomial::hertz_coefficients_of_cosine;
 use super::select::{larger, smaller};
 use super::twentieth_root::twentieth_root;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -50,11 +51,35 @@ fn coefficients_at(theta: f64, cos_theta: f64, sin_theta: f64) -> (f64, f64) {
 /// cos θ = K4/K3 of Eq. 3.25 for a conical wheel on a straight rail,
 /// yawed by ψ, with K3 = ½(1/R_w + 1/R_r) and
 /// K4 = ½√((1/R_w)² + (1/R_r)² − 2 cos 2ψ/(R_w R_r)); clamped to [0, 1]
-/// against rounding (K4 ≤ K3 always).
-fn curvature_cosine(k: &Curvatures, psi: f64) -> f64 {
+/// against rounding (K4 ≤ K3 always). The radicand is written
+/// (1/R_w − 1/R_r)² + 4 sin²ψ/(R_w R_r), the same number without the
+/// cancellation of 1 − cos 2ψ, and with the yaw's sine (see [`small_sine`]).
+pub(crate) fn curvature_cosine(k: &Curvatures, psi: f64) -> f64 {
     let (kw, kr) = (k.wheel, k.rail);
-    let twice_k4 = larger(kw * kw + kr * kr - 2.0 * kw * kr * libm::cos(2.0 * psi), 0.0).sqrt();
+    let (difference, sine) = (kw - kr, small_sine(psi));
+    let twice_k4 = (difference * difference + 4.0 * kw * kr * (sine * sine)).sqrt();
     (twice_k4 * k.inv_sum).clamp(0.0, 1.0)
+}
+
+/// Beyond this |ψ| [`small_sine`] is libm's.
+const SMALL_YAW: f64 = 0.125;
+
+/// sin ψ: for |ψ| ≤ 1/8 (the yaw stays near 10⁻³ rad) its Taylor series
+/// to ψ¹¹, whose next term is below 10⁻²⁴ of the sum, within an ulp or
+/// two of libm's (tested); libm's beyond. libm's sine was one call of
+/// every right-hand side (≈ 5 % of a run's instructions); the series is a
+/// few multiplications, plain IEEE arithmetic as everywhere in the model.
+fn small_sine(psi: f64) -> f64 {
+    if !(psi.abs() <= SMALL_YAW) {
+        return libm::sin(psi);
+    }
+    const C3: f64 = -1.0 / 6.0;
+    const C5: f64 = 1.0 / 120.0;
+    const C7: f64 = -1.0 / 5040.0;
+    const C9: f64 = 1.0 / 362880.0;
+    const C11: f64 = -1.0 / 39916800.0;
+    let z = psi * psi;
+    psi + psi * z * (C3 + z * (C5 + z * (C7 + z * (C9 + z * C11))))
 }
 
 /// The curvature angle θ = acos(K4/K3) of Eq. 3.25.
@@ -78,6 +103,20 @@ pub fn ellipse(f_n: f64, k: &Curvatures, psi: f64, compliance: f64) -> Ellipse {
         return Ellipse::default();
     }
     let cos_theta = curvature_cosine(k, psi);
+    let (m, n) = hertz_coefficients_of_cosine(cos_theta).unwrap_or_else(|| closed_forms_at_cosine(cos_theta));
+    // (3π F (K1+K2) / (4 K3))^(1/3), with 1/(4 K3) = ½·inv_sum.
+    let scale = cube_root(1.5 * PI * f_n * compliance * k.inv_sum);
+    let (l1, l2) = (m * scale, n * scale);
+    let (short, long) = (smaller(l1, l2), larger(l1, l2));
+    if k.rail <= k.wheel {
+        Ellipse { a: short, b: long }
+    } else {
+        Ellipse { a: long, b: short }
+    }
+}
+
+/// Eq. 3.24 at cos θ, where `hertz_polynomial`'s pieces do not reach.
+fn closed_forms_at_cosine(cos_theta: f64) -> (f64, f64) {
     // θ = acos(cos θ), taken as atan(sin θ / cos θ) from the sin θ that
     // Eq. 3.24 needs anyway: libm's acos takes a square root in software
     // in wasm (its sqrt intrinsic needs nightly there), atan takes none.
@@ -89,16 +128,7 @@ pub fn ellipse(f_n: f64, k: &Curvatures, psi: f64, compliance: f64) -> Ellipse {
     } else {
         FRAC_PI_2
     };
-    let (m, n) = coefficients_at(theta, cos_theta, sin_theta);
-    // (3π F (K1+K2) / (4 K3))^(1/3), with 1/(4 K3) = ½·inv_sum.
-    let scale = cbrt(1.5 * PI * f_n * compliance * k.inv_sum);
-    let (l1, l2) = (m * scale, n * scale);
-    let (short, long) = (smaller(l1, l2), larger(l1, l2));
-    if k.rail <= k.wheel {
-        Ellipse { a: short, b: long }
-    } else {
-        Ellipse { a: long, b: short }
-    }
+    coefficients_at(theta, cos_theta, sin_theta)
 }
 
 #[cfg(test)]
@@ -126,6 +156,44 @@ mod tests {
         let (m, n) = hertz_coefficients(0.4925);
         assert!((m - 2.805439).abs() < 1e-6, "m = {m}");
         assert!((n - 0.499552).abs() < 1e-6, "n = {n}");
+    }
+
+    #[test]
+    fn the_small_yaw_sine_is_libms_within_two_ulp() {
+        let ulps = |a: f64, b: f64| (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs();
+        for k in 0..=200_000 {
+            let psi = SMALL_YAW * (k as f64 / 100_000.0 - 1.0);
+            for x in [psi, psi * 1e-3, psi * 1e-9] {
+                let d = ulps(small_sine(x), libm::sin(x));
+                assert!(d <= 2, "ψ = {x:e}: {d} ulp");
+            }
+        }
+        for x in [0.13, -0.5, 1.0, 3.0] {
+            assert_eq!(small_sine(x), libm::sin(x));
+        }
+    }
+
+    #[test]
+    fn the_curvature_cosine_is_eq_3_25_with_the_yaw() {
+        // K4/K3 from Eq. 3.25 as printed, with libm's cos 2ψ
+        let (r_w, r_r) = (0.46, 7.259);
+        for psi in [0.0, 1e-4, -3e-3, 0.05, 0.1, 0.3] {
+            let (kw, kr) = (1.0 / r_w, 1.0 / r_r);
+            let k4 = 0.5 * (kw * kw + kr * kr - 2.0 * kw * kr * libm::cos(2.0 * psi)).sqrt();
+            let expected = k4 / (0.5 * (kw + kr));
+            let c = curvature_cosine(&Curvatures::new(r_w, r_r), psi);
+            assert!((c - expected).abs() < 1e-14, "ψ = {psi}: {c} against {expected}");
+        }
+    }
+
+    #[test]
+    fn the_polynomial_m_and_n_meet_the_closed_forms_at_the_default_contact() {
+        let k = Curvatures::new(0.46, 7.259);
+        let c = curvature_cosine(&k, 0.0);
+        let polynomial = hertz_coefficients_of_cosine(c).expect("inside the pieces");
+        let closed = closed_forms_at_cosine(c);
+        assert!((polynomial.0 / closed.0 - 1.0).abs() < 1e-10);
+        assert!((polynomial.1 / closed.1 - 1.0).abs() < 1e-10);
     }
 
     #[test]

@@ -41,10 +41,39 @@ const SLOPES: [f64; 20] = {
     s
 };
 
+/// Cells of |cos θ| ∈ [0, 1) for finding a segment of [`GAMMA_HALF`]:
+/// narrower than its narrowest segment, so a cell holds at most one knot.
+const CELLS: usize = 2048;
+const _: () = {
+    let mut i = 0;
+    while i + 1 < GAMMA_HALF.len() {
+        assert!(GAMMA_HALF[i + 1].0 - GAMMA_HALF[i].0 > 1.0 / CELLS as f64);
+        i += 1;
+    }
+};
+
+/// The segment of [`GAMMA_HALF`] at each cell's lower edge (the last knot
+/// at or below it, at most the last segment).
+static SEGMENT_AT_CELL: [u8; CELLS] = {
+    let mut cells = [0u8; CELLS];
+    let mut c = 0;
+    while c < CELLS {
+        let x = c as f64 / CELLS as f64;
+        let mut i = 0;
+        while i + 1 < SLOPES.len() && GAMMA_HALF[i + 1].0 <= x {
+            i += 1;
+        }
+        cells[c] = i as u8;
+        c += 1;
+    }
+    cells
+};
+
 /// Γ/2 by linear interpolation in |cos θ|, clamped outside the table
-/// (docs/MODEL.md §5). It runs in every right-hand side: the segment is found by a
-/// fixed five-step search without branches to mispredict, and the slopes
-/// are precomputed, so no division is left.
+/// (docs/MODEL.md §5). It runs in every right-hand side: the segment is the
+/// cell's, or the next one if the cell holds a knot below x (a table read
+/// and one comparison instead of a five-step search), and the slopes are
+/// precomputed, so no division is left.
 pub fn gamma_half(cos_theta: f64) -> f64 {
     let x = cos_theta.abs();
     let (first, last) = (GAMMA_HALF[0], GAMMA_HALF[GAMMA_HALF.len() - 1]);
@@ -55,12 +84,10 @@ pub fn gamma_half(cos_theta: f64) -> f64 {
         return last.1;
     }
     // The last knot at or below x: segment i runs from knot i to i + 1.
-    let mut i = 0;
-    for step in [16, 8, 4, 2, 1] {
-        let j = i + step;
-        if j < SLOPES.len() && GAMMA_HALF[j].0 <= x {
-            i = j;
-        }
+    // x·CELLS is exact and below CELLS (x < 0.999 here).
+    let mut i = usize::from(SEGMENT_AT_CELL[(x * CELLS as f64) as usize]);
+    if i + 1 < SLOPES.len() && GAMMA_HALF[i + 1].0 <= x {
+        i += 1;
     }
     let (x0, y0) = GAMMA_HALF[i];
     y0 + SLOPES[i] * (x - x0)
@@ -106,6 +133,24 @@ mod tests {
         let k = hertz_stiffness(2.1e11, 0.46, 1.0 / (2.0 * 0.068877));
         assert!((k - 1.550e11).abs() / 1.550e11 < 2e-3, "K_H = {k:e}");
         assert!((k - 1.54484e11).abs() / 1.54484e11 < 5e-3);
+    }
+
+    #[test]
+    fn the_cell_lookup_finds_the_segment_a_search_finds() {
+        let segment_by_search = |x: f64| (0..SLOPES.len()).rev().find(|&i| GAMMA_HALF[i].0 <= x).unwrap();
+        let mut xs: Vec<f64> = (0..200_000).map(|k| k as f64 / 200_000.0 * 0.999).collect();
+        for &(x, _) in &GAMMA_HALF[1..GAMMA_HALF.len() - 1] {
+            xs.extend([
+                f64::from_bits(x.to_bits() - 1),
+                x,
+                f64::from_bits(x.to_bits() + 1),
+            ]);
+        }
+        for x in xs.into_iter().filter(|&x| x > 0.0 && x < 0.9990) {
+            let i = segment_by_search(x);
+            let (x0, y0) = GAMMA_HALF[i];
+            assert_eq!(gamma_half(x), y0 + SLOPES[i] * (x - x0), "x = {x}");
+        }
     }
 
     #[test]

@@ -182,7 +182,8 @@ fn lerp_rows(p: &KalkerCoefficients, q: &KalkerCoefficients, w: f64) -> KalkerCo
 /// g < 0.1 clamp to the 0.1 row.
 fn in_half(rows: &[KalkerCoefficients; 10], g: f64) -> KalkerCoefficients {
     let x = (g.clamp(0.1, 1.0) - 0.1) * 10.0; // 0 … 9 over the rows
-    let i = (x.floor() as usize).min(8);
+                                              // x ≥ 0, so the cast (towards zero) is the floor, without a libm call.
+    let i = (x as usize).min(8);
     lerp_rows(&rows[i], &rows[i + 1], x - i as f64)
 }
 

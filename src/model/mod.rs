@@ -24,6 +24,7 @@ pub mod excitation;
 pub mod friction;
 pub mod geometry;
 pub mod hertz;
+pub mod hertz_polynomial;
 pub mod integrator;
 pub mod kalker;
 pub mod outputs;
