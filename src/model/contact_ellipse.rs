@@ -61,6 +61,30 @@ pub(crate) fn curvature_cosine(k: &Curvatures, psi: f64) -> f64 {
     (twice_k4 * k.inv_sum).clamp(0.0, 1.0)
 }
 
+/// cos θ of [`curvature_cosine`] and its rates (for the Jacobian,
+/// docs/MODEL.md §10): along y, where the curvatures move at `dkw`, `dkr`
+/// and 1/(1/R_w + 1/R_r) at `dinv`, and along ψ. With
+/// q = √((k_w − k_r)² + 4 k_w k_r sin²ψ) and cos θ = q·inv_sum:
+/// dq = ((k_w − k_r)(dk_w − dk_r) + 2 sin²ψ (dk_w k_r + k_w dk_r))/q along y,
+/// dq = 4 k_w k_r sin ψ cos ψ / q along ψ. Zero rates where q = 0.
+pub(crate) fn curvature_cosine_rates(
+    k: &Curvatures,
+    (dkw, dkr, dinv): (f64, f64, f64),
+    psi: f64,
+) -> (f64, f64, f64) {
+    let (kw, kr) = (k.wheel, k.rail);
+    let cos_theta = curvature_cosine(k, psi);
+    let (difference, sine) = (kw - kr, small_sine(psi));
+    let q = (difference * difference + 4.0 * kw * kr * (sine * sine)).sqrt();
+    if !(q > 0.0) {
+        return (cos_theta, 0.0, 0.0);
+    }
+    let dq_y = (difference * (dkw - dkr) + 2.0 * (sine * sine) * (dkw * kr + kw * dkr)) / q;
+    let cos_psi = (1.0 - sine * sine).sqrt();
+    let dq_psi = 4.0 * kw * kr * sine * cos_psi / q;
+    (cos_theta, dq_y * k.inv_sum + q * dinv, dq_psi * k.inv_sum)
+}
+
 /// Beyond this |ψ| [`small_sine`] is libm's.
 const SMALL_YAW: f64 = 0.125;
 

@@ -4,8 +4,13 @@
 use nalgebra::SMatrix;
 
 use super::contact::{evaluate_under, Contact, Excitation, Normal};
+use super::contact_ellipse::curvature_cosine_rates;
 use super::creep::ContactForces;
+use super::cube_root::cube_root;
 use super::excitation::roughness_rate;
+use super::geometry::{rail_radius_rate, Curvatures};
+use super::hertz::{gamma_half, gamma_half_rate};
+use super::hertz_polynomial::hertz_coefficients_and_rates;
 use super::rosenbrock::increment;
 use super::state::{State, DIM};
 use super::system::Model;
@@ -81,30 +86,44 @@ pub fn jacobian_under(
     let contact = evaluate_under(model, excitation, x, Normal::Dynamic);
     let track = contact.support;
     *jac = SMatrix::zeros();
-    let mut shifted = *x;
-    let mut df = [0.0; DIM];
-    for j in [6, 8] {
-        shifted.0[j] = x.0[j] + increment(x.0[j]);
-        let delta = shifted.0[j] - x.0[j];
-        derivatives_under(model, excitation, &shifted, &mut df);
-        for i in 0..DIM {
-            jac[(i, j)] = (df[i] - f0[i]) / delta;
-        }
-        shifted.0[j] = x.0[j];
-    }
     let (kv, cv) = (p.k_vertical, p.c_vertical);
     let (mb, mw, mr, mj) = (d.inv_m_body, d.inv_m_wheel, d.inv_m_rail, d.inv_j_wheel);
     // The contact forces on the wheel (and, opposite, F_v on the rail).
     let rates = ContactRates::of(model, &contact);
-    let mut put = |j: usize, g: &ContactForces| {
+    let put = |jac: &mut SMatrix<f64, DIM, DIM>, j: usize, g: &ContactForces| {
         jac[(3, j)] = -g.vertical * mw;
         jac[(5, j)] = g.vertical * mr;
         jac[(7, j)] = g.lateral * mw;
         jac[(9, j)] = g.yaw_moment * mj;
     };
-    put(2, &rates.approach);
-    put(7, &rates.dy);
-    put(9, &rates.dpsi);
+    put(jac, 2, &rates.approach);
+    put(jac, 7, &rates.dy);
+    put(jac, 9, &rates.dpsi);
+    let spent = match lateral_rates(model, x, &contact) {
+        Some((along_y, along_psi)) => {
+            put(jac, 6, &along_y);
+            put(jac, 8, &along_psi);
+            jac[(7, 6)] -= p.k_lateral * mw;
+            jac[(9, 8)] -= p.k_yaw * mj;
+            1
+        }
+        None => {
+            // m and n outside their polynomial pieces: forward differences
+            // of the whole right-hand side (the springs included).
+            let mut shifted = *x;
+            let mut df = [0.0; DIM];
+            for j in [6, 8] {
+                shifted.0[j] = x.0[j] + increment(x.0[j]);
+                let delta = shifted.0[j] - x.0[j];
+                derivatives_under(model, excitation, &shifted, &mut df);
+                for i in 0..DIM {
+                    jac[(i, j)] = (df[i] - f0[i]) / delta;
+                }
+                shifted.0[j] = x.0[j];
+            }
+            3
+        }
+    };
     // z_r enters only through h_o, with the opposite sign.
     for i in [3, 5, 7, 9] {
         jac[(i, 4)] = -jac[(i, 2)];
@@ -133,7 +152,81 @@ pub fn jacobian_under(
     jac[(5, 5)] = -track.damping * mr;
     jac[(7, 7)] -= p.c_lateral * mw;
     jac[(9, 9)] -= p.c_yaw * mj;
-    3
+    spent
+}
+
+/// The derivatives of the contact forces (F_v, F_l, M_z) in y and in ψ at
+/// one contact, by the chain rule through docs/MODEL.md §4–8 (Eq. 3.19–3.40):
+/// y moves R_w (linearly) and R_r (the rail profile), so the curvatures,
+/// K_H (Γ/2's segment slope), cos θ, Hertz's m and n (their polynomial
+/// pieces' derivatives), the ellipse, Kalker's coefficients (the slope of
+/// the table's segment) and ξ_spin; ψ moves cos θ and ξ_lat. At a kink
+/// (a table's knot, the a ↔ b swap) this is the one-sided derivative of
+/// the piece the point is in. None where m and n leave their pieces
+/// (the caller takes differences there).
+fn lateral_rates(model: &Model, x: &State, c: &Contact) -> Option<(ContactForces, ContactForces)> {
+    if c.f_n <= 0.0 {
+        return Some((ContactForces::default(), ContactForces::default()));
+    }
+    let (p, d, f) = (&model.params, &model.derived, &model.factors);
+    // The radii and curvatures, per unit of y.
+    let (r_w, (r_r, dr_r)) = (c.r_w, rail_radius_rate(x.y() * f.lateral));
+    let (dr_w, dr_r) = (-f.lateral * d.tan_conicity, f.lateral * dr_r);
+    let k = Curvatures::new(r_w, r_r);
+    let (kw, kr, inv) = (k.wheel, k.rail, k.inv_sum);
+    let (dkw, dkr) = (-kw * kw * dr_w, -kr * kr * dr_r);
+    let dinv = -inv * inv * (dkw + dkr);
+    // K_H ∝ √(inv_sum/Γ), and F_n ∝ K_H (h_o does not move with y).
+    let cos_k = -(kw - kr) * inv;
+    let dcos_k = -(dkw - dkr) * inv - (kw - kr) * dinv;
+    let dgamma = gamma_half_rate(cos_k) * dcos_k;
+    let df_n = c.f_n * 0.5 * (dinv / inv - dgamma / gamma_half(cos_k));
+    // The ellipse: L = (m or n)·scale, scale ∝ (F_n·inv_sum)^{1/3}.
+    let (cos_theta, dc_y, dc_psi) = curvature_cosine_rates(&k, (dkw, dkr, dinv), x.psi());
+    let ((m, n), (dm, dn)) = hertz_coefficients_and_rates(cos_theta)?;
+    let scale = cube_root(1.5 * std::f64::consts::PI * c.f_n * d.compliance * inv);
+    let dlog_scale = (df_n / c.f_n + dinv / inv) / 3.0;
+    let (l1, l2) = (m * scale, n * scale);
+    let dl1 = (dm * dc_y * scale + l1 * dlog_scale, dm * dc_psi * scale);
+    let dl2 = (dn * dc_y * scale + l2 * dlog_scale, dn * dc_psi * scale);
+    // as contact_ellipse's `smaller` and `larger` pick them
+    let (short, long) = (if l1 < l2 { dl1 } else { dl2 }, if l1 > l2 { dl1 } else { dl2 });
+    let (da, db) = if kr <= kw { (short, long) } else { (long, short) };
+    let (da, db) = ((da.0 * f.a, da.1 * f.a), (db.0 * f.b, db.1 * f.b));
+    let (a, b) = (c.ellipse.a, c.ellipse.b);
+    let kal = &c.kalker;
+    let xi = &c.creepage;
+    let (ab, root_ab) = (a * b, (a * b).sqrt());
+    // One direction: (dF_n, da, db, dξ_lat, dξ_spin) → the forces' rates.
+    let direction = |df_n: f64, da: f64, db: f64, dxi_lat: f64, dxi_spin: f64| {
+        let dk = d.kalker.rate(a, b, da, db);
+        let dab = da * b + a * db;
+        let droot = dab / (2.0 * root_ab);
+        let df_lat = -p.shear
+            * (dab * (kal.c22 * xi.lat + root_ab * kal.c23 * xi.spin)
+                + ab * (dk.c22 * xi.lat
+                    + kal.c22 * dxi_lat
+                    + droot * kal.c23 * xi.spin
+                    + root_ab * dk.c23 * xi.spin
+                    + root_ab * kal.c23 * dxi_spin));
+        let dm_spin = -p.shear
+            * (dab * (-root_ab * kal.c23 * xi.lat + ab * kal.c33 * xi.spin)
+                + ab * (-droot * kal.c23 * xi.lat - root_ab * dk.c23 * xi.lat - root_ab * kal.c23 * dxi_lat
+                    + dab * kal.c33 * xi.spin
+                    + ab * dk.c33 * xi.spin
+                    + ab * kal.c33 * dxi_spin));
+        ContactForces {
+            vertical: df_n * d.cos_conicity - df_lat * d.sin_conicity,
+            lateral: df_n * d.sin_conicity + df_lat * d.cos_conicity,
+            yaw_moment: dm_spin * d.cos_conicity,
+        }
+    };
+    // ξ_spin = (V λ/R_w + ψ̇)/V moves with R_w; ξ_lat = (ẏ − Vψ)/V with ψ.
+    let dxi_spin = -d.conicity * dr_w / (r_w * r_w);
+    Some((
+        direction(df_n, da.0, db.0, 0.0, dxi_spin),
+        direction(0.0, da.1, db.1, -1.0, 0.0),
+    ))
 }
 
 /// The derivatives of the contact forces (F_v, F_l, M_z) in h_o, ẏ and ψ̇
@@ -240,13 +333,19 @@ mod tests {
                 0.4,
                 [2e-3, -0.02, 1.1e-4, 3e-3, 1e-4, -1e-3, -2e-3, 0.05, 3e-3, -0.1],
             ),
+            (
+                0.7,
+                [2e-3, -0.02, 1.1e-4, 3e-3, 1e-4, -1e-3, 1e-2, 0.05, 3e-3, -0.1],
+            ),
         ] {
             let x = State(x);
             let mut f0 = [0.0; DIM];
             derivatives(&model, t, &x, &mut f0);
             let (mut jac, mut f_t) = (SMatrix::<f64, DIM, DIM>::zeros(), [0.0; DIM]);
             let spent = jacobian(&model, t, &x, &f0, &mut jac, &mut f_t);
-            assert_eq!(spent, 3);
+            // y and ψ in closed form, except where m and n leave their
+            // polynomial pieces (y = 10 mm: cos θ ≈ 0.37)
+            assert_eq!(spent, if x.y() > 5e-3 { 3 } else { 1 }, "t = {t}");
             let (mut full, mut full_t) = (SMatrix::<f64, DIM, DIM>::zeros(), [0.0; DIM]);
             finite_difference_jacobian(
                 |t, y, dy| derivatives(&model, t, &State(*y), dy),
@@ -343,5 +442,68 @@ mod tests {
             }
         }
         assert_eq!(checked, [20, 100]);
+    }
+
+    #[test]
+    fn the_y_and_psi_columns_match_central_differences_entry_by_entry() {
+        // Closer than the whole-Jacobian test above: each contact entry of
+        // the two closed-form columns within 1e-6 of its own central
+        // difference (those columns went through every table and
+        // polynomial piece of the contact; measured: within 3e-8).
+        let factors = crate::model::system::ContactFactors {
+            a: 1.3,
+            b: 0.7,
+            a_over_b: 1.1,
+            lateral: 1.2,
+        };
+        let models = [
+            Model::paper_default(),
+            Model::new(crate::model::parameters::Params::default(), factors).unwrap(),
+        ];
+        for model in &models {
+            for k in 0..60 {
+                let u = |m: f64| libm::sin(1.7 * k as f64 * m + m);
+                let t = 2.0 + 1.99 * u(0.37);
+                let r = crate::model::excitation::roughness(
+                    model.params.marr,
+                    model.derived.roughness_frequency,
+                    t,
+                );
+                let h = 3e-6 + 1.5e-4 * (0.5 + 0.5 * u(2.3));
+                let z_r = 1e-4 * u(0.9);
+                let x = State([
+                    2e-3 * u(0.3),
+                    0.02 * u(0.5),
+                    h + z_r - r,
+                    0.03 * u(0.7),
+                    z_r,
+                    0.01 * u(1.3),
+                    4e-3 * u(1.7),
+                    0.05 * u(1.9),
+                    3e-3 * u(2.9),
+                    0.08 * u(3.1),
+                ]);
+                let mut f0 = [0.0; DIM];
+                derivatives(model, t, &x, &mut f0);
+                let (mut jac, mut f_t) = (SMatrix::<f64, DIM, DIM>::zeros(), [0.0; DIM]);
+                assert_eq!(jacobian(model, t, &x, &f0, &mut jac, &mut f_t), 1);
+                for j in [6, 8] {
+                    let (mut xu, mut xd) = (x, x);
+                    xu.0[j] += 1e-7;
+                    xd.0[j] -= 1e-7;
+                    let (mut up, mut down) = ([0.0; DIM], [0.0; DIM]);
+                    derivatives(model, t, &xu, &mut up);
+                    derivatives(model, t, &xd, &mut down);
+                    for i in [3, 5, 7, 9] {
+                        let central = (up[i] - down[i]) / (xu.0[j] - xd.0[j]);
+                        assert!(
+                            (jac[(i, j)] - central).abs() <= 1e-6 * central.abs(),
+                            "k = {k}: J[{i}][{j}] = {:e}, central differences {central:e}",
+                            jac[(i, j)]
+                        );
+                    }
+                }
+            }
+        }
     }
 }

@@ -43,6 +43,24 @@ pub fn rail_radius(y: f64) -> f64 {
 /// the reciprocal of their sum. Hertz's stiffness and the contact ellipse
 /// both need them in every right-hand side; divisions are the dearest
 /// arithmetic there, so they are taken once per instant.
+/// R_r and dR_r/dy at lateral contact position `y` (for the Jacobian,
+/// docs/MODEL.md §10): R_r = s^{3/2}/|f″| with s = 1 + f′², so
+/// dR_r/dy = 3 s^{1/2} f′ f″/|f″| − s^{3/2} sign(f″) f‴/f″².
+pub fn rail_radius_rate(y: f64) -> (f64, f64) {
+    let [p1, p2, p3, p4, p5, _] = RAIL_PROFILE;
+    let slope = (((5.0 * p1 * y + 4.0 * p2) * y + 3.0 * p3) * y + 2.0 * p4) * y + p5;
+    let curvature = ((20.0 * p1 * y + 12.0 * p2) * y + 6.0 * p3) * y + 2.0 * p4;
+    let third = (60.0 * p1 * y + 24.0 * p2) * y + 6.0 * p3;
+    let s = 1.0 + slope * slope;
+    let root_s = s.sqrt();
+    let magnitude = curvature.abs();
+    let sign = if curvature < 0.0 { -1.0 } else { 1.0 };
+    let radius = s * root_s / magnitude;
+    let rate =
+        3.0 * root_s * slope * curvature / magnitude - s * root_s * sign * third / (curvature * curvature);
+    (radius, rate)
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Curvatures {
     /// 1/R_w.
@@ -90,6 +108,20 @@ mod tests {
             "{} vs {fd}",
             rail_radius(y)
         );
+    }
+
+    #[test]
+    fn the_rail_radius_rate_is_its_derivative() {
+        for y in [-8e-3, -3e-3, 0.0, 1e-4, 2.5e-3, 6e-3] {
+            let (r, rate) = rail_radius_rate(y);
+            assert_eq!(r.to_bits(), rail_radius(y).to_bits());
+            let h = 1e-7;
+            let fd = (rail_radius(y + h) - rail_radius(y - h)) / (2.0 * h);
+            assert!(
+                (rate - fd).abs() <= 1e-6 * fd.abs() + 1e-6,
+                "y = {y}: {rate} vs {fd}"
+            );
+        }
     }
 
     #[test]

@@ -93,6 +93,25 @@ pub fn gamma_half(cos_theta: f64) -> f64 {
     y0 + SLOPES[i] * (x - x0)
 }
 
+/// dΓ/2 / d cos θ at `cos_theta`: the slope of the segment it lies in
+/// (one-sided at a knot, as [`gamma_half`] interpolates), zero where the
+/// table is clamped.
+pub fn gamma_half_rate(cos_theta: f64) -> f64 {
+    let x = cos_theta.abs();
+    if x <= GAMMA_HALF[0].0 || x >= GAMMA_HALF[GAMMA_HALF.len() - 1].0 {
+        return 0.0;
+    }
+    let mut i = usize::from(SEGMENT_AT_CELL[(x * CELLS as f64) as usize]);
+    if i + 1 < SLOPES.len() && GAMMA_HALF[i + 1].0 <= x {
+        i += 1;
+    }
+    if cos_theta < 0.0 {
+        -SLOPES[i]
+    } else {
+        SLOPES[i]
+    }
+}
+
 /// K_H for wheel radius `r_w` and rail radius `r_r`; see [`stiffness`].
 pub fn hertz_stiffness(e_prime: f64, r_w: f64, r_r: f64) -> f64 {
     stiffness(e_prime, &Curvatures::new(r_w, r_r))

@@ -67,6 +67,26 @@ pub fn hertz_coefficients_of_cosine(c: f64) -> Option<(f64, f64)> {
     Some((m, n))
 }
 
+/// (m, n) and their derivatives in cos θ at `c` (for the Jacobian), or
+/// None where [`hertz_coefficients_of_cosine`] declines.
+pub fn hertz_coefficients_and_rates(c: f64) -> Option<((f64, f64), (f64, f64))> {
+    let mn = hertz_coefficients_of_cosine(c)?;
+    let u = (c - LOW) * PER_UNIT;
+    let i = (u as usize).min(PIECES - 1);
+    let x = 2.0 * (u - i as f64) - 1.0;
+    let p = &TABLE[i];
+    let (mut dm, mut dn) = (DEGREE as f64 * p.m[DEGREE], DEGREE as f64 * p.n[DEGREE]);
+    let mut k = DEGREE - 1;
+    while k > 0 {
+        dm = dm * x + k as f64 * p.m[k];
+        dn = dn * x + k as f64 * p.n[k];
+        k -= 1;
+    }
+    // x = 2·PER_UNIT·(c − start) − 1
+    let dx_dc = 2.0 * PER_UNIT;
+    Some((mn, (dm * dx_dc, dn * dx_dc)))
+}
+
 /// sin x and cos x by their Taylor series, for |x| ≤ π (within a few ulp).
 const fn sin_cos(x: f64) -> (f64, f64) {
     let (mut s, mut c) = (0.0, 0.0);
@@ -241,6 +261,25 @@ mod tests {
                     assert!((n / en - 1.0).abs() < 1e-10, "n at {c}");
                 }
             }
+        }
+    }
+
+    #[test]
+    fn the_rates_are_the_closed_forms_derivatives() {
+        for k in 0..2000 {
+            let c = LOW + (HIGH - LOW) * (k as f64 + 0.5) / 2000.0;
+            let (_, (dm, dn)) = hertz_coefficients_and_rates(c).unwrap();
+            let h = 1e-6;
+            let (up, down) = (reference(c + h), reference(c - h));
+            let (fm, fn_) = ((up.0 - down.0) / (2.0 * h), (up.1 - down.1) / (2.0 * h));
+            assert!(
+                (dm - fm).abs() <= 1e-6 * fm.abs() + 1e-7,
+                "dm at {c}: {dm} vs {fm}"
+            );
+            assert!(
+                (dn - fn_).abs() <= 1e-6 * fn_.abs() + 1e-7,
+                "dn at {c}: {dn} vs {fn_}"
+            );
         }
     }
 

@@ -187,12 +187,46 @@ fn in_half(rows: &[KalkerCoefficients; 10], g: f64) -> KalkerCoefficients {
     lerp_rows(&rows[i], &rows[i + 1], x - i as f64)
 }
 
+/// The coefficients' rate along g of [`in_half`]'s interpolant for a
+/// rate `dg` of g: the row segment's slope (one-sided at a row), zero
+/// where g is clamped.
+fn rate_in_half(rows: &[KalkerCoefficients; 10], g: f64, dg: f64) -> KalkerCoefficients {
+    if !(g > 0.1 && g < 1.0) {
+        return KalkerCoefficients::default();
+    }
+    let x = (g - 0.1) * 10.0;
+    let i = (x as usize).min(8);
+    let (p, q) = (&rows[i], &rows[i + 1]);
+    let w = 10.0 * dg;
+    KalkerCoefficients {
+        c11: (q.c11 - p.c11) * w,
+        c22: (q.c22 - p.c22) * w,
+        c23: (q.c23 - p.c23) * w,
+        c33: (q.c33 - p.c33) * w,
+    }
+}
+
 impl KalkerTable {
     /// The table at Poisson ratio ν ∈ [0, 0.5].
     pub fn for_poisson(nu: f64) -> Self {
         KalkerTable {
             a_over_b: A_OVER_B.map(|r| at_poisson(&r, nu)),
             b_over_a: B_OVER_A.map(|r| at_poisson(&r, nu)),
+        }
+    }
+
+    /// The rates of [`lookup`](Self::lookup)'s coefficients when the
+    /// semi-axes move at rates `da`, `db` (for the Jacobian).
+    pub fn rate(&self, a: f64, b: f64, da: f64, db: f64) -> KalkerCoefficients {
+        if a <= 0.0 || b <= 0.0 {
+            return KalkerCoefficients::default();
+        }
+        if a <= b {
+            let g = a / b;
+            rate_in_half(&self.a_over_b, g, g * (da / a - db / b))
+        } else {
+            let g = b / a;
+            rate_in_half(&self.b_over_a, g, g * (db / b - da / a))
         }
     }
 
