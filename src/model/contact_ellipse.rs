@@ -76,7 +76,7 @@ pub(crate) fn curvature_cosine_rates(
     let cos_theta = curvature_cosine(k, psi);
     let (difference, sine) = (kw - kr, small_sine(psi));
     let q = (difference * difference + 4.0 * kw * kr * (sine * sine)).sqrt();
-    if !(q > 0.0) {
+    if q.is_nan() || q <= 0.0 {
         return (cos_theta, 0.0, 0.0);
     }
     let dq_y = (difference * (dkw - dkr) + 2.0 * (sine * sine) * (dkw * kr + kw * dkr)) / q;
@@ -94,7 +94,7 @@ const SMALL_YAW: f64 = 0.125;
 /// every right-hand side (≈ 5 % of a run's instructions); the series is a
 /// few multiplications, plain IEEE arithmetic as everywhere in the model.
 fn small_sine(psi: f64) -> f64 {
-    if !(psi.abs() <= SMALL_YAW) {
+    if psi.abs() > SMALL_YAW {
         return libm::sin(psi);
     }
     const C3: f64 = -1.0 / 6.0;

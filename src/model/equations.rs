@@ -51,16 +51,16 @@ pub fn accelerations(model: &Model, x: &State, contact: &Contact, dx: &mut [f64;
 
 /// ∂f/∂x into `jac` and ∂f/∂t into `f_t` at (t, x), where `f0` = f(t, x),
 /// for the Rosenbrock method (docs/MODEL.md §10); returns the right-hand
-/// sides spent (3: one contact evaluation and two differences).
+/// sides spent (1, the contact evaluation; 3 where y and ψ take
+/// differences).
 ///
 /// The suspension, the track and the kinematic rows are linear: their
 /// entries are written down. Of the contact columns, those of the approach
 /// h_o = z_w − z_r + r(t) (so z_w, z_r and, through r and the track's
 /// K_track(t), C_track(t), ∂f/∂t) and of ẏ and ψ̇ are exact in closed form
-/// ([`ContactRates`]). The y and ψ columns go through the radii, the
-/// curvature angle, Hertz's m and n and the Kalker table's interpolation:
-/// not worth deriving, they stay forward differences of the whole
-/// right-hand side.
+/// ([`ContactRates`]), and so are the y and ψ columns ([`lateral_rates`])
+/// wherever Hertz's m and n come from their polynomial pieces; elsewhere
+/// those two are forward differences of the whole right-hand side.
 pub fn jacobian(
     model: &Model,
     t: f64,

@@ -49,7 +49,7 @@ static TABLE: [Piece; PIECES] = build();
 /// (m, n) at cos θ = `c`, or None outside [1/2, 31/32) (and for NaN).
 #[inline]
 pub fn hertz_coefficients_of_cosine(c: f64) -> Option<(f64, f64)> {
-    if !(c >= LOW && c < HIGH) {
+    if !(LOW..HIGH).contains(&c) {
         return None;
     }
     // c − 1/2 is exact (Sterbenz) and so is the scaling; u − i too.

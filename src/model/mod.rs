@@ -12,8 +12,9 @@
 //! with one implementation everywhere, the same parameters give the same
 //! trajectory, bit for bit, natively and in the browser. sqrt is exact
 //! under IEEE 754 and stays the inherent method. The exceptions are the
-//! cube root ([`cube_root`]) and the twentieth root of the Hertz
-//! coefficients ([`twentieth_root`]), for speed, with the same guarantee.
+//! cube root ([`cube_root`]), Hertz's m and n ([`hertz_polynomial`]) and
+//! the twentieth root of their closed forms ([`twentieth_root`]), for
+//! speed, with the same guarantee.
 
 pub mod contact;
 pub mod contact_ellipse;
