@@ -168,6 +168,10 @@ fn lateral_rates(model: &Model, x: &State, c: &Contact) -> Option<(ContactForces
     if c.f_n <= 0.0 {
         return Some((ContactForces::default(), ContactForces::default()));
     }
+    // A semi-axis scaled to nothing (√(ab) = 0 below): differences.
+    if c.ellipse.a <= 0.0 || c.ellipse.b <= 0.0 {
+        return None;
+    }
     let (p, d, f) = (&model.params, &model.derived, &model.factors);
     // The radii and curvatures, per unit of y.
     let (r_w, (r_r, dr_r)) = (c.r_w, rail_radius_rate(x.y() * f.lateral));
