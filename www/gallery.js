@@ -218,7 +218,7 @@ function enqueue(work) {
 // study runs in the background, one output after another (the one its first card showed first,
 // then every other output its PDF figures show: the loop refines one output); the cards then
 // draw each refined output from it and say its stated error ("μ_total: stated error ≤ 0.048
-// (145 runs)"). Any card that needs the pool stops it (it starts again later): the paper's
+// (274 runs)"). Any card that needs the pool stops it (it starts again later): the paper's
 // pictures come first.
 const IDLE_MS = 1500;
 let busy = 0; // pool work queued or running (enqueue)
