@@ -69,13 +69,19 @@ pub fn jacobian(
     jac: &mut SMatrix<f64, DIM, DIM>,
     f_t: &mut [f64; DIM],
 ) -> u64 {
-    jacobian_under(model, &Excitation::at(model, t), t, x, f0, jac, f_t)
+    let excitation = Excitation::at(model, t);
+    let contact = evaluate_under(model, &excitation, x, Normal::Dynamic);
+    jacobian_under(model, &excitation, &contact, t, x, f0, jac, f_t) + 1
 }
 
-/// [`jacobian`] with the excitation at t given.
+/// [`jacobian`] with the excitation at t and the contact at (t, x) given
+/// (the integrator has just evaluated it for f0); returns the right-hand
+/// sides spent besides that contact (0; 2 where y and ψ take differences).
+#[allow(clippy::too_many_arguments)]
 pub fn jacobian_under(
     model: &Model,
     excitation: &Excitation,
+    contact: &Contact,
     t: f64,
     x: &State,
     f0: &[f64; DIM],
@@ -83,13 +89,12 @@ pub fn jacobian_under(
     f_t: &mut [f64; DIM],
 ) -> u64 {
     let (p, d) = (&model.params, &model.derived);
-    let contact = evaluate_under(model, excitation, x, Normal::Dynamic);
     let track = contact.support;
     *jac = SMatrix::zeros();
     let (kv, cv) = (p.k_vertical, p.c_vertical);
     let (mb, mw, mr, mj) = (d.inv_m_body, d.inv_m_wheel, d.inv_m_rail, d.inv_j_wheel);
     // The contact forces on the wheel (and, opposite, F_v on the rail).
-    let rates = ContactRates::of(model, &contact);
+    let rates = ContactRates::of(model, contact);
     let put = |jac: &mut SMatrix<f64, DIM, DIM>, j: usize, g: &ContactForces| {
         jac[(3, j)] = -g.vertical * mw;
         jac[(5, j)] = g.vertical * mr;
@@ -99,13 +104,13 @@ pub fn jacobian_under(
     put(jac, 2, &rates.approach);
     put(jac, 7, &rates.dy);
     put(jac, 9, &rates.dpsi);
-    let spent = match lateral_rates(model, x, &contact) {
+    let spent = match lateral_rates(model, x, contact) {
         Some((along_y, along_psi)) => {
             put(jac, 6, &along_y);
             put(jac, 8, &along_psi);
             jac[(7, 6)] -= p.k_lateral * mw;
             jac[(9, 8)] -= p.k_yaw * mj;
-            1
+            0
         }
         None => {
             // m and n outside their polynomial pieces: forward differences
@@ -121,7 +126,7 @@ pub fn jacobian_under(
                 }
                 shifted.0[j] = x.0[j];
             }
-            3
+            2
         }
     };
     // z_r enters only through h_o, with the opposite sign.

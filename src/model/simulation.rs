@@ -3,8 +3,8 @@
 
 use nalgebra::SMatrix;
 
-use super::contact::{evaluate, Excitation, Normal};
-use super::equations::{derivatives, derivatives_under, jacobian_under};
+use super::contact::{evaluate, evaluate_under, Contact, Excitation, Normal};
+use super::equations::{accelerations, derivatives, jacobian_under};
 use super::friction::{coefficient_of_friction, CofInputs};
 use super::integrator::{integrate_dopri5, Failure, Method, SolverStats, Tolerances};
 use super::outputs::{Output, Sample};
@@ -224,12 +224,18 @@ pub fn simulate(model: &Model, options: &SolverOptions) -> Result<Trajectory> {
 /// instant asked for. A step evaluates f at t + c_i·h, and its last three
 /// stages, the next step's first f and its Jacobian (3 evaluations) are all
 /// at t + h: 5 excitations per step attempt instead of 11 (each a sine
-/// and a cosine), the same values.
+/// and a cosine), the same values. The contact of the last right-hand
+/// side is kept too: an accepted step's f0 and the next Jacobian are at
+/// the same (t, x), so the Jacobian takes its contact from f0's, one
+/// contact evaluation of the nine per step fewer, the same values.
 struct Equations<'a> {
     model: &'a Model,
     /// The instant (its bits) of `excitation`.
     instant: u64,
     excitation: Excitation,
+    /// The instant (its bits) and the state of `contact`.
+    contact_at: (u64, [f64; DIM]),
+    contact: Contact,
 }
 
 impl<'a> Equations<'a> {
@@ -238,7 +244,21 @@ impl<'a> Equations<'a> {
             model,
             instant: f64::NAN.to_bits(),
             excitation: Excitation::at(model, f64::NAN),
+            contact_at: (f64::NAN.to_bits(), [f64::NAN; DIM]),
+            contact: Contact::default(),
         }
+    }
+
+    /// The contact at (t, x) (of `excitation`'s instant), reused when the
+    /// last one was at the same bits.
+    fn contact(&mut self, t: f64, excitation: &Excitation, x: &[f64; DIM]) -> Contact {
+        let (instant, state) = &self.contact_at;
+        let same = *instant == t.to_bits() && state.iter().zip(x).all(|(a, b)| a.to_bits() == b.to_bits());
+        if !same {
+            self.contact = evaluate_under(self.model, excitation, &State(*x), Normal::Dynamic);
+            self.contact_at = (t.to_bits(), *x);
+        }
+        self.contact
     }
 
     fn excitation(&mut self, t: f64) -> Excitation {
@@ -269,7 +289,8 @@ impl Problem<DIM> for Equations<'_> {
 
     fn rhs(&mut self, t: f64, y: &[f64; DIM], dy: &mut [f64; DIM]) {
         let excitation = self.excitation(t);
-        derivatives_under(self.model, &excitation, &State(*y), dy);
+        let contact = self.contact(t, &excitation, y);
+        accelerations(self.model, &State(*y), &contact, dy);
     }
 
     /// In contact (h_o > 0) or not: Hertz's force has a kink at h_o = 0.
@@ -287,7 +308,8 @@ impl Problem<DIM> for Equations<'_> {
         f_t: &mut [f64; DIM],
     ) -> u64 {
         let excitation = self.excitation(t);
-        jacobian_under(self.model, &excitation, t, &State(*y), f0, jac, f_t)
+        let contact = self.contact(t, &excitation, y);
+        jacobian_under(self.model, &excitation, &contact, t, &State(*y), f0, jac, f_t)
     }
 }
 

@@ -360,17 +360,31 @@ impl<const N: usize> Stages<N> {
         // fixed length that the compiler unrolls and vectorises).
         for i in 0..tab.stages {
             if i > 0 {
-                stage = *y;
-                for j in 0..i {
-                    let a = tab.a[i][j];
-                    for (s, k) in stage.iter_mut().zip(&self.k[j]) {
-                        *s += a * k;
+                if tab.extends_previous(i) {
+                    // The same sums as the previous stage's, then 1·k_{i−1}:
+                    // the same additions in the same order, so the same bits.
+                    for (s, k) in stage.iter_mut().zip(&self.k[i - 1]) {
+                        *s += k;
+                    }
+                } else {
+                    stage = *y;
+                    for j in 0..i {
+                        let a = tab.a[i][j];
+                        for (s, k) in stage.iter_mut().zip(&self.k[j]) {
+                            *s += a * k;
+                        }
                     }
                 }
                 problem.rhs(t + tab.c[i] * h, &stage, &mut f);
             }
-            let hd = h * tab.d[i];
-            let mut rhs: [f64; N] = std::array::from_fn(|n| f[n] + hd * f_t[n]);
+            let mut rhs = f;
+            if tab.d[i] != 0.0 {
+                // (Rodas5P's last three stages are at c = 1 with d = 0.)
+                let hd = h * tab.d[i];
+                for (r, f_t) in rhs.iter_mut().zip(f_t) {
+                    *r += hd * f_t;
+                }
+            }
             for j in 0..i {
                 let c = tab.cc[i][j] * inv_h;
                 for (r, k) in rhs.iter_mut().zip(&self.k[j]) {
@@ -664,6 +678,35 @@ mod tests {
                 u * 10f64.powi(((i + 3 * j) % 7) as i32)
             }
         })
+    }
+
+    #[test]
+    fn rodas5p_s_last_two_stages_start_from_the_one_before_bit_for_bit() {
+        let tab = &RODAS5P;
+        let extending: Vec<usize> = (0..tab.stages).filter(|&i| tab.extends_previous(i)).collect();
+        assert_eq!(extending, [6, 7]);
+        // The full sum y + Σ_j a_ij·k_j equals stage i − 1's plus k_{i−1}
+        // to the bit, for k's over many decades.
+        let k: [[f64; 8]; 8] = std::array::from_fn(|j| {
+            std::array::from_fn(|n| libm::sin((8 * j + n) as f64 + 0.3) * 10f64.powi(n as i32 - 4))
+        });
+        let y: [f64; 8] = std::array::from_fn(|n| libm::cos(n as f64) * 10f64.powi(3 - n as i32));
+        let full = |i: usize| -> [f64; 8] {
+            let mut s = y;
+            for j in 0..i {
+                for n in 0..8 {
+                    s[n] += tab.a[i][j] * k[j][n];
+                }
+            }
+            s
+        };
+        for &i in &extending {
+            let mut extended = full(i - 1);
+            for n in 0..8 {
+                extended[n] += k[i - 1][n];
+            }
+            assert_eq!(extended.map(f64::to_bits), full(i).map(f64::to_bits), "stage {i}");
+        }
     }
 
     #[test]

@@ -22,6 +22,15 @@ pub struct Tableau {
     pub h: [[f64; 8]; 3],
 }
 
+impl Tableau {
+    /// True when stage i starts from stage i − 1's point plus k_{i−1}
+    /// (row i of a is row i − 1 with a 1 after it: Rodas5P's last two
+    /// stages), so the step adds one k instead of summing i of them.
+    pub fn extends_previous(&self, i: usize) -> bool {
+        i > 0 && self.a[i][i - 1] == 1.0 && self.a[i][..i - 1] == self.a[i - 1][..i - 1]
+    }
+}
+
 const Z8: [f64; 8] = [0.0; 8];
 
 /// Pads a row to eight entries.
