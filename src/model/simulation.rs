@@ -4,7 +4,7 @@
 use nalgebra::SMatrix;
 
 use super::contact::{evaluate, evaluate_under, Contact, Excitation, Normal};
-use super::equations::{accelerations, derivatives, jacobian_under};
+use super::equations::{accelerations, derivatives, derivatives_under, jacobian_under};
 use super::friction::{coefficient_of_friction, CofInputs};
 use super::integrator::{integrate_dopri5, Failure, Method, SolverStats, Tolerances};
 use super::outputs::{Output, Sample};
@@ -224,16 +224,17 @@ pub fn simulate(model: &Model, options: &SolverOptions) -> Result<Trajectory> {
 /// instant asked for. A step evaluates f at t + c_i·h, and its last three
 /// stages, the next step's first f and its Jacobian (3 evaluations) are all
 /// at t + h: 5 excitations per step attempt instead of 11 (each a sine
-/// and a cosine), the same values. The contact of the last right-hand
-/// side is kept too: an accepted step's f0 and the next Jacobian are at
-/// the same (t, x), so the Jacobian takes its contact from f0's, one
-/// contact evaluation of the nine per step fewer, the same values.
+/// and a cosine), the same values. The contact of a step's f0 is kept
+/// too: the step's Jacobian is at the same (t, x) and takes it from there,
+/// one contact evaluation of the nine per step fewer, the same values
+/// (only there: kept on every right-hand side, the copies cost more than
+/// the evaluation saved).
 struct Equations<'a> {
     model: &'a Model,
     /// The instant (its bits) of `excitation`.
     instant: u64,
     excitation: Excitation,
-    /// The instant (its bits) and the state of `contact`.
+    /// The instant (its bits) and the state of `contact`, f0's.
     contact_at: (u64, [f64; DIM]),
     contact: Contact,
 }
@@ -249,16 +250,10 @@ impl<'a> Equations<'a> {
         }
     }
 
-    /// The contact at (t, x) (of `excitation`'s instant), reused when the
-    /// last one was at the same bits.
-    fn contact(&mut self, t: f64, excitation: &Excitation, x: &[f64; DIM]) -> Contact {
+    /// True when `contact` is at these bits of (t, x).
+    fn kept_contact_is_at(&self, t: f64, x: &[f64; DIM]) -> bool {
         let (instant, state) = &self.contact_at;
-        let same = *instant == t.to_bits() && state.iter().zip(x).all(|(a, b)| a.to_bits() == b.to_bits());
-        if !same {
-            self.contact = evaluate_under(self.model, excitation, &State(*x), Normal::Dynamic);
-            self.contact_at = (t.to_bits(), *x);
-        }
-        self.contact
+        *instant == t.to_bits() && state.iter().zip(x).all(|(a, b)| a.to_bits() == b.to_bits())
     }
 
     fn excitation(&mut self, t: f64) -> Excitation {
@@ -289,8 +284,14 @@ impl Problem<DIM> for Equations<'_> {
 
     fn rhs(&mut self, t: f64, y: &[f64; DIM], dy: &mut [f64; DIM]) {
         let excitation = self.excitation(t);
-        let contact = self.contact(t, &excitation, y);
-        accelerations(self.model, &State(*y), &contact, dy);
+        derivatives_under(self.model, &excitation, &State(*y), dy);
+    }
+
+    fn rhs_at_step_start(&mut self, t: f64, y: &[f64; DIM], dy: &mut [f64; DIM]) {
+        let excitation = self.excitation(t);
+        self.contact = evaluate_under(self.model, &excitation, &State(*y), Normal::Dynamic);
+        self.contact_at = (t.to_bits(), *y);
+        accelerations(self.model, &State(*y), &self.contact, dy);
     }
 
     /// In contact (h_o > 0) or not: Hertz's force has a kink at h_o = 0.
@@ -308,7 +309,11 @@ impl Problem<DIM> for Equations<'_> {
         f_t: &mut [f64; DIM],
     ) -> u64 {
         let excitation = self.excitation(t);
-        let contact = self.contact(t, &excitation, y);
+        if !self.kept_contact_is_at(t, y) {
+            self.contact = evaluate_under(self.model, &excitation, &State(*y), Normal::Dynamic);
+            self.contact_at = (t.to_bits(), *y);
+        }
+        let contact = self.contact;
         jacobian_under(self.model, &excitation, &contact, t, &State(*y), f0, jac, f_t)
     }
 }

@@ -56,6 +56,13 @@ pub trait Problem<const N: usize> {
     /// dy = f(t, y).
     fn rhs(&mut self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
 
+    /// f(t, y) at the start of a step, where [`Problem::jacobian`] is
+    /// taken next at the same (t, y) (a problem may keep what the two
+    /// share). The default: [`Problem::rhs`].
+    fn rhs_at_step_start(&mut self, t: f64, y: &[f64; N], dy: &mut [f64; N]) {
+        self.rhs(t, y, dy);
+    }
+
     /// True when the state is pairs (q_i, q̇_i): component 2i is a
     /// position whose derivative is exactly component 2i + 1 (f_{2i}(t, y)
     /// = y_{2i+1}, so row 2i of the Jacobian is that unit vector and only
@@ -269,7 +276,7 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
             t = t_new;
             y = stages.y_new;
             mode = problem.mode(t, &y);
-            problem.rhs(t, &y, &mut f0);
+            problem.rhs_at_step_start(t, &y, &mut f0);
             stats.rhs_evals += 1;
             fresh_jacobian = false;
             let mut h_new = h / fac;
@@ -681,6 +688,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::needless_range_loop)]
     fn rodas5p_s_last_two_stages_start_from_the_one_before_bit_for_bit() {
         let tab = &RODAS5P;
         let extending: Vec<usize> = (0..tab.stages).filter(|&i| tab.extends_previous(i)).collect();

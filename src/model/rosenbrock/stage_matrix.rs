@@ -22,6 +22,10 @@ pub(super) struct StageMatrix<const N: usize> {
     /// corner when `second_order`).
     lu: [[f64; N]; N],
     perm: [usize; N],
+    /// 1/U_ii: the back-substitution multiplies (a division's latency,
+    /// five in a chain per solve and eight solves per step, was the
+    /// larger part of the solves' time; measured in docs/integrator.md).
+    inv_diagonal: [f64; N],
     second_order: bool,
     /// hγ and hγ·K (top-left N/2 × N/2), for the second-order form.
     h_gamma: f64,
@@ -36,6 +40,7 @@ impl<const N: usize> StageMatrix<N> {
         StageMatrix {
             lu: [[0.0; N]; N],
             perm: [0; N],
+            inv_diagonal: [0.0; N],
             second_order,
             h_gamma: 0.0,
             scaled_stiffness: [[0.0; N]; N],
@@ -56,7 +61,7 @@ impl<const N: usize> StageMatrix<N> {
                     self.lu[i][j] = if i == j { diagonal - c - k } else { -c - k };
                 }
             }
-            lu_in_place(&mut self.lu, &mut self.perm, m)
+            lu_in_place(&mut self.lu, &mut self.perm, &mut self.inv_diagonal, m)
         } else {
             for i in 0..N {
                 for j in 0..N {
@@ -67,7 +72,7 @@ impl<const N: usize> StageMatrix<N> {
                     };
                 }
             }
-            lu_in_place(&mut self.lu, &mut self.perm, N)
+            lu_in_place(&mut self.lu, &mut self.perm, &mut self.inv_diagonal, N)
         }
     }
 
@@ -83,26 +88,32 @@ impl<const N: usize> StageMatrix<N> {
                 }
                 v[i] = sum;
             }
-            lu_solve(&self.lu, &self.perm, m, &mut v);
+            lu_solve(&self.lu, &self.perm, &self.inv_diagonal, m, &mut v);
             for i in 0..m {
                 b[2 * i] = self.h_gamma * (b[2 * i] + v[i]);
                 b[2 * i + 1] = v[i];
             }
         } else {
-            lu_solve(&self.lu, &self.perm, N, b);
+            lu_solve(&self.lu, &self.perm, &self.inv_diagonal, N, b);
         }
     }
 }
 
 /// Gaussian elimination with partial pivoting on the top-left m × m of a
-/// plain row-major array; false when a pivot is zero or not finite.
+/// plain row-major array, with the pivots' reciprocals in `inv_diagonal`;
+/// false when a pivot is zero or not finite.
 /// nalgebra's `LU` does the same through generic column views, which for
 /// a 10×10 matrix factorised every step cost more than the arithmetic
 /// (measured natively, side by side with Dormand–Prince: the default run
 /// 0.73 → 0.63 of its time); the pivot order and the operations are fixed
 /// (no `mul_add`), so the result is the same on every target.
 #[allow(clippy::needless_range_loop)]
-fn lu_in_place<const N: usize>(a: &mut [[f64; N]; N], perm: &mut [usize; N], m: usize) -> bool {
+fn lu_in_place<const N: usize>(
+    a: &mut [[f64; N]; N],
+    perm: &mut [usize; N],
+    inv_diagonal: &mut [f64; N],
+    m: usize,
+) -> bool {
     for (i, p) in perm.iter_mut().enumerate() {
         *p = i;
     }
@@ -120,6 +131,7 @@ fn lu_in_place<const N: usize>(a: &mut [[f64; N]; N], perm: &mut [usize; N], m: 
         a.swap(col, pivot);
         perm.swap(col, pivot);
         let inv = 1.0 / p;
+        inv_diagonal[col] = inv;
         for row in col + 1..m {
             let factor = a[row][col] * inv;
             a[row][col] = factor;
@@ -133,7 +145,13 @@ fn lu_in_place<const N: usize>(a: &mut [[f64; N]; N], perm: &mut [usize; N], m: 
 
 /// x ← (LU)⁻¹·x on the first m components, with the factors of [`lu_in_place`].
 #[allow(clippy::needless_range_loop)]
-fn lu_solve<const N: usize>(lu: &[[f64; N]; N], perm: &[usize; N], m: usize, x: &mut [f64; N]) {
+fn lu_solve<const N: usize>(
+    lu: &[[f64; N]; N],
+    perm: &[usize; N],
+    inv_diagonal: &[f64; N],
+    m: usize,
+    x: &mut [f64; N],
+) {
     let b = *x;
     for i in 0..m {
         x[i] = b[perm[i]];
@@ -150,6 +168,6 @@ fn lu_solve<const N: usize>(lu: &[[f64; N]; N], perm: &[usize; N], m: usize, x: 
         for j in i + 1..m {
             v -= lu[i][j] * x[j];
         }
-        x[i] = v / lu[i][i];
+        x[i] = v * inv_diagonal[i];
     }
 }
