@@ -3,8 +3,8 @@
 
 use nalgebra::SMatrix;
 
-use super::contact::{evaluate, Excitation, Normal};
-use super::equations::{derivatives, derivatives_under, jacobian_under};
+use super::contact::{evaluate, evaluate_under, Contact, Excitation, Normal};
+use super::equations::{accelerations, derivatives, derivatives_under, jacobian_under};
 use super::friction::{coefficient_of_friction, CofInputs};
 use super::integrator::{integrate_dopri5, Failure, Method, SolverStats, Tolerances};
 use super::outputs::{Output, Sample};
@@ -224,12 +224,19 @@ pub fn simulate(model: &Model, options: &SolverOptions) -> Result<Trajectory> {
 /// instant asked for. A step evaluates f at t + c_i·h, and its last three
 /// stages, the next step's first f and its Jacobian (3 evaluations) are all
 /// at t + h: 5 excitations per step attempt instead of 11 (each a sine
-/// and a cosine), the same values.
+/// and a cosine), the same values. The contact of a step's f0 is kept
+/// too: the step's Jacobian is at the same (t, x) and takes it from there,
+/// one contact evaluation of the nine per step fewer, the same values
+/// (only there: kept on every right-hand side, the copies cost more than
+/// the evaluation saved).
 struct Equations<'a> {
     model: &'a Model,
     /// The instant (its bits) of `excitation`.
     instant: u64,
     excitation: Excitation,
+    /// The instant (its bits) and the state of `contact`, f0's.
+    contact_at: (u64, [f64; DIM]),
+    contact: Contact,
 }
 
 impl<'a> Equations<'a> {
@@ -238,7 +245,15 @@ impl<'a> Equations<'a> {
             model,
             instant: f64::NAN.to_bits(),
             excitation: Excitation::at(model, f64::NAN),
+            contact_at: (f64::NAN.to_bits(), [f64::NAN; DIM]),
+            contact: Contact::default(),
         }
+    }
+
+    /// True when `contact` is at these bits of (t, x).
+    fn kept_contact_is_at(&self, t: f64, x: &[f64; DIM]) -> bool {
+        let (instant, state) = &self.contact_at;
+        *instant == t.to_bits() && state.iter().zip(x).all(|(a, b)| a.to_bits() == b.to_bits())
     }
 
     fn excitation(&mut self, t: f64) -> Excitation {
@@ -272,6 +287,13 @@ impl Problem<DIM> for Equations<'_> {
         derivatives_under(self.model, &excitation, &State(*y), dy);
     }
 
+    fn rhs_at_step_start(&mut self, t: f64, y: &[f64; DIM], dy: &mut [f64; DIM]) {
+        let excitation = self.excitation(t);
+        self.contact = evaluate_under(self.model, &excitation, &State(*y), Normal::Dynamic);
+        self.contact_at = (t.to_bits(), *y);
+        accelerations(self.model, &State(*y), &self.contact, dy);
+    }
+
     /// In contact (h_o > 0) or not: Hertz's force has a kink at h_o = 0.
     fn mode(&mut self, t: f64, y: &[f64; DIM]) -> u32 {
         let x = State(*y);
@@ -287,7 +309,12 @@ impl Problem<DIM> for Equations<'_> {
         f_t: &mut [f64; DIM],
     ) -> u64 {
         let excitation = self.excitation(t);
-        jacobian_under(self.model, &excitation, t, &State(*y), f0, jac, f_t)
+        if !self.kept_contact_is_at(t, y) {
+            self.contact = evaluate_under(self.model, &excitation, &State(*y), Normal::Dynamic);
+            self.contact_at = (t.to_bits(), *y);
+        }
+        let contact = self.contact;
+        jacobian_under(self.model, &excitation, &contact, t, &State(*y), f0, jac, f_t)
     }
 }
 

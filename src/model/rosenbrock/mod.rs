@@ -56,6 +56,13 @@ pub trait Problem<const N: usize> {
     /// dy = f(t, y).
     fn rhs(&mut self, t: f64, y: &[f64; N], dy: &mut [f64; N]);
 
+    /// f(t, y) at the start of a step, where [`Problem::jacobian`] is
+    /// taken next at the same (t, y) (a problem may keep what the two
+    /// share). The default: [`Problem::rhs`].
+    fn rhs_at_step_start(&mut self, t: f64, y: &[f64; N], dy: &mut [f64; N]) {
+        self.rhs(t, y, dy);
+    }
+
     /// True when the state is pairs (q_i, q̇_i): component 2i is a
     /// position whose derivative is exactly component 2i + 1 (f_{2i}(t, y)
     /// = y_{2i+1}, so row 2i of the Jacobian is that unit vector and only
@@ -269,7 +276,7 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
             t = t_new;
             y = stages.y_new;
             mode = problem.mode(t, &y);
-            problem.rhs(t, &y, &mut f0);
+            problem.rhs_at_step_start(t, &y, &mut f0);
             stats.rhs_evals += 1;
             fresh_jacobian = false;
             let mut h_new = h / fac;
@@ -360,17 +367,31 @@ impl<const N: usize> Stages<N> {
         // fixed length that the compiler unrolls and vectorises).
         for i in 0..tab.stages {
             if i > 0 {
-                stage = *y;
-                for j in 0..i {
-                    let a = tab.a[i][j];
-                    for (s, k) in stage.iter_mut().zip(&self.k[j]) {
-                        *s += a * k;
+                if tab.extends_previous(i) {
+                    // The same sums as the previous stage's, then 1·k_{i−1}:
+                    // the same additions in the same order, so the same bits.
+                    for (s, k) in stage.iter_mut().zip(&self.k[i - 1]) {
+                        *s += k;
+                    }
+                } else {
+                    stage = *y;
+                    for j in 0..i {
+                        let a = tab.a[i][j];
+                        for (s, k) in stage.iter_mut().zip(&self.k[j]) {
+                            *s += a * k;
+                        }
                     }
                 }
                 problem.rhs(t + tab.c[i] * h, &stage, &mut f);
             }
-            let hd = h * tab.d[i];
-            let mut rhs: [f64; N] = std::array::from_fn(|n| f[n] + hd * f_t[n]);
+            let mut rhs = f;
+            if tab.d[i] != 0.0 {
+                // (Rodas5P's last three stages are at c = 1 with d = 0.)
+                let hd = h * tab.d[i];
+                for (r, f_t) in rhs.iter_mut().zip(f_t) {
+                    *r += hd * f_t;
+                }
+            }
             for j in 0..i {
                 let c = tab.cc[i][j] * inv_h;
                 for (r, k) in rhs.iter_mut().zip(&self.k[j]) {
@@ -664,6 +685,36 @@ mod tests {
                 u * 10f64.powi(((i + 3 * j) % 7) as i32)
             }
         })
+    }
+
+    #[test]
+    #[allow(clippy::needless_range_loop)]
+    fn rodas5p_s_last_two_stages_start_from_the_one_before_bit_for_bit() {
+        let tab = &RODAS5P;
+        let extending: Vec<usize> = (0..tab.stages).filter(|&i| tab.extends_previous(i)).collect();
+        assert_eq!(extending, [6, 7]);
+        // The full sum y + Σ_j a_ij·k_j equals stage i − 1's plus k_{i−1}
+        // to the bit, for k's over many decades.
+        let k: [[f64; 8]; 8] = std::array::from_fn(|j| {
+            std::array::from_fn(|n| libm::sin((8 * j + n) as f64 + 0.3) * 10f64.powi(n as i32 - 4))
+        });
+        let y: [f64; 8] = std::array::from_fn(|n| libm::cos(n as f64) * 10f64.powi(3 - n as i32));
+        let full = |i: usize| -> [f64; 8] {
+            let mut s = y;
+            for j in 0..i {
+                for n in 0..8 {
+                    s[n] += tab.a[i][j] * k[j][n];
+                }
+            }
+            s
+        };
+        for &i in &extending {
+            let mut extended = full(i - 1);
+            for n in 0..8 {
+                extended[n] += k[i - 1][n];
+            }
+            assert_eq!(extended.map(f64::to_bits), full(i).map(f64::to_bits), "stage {i}");
+        }
     }
 
     #[test]
