@@ -188,11 +188,18 @@ test('Cancel while the feed runs and points run ahead keeps exactly the batches 
   await page.click('#cancel');
   const summary = await run;
   assert.equal(summary.complete, false, 'stopped, not finished');
-  assert.equal(summary.runs, 274, 'the runs run ahead are not counted');
-  assert.deepEqual(summary.rounds, [129, 129]);
+  // The click lands during the second feed, or, when that feed ends first (a race the test cannot
+  // close), early in the third batch, whose leading runs are then fed as a batch cut short. Either
+  // way exactly the batches fed are counted, none of the runs ahead beyond them, and the report
+  // is the CLI's with the budget ending there.
+  assert.deepEqual(summary.rounds.slice(0, 2), [129, 129]);
+  assert.ok(summary.rounds.length <= 3, `rounds ${summary.rounds}`);
+  const extra = summary.rounds.slice(2).reduce((a, b) => a + b, 0);
+  assert.equal(summary.runs, fx.runs + extra, 'the runs run ahead are not counted');
   assert.ok(summary.ahead_runs > 0, 'points ran ahead');
   assert.match(await page.textContent('#status'), /^Cancelled while refining/);
-  await sameAsCli(page, fx);
+  const cut = extra === 0 ? fx : cliReport(['--preset', 'sleeper_distance', '--set', 't_end=0.5', '--max-runs', String(summary.runs)]);
+  await sameAsCli(page, cut);
   assert.deepEqual(page.errors, []);
   await page.close();
 });
