@@ -398,48 +398,56 @@ mod tests {
         (jac, f_t)
     }
 
-    #[test]
-    fn the_closed_form_contact_columns_match_central_differences_at_many_states() {
+    /// The paper's model and one with every uncertain contact factor away from 1.
+    fn two_models() -> [Model; 2] {
         let factors = crate::model::system::ContactFactors {
             a: 1.3,
             b: 0.7,
             a_over_b: 1.1,
             lateral: 1.2,
         };
-        let models = [
+        [
             Model::paper_default(),
             Model::new(crate::model::parameters::Params::default(), factors).unwrap(),
-        ];
+        ]
+    }
+
+    /// State k of a fixed, spread set: (t, x, h_o), in contact (h_o from
+    /// 3e-6 to 1.5e-4 m, lateral and yaw both ways) or, with `in_flight`, not.
+    fn spread_state(model: &Model, k: usize, in_flight: bool) -> (f64, State, f64) {
+        let u = |m: f64| libm::sin(1.7 * k as f64 * m + m);
+        let t = 2.0 + 1.99 * u(0.37);
+        let r = crate::model::excitation::roughness(model.params.marr, model.derived.roughness_frequency, t);
+        let h = if in_flight {
+            -2e-5 * (1.5 + u(1.1))
+        } else {
+            3e-6 + 1.5e-4 * (0.5 + 0.5 * u(2.3))
+        };
+        let z_r = 1e-4 * u(0.9);
+        let x = State([
+            2e-3 * u(0.3),
+            0.02 * u(0.5),
+            h + z_r - r,
+            0.03 * u(0.7),
+            z_r,
+            0.01 * u(1.3),
+            4e-3 * u(1.7),
+            0.05 * u(1.9),
+            3e-3 * u(2.9),
+            0.08 * u(3.1),
+        ]);
+        (t, x, h)
+    }
+
+    #[test]
+    fn the_closed_form_contact_columns_match_central_differences_at_many_states() {
+        let models = two_models();
         // A fixed, spread set of states: in contact (h_o from 3e-6 to 1.5e-4 m,
         // lateral and yaw both ways) and in flight.
         let mut checked = [0; 2];
         for model in &models {
             for k in 0..60 {
-                let u = |m: f64| libm::sin(1.7 * k as f64 * m + m);
-                let t = 2.0 + 1.99 * u(0.37);
-                let r = crate::model::excitation::roughness(
-                    model.params.marr,
-                    model.derived.roughness_frequency,
-                    t,
-                );
-                let h = if k % 6 == 5 {
-                    -2e-5 * (1.5 + u(1.1))
-                } else {
-                    3e-6 + 1.5e-4 * (0.5 + 0.5 * u(2.3))
-                };
-                let z_r = 1e-4 * u(0.9);
-                let x = State([
-                    2e-3 * u(0.3),
-                    0.02 * u(0.5),
-                    h + z_r - r,
-                    0.03 * u(0.7),
-                    z_r,
-                    0.01 * u(1.3),
-                    4e-3 * u(1.7),
-                    0.05 * u(1.9),
-                    3e-3 * u(2.9),
-                    0.08 * u(3.1),
-                ]);
+                let (t, x, h) = spread_state(model, k, k % 6 == 5);
                 let mut f0 = [0.0; DIM];
                 derivatives(model, t, &x, &mut f0);
                 let (mut jac, mut f_t) = (SMatrix::<f64, DIM, DIM>::zeros(), [0.0; DIM]);
@@ -459,39 +467,10 @@ mod tests {
         // the two closed-form columns within 1e-6 of its own central
         // difference (those columns went through every table and
         // polynomial piece of the contact; measured: within 3e-8).
-        let factors = crate::model::system::ContactFactors {
-            a: 1.3,
-            b: 0.7,
-            a_over_b: 1.1,
-            lateral: 1.2,
-        };
-        let models = [
-            Model::paper_default(),
-            Model::new(crate::model::parameters::Params::default(), factors).unwrap(),
-        ];
+        let models = two_models();
         for model in &models {
             for k in 0..60 {
-                let u = |m: f64| libm::sin(1.7 * k as f64 * m + m);
-                let t = 2.0 + 1.99 * u(0.37);
-                let r = crate::model::excitation::roughness(
-                    model.params.marr,
-                    model.derived.roughness_frequency,
-                    t,
-                );
-                let h = 3e-6 + 1.5e-4 * (0.5 + 0.5 * u(2.3));
-                let z_r = 1e-4 * u(0.9);
-                let x = State([
-                    2e-3 * u(0.3),
-                    0.02 * u(0.5),
-                    h + z_r - r,
-                    0.03 * u(0.7),
-                    z_r,
-                    0.01 * u(1.3),
-                    4e-3 * u(1.7),
-                    0.05 * u(1.9),
-                    3e-3 * u(2.9),
-                    0.08 * u(3.1),
-                ]);
+                let (t, x, _) = spread_state(model, k, false);
                 let mut f0 = [0.0; DIM];
                 derivatives(model, t, &x, &mut f0);
                 let (mut jac, mut f_t) = (SMatrix::<f64, DIM, DIM>::zeros(), [0.0; DIM]);
