@@ -17,11 +17,24 @@ import { embedChart } from './embed.js';
 import { describeCharts } from './chart-text.js';
 
 // The run's progress bar and status are updated at most this often (ms): 10 Hz reads as smooth.
+// The first update comes PROGRESS_MS after Run (the status already says what runs), and the
+// "Fitting" status only once the fit has taken that long: a short study (marr, ~150 ms) then
+// costs the page one frame between Run and its charts, not four (each frame is ~10 ms of CPU
+// on this thread, the compositor and the display, taken from the workers' two cores).
 const PROGRESS_MS = 100;
-// After the first provisional heatmap (drawn with the first run), redraws follow at most this
-// often (ms): each costs this thread ~10 ms and the page a frame, taken from the workers'
-// two cores (measured: 120 -> 250 ms took ~15 ms off the marr preset, ~30 ms off 70 runs).
+// The first provisional heatmap is drawn FIRST_PROVISIONAL_MS after Run, and any only while the
+// simulations' ETA exceeds PROVISIONAL_MS (else the exact picture is moments away: a draw would
+// only slow it); redraws follow at most every PROVISIONAL_MS: each costs this thread ~10 ms and
+// the page a frame, taken from the workers' two cores (measured: 120 -> 250 ms took ~15 ms off
+// the marr preset, ~30 ms off 70 runs). A trace found the first picture, drawn in the message
+// handler of the first run, the main thread's longest task of an adaptive study (~10 ms of CPU,
+// 70 ms on a loaded machine).
 const PROVISIONAL_MS = 250;
+const FIRST_PROVISIONAL_MS = 100;
+// In the load's first run the drawing code is cold (baseline-compiled wasm, compiled on first
+// call): a CPU profile found its provisional pictures the main thread's largest cost then (~40 ms
+// each, on a 2-core machine taken from the simulations), so that run draws its first one later.
+const FIRST_RUN_PROVISIONAL_MS = 400;
 let LOO_WARN = 0.05; // replaced by the engine's study::LOO_WARNING
 
 let presets = {}; // name -> [ids]
@@ -81,7 +94,7 @@ async function main() {
   // A first picture (or the view the link describes) without a click; its summary is
   // wheelrail.firstRun (null if something newer took over), its span marked for traces.
   performance.mark('wheelrail-first-run-start');
-  const first = runState(state);
+  const first = runState(state, { firstRun: true });
   window.wheelrail.firstRun = first.then(
     (s) => (performance.mark('wheelrail-first-run-end'), s),
     () => null,
@@ -308,15 +321,15 @@ async function setState(partial) {
   return runState(next);
 }
 
-async function runState(s) {
+async function runState(s, { firstRun = false } = {}) {
   const st = normalize(s);
-  return runConfig(toConfig(st), { viewState: st });
+  return runConfig(toConfig(st), { viewState: st, firstRun });
 }
 
 /** Runs one study; resolves to the summary of the page's interface or rejects with the engine's
  *  Error. The runner (runner.js) runs the simulations on the pool and the fit in the fit worker;
  *  this thread keeps each run's chosen output for the provisional heatmap, and draws. */
-async function runConfig(config, { fromApi = false, viewState = null } = {}) {
+async function runConfig(config, { fromApi = false, viewState = null, firstRun = false } = {}) {
   if (running) (running.abort || running.cancel)(); // a newer run: the older stops at once
   clearError();
   let study; // this thread's: checks the config, S, Q, cond, the provisional picture
@@ -346,9 +359,10 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   let checking = false; // a batch is in and being fed
   let firstPicture = null;
   let drawScheduled = false;
-  let progressAt = -Infinity;
+  let progressAt = t0;
   let provisionalAt = -Infinity;
   let provisionalTimer = null;
+  let fittingTimer = null;
   let over = false;
   $('run').disabled = false;
   $('cancel').disabled = false;
@@ -369,9 +383,12 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   $('quality').className = 'quality';
   setStatus(`Running ${total} simulations on ${pool.size} worker${pool.size > 1 ? 's' : ''}…`);
   const heat = $('pdf-heatmap');
-  const provisional = () => {
+  // `all`: every run is in and a provisional picture is on screen: complete it
+  const provisional = (all = false) => {
     drawScheduled = false;
     if (over || study.noted === 0) return;
+    const now = performance.now();
+    if (!all && ((now - t0) / done) * (total - done) < PROVISIONAL_MS) return;
     const note = study.drawProvisional(heat, fitCanvas(heat));
     provisionalAt = performance.now();
     if (firstPicture === null) firstPicture = provisionalAt - t0;
@@ -390,15 +407,15 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
       done += 1;
       // the picture before the progress text: drawing reads the canvas's size, which after a text
       // change would force a layout first
+      const now = performance.now();
       if (!drawScheduled && done < total) {
         drawScheduled = true;
-        if (firstPicture === null) provisional();
-        else provisionalTimer = setTimeout(provisional, PROVISIONAL_MS);
+        const wait = firstPicture === null ? t0 + (firstRun ? FIRST_RUN_PROVISIONAL_MS : FIRST_PROVISIONAL_MS) - now : PROVISIONAL_MS;
+        provisionalTimer = setTimeout(provisional, Math.max(0, wait));
       }
       // progress at most every PROGRESS_MS: each update costs the page a frame (layout, paint,
       // commit), and the frames compete with the workers for the cores
-      const now = performance.now();
-      if (now - progressAt >= PROGRESS_MS || done === total) {
+      if (now - progressAt >= PROGRESS_MS && done < total) {
         progressAt = now;
         $('progress').value = done;
         const eta = ((now - t0) / done) * (total - done);
@@ -407,17 +424,24 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     },
     onFitting: () => {
       clearTimeout(provisionalTimer); // the picture after the runs is decided below
-      setStatus(`Fitting the surrogate to ${total} runs…`);
+      drawScheduled = true;
+      const fitting = () => {
+        $('progress').value = total;
+        setStatus(`Fitting the surrogate to ${total} runs…`);
+      };
+      fittingTimer = setTimeout(fitting, PROGRESS_MS);
     },
     // every run is in: once the fit's PDF parts are out on the pool (not before: their dispatch
-    // waits on this thread) this thread draws the whole provisional picture, unless one was drawn
-    // within PROVISIONAL_MS (a short fit: the exact one is near, and the draw would slow the parts)
+    // waits on this thread) this thread completes the provisional picture with every run, if one
+    // is on screen and was drawn over PROVISIONAL_MS ago (else the exact one is near, and the
+    // draw would slow the parts)
     onPartsOut: () => {
-      if (performance.now() - provisionalAt >= PROVISIONAL_MS) provisional();
+      if (firstPicture !== null && performance.now() - provisionalAt >= PROVISIONAL_MS) provisional(true);
     },
     // an adaptive study: the paper's picture now, then the refinement's progress
     onFirstPicture: (reply) => {
       over = true; // no provisional picture after this one
+      clearTimeout(fittingTimer);
       firstCharts = chartsOf(reply);
       drawAll(firstCharts);
       if (firstPicture === null) firstPicture = performance.now() - t0;
@@ -456,6 +480,8 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   running = { cancel: handle.cancel, abort: handle.abort, job };
   const cleanUp = () => {
     over = true;
+    clearTimeout(provisionalTimer);
+    clearTimeout(fittingTimer);
     if (running && running.job === job) running = null;
     study.free();
     // the URL is written once the runs are over: its browser-side cost would otherwise be taken
@@ -516,6 +542,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   lastRun.summary = summary;
   showSummary(summary);
   showStale();
+  if (!refined) $('progress').value = total; // (a short fit never showed its "Fitting" status)
   if (!refined) setStatus(`Done: ${total} simulations and the fit in ${(elapsed / 1000).toFixed(2)} s.`);
   else if (summary.complete) setStatus(`Done: adaptive study, ${summary.runs} simulations in ${(elapsed / 1000).toFixed(2)} s, largest stated error ${fmt(summary.pdf_error_max)}.`);
   else setStatus(`Cancelled while refining: the best so far, ${summary.runs} simulations, largest stated error ${fmt(summary.pdf_error_max)}.`);
