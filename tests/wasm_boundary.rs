@@ -281,15 +281,37 @@ mod js_only {
     /// The main thread keeps only the chosen output for the provisional picture.
     #[wasm_bindgen_test]
     fn noted_runs_feed_the_provisional_picture_only() {
-        let mut s = Study::new(js_sys::JSON::parse(r#"{"preset": "marr"}"#).unwrap()).expect("marr");
-        let det = s.run_deterministic().unwrap().to_vec();
+        let mut s =
+            Study::new(js_sys::JSON::parse(r#"{"preset": "marr", "output": "F_n"}"#).unwrap()).expect("marr");
+        let det = s.run_deterministic().unwrap();
         s.note_deterministic(&det).unwrap();
-        let p = s.run_point(3).unwrap().to_vec();
+        let p = s.run_point(3).unwrap();
         s.note_point(3, &p).unwrap();
         assert_eq!((s.noted(), s.received()), (2, 0), "noted, not added for a fit");
+        // what is noted is the run's sample times and its chosen output, as the plan computes them
+        let cfg =
+            wheelrail::study::StudyConfig::from_json(serde_json::json!({"preset": "marr", "output": "F_n"}));
+        let plan = wheelrail::study::StudyPlan::new(cfg.unwrap()).unwrap();
+        for (i, run) in [
+            (None, plan.run_deterministic().unwrap()),
+            (Some(3), plan.run_point(3).unwrap()),
+        ] {
+            let (t, row) = s.noted_output(i).expect("noted");
+            assert_eq!(t, run.t, "{i:?}: times");
+            assert_eq!(row, run.get(wheelrail::model::Output::FN).to_vec(), "{i:?}: F_n");
+        }
+        assert!(s.noted_output(Some(2)).is_none());
         assert!(message(s.note_point(99, &p).err().unwrap()).starts_with("point"));
-        assert!(message(s.note_point(0, &p[..p.len() - 1]).err().unwrap()).starts_with("point"));
-        assert!(message(s.note_deterministic(&[2.0, 0.0, 1.0]).err().unwrap()).starts_with("deterministic"));
+        let short = js_sys::Float64Array::from(&p.to_vec()[..p.length() as usize - 1]);
+        assert!(message(s.note_point(0, &short).err().unwrap()).starts_with("point"));
+        let bad = js_sys::Float64Array::from(&[2.0, 0.0, 1.0][..]);
+        assert!(message(s.note_deterministic(&bad).err().unwrap()).starts_with("deterministic"));
+        assert!(message(
+            s.note_deterministic(&js_sys::Float64Array::new_with_length(0))
+                .err()
+                .unwrap()
+        )
+        .starts_with("deterministic"));
     }
 
     /// A Monte Carlo check from output-only runs (what the page posts) equals one from whole runs.

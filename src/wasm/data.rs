@@ -194,6 +194,15 @@ impl Provisional {
         self.rows.iter().flatten().count() + usize::from(self.deterministic.is_some())
     }
 
+    /// The times and the row noted for run `i` (None: the deterministic run).
+    pub fn noted(&self, i: Option<usize>) -> Option<(Vec<f64>, Vec<f64>)> {
+        let row = match i {
+            None => self.deterministic.as_ref(),
+            Some(i) => self.rows.get(i)?.as_ref(),
+        }?;
+        Some((self.t.clone(), row.clone()))
+    }
+
     /// The empirical histogram of the collocation runs received so far
     /// (labelled provisional): a first picture long before the fit. Returns
     /// the runs shown.

@@ -144,25 +144,43 @@ fn decode(field: &str, flat: &[f64]) -> Result<Trajectory, Error> {
     Trajectory::from_flat(t, &flat[1 + n..]).map_err(|e| Error::new(field, e.to_string()))
 }
 
-/// The sample times and one output of an encoded trajectory, without decoding the rest.
-fn output_row<'a>(field: &str, flat: &'a [f64], output: Output) -> Result<(&'a [f64], &'a [f64]), Error> {
+/// The sample times and one output of an encoded trajectory (a Float64Array
+/// from `Study.runPoint`), copied into wasm without the rest: the main
+/// thread notes only these for the provisional picture, and copying the
+/// whole run (41 outputs) into its memory cost it ~0.15 ms a run.
+fn output_row(field: &str, flat: &Float64Array, output: Output) -> Result<(Vec<f64>, Vec<f64>), Error> {
+    let len = flat.length() as usize;
+    let first = (len > 0).then(|| flat.get_index(0));
+    let (t, row) = output_span(field, first, len, output)?;
+    let copy = |r: std::ops::Range<usize>| flat.subarray(r.start as u32, r.end as u32).to_vec();
+    Ok((copy(t), copy(row)))
+}
+
+/// Where the sample times and `output` lie in an encoded trajectory of
+/// `len` values whose first is `first` (see [`encode`]).
+fn output_span(
+    field: &str,
+    first: Option<f64>,
+    len: usize,
+    output: Output,
+) -> Result<(std::ops::Range<usize>, std::ops::Range<usize>), Error> {
     let bad = || {
         Error::new(
             field,
             "not a trajectory from Study.runPoint (wrong length or header)",
         )
     };
-    let n = *flat.first().ok_or_else(bad)?;
+    let n = first.ok_or_else(bad)?;
     if !(n.is_finite()
         && n >= 1.0
         && n.fract() == 0.0
-        && flat.len() == 1 + n as usize * (1 + Output::ALL.len()) + Trajectory::FLAT_STATS)
+        && len == 1 + n as usize * (1 + Output::ALL.len()) + Trajectory::FLAT_STATS)
     {
         return Err(bad());
     }
     let n = n as usize;
     let at = 1 + n + n * output as usize;
-    Ok((&flat[1..=n], &flat[at..at + n]))
+    Ok((1..1 + n, at..at + n))
 }
 
 fn canvas_area(canvas: HtmlCanvasElement) -> Result<DrawingArea<Canvas, plotters::coord::Shift>, Error> {
@@ -270,17 +288,17 @@ impl Study {
     /// Keeps the chosen output of the deterministic run for the provisional
     /// heatmap (the main thread's `Study`; the fit worker gets the whole run).
     #[wasm_bindgen(js_name = noteDeterministic)]
-    pub fn note_deterministic(&mut self, flat: &[f64]) -> JsResult<()> {
+    pub fn note_deterministic(&mut self, flat: &Float64Array) -> JsResult<()> {
         let (t, row) = output_row("deterministic", flat, self.provisional.output()).map_err(js_err)?;
-        self.provisional.set_deterministic(t, row);
+        self.provisional.set_deterministic(&t, &row);
         Ok(())
     }
 
     /// Keeps the chosen output of collocation run `i` for the provisional heatmap.
     #[wasm_bindgen(js_name = notePoint)]
-    pub fn note_point(&mut self, i: usize, flat: &[f64]) -> JsResult<()> {
+    pub fn note_point(&mut self, i: usize, flat: &Float64Array) -> JsResult<()> {
         let (t, row) = output_row("point", flat, self.provisional.output()).map_err(js_err)?;
-        self.provisional.add(i, t, row).map_err(js_err)
+        self.provisional.add(i, &t, &row).map_err(js_err)
     }
 
     /// Runs noted so far (`noteDeterministic`, `notePoint`).
@@ -566,6 +584,14 @@ impl Study {
             .as_ref()
             .ok_or_else(|| js_err(Error::new("runs", "no Monte Carlo run yet")))?;
         mc.chart().and_then(|c| c.draw(&area, dpr)).map_err(js_err)
+    }
+}
+
+impl Study {
+    /// The sample times and chosen output noted for the provisional picture
+    /// of run `i` (None: the deterministic run), if noted. For tests.
+    pub fn noted_output(&self, i: Option<usize>) -> Option<(Vec<f64>, Vec<f64>)> {
+        self.provisional.noted(i)
     }
 }
 
