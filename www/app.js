@@ -24,13 +24,17 @@ import { describeCharts } from './chart-text.js';
 const PROGRESS_MS = 100;
 // The first provisional heatmap is drawn FIRST_PROVISIONAL_MS after Run, and any only while the
 // simulations' ETA exceeds PROVISIONAL_MS (else the exact picture is moments away: a draw would
-// only slow it); redraws follow at most every PROVISIONAL_MS: each costs this thread ~10 ms and
-// the page a frame, taken from the workers' two cores (measured: 120 -> 250 ms took ~15 ms off
-// the marr preset, ~30 ms off 70 runs). A trace found the first picture, drawn in the message
-// handler of the first run, the main thread's longest task of an adaptive study (~10 ms of CPU,
-// 70 ms on a loaded machine).
+// only slow it); redraws follow at most every PROVISIONAL_MS, and at most every
+// PROVISIONAL_COST times the last draw's time: each costs this thread a draw (~10 ms for 16 runs,
+// ~30 ms for 70: the histogram of every run so far) and the page a frame, taken from the workers'
+// two cores (measured: 120 -> 250 ms took ~15 ms off the marr preset, ~30 ms off 70 runs; a CPU
+// profile of the 70-run preset then still found its provisional pictures 130 ms of this thread's
+// 160 ms a run). A trace found the first picture, drawn in the message handler of the first run,
+// the main thread's longest task of an adaptive study (~10 ms of CPU, 70 ms on a loaded machine).
 const PROVISIONAL_MS = 250;
+const PROVISIONAL_COST = 12;
 const FIRST_PROVISIONAL_MS = 100;
+const FIT_PICTURE_MS = 500;
 // In the load's first run the drawing code is cold (baseline-compiled wasm, compiled on first
 // call): a CPU profile found its provisional pictures the main thread's largest cost then (~40 ms
 // each, on a 2-core machine taken from the simulations), so that run draws its first one later.
@@ -361,6 +365,7 @@ async function runConfig(config, { fromApi = false, viewState = null, firstRun =
   let drawScheduled = false;
   let progressAt = t0;
   let provisionalAt = -Infinity;
+  let provisionalEvery = PROVISIONAL_MS; // grows with the draw's cost
   let provisionalTimer = null;
   let fittingTimer = null;
   let over = false;
@@ -391,6 +396,7 @@ async function runConfig(config, { fromApi = false, viewState = null, firstRun =
     if (!all && ((now - t0) / done) * (total - done) < PROVISIONAL_MS) return;
     const note = study.drawProvisional(heat, fitCanvas(heat));
     provisionalAt = performance.now();
+    provisionalEvery = Math.max(PROVISIONAL_MS, PROVISIONAL_COST * (provisionalAt - now));
     if (firstPicture === null) firstPicture = provisionalAt - t0;
     $('heatmap-note').textContent = `provisional: histogram of ${note} of ${total} runs so far`;
     $('heatmap-note').className = 'note provisional';
@@ -410,7 +416,7 @@ async function runConfig(config, { fromApi = false, viewState = null, firstRun =
       const now = performance.now();
       if (!drawScheduled && done < total) {
         drawScheduled = true;
-        const wait = firstPicture === null ? t0 + (firstRun ? FIRST_RUN_PROVISIONAL_MS : FIRST_PROVISIONAL_MS) - now : PROVISIONAL_MS;
+        const wait = firstPicture === null ? t0 + (firstRun ? FIRST_RUN_PROVISIONAL_MS : FIRST_PROVISIONAL_MS) - now : provisionalAt + provisionalEvery - now;
         provisionalTimer = setTimeout(provisional, Math.max(0, wait));
       }
       // progress at most every PROGRESS_MS: each update costs the page a frame (layout, paint,
@@ -432,11 +438,11 @@ async function runConfig(config, { fromApi = false, viewState = null, firstRun =
       fittingTimer = setTimeout(fitting, PROGRESS_MS);
     },
     // every run is in: once the fit's PDF parts are out on the pool (not before: their dispatch
-    // waits on this thread) this thread completes the provisional picture with every run, if one
-    // is on screen and was drawn over PROVISIONAL_MS ago (else the exact one is near, and the
-    // draw would slow the parts)
+    // waits on this thread) a provisional picture on screen is completed with every run, if the
+    // fit is still under way FIT_PICTURE_MS later (a long fit: many samples; else the exact
+    // picture comes first, and the draw, ~30 ms for 70 runs, would only have slowed the parts)
     onPartsOut: () => {
-      if (firstPicture !== null && performance.now() - provisionalAt >= PROVISIONAL_MS) provisional(true);
+      if (firstPicture !== null) provisionalTimer = setTimeout(() => provisional(true), FIT_PICTURE_MS);
     },
     // an adaptive study: the paper's picture now, then the refinement's progress
     onFirstPicture: (reply) => {
