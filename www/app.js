@@ -35,10 +35,10 @@ const PROVISIONAL_MS = 250;
 const PROVISIONAL_COST = 12;
 const FIRST_PROVISIONAL_MS = 100;
 const FIT_PICTURE_MS = 500;
-// In the load's first run the drawing code is cold (baseline-compiled wasm, compiled on first
-// call): a CPU profile found its provisional pictures the main thread's largest cost then (~40 ms
-// each, on a 2-core machine taken from the simulations), so that run draws its first one later.
-const FIRST_RUN_PROVISIONAL_MS = 400;
+// In the load's first run the drawing code is cold (wasm compiled on its first call, baseline
+// code at first): a draw costs ~40-130 ms there, so the pacing leaves one early picture, drawn
+// while the simulations run, and the final charts then find the heatmap's code compiled (drawing
+// them measured 35 ms after such a picture, 164 ms without).
 let LOO_WARN = 0.05; // replaced by the engine's study::LOO_WARNING
 
 let presets = {}; // name -> [ids]
@@ -98,7 +98,7 @@ async function main() {
   // A first picture (or the view the link describes) without a click; its summary is
   // wheelrail.firstRun (null if something newer took over), its span marked for traces.
   performance.mark('wheelrail-first-run-start');
-  const first = runState(state, { firstRun: true });
+  const first = runState(state);
   window.wheelrail.firstRun = first.then(
     (s) => (performance.mark('wheelrail-first-run-end'), s),
     () => null,
@@ -325,15 +325,15 @@ async function setState(partial) {
   return runState(next);
 }
 
-async function runState(s, { firstRun = false } = {}) {
+async function runState(s) {
   const st = normalize(s);
-  return runConfig(toConfig(st), { viewState: st, firstRun });
+  return runConfig(toConfig(st), { viewState: st });
 }
 
 /** Runs one study; resolves to the summary of the page's interface or rejects with the engine's
  *  Error. The runner (runner.js) runs the simulations on the pool and the fit in the fit worker;
  *  this thread keeps each run's chosen output for the provisional heatmap, and draws. */
-async function runConfig(config, { fromApi = false, viewState = null, firstRun = false } = {}) {
+async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   if (running) (running.abort || running.cancel)(); // a newer run: the older stops at once
   clearError();
   let study; // this thread's: checks the config, S, Q, cond, the provisional picture
@@ -416,7 +416,7 @@ async function runConfig(config, { fromApi = false, viewState = null, firstRun =
       const now = performance.now();
       if (!drawScheduled && done < total) {
         drawScheduled = true;
-        const wait = firstPicture === null ? t0 + (firstRun ? FIRST_RUN_PROVISIONAL_MS : FIRST_PROVISIONAL_MS) - now : provisionalAt + provisionalEvery - now;
+        const wait = firstPicture === null ? t0 + FIRST_PROVISIONAL_MS - now : provisionalAt + provisionalEvery - now;
         provisionalTimer = setTimeout(provisional, Math.max(0, wait));
       }
       // progress at most every PROGRESS_MS: each update costs the page a frame (layout, paint,
