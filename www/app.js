@@ -17,10 +17,11 @@ import { embedChart } from './embed.js';
 import { describeCharts } from './chart-text.js';
 
 // The run's progress bar and status are updated at most this often (ms): 10 Hz reads as smooth.
-// The first update comes PROGRESS_MS after Run (the status already says what runs), and the
-// "Fitting" status only once the fit has taken that long: a short study (marr, ~150 ms) then
-// costs the page one frame between Run and its charts, not four (each frame is ~10 ms of CPU
-// on this thread, the compositor and the display, taken from the workers' two cores).
+// The first update comes PROGRESS_MS after Run (the status already says what runs), none once
+// the simulations' ETA is under PROGRESS_MS, and the "Fitting" status only once the fit has
+// taken that long: a short study (marr, ~150 ms) then costs the page at most one frame between
+// Run and its charts, not four (each frame is ~10 ms of CPU on this thread, the compositor and
+// the display, taken from the workers' two cores).
 const PROGRESS_MS = 100;
 // The first provisional heatmap is drawn FIRST_PROVISIONAL_MS after Run, and any only while the
 // simulations' ETA exceeds PROVISIONAL_MS (else the exact picture is moments away: a draw would
@@ -421,10 +422,11 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
       }
       // progress at most every PROGRESS_MS: each update costs the page a frame (layout, paint,
       // commit), and the frames compete with the workers for the cores
-      if (now - progressAt >= PROGRESS_MS && done < total) {
+      // (none when the runs are about to end: the next picture is the fit's)
+      const eta = ((now - t0) / done) * (total - done);
+      if (now - progressAt >= PROGRESS_MS && eta >= PROGRESS_MS) {
         progressAt = now;
         $('progress').value = done;
-        const eta = ((now - t0) / done) * (total - done);
         setStatus(`${done} of ${total} simulations · ${((now - t0) / 1000).toFixed(1)} s · ETA ${(eta / 1000).toFixed(1)} s`);
       }
     },
