@@ -17,11 +17,29 @@ import { embedChart } from './embed.js';
 import { describeCharts } from './chart-text.js';
 
 // The run's progress bar and status are updated at most this often (ms): 10 Hz reads as smooth.
+// The first update comes PROGRESS_MS after Run (the status already says what runs), none once
+// the simulations' ETA is under PROGRESS_MS, and the "Fitting" status only once the fit has
+// taken that long: a short study (marr, ~150 ms) then costs the page at most one frame between
+// Run and its charts, not four (each frame is ~10 ms of CPU on this thread, the compositor and
+// the display, taken from the workers' two cores).
 const PROGRESS_MS = 100;
-// After the first provisional heatmap (drawn with the first run), redraws follow at most this
-// often (ms): each costs this thread ~10 ms and the page a frame, taken from the workers'
-// two cores (measured: 120 -> 250 ms took ~15 ms off the marr preset, ~30 ms off 70 runs).
+// The first provisional heatmap is drawn FIRST_PROVISIONAL_MS after Run, and any only while the
+// simulations' ETA exceeds PROVISIONAL_MS (else the exact picture is moments away: a draw would
+// only slow it); redraws follow at most every PROVISIONAL_MS, and at most every
+// PROVISIONAL_COST times the last draw's time: each costs this thread a draw (~10 ms for 16 runs,
+// ~30 ms for 70: the histogram of every run so far) and the page a frame, taken from the workers'
+// two cores (measured: 120 -> 250 ms took ~15 ms off the marr preset, ~30 ms off 70 runs; a CPU
+// profile of the 70-run preset then still found its provisional pictures 130 ms of this thread's
+// 160 ms a run). A trace found the first picture, drawn in the message handler of the first run,
+// the main thread's longest task of an adaptive study (~10 ms of CPU, 70 ms on a loaded machine).
 const PROVISIONAL_MS = 250;
+const PROVISIONAL_COST = 12;
+const FIRST_PROVISIONAL_MS = 100;
+const FIT_PICTURE_MS = 500;
+// In the load's first run the drawing code is cold (wasm compiled on its first call, baseline
+// code at first): a draw costs ~40-130 ms there, so the pacing leaves one early picture, drawn
+// while the simulations run, and the final charts then find the heatmap's code compiled (drawing
+// them measured 35 ms after such a picture, 164 ms without).
 let LOO_WARN = 0.05; // replaced by the engine's study::LOO_WARNING
 
 let presets = {}; // name -> [ids]
@@ -346,9 +364,11 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   let checking = false; // a batch is in and being fed
   let firstPicture = null;
   let drawScheduled = false;
-  let progressAt = -Infinity;
+  let progressAt = t0;
   let provisionalAt = -Infinity;
+  let provisionalEvery = PROVISIONAL_MS; // grows with the draw's cost
   let provisionalTimer = null;
+  let fittingTimer = null;
   let over = false;
   $('run').disabled = false;
   $('cancel').disabled = false;
@@ -369,11 +389,15 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   $('quality').className = 'quality';
   setStatus(`Running ${total} simulations on ${pool.size} worker${pool.size > 1 ? 's' : ''}…`);
   const heat = $('pdf-heatmap');
-  const provisional = () => {
+  // `all`: every run is in and a provisional picture is on screen: complete it
+  const provisional = (all = false) => {
     drawScheduled = false;
     if (over || study.noted === 0) return;
+    const now = performance.now();
+    if (!all && ((now - t0) / done) * (total - done) < PROVISIONAL_MS) return;
     const note = study.drawProvisional(heat, fitCanvas(heat));
     provisionalAt = performance.now();
+    provisionalEvery = Math.max(PROVISIONAL_MS, PROVISIONAL_COST * (provisionalAt - now));
     if (firstPicture === null) firstPicture = provisionalAt - t0;
     $('heatmap-note').textContent = `provisional: histogram of ${note} of ${total} runs so far`;
     $('heatmap-note').className = 'note provisional';
@@ -390,34 +414,42 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
       done += 1;
       // the picture before the progress text: drawing reads the canvas's size, which after a text
       // change would force a layout first
+      const now = performance.now();
       if (!drawScheduled && done < total) {
         drawScheduled = true;
-        if (firstPicture === null) provisional();
-        else provisionalTimer = setTimeout(provisional, PROVISIONAL_MS);
+        const wait = firstPicture === null ? t0 + FIRST_PROVISIONAL_MS - now : provisionalAt + provisionalEvery - now;
+        provisionalTimer = setTimeout(provisional, Math.max(0, wait));
       }
       // progress at most every PROGRESS_MS: each update costs the page a frame (layout, paint,
       // commit), and the frames compete with the workers for the cores
-      const now = performance.now();
-      if (now - progressAt >= PROGRESS_MS || done === total) {
+      // (none when the runs are about to end: the next picture is the fit's)
+      const eta = ((now - t0) / done) * (total - done);
+      if (now - progressAt >= PROGRESS_MS && eta >= PROGRESS_MS) {
         progressAt = now;
         $('progress').value = done;
-        const eta = ((now - t0) / done) * (total - done);
         setStatus(`${done} of ${total} simulations · ${((now - t0) / 1000).toFixed(1)} s · ETA ${(eta / 1000).toFixed(1)} s`);
       }
     },
     onFitting: () => {
       clearTimeout(provisionalTimer); // the picture after the runs is decided below
-      setStatus(`Fitting the surrogate to ${total} runs…`);
+      drawScheduled = true;
+      const fitting = () => {
+        $('progress').value = total;
+        setStatus(`Fitting the surrogate to ${total} runs…`);
+      };
+      fittingTimer = setTimeout(fitting, PROGRESS_MS);
     },
     // every run is in: once the fit's PDF parts are out on the pool (not before: their dispatch
-    // waits on this thread) this thread draws the whole provisional picture, unless one was drawn
-    // within PROVISIONAL_MS (a short fit: the exact one is near, and the draw would slow the parts)
+    // waits on this thread) a provisional picture on screen is completed with every run, if the
+    // fit is still under way FIT_PICTURE_MS later (a long fit: many samples; else the exact
+    // picture comes first, and the draw, ~30 ms for 70 runs, would only have slowed the parts)
     onPartsOut: () => {
-      if (performance.now() - provisionalAt >= PROVISIONAL_MS) provisional();
+      if (firstPicture !== null) provisionalTimer = setTimeout(() => provisional(true), FIT_PICTURE_MS);
     },
     // an adaptive study: the paper's picture now, then the refinement's progress
     onFirstPicture: (reply) => {
       over = true; // no provisional picture after this one
+      clearTimeout(fittingTimer);
       firstCharts = chartsOf(reply);
       drawAll(firstCharts);
       if (firstPicture === null) firstPicture = performance.now() - t0;
@@ -456,6 +488,8 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   running = { cancel: handle.cancel, abort: handle.abort, job };
   const cleanUp = () => {
     over = true;
+    clearTimeout(provisionalTimer);
+    clearTimeout(fittingTimer);
     if (running && running.job === job) running = null;
     study.free();
     // the URL is written once the runs are over: its browser-side cost would otherwise be taken
@@ -516,6 +550,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   lastRun.summary = summary;
   showSummary(summary);
   showStale();
+  if (!refined) $('progress').value = total; // (a short fit never showed its "Fitting" status)
   if (!refined) setStatus(`Done: ${total} simulations and the fit in ${(elapsed / 1000).toFixed(2)} s.`);
   else if (summary.complete) setStatus(`Done: adaptive study, ${summary.runs} simulations in ${(elapsed / 1000).toFixed(2)} s, largest stated error ${fmt(summary.pdf_error_max)}.`);
   else setStatus(`Cancelled while refining: the best so far, ${summary.runs} simulations, largest stated error ${fmt(summary.pdf_error_max)}.`);
