@@ -38,6 +38,10 @@ impl SolverOptions {
     /// the reference, halving 3.3e-4); 5e-7 2 170 steps. Without the
     /// scaling: 1e-6 2 830 steps, 3e-4/3e-7 3 160 steps (8.2e-4),
     /// 1e-3/1e-5 1 810 steps but 2.0e-3, 1e-3/1e-6 2 460 steps and 2.7e-3.
+    /// Those figures are with RODAS's step control; with the PI controller
+    /// (`rosenbrock::SAFETY`) 5e-7 takes 2 228 steps and 253 rejections,
+    /// 5.3e-4 against the reference and 2.9e-4 under halving, while 6e-7
+    /// (2 137 steps) reaches 9.3e-4 and 7e-7 fails (3.1e-3).
     pub const DEFAULT: SolverOptions = SolverOptions::RODAS5P;
 
     /// Rodas5P at its default tolerances (see [`DEFAULT`](Self::DEFAULT)).

@@ -31,9 +31,9 @@
 //! stale Jacobian their order and their error estimate degrade (measured:
 //! the Jacobian kept over every other step took the default run from
 //! 2 833 steps to 21 324, docs/integrator.md). The
-//! step-size control is RODAS's: safety 0.9, the step at most six times
-//! larger or five times smaller than the one before, and Gustafsson's
-//! predictive controller after an accepted step. A step that crosses a
+//! step-size control has RODAS's safety 0.9, the step at most six times
+//! larger or five times smaller than the one before, and a PI controller
+//! after an accepted step (see `SAFETY`). A step that crosses a
 //! kink of f (contact lost or regained) is retried shorter until the kink
 //! is located to [`MODE_RESOLUTION`] of the span ([`Problem::mode`]): the
 //! error estimate does not see a kink inside a step, and when contact
@@ -136,7 +136,18 @@ pub fn increment(v: f64) -> f64 {
     (f64::EPSILON * larger(1e-5, v.abs())).sqrt()
 }
 
-/// Step-size controller (RODAS's defaults).
+/// Step-size controller: RODAS's safety factor and bounds, and after an
+/// accepted step a PI controller (Gustafsson 1991; Hairer & Wanner II,
+/// §IV.8): h_new = h·SAFETY·err^{−1/k}·err_acc^{1/(2k)} with err_acc the
+/// previous accepted step's error (at least 1e-2) and k the order. The
+/// error estimate is erratic in h (docs/integrator.md, "Rejected
+/// steps"); the integral part damps the growth after a small error that
+/// the next step does not repeat. Measured on the default run against
+/// RODAS's control (the standard proposal or Gustafsson's predictive one,
+/// whichever is smaller): 2 228 steps and 253 rejections instead of 2 165
+/// and 493 (2 481 LUs instead of 2 658, 19 597 right-hand sides instead
+/// of 20 773); at atol 5e-8 (the adaptive studies') 3 102 and 384 instead
+/// of 3 233 and 625. Hairer's β1 = 0.7/k, β2 = 0.4/k took 2 461 steps.
 const SAFETY: f64 = 0.9;
 /// The step shrinks at most by this factor …
 const FAC_SHRINK: f64 = 5.0;
@@ -208,8 +219,8 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
     let mut stages = Stages::new();
     let mut matrix = StageMatrix::new(P::SECOND_ORDER);
     let mut fresh_jacobian = false;
-    // Gustafsson's controller remembers the last accepted step and error.
-    let (mut h_acc, mut err_acc) = (0.0, 1e-2);
+    // The PI controller remembers the last accepted error's root.
+    let mut root_acc = root_of(1e-2, tableau.order);
     let mut last_rejected = false;
     let mut singular = 0;
     let mut mode = problem.mode(t, &y);
@@ -256,12 +267,12 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
         if err <= 1.0 {
             stats.steps += 1;
             if stats.steps > 1 {
-                let ratio = root_of(err * err / err_acc, tableau.order);
-                let gustafsson = (h_acc / h * ratio / SAFETY).clamp(1.0 / FAC_GROW, FAC_SHRINK);
-                fac = larger(fac, gustafsson);
+                // The PI controller: h·(SAFETY/err^{1/k})·err_acc^{1/(2k)}
+                // (β1 = 1/k, β2 = 1/(2k), k = the order).
+                let pi = root / libm::sqrt(root_acc) / SAFETY;
+                fac = pi.clamp(1.0 / FAC_GROW, FAC_SHRINK);
             }
-            h_acc = h;
-            err_acc = larger(1e-2, err);
+            root_acc = root_of(larger(1e-2, err), tableau.order);
             let t_new = t_trial;
             if samples[next] <= t_new {
                 let dense = stages.dense(tableau, &y);
