@@ -14,9 +14,29 @@ use std::f64::consts::TAU;
 /// library call.)
 fn quarter_turns(frequency: f64, t: f64) -> (i32, f64) {
     let cycles = frequency * t;
-    let u = cycles - cycles.round_ties_even();
-    let q = (4.0 * u).round_ties_even();
+    let u = cycles - nearest(cycles);
+    let q = nearest(4.0 * u);
     (q as i32, TAU * (u - 0.25 * q))
+}
+
+/// `x.round_ties_even()`, bit for bit. In wasm that is one instruction
+/// (f64.nearest); natively, x86-64's baseline (SSE2) has no rounding
+/// instruction and it is a call of libc's `rint`, four per excitation
+/// (2 % of a run's time, perf). Adding and taking off 2^52 rounds
+/// |x| < 2^52 to a whole number in the current rounding mode, which is
+/// to nearest, ties to even (Rust never changes it); beyond, every
+/// double is whole already. The sign is put back, so −0.3 gives −0.
+fn nearest(x: f64) -> f64 {
+    if cfg!(target_arch = "wasm32") {
+        return x.round_ties_even();
+    }
+    const TWO_52: f64 = 4_503_599_627_370_496.0;
+    let a = x.abs();
+    if a < TWO_52 {
+        ((a + TWO_52) - TWO_52).copysign(x)
+    } else {
+        x
+    }
 }
 
 /// sin(q·π/2 + x).
@@ -112,6 +132,34 @@ mod tests {
             c_ballast: 245e3,
             sleeper_frequency: 20.0 / 0.6,
         }
+    }
+
+    #[test]
+    fn nearest_is_round_ties_even_bit_for_bit() {
+        let two_52 = 2f64.powi(52);
+        let mut cases = vec![0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994];
+        cases.extend([two_52 - 0.5, two_52 - 1.5, two_52, -two_52, 2.0 * two_52 + 2.0]);
+        cases.extend([
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+        ]);
+        // Quarters and halves around small whole numbers, and a spread of
+        // magnitudes, both signs.
+        for k in -40..=40 {
+            for frac in [0.0, 0.25, 0.5, 0.75] {
+                cases.push(k as f64 + frac);
+            }
+        }
+        for k in 0..2000 {
+            let x = libm::sin(k as f64 * 0.731) * 10f64.powi(k % 19 - 3);
+            cases.extend([x, -x, libm::nextafter(x, 0.0)]);
+        }
+        for x in cases {
+            assert_eq!(nearest(x).to_bits(), x.round_ties_even().to_bits(), "{x:e}");
+        }
+        assert!(nearest(f64::NAN).is_nan());
     }
 
     #[test]
