@@ -37,9 +37,20 @@ macro_rules! outputs {
                 match id { $($id => Some(Output::$variant),)* _ => None }
             }
 
+            /// How many outputs there are.
+            pub const COUNT: usize = [$(Output::$variant,)*].len();
+
             /// This output's value at a sample.
             pub fn read(self, sample: &Sample) -> f64 {
                 match self { $(Output::$variant => { let $s = sample; $value },)* }
+            }
+
+            /// Every output's value at a sample, in [`Output::ALL`]'s order:
+            /// what [`Output::read`] gives each, read in one pass (a run
+            /// records all of them at every sample; a dispatch per output
+            /// was a third of the recording's instructions).
+            pub fn read_all(sample: &Sample) -> [f64; Output::COUNT] {
+                [$({ let $s = sample; $value },)*]
             }
         }
     };
@@ -92,6 +103,39 @@ outputs! {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn read_all_is_read_of_every_output() {
+        use crate::model::contact::{evaluate, Normal};
+        use crate::model::friction::Friction;
+        use crate::model::system::Model;
+        let model = Model::paper_default();
+        let mut x = model.params.initial_state();
+        for (n, v) in x.iter_mut().enumerate() {
+            *v += 1e-6 * (n as f64 + 1.0);
+        }
+        let state = State(x);
+        let contact = evaluate(&model, 0.0123, &state, Normal::Dynamic);
+        let friction = Friction {
+            c_long: 1.0,
+            c_lat: 2.0,
+            v_star: 3.0,
+            r_star: 4.0,
+            mu_slip: 5.0,
+            mu_stick: 6.0,
+            mu_total: 11.0,
+        };
+        let sample = Sample {
+            x: &state,
+            contact: &contact,
+            friction: &friction,
+        };
+        let all = Output::read_all(&sample);
+        assert_eq!(all.len(), Output::ALL.len());
+        for (&o, v) in Output::ALL.iter().zip(all) {
+            assert_eq!(v.to_bits(), o.read(&sample).to_bits(), "{}", o.id());
+        }
+    }
 
     #[test]
     fn ids_round_trip_and_are_unique() {

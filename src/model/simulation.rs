@@ -367,12 +367,12 @@ fn record(
         contact: &contact,
         friction: &friction,
     };
-    for &o in Output::ALL {
-        let v = o.read(&sample);
-        if !v.is_finite() {
-            return Err(o);
-        }
-        series[o as usize][k] = v;
+    let values = Output::read_all(&sample);
+    if let Some(bad) = values.iter().position(|v| !v.is_finite()) {
+        return Err(Output::ALL[bad]);
+    }
+    for (column, v) in series.iter_mut().zip(values) {
+        column[k] = v;
     }
     Ok(())
 }
