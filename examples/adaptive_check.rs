@@ -5,9 +5,20 @@
 //! adaptive study against N (default 2000) direct runs at independent
 //! random points, the PDF binned on the same 32 edges, binned KS per time
 //! (t ≥ 1.5 s), and how often the stated error is below it.
+//!
+//! `cargo run --release --example adaptive_check -- tol PRESET [ATOL]`:
+//! the study's direct sample (its fresh points up to the DKW count, 738
+//! for 0.05) run at the design's tolerance and at ATOL (default the
+//! settled batches', `SAMPLING_ATOL`): the two-sample KS distance per time
+//! between them, and between the sample with its settled rounds' runs at
+//! ATOL (what the study shows, at the default) and the one all at the
+//! design's.
 use serde_json::json;
 use std::time::Instant;
-use wheelrail::study::{adaptive_plan, adaptive_study, mc_points, run_at, Silent, StudyConfig};
+use wheelrail::study::{
+    adaptive_plan, adaptive_study, mc_points, run_at, run_fresh_at, Silent, StudyConfig, SAMPLING_ATOL,
+};
+use wheelrail::uq::compare::ks_statistic;
 use wheelrail::uq::pdf::{empirical_pdf, PdfOptions};
 
 fn main() {
@@ -17,7 +28,11 @@ fn main() {
             args.get(1).map_or("marr", String::as_str),
             args.get(2).and_then(|s| s.parse().ok()).unwrap_or(2000),
         ),
-        _ => eprintln!("usage: adaptive_check ks PRESET [N]"),
+        Some("tol") => tol(
+            args.get(1).map_or("sleeper_distance", String::as_str),
+            args.get(2).and_then(|s| s.parse().ok()).unwrap_or(SAMPLING_ATOL),
+        ),
+        _ => eprintln!("usage: adaptive_check ks PRESET [N] | tol PRESET [ATOL]"),
     }
 }
 
@@ -75,4 +90,54 @@ fn ks(name: &str, n: usize) {
         sorted.len(),
         wheelrail::uq::ks_bound::dkw(n, 0.05)
     );
+}
+
+fn tol(name: &str, other: f64) {
+    use rayon::prelude::*;
+    let config = StudyConfig::from_json(json!({"preset": name, "adaptive": true})).unwrap();
+    let r = adaptive_study(&config, &Silent).unwrap();
+    let plan = adaptive_plan(&config).unwrap();
+    let output = plan.output();
+    let n = r.runs - 1 - plan.n_points();
+    // the runs of the rounds before the settled ones, at the design's tolerance
+    let tight_rounds = r
+        .rounds_atol
+        .iter()
+        .take_while(|&&a| a == r.rounds_atol[0])
+        .count();
+    let tight: usize = r.rounds[..tight_rounds].iter().sum();
+    let run = |atol: Option<f64>| -> Vec<Vec<f64>> {
+        (0..n)
+            .into_par_iter()
+            .map(|k| run_fresh_at(&plan, k, atol).unwrap().get(output).to_vec())
+            .collect()
+    };
+    let a = run(None);
+    let b = run(Some(other));
+    let t_len = r.t.len();
+    let col = |runs: &[Vec<f64>], t: usize| -> Vec<f64> { runs.iter().map(|x| x[t]).collect() };
+    let (mut both, mut shown, mut dv) = (Vec::new(), Vec::new(), 0.0f64);
+    for t in 0..t_len {
+        let (ca, cb) = (col(&a, t), col(&b, t));
+        both.push(ks_statistic(&ca, &cb));
+        let mixed: Vec<f64> = ca[..tight].iter().chain(&cb[tight..]).copied().collect();
+        shown.push(ks_statistic(&mixed, &ca));
+        dv = ca.iter().zip(&cb).fold(dv, |m, (x, y)| m.max((x - y).abs()));
+    }
+    let stats = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        (v[v.len() / 2], v[v.len() * 95 / 100], v[v.len() - 1])
+    };
+    let worst = (0..t_len)
+        .max_by(|&i, &j| both[i].total_cmp(&both[j]))
+        .unwrap_or(0);
+    println!("largest KS between the tolerances at t = {} s", r.t[worst]);
+    let (m1, q1, x1) = stats(&mut both);
+    let (m2, q2, x2) = stats(&mut shown);
+    println!(
+        "{name}: {n} fresh points, rounds {:?} at atol {:?}; largest |Δ| of one run at one time {dv:.3e}",
+        r.rounds, r.rounds_atol
+    );
+    println!("KS(all at the design's atol, all at {other:e}) over {t_len} times: median {m1:.4}, 95 % {q1:.4}, max {x1:.4}");
+    println!("KS({tight} at the design's atol, the rest at {other:e}; all at the design's): median {m2:.4}, 95 % {q2:.4}, max {x2:.4}");
 }

@@ -262,7 +262,8 @@ fn the_cli_adds_runs_pdf_error_and_pdf_method_and_says_what_is_shown() {
 fn the_loop_driven_point_by_point_gives_the_studys_report() {
     use wheelrail::study::chart_data::ChartData;
     use wheelrail::study::{
-        adaptive_plan, adaptive_report, plan_fft, refine_options, response_matrix, run_fresh,
+        adaptive_plan, adaptive_report, fresh_atol, plan_fft, refine_options, response_matrix, run_fresh_at,
+        SAMPLING_ATOL,
     };
     use wheelrail::uq::refine::Refiner;
     // the sleeper passing: more than one round, sampled times, null Sobol indices
@@ -277,9 +278,13 @@ fn the_loop_driven_point_by_point_gives_the_studys_report() {
     let design_y = response_matrix(&runs, output).unwrap();
     let dims = plan.basis().dims().to_vec();
     let mut r = Refiner::new(&dims, plan.points(), &design_y, &refine_options(&cfg, &plan)).unwrap();
+    let mut atols = Vec::new();
     while let Some((start, count)) = r.next_batch().unwrap() {
+        // each batch at its own tolerance, as the page's pool runs it
+        let atol = fresh_atol(&cfg, r.settled());
+        atols.push(atol.unwrap_or(plan.solver_options().atol));
         let rows: Vec<Vec<f64>> = (start..start + count)
-            .map(|k| run_fresh(&plan, k).unwrap().get(output).to_vec())
+            .map(|k| run_fresh_at(&plan, k, atol).unwrap().get(output).to_vec())
             .collect();
         let y = nalgebra::DMatrix::from_fn(count, design_y.ncols(), |i, t| rows[i][t]);
         r.feed(&y).unwrap();
@@ -291,6 +296,10 @@ fn the_loop_driven_point_by_point_gives_the_studys_report() {
         serde_json::to_value(&want).unwrap()
     );
     assert!(want.rounds.len() >= 2, "rounds {:?}", want.rounds);
+    // the rounds after the loop's runs were settled ran at the integrator's default
+    assert_eq!(want.rounds_atol, atols);
+    assert_eq!(atols[0], wheelrail::study::ADAPTIVE_ATOL);
+    assert!(atols.contains(&SAMPLING_ATOL), "{atols:?}");
     let fft = plan_fft(&plan, &det, &runs).unwrap();
     let charts = ChartData::from_adaptive(output, &got, &fft);
     assert_eq!(charts.pdf_error, got.pdf_error);

@@ -8,7 +8,7 @@ use nalgebra::DMatrix;
 use wheelrail::uq::compare::ks_statistic;
 use wheelrail::uq::design::{collocation_points, Scheme};
 use wheelrail::uq::jacobi::Jacobi;
-use wheelrail::uq::refine::{batch_size, refine, RefineOptions, Refined, Source};
+use wheelrail::uq::refine::{batch_size, refine, BatchInfo, RefineOptions, Refined, Source};
 
 const TIMES: usize = 41;
 
@@ -36,7 +36,7 @@ fn study(f: &dyn Fn(f64, f64) -> f64, budget: usize) -> (Jacobi, Refined, usize)
         seed: 1,
         order: 4,
     };
-    let mut run = |pts: &[Vec<f64>], _planned: usize| -> wheelrail::error::Result<DMatrix<f64>> {
+    let mut run = |pts: &[Vec<f64>], _: BatchInfo| -> wheelrail::error::Result<DMatrix<f64>> {
         Ok(DMatrix::from_fn(pts.len(), TIMES, |i, k| f(pts[i][0], time(k))))
     };
     let r = refine(&dims, &design, &y, &opts, &mut run).unwrap();

@@ -137,22 +137,28 @@ export async function refineStudy({ pool, fitter, job, config, Q = null, stop, s
   // the fresh runs the loop may ask for in all: the budget left after the nominal run and the design
   let budget = Q === null ? 0 : config.max_runs - 1 - Q;
   try {
-    ahead.start(0, budget); // the first batch starts at fresh point 0
+    // runs ahead at the tolerance the next batch will have (null: the plan's): the first batch's is
+    // the plan's; each feed names the next one's (next_atol; looser once the loop's runs are settled)
+    ahead.start(0, budget, null); // the first batch starts at fresh point 0
     let p = await timed('begin_ms', fitter.call('refine-begin', { job }));
     budget = p.max_runs - p.runs;
     onRefine(p);
+    let from = 0; // the next batch's first point
     for (let fed = 0; ; fed++) {
       // while the fit worker refits, if it does, unless the last feed says the loop is over
-      if (p.error > p.target_error && p.runs < p.max_runs) ahead.start(ahead.next, budget);
+      if (p.error > p.target_error && p.runs < p.max_runs) ahead.start(from, budget, p.next_atol ?? null);
       const next = await timed('next_ms', fitter.call('refine-next', { job }));
       ahead.stop();
       if (!next) break;
       const { start, count } = next;
-      await timed('runs_ms', runBatch({ pool, fitter, job, config, ahead, start, count, fail, onFresh, runMs, onPoolJob }));
+      const atol = next.atol ?? null;
+      await timed('runs_ms', runBatch({ pool, fitter, job, config, ahead, start, count, atol, fail, onFresh, runMs, onPoolJob }));
+      from = start + count;
       // the next batch follows this one, as large or cut by the budget: run it ahead during the
-      // feed, once a feed has not ended the loop (a study certified by its first batch, as marr,
-      // would lose them all, and on a busy machine they take CPU from the feed)
-      if (fed > 0) ahead.start(start + count, Math.min(budget, start + 2 * count));
+      // feed (at this batch's tolerance: if the feed names another, they are dropped), once a feed
+      // has not ended the loop (a study certified by its first batch, as marr, would lose them
+      // all, and on a busy machine they take CPU from the feed)
+      if (fed > 0) ahead.start(from, Math.min(budget, start + 2 * count), atol);
       p = await timed('feed_ms', fitter.call('refine-feed', { job }));
       onRefine(p);
     }
@@ -168,10 +174,11 @@ export async function refineStudy({ pool, fitter, job, config, Q = null, stop, s
   return reply;
 }
 
-/** One batch, fresh points start..start+count: the runs already run ahead go to the fit worker
- *  first (in order, so a batch cut short by Cancel keeps the most), the one in flight when it
- *  lands, and the pool runs the rest. Resolves once every run of the batch went to the fit worker. */
-function runBatch({ pool, fitter, job, config, ahead, start, count, fail, onFresh, runMs, onPoolJob }) {
+/** One batch, fresh points start..start+count at the integrator's `atol` (null: the plan's): the
+ *  runs already run ahead at that tolerance go to the fit worker first (in order, so a batch cut
+ *  short by Cancel keeps the most), the one in flight when it lands, and the pool runs the rest.
+ *  Resolves once every run of the batch went to the fit worker. */
+function runBatch({ pool, fitter, job, config, ahead, start, count, atol, fail, onFresh, runMs, onPoolJob }) {
   let left = count;
   let allIn;
   const all = new Promise((resolve) => (allIn = resolve));
@@ -184,11 +191,11 @@ function runBatch({ pool, fitter, job, config, ahead, start, count, fail, onFres
   };
   const rest = [];
   for (let k = start; k < start + count; k++) {
-    const run = ahead.take(k);
+    const run = ahead.take(k, atol);
     if (run) forward(k, run.flat, run.ms);
     // (null: the pool was stopped, and with it this batch)
-    else if (ahead.flying(k)) ahead.claim(k).then((r) => r && forward(k, r.flat, r.ms));
-    else rest.push({ kind: 'fresh', i: k });
+    else if (ahead.flying(k, atol)) ahead.claim(k, atol).then((r) => r && forward(k, r.flat, r.ms));
+    else rest.push({ kind: 'fresh', i: k, atol });
   }
   if (!rest.length) return all;
   // dealt from the first worker on: the others may be finishing a run ahead
@@ -199,18 +206,27 @@ function runBatch({ pool, fitter, job, config, ahead, start, count, fail, onFres
 
 /** Fresh runs ahead of the loop on every pool worker but the first (whose core the fit worker's
  *  feed needs; with one worker, none), one run per worker at a time so that stopping costs at most
- *  the runs in flight: start(from, end) runs from, from + 1, … up to end (or until stop()), keeping
- *  each run for take(k); a run still in flight is claim(k)ed: a promise of it ({flat, ms}, or null
- *  if the pool dropped it). */
+ *  the runs in flight: start(from, end, atol) runs from, from + 1, … up to end (or until stop()) at
+ *  the integrator's atol (null: the plan's), keeping each run for take(k, atol); a run still in
+ *  flight is claim(k, atol)ed: a promise of it ({flat, ms}, or null if the pool dropped it). A run
+ *  is only ever taken at the tolerance it ran at: start() at another drops those kept (a batch
+ *  never mixes tolerances) and runs again from `from`. */
 function runAhead({ pool, config, counts }) {
-  const done = new Map(); // k -> {flat, ms}
-  const flights = new Map(); // k -> {worker, landed, claimed}
+  const key = (k, atol) => `${k}@${atol}`;
+  const done = new Map(); // key(k, atol) -> {flat, ms}
+  const flights = new Map(); // key(k, atol) -> {worker, atol, landed, claimed}
   const workers = pool.workers.map((_, w) => w).slice(1);
   const self = {
     next: 0,
     end: 0,
+    atol: null,
     on: false,
-    start(from, end) {
+    start(from, end, atol) {
+      if (atol !== self.atol) {
+        done.clear();
+        self.atol = atol;
+        self.next = from;
+      }
       self.next = Math.max(from, self.next);
       self.end = end;
       self.on = true;
@@ -222,16 +238,16 @@ function runAhead({ pool, config, counts }) {
     clear() {
       done.clear();
     },
-    flying: (k) => flights.has(k),
-    claim(k) {
-      const f = flights.get(k);
+    flying: (k, atol) => flights.has(key(k, atol)),
+    claim(k, atol) {
+      const f = flights.get(key(k, atol));
       f.claimed = true;
       return f.landed;
     },
-    take(k) {
-      const run = done.get(k);
+    take(k, atol) {
+      const run = done.get(key(k, atol));
       if (run) {
-        done.delete(k);
+        done.delete(key(k, atol));
         counts.ahead_used += 1;
       }
       return run;
@@ -239,24 +255,25 @@ function runAhead({ pool, config, counts }) {
     pump() {
       for (const worker of workers) {
         if ([...flights.values()].some((f) => f.worker === worker)) continue;
-        while (self.next < self.end && done.has(self.next)) self.next++;
+        const atol = self.atol;
+        while (self.next < self.end && (done.has(key(self.next, atol)) || flights.has(key(self.next, atol)))) self.next++;
         if (!self.on || self.next >= self.end) return;
         const k = self.next++;
         let run = null;
-        const f = { worker, claimed: false, landed: null };
-        const sims = pool.run(config, [{ kind: 'fresh', i: k }], (_, flat, ms) => (run = { flat, ms }), { workers: [worker], keep: true, spare: true });
+        const f = { worker, atol, claimed: false, landed: null };
+        const sims = pool.run(config, [{ kind: 'fresh', i: k, atol }], (_, flat, ms) => (run = { flat, ms }), { workers: [worker], keep: true, spare: true });
         f.landed = sims.then(
           () => {
             counts.ahead_runs += 1;
-            flights.delete(k);
+            flights.delete(key(k, atol));
             if (f.claimed) counts.ahead_used += 1; // a batch took it in flight
-            else done.set(k, run); // kept for a batch
+            else if (atol === self.atol) done.set(key(k, atol), run); // kept for a batch
             self.pump();
             return run;
           },
-          () => (flights.delete(k), null),
+          () => (flights.delete(key(k, atol)), null),
         );
-        flights.set(k, f);
+        flights.set(key(k, atol), f);
       }
     },
   };

@@ -43,7 +43,7 @@ self.onmessage = async (ev) => {
       let flat;
       if (task.kind === 'det') flat = study.runDeterministic();
       else if (task.kind === 'point') flat = study.runPoint(task.i);
-      else if (task.kind === 'fresh') flat = study.runFresh(task.i); // an adaptive study's fresh point, its output only
+      else if (task.kind === 'fresh') flat = study.runFreshAt(task.i, task.atol); // an adaptive study's fresh point at its batch's atol (null: the plan's), its output only
       else if (task.kind === 'mc') flat = study.runMonteCarloSeries(task.i); // only the checked output
       else if (task.kind === 'pdf') flat = study.pdfPart(task.coef, task.rows, task.lo, task.hi); // a block of times of a fit's PDF
       else throw new Error(`task: unknown kind ${task.kind}`);

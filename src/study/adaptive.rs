@@ -15,12 +15,12 @@ use super::plan::StudyPlan;
 use super::presets::preset;
 use super::progress::Progress;
 use crate::error::{Error, Result};
-use crate::model::{Output, Trajectory};
+use crate::model::{simulate, Output, SolverOptions, Trajectory};
 use crate::uq::basis::PceBasis;
 use crate::uq::fresh_points::FreshPoints;
 use crate::uq::multi_index::basis_size;
 use crate::uq::pdf::{empirical_pdf, surrogate_pdf, PdfOptions, PdfOverTime};
-use crate::uq::refine::{refine, RefineOptions, Refined, Source, MIN_SAMPLES};
+use crate::uq::refine::{refine, BatchInfo, RefineOptions, Refined, Source, MIN_SAMPLES};
 use crate::uq::sobol_sampling::{first_order_given_data, MIN_RUNS};
 use crate::uq::statistics::{loo_error, sobol_indices};
 use nalgebra::DMatrix;
@@ -56,6 +56,10 @@ pub struct AdaptiveReport {
     pub max_runs: usize,
     /// Fresh runs per round of validation and refinement.
     pub rounds: Vec<usize>,
+    /// The integrator's absolute tolerance of each round's runs: the
+    /// design's ([`ADAPTIVE_ATOL`] unless set), [`SAMPLING_ATOL`] once the
+    /// loop's runs are settled ([`fresh_atol`]).
+    pub rounds_atol: Vec<f64>,
     /// The 95 % interval [lo, hi] of `sobol_first` where it is estimated
     /// from direct runs (`uq::sobol_sampling`); null where it comes from the
     /// surrogate, which states none.
@@ -107,6 +111,26 @@ pub fn check_adaptive(config: &StudyConfig) -> Result<()> {
 /// user sets none (see [`adaptive_plan`]).
 pub const ADAPTIVE_ATOL: f64 = 5e-8;
 
+/// The integrator's absolute tolerance of a fresh batch once the loop's
+/// runs are settled (`uq::refine::Refiner::settled`: some time is left to
+/// sampling, so the loop runs on to the direct runs' count whatever the
+/// validations say): the integrator's default. The stated error of a time
+/// shown from direct runs is DKW on their count, the same whatever the
+/// tolerance; what the looser runs change is the model's own integration
+/// error in the picture, which no stated error includes, and the
+/// validation of the few times still checked by a surrogate
+/// (docs/adaptive.md, "The integrator's tolerance": both measured).
+pub const SAMPLING_ATOL: f64 = crate::model::SolverOptions::DEFAULT.atol;
+
+/// The atol of a fresh batch of `config`'s adaptive study, given whether
+/// the loop's runs were settled before it (`uq::refine::Refiner::settled`):
+/// [`SAMPLING_ATOL`] if so, unless the user set a tolerance (kept for every
+/// run); else `None`, the plan's ([`adaptive_plan`]).
+pub fn fresh_atol(config: &StudyConfig, settled: bool) -> Option<f64> {
+    let user_set = config.atol.is_some() || config.rtol.is_some();
+    (settled && !user_set).then_some(SAMPLING_ATOL)
+}
+
 /// The plan of the first design: the config's, except that from
 /// [`SPARSE_FROM_DIMS`] inputs on (points not given) it is the paper's
 /// design for order min(p, 2).
@@ -153,10 +177,11 @@ pub fn adaptive_study(config: &StudyConfig, progress: &dyn Progress) -> Result<A
     drop(design_runs);
     let opts = refine_options(config, &plan);
     let dims = plan.basis().dims().to_vec();
-    let mut run_batch = |pts: &[Vec<f64>], planned: usize| -> Result<DMatrix<f64>> {
-        let total = q0 + 1 + planned;
+    let mut run_batch = |pts: &[Vec<f64>], info: BatchInfo| -> Result<DMatrix<f64>> {
+        let total = q0 + 1 + info.planned;
+        let solver = batch_solver(&plan, fresh_atol(config, info.settled))?;
         let trajs = run_parallel(pts.len(), progress, &done, total, |i| {
-            super::monte_carlo::run_at(&plan, &pts[i])
+            simulate(&plan.model_at(&pts[i])?, &solver)
         })?;
         Ok(rows(&trajs, output))
     };
@@ -180,10 +205,26 @@ pub fn refine_options(config: &StudyConfig, plan: &StudyPlan) -> RefineOptions {
 /// the design, `uq::fresh_points`): any worker computes the same point from
 /// the seed, so a batch can be shared out by index.
 pub fn run_fresh(plan: &StudyPlan, k: usize) -> Result<Trajectory> {
+    run_fresh_at(plan, k, None)
+}
+
+/// [`run_fresh`] at the integrator's absolute tolerance `atol` (`None`:
+/// the plan's), the one [`fresh_atol`] gives the batch of point `k`.
+pub fn run_fresh_at(plan: &StudyPlan, k: usize, atol: Option<f64>) -> Result<Trajectory> {
     let dims = plan.basis().dims();
     let fresh = FreshPoints::new(dims, plan.n_points(), plan.config().seed);
     let point = fresh.take(k, 1).pop().unwrap_or_default();
-    super::monte_carlo::run_at(plan, &point)
+    simulate(&plan.model_at(&point)?, &batch_solver(plan, atol)?)
+}
+
+/// The plan's integrator settings with `atol` (if given) in place of its own.
+fn batch_solver(plan: &StudyPlan, atol: Option<f64>) -> Result<SolverOptions> {
+    let mut solver = plan.solver_options();
+    if let Some(atol) = atol {
+        solver.atol = atol;
+        solver.validate()?;
+    }
+    Ok(solver)
 }
 
 /// The report of a loop driven elsewhere (the page's): `det` the nominal
@@ -360,10 +401,15 @@ fn assemble(
         target_error: config.target_error,
         max_runs: config.max_runs,
         rounds: r.rounds.clone(),
+        rounds_atol: r
+            .settled
+            .iter()
+            .map(|&c| fresh_atol(config, c).unwrap_or(plan.solver_options().atol))
+            .collect(),
         sobol_first_interval: plan.parameter_ids().into_iter().zip(interval).collect(),
         notes: Vec::new(),
     };
-    report.notes = notes(&report, r.fresh_runs());
+    report.notes = notes(&report, r.fresh_runs(), plan.solver_options().atol);
     Ok(report)
 }
 
@@ -447,9 +493,10 @@ fn stack(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
     out
 }
 
-/// What is shown, in words: which times come from direct runs, and which
-/// miss the target.
-pub fn notes(report: &AdaptiveReport, fresh_runs: usize) -> Vec<String> {
+/// What is shown, in words: which times come from direct runs (and how
+/// many of those ran at another tolerance than the design's, `design_atol`),
+/// and which miss the target.
+pub fn notes(report: &AdaptiveReport, fresh_runs: usize, design_atol: f64) -> Vec<String> {
     let t = &report.t;
     let mut out = Vec::new();
     let sampled: Vec<usize> = (0..t.len())
@@ -457,8 +504,22 @@ pub fn notes(report: &AdaptiveReport, fresh_runs: usize) -> Vec<String> {
         .collect();
     if let (Some(&a), Some(&b)) = (sampled.first(), sampled.last()) {
         let worst = sampled.iter().map(|&k| report.pdf_error[k]).fold(0.0, f64::max);
+        let other: Vec<(usize, f64)> = report
+            .rounds
+            .iter()
+            .zip(&report.rounds_atol)
+            .filter(|(_, &atol)| atol != design_atol)
+            .map(|(&n, &atol)| (n, atol))
+            .collect();
+        let looser = match other.first() {
+            Some(&(_, atol)) => format!(
+                "; {} of them at atol {atol:e}, the design's {design_atol:e}",
+                other.iter().map(|(n, _)| n).sum::<usize>()
+            ),
+            None => String::new(),
+        };
         out.push(format!(
-            "the PDF {} comes from {fresh_runs} direct runs (error ≤ {worst:.3})",
+            "the PDF {} comes from {fresh_runs} direct runs (error ≤ {worst:.3}{looser})",
             span(t, &sampled, a, b)
         ));
     }

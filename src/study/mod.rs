@@ -22,8 +22,8 @@ mod uncertain;
 mod view_state;
 
 pub use adaptive::{
-    adaptive_plan, adaptive_report, adaptive_study, check_adaptive, refine_options, run_fresh,
-    AdaptiveReport, MAX_BUDGET,
+    adaptive_plan, adaptive_report, adaptive_study, check_adaptive, fresh_atol, refine_options, run_fresh,
+    run_fresh_at, AdaptiveReport, ADAPTIVE_ATOL, MAX_BUDGET, SAMPLING_ATOL,
 };
 pub use analysis::{
     analyse, analyse_with_pdf, pdf_inputs, pdf_part, response_matrix, PceReport, PdfInputs, LOO_WARNING,

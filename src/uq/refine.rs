@@ -102,6 +102,9 @@ pub struct Refined {
     pub sample_points: Vec<Vec<f64>>,
     /// Fresh runs per round.
     pub rounds: Vec<usize>,
+    /// Whether the loop's runs were settled before each round's batch
+    /// ([`Refiner::settled`]).
+    pub settled: Vec<bool>,
 }
 
 impl Refined {
@@ -168,13 +171,20 @@ fn batch_count(m: usize, done: usize, budget: usize, target: f64) -> usize {
     }
 }
 
-/// Runs a batch of points and returns their responses (len × T); the
-/// second argument is the number of fresh runs now planned in all.
-pub type RunBatch<'a> = dyn FnMut(&[Vec<f64>], usize) -> Result<DMatrix<f64>> + 'a;
+/// What a batch's runner may want to know besides its points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BatchInfo {
+    /// Fresh runs the loop now intends in all, this batch's included (it may grow).
+    pub planned: usize,
+    /// Whether the loop's runs were settled before the batch ([`Refiner::settled`]).
+    pub settled: bool,
+}
 
-/// Runs the adaptive loop. `run(points, planned)` runs a batch and returns
-/// its responses (len × T); `planned` is the number of fresh runs the loop
-/// now intends in all (it may grow). The driver of [`Refiner`].
+/// Runs a batch of points and returns their responses (len × T).
+pub type RunBatch<'a> = dyn FnMut(&[Vec<f64>], BatchInfo) -> Result<DMatrix<f64>> + 'a;
+
+/// Runs the adaptive loop. `run(points, info)` runs a batch and returns
+/// its responses (len × T). The driver of [`Refiner`].
 pub fn refine(
     dims: &[Jacobi],
     design: &[Vec<f64>],
@@ -185,7 +195,11 @@ pub fn refine(
     let mut refiner = Refiner::new(dims, design, design_y, opts)?;
     while let Some((start, count)) = refiner.next_batch()? {
         let pts = refiner.points(start, count);
-        let y = run(&pts, start + count)?;
+        let info = BatchInfo {
+            planned: start + count,
+            settled: refiner.settled(),
+        };
+        let y = run(&pts, info)?;
         refiner.feed(&y)?;
     }
     Ok(refiner.finish())
@@ -215,6 +229,7 @@ pub struct Refiner {
     fresh_points: Vec<Vec<f64>>,
     fresh: DMatrix<f64>,
     rounds: Vec<usize>,
+    settled: Vec<bool>,
     /// Times not yet within the target.
     pending: Vec<usize>,
     /// A round was fed and the loop goes on: the next batch checks a richer surrogate.
@@ -264,6 +279,7 @@ impl Refiner {
             fresh_points: Vec::new(),
             fresh: DMatrix::<f64>::zeros(0, t_len),
             rounds: Vec::new(),
+            settled: Vec::new(),
             pending: all_times,
             refit_due: false,
         })
@@ -302,6 +318,22 @@ impl Refiner {
         &self.rounds
     }
 
+    /// Whether the loop's remaining runs are settled: some time not yet
+    /// within the target was left to sampling (two hopeless surrogates in a
+    /// row there; no surrogate is fitted or validated for it again), so the
+    /// loop goes on until the direct runs alone reach the target
+    /// ([`sampling_runs`]) or the budget ends, whatever any validation says.
+    /// Once settled, always settled. From then on a batch's runs serve the
+    /// direct sample, whose stated error (DKW on their count) is the same
+    /// whatever they are; they still validate the surrogates of the times
+    /// not yet left to sampling, which decides only where those times'
+    /// pictures come from, never the runs. The caller may then run them
+    /// more cheaply (the study: at the integrator's default tolerance,
+    /// docs/adaptive.md "The integrator's tolerance").
+    pub fn settled(&self) -> bool {
+        self.pending.iter().any(|&t| self.hopeless[t] >= 2)
+    }
+
     /// Whether the loop is over: every time within the target, or the budget spent.
     pub fn is_over(&self) -> bool {
         self.pending.is_empty() || self.fresh_points.len() >= self.opts.budget
@@ -325,6 +357,7 @@ impl Refiner {
             ));
         }
         let pts = self.points(start, batch);
+        let settled = self.settled();
         let mut round_best = vec![f64::INFINITY; t_len];
         for &k in &self.current {
             let errs = surrogate_errors(&self.surrogates[k], &self.sample_points, &pts, y, &self.pending);
@@ -346,6 +379,7 @@ impl Refiner {
                 };
             }
         }
+        self.settled.push(settled);
         self.fresh = stack(&self.fresh, y);
         self.fresh_points.extend(pts);
         self.rounds.push(batch);
@@ -407,6 +441,7 @@ impl Refiner {
             fresh: self.fresh.clone(),
             sample_points: self.sample_points.clone(),
             rounds: self.rounds.clone(),
+            settled: self.settled.clone(),
         }
     }
 
@@ -423,6 +458,7 @@ impl Refiner {
             fresh: self.fresh,
             sample_points: self.sample_points,
             rounds: self.rounds,
+            settled: self.settled,
         }
     }
 }
@@ -678,6 +714,7 @@ mod tests {
         let mut fresh_points: Vec<Vec<f64>> = Vec::new();
         let mut fresh = DMatrix::<f64>::zeros(0, t_len);
         let mut rounds = Vec::new();
+        let mut settled = Vec::new();
         let mut pending: Vec<usize> = all_times.clone();
         while !pending.is_empty() && fresh_points.len() < opts.budget {
             let mut batch = m.min(opts.budget - fresh_points.len());
@@ -685,7 +722,11 @@ mod tests {
                 batch = batch.min(sampling_runs(opts.target) - fresh_points.len());
             }
             let pts = fresh_seq.take(fresh_points.len(), batch);
-            let y = run(&pts, fresh_points.len() + batch)?;
+            let info = BatchInfo {
+                planned: fresh_points.len() + batch,
+                settled: pending.iter().any(|&t| hopeless[t] >= 2),
+            };
+            let y = run(&pts, info)?;
             if y.nrows() != batch || y.ncols() != t_len {
                 return Err(Error::new(
                     "runs",
@@ -713,6 +754,7 @@ mod tests {
                     };
                 }
             }
+            settled.push(info.settled);
             fresh = stack(&fresh, &y);
             fresh_points.extend(pts);
             rounds.push(batch);
@@ -748,6 +790,7 @@ mod tests {
             fresh,
             sample_points,
             rounds,
+            settled,
         })
     }
 
@@ -772,14 +815,22 @@ mod tests {
         (dims, design, y, opts)
     }
 
-    fn runner() -> impl FnMut(&[Vec<f64>], usize) -> Result<DMatrix<f64>> {
+    fn runner() -> impl FnMut(&[Vec<f64>], BatchInfo) -> Result<DMatrix<f64>> {
         |pts: &[Vec<f64>], _| Ok(DMatrix::from_fn(pts.len(), TIMES, |i, k| response(pts[i][0], k)))
+    }
+
+    fn info(r: &Refiner, planned: usize) -> BatchInfo {
+        BatchInfo {
+            planned,
+            settled: r.settled(),
+        }
     }
 
     fn assert_same(a: &Refined, b: &Refined) {
         assert_eq!(a.source, b.source);
         assert_eq!(a.pdf_error, b.pdf_error);
         assert_eq!(a.rounds, b.rounds);
+        assert_eq!(a.settled, b.settled);
         assert_eq!(a.fresh_points, b.fresh_points);
         assert_eq!(a.fresh, b.fresh);
         assert_eq!(a.sample_points, b.sample_points);
@@ -818,7 +869,8 @@ mod tests {
         for _ in 0..2 {
             let (start, count) = r.next_batch().unwrap().expect("a batch");
             assert_eq!(start, spent);
-            r.feed(&run(&r.points(start, count), 0).unwrap()).unwrap();
+            r.feed(&run(&r.points(start, count), info(&r, start + count)).unwrap())
+                .unwrap();
             spent += count;
             let stopped = reference_refine(
                 &dims,
@@ -898,12 +950,69 @@ mod tests {
                 }
             }
             left = left.max(given_up.len());
-            r.feed(&run(&r.points(start, count), 0).unwrap()).unwrap();
+            r.feed(&run(&r.points(start, count), info(&r, start + count)).unwrap())
+                .unwrap();
         }
         assert!(left > 0, "the case should leave some time to sampling");
         // hopeless: ½, or twice what the direct runs state after the batch
         assert_eq!(hopeless_from(sampling_error(129)), 2.0 * sampling_error(129));
         assert_eq!(hopeless_from(sampling_error(5)), HOPELESS);
+    }
+
+    /// The loop driven by hand, the runs of its settled batches perturbed by
+    /// `shift` (as a looser integrator would); the refiner at the end.
+    fn drive(shift: f64) -> Refiner {
+        let (dims, design, y, opts) = setup(600);
+        let mut r = Refiner::new(&dims, &design, &y, &opts).unwrap();
+        let mut seen = Vec::new();
+        loop {
+            // known before `next_batch` refits, and the same after it
+            let settled = r.settled();
+            let Some((start, count)) = r.next_batch().unwrap() else {
+                break;
+            };
+            assert_eq!(r.settled(), settled);
+            seen.push(settled);
+            let pts = r.points(start, count);
+            let s = if settled { shift } else { 0.0 };
+            let y = DMatrix::from_fn(count, TIMES, |i, k| {
+                response(pts[i][0], k) + s * ((start + i) as f64).sin()
+            });
+            r.feed(&y).unwrap();
+        }
+        assert!(!seen[0] && seen.contains(&true), "{seen:?}");
+        assert!(
+            seen.windows(2).all(|w| !w[0] || w[1]),
+            "once settled, settled: {seen:?}"
+        );
+        assert_eq!(r.settled, seen);
+        r
+    }
+
+    #[test]
+    fn a_settled_loop_runs_on_to_the_same_count_whatever_its_runs_say() {
+        // From the settled batch on, the runs (perturbed here, as by a looser
+        // integrator) move no round and no stated error at a time left to
+        // sampling; they may move only the source of a time still validated.
+        let exact = drive(0.0);
+        let loose = drive(1e-3);
+        assert_eq!(exact.rounds, loose.rounds);
+        assert_ne!(exact.fresh, loose.fresh);
+        let left: Vec<usize> = (0..TIMES).filter(|&t| exact.hopeless[t] >= 2).collect();
+        assert!(!left.is_empty());
+        for &t in &left {
+            assert!(loose.hopeless[t] >= 2, "time {t}");
+            assert_eq!(exact.source[t], Source::Sampling, "time {t}");
+            assert_eq!(loose.source[t], Source::Sampling, "time {t}");
+            assert_eq!(exact.best_err[t], loose.best_err[t], "time {t}");
+        }
+        // (the budget, 600, ends this case before the direct runs reach 0.05)
+        let e_samp = sampling_error(loose.fresh_points.len());
+        assert!(
+            loose.best_err.iter().all(|&e| e <= e_samp),
+            "{:?}",
+            loose.best_err
+        );
     }
 
     #[test]

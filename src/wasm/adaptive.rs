@@ -17,7 +17,7 @@ use super::charts::ChartData;
 use super::{js_err, to_js, JsResult, Study};
 use crate::error::Error;
 use crate::model::Output;
-use crate::study::{self, AdaptiveReport};
+use crate::study::{self, AdaptiveReport, StudyConfig};
 use crate::uq::refine::Refiner;
 
 /// The fit worker's side of a refinement.
@@ -51,6 +51,10 @@ struct Progress {
     target_error: f64,
     /// Fresh runs per round so far.
     rounds: Vec<usize>,
+    /// The integrator's atol of the next batch's runs (`runFreshAt`), null:
+    /// the plan's (`runFresh`). Known once a batch is fed, so the pool can
+    /// run the next batch's points ahead at it.
+    next_atol: Option<f64>,
 }
 
 /// The adaptive summary, merged by the page into the first fit's.
@@ -75,13 +79,14 @@ struct AdaptiveSummary {
 }
 
 impl Refining {
-    fn progress(&self, target: f64, max_runs: usize) -> Progress {
+    fn progress(&self, config: &StudyConfig) -> Progress {
         Progress {
             runs: 1 + self.design_runs + self.refiner.fresh_runs(),
-            max_runs,
+            max_runs: config.max_runs,
             error: self.refiner.max_error(),
-            target_error: target,
+            target_error: config.target_error,
             rounds: self.refiner.rounds().to_vec(),
+            next_atol: study::fresh_atol(config, self.refiner.settled()),
         }
     }
 
@@ -136,6 +141,14 @@ impl Study {
     /// the study's output only, `[T, t_0..t_{T-1}, y_0..y_{T-1}]`.
     #[wasm_bindgen(js_name = runFresh)]
     pub fn run_fresh(&self, k: usize) -> JsResult<Float64Array> {
+        self.run_fresh_at(k, None)
+    }
+
+    /// [`runFresh`](Self::run_fresh) at the integrator's absolute tolerance
+    /// `atol` (undefined: the plan's), the `atol` of the batch `refineNext`
+    /// named: a run at another tolerance than its batch's must not be fed.
+    #[wasm_bindgen(js_name = runFreshAt)]
+    pub fn run_fresh_at(&self, k: usize, atol: Option<f64>) -> JsResult<Float64Array> {
         if !self.config.adaptive {
             return Err(js_err(Error::new("adaptive", "this study is not adaptive")));
         }
@@ -145,7 +158,7 @@ impl Study {
                 format!("{k} is beyond the largest budget {}", study::MAX_BUDGET),
             )));
         }
-        let tr = study::run_fresh(&self.plan, k).map_err(js_err)?;
+        let tr = study::run_fresh_at(&self.plan, k, atol).map_err(js_err)?;
         Ok(Float64Array::from(
             super::data::pack_output(&tr, self.output).as_slice(),
         ))
@@ -174,17 +187,19 @@ impl Study {
             rows: Vec::new(),
             design_runs: self.plan.n_points(),
         };
-        let progress = refining.progress(self.config.target_error, self.config.max_runs);
+        let progress = refining.progress(&self.config);
         self.refining = Some(refining);
         self.refined = None;
         to_js(&progress)
     }
 
-    /// The next batch, `{start, count}` (fresh points start..start+count for
-    /// `runFresh`), or null when the loop is over. May fit a richer
-    /// surrogate first (the loop's refinement), which takes a while.
+    /// The next batch, `{start, count, atol}` (fresh points start..start+count
+    /// for `runFreshAt(k, atol)`; atol null: the plan's), or null when the
+    /// loop is over. May fit a richer surrogate first (the loop's
+    /// refinement), which takes a while.
     #[wasm_bindgen(js_name = refineNext)]
     pub fn refine_next(&mut self) -> JsResult<JsValue> {
+        let config = self.config.clone();
         let r = self.refining_mut()?;
         if let Some((start, count)) = r.batch {
             return Err(js_err(Error::new(
@@ -200,9 +215,11 @@ impl Study {
             Some((start, count)) => {
                 r.batch = Some((start, count));
                 r.rows = vec![None; count];
+                let atol = study::fresh_atol(&config, r.refiner.settled());
                 let o = js_sys::Object::new();
                 js_sys::Reflect::set(&o, &"start".into(), &start.into())?;
                 js_sys::Reflect::set(&o, &"count".into(), &count.into())?;
+                js_sys::Reflect::set(&o, &"atol".into(), &atol.map_or(JsValue::NULL, JsValue::from))?;
                 Ok(o.into())
             }
         }
@@ -228,7 +245,7 @@ impl Study {
     /// Feeds the batch, once all its runs are in; returns the progress.
     #[wasm_bindgen(js_name = refineFeed)]
     pub fn refine_feed(&mut self) -> JsResult<JsValue> {
-        let (target, max_runs) = (self.config.target_error, self.config.max_runs);
+        let config = self.config.clone();
         let r = self.refining_mut()?;
         let y = r.batch_rows(false).map_err(js_err)?;
         if let Some(y) = y {
@@ -236,7 +253,7 @@ impl Study {
         }
         r.batch = None;
         r.rows.clear();
-        to_js(&r.progress(target, max_runs))
+        to_js(&r.progress(&config))
     }
 
     /// Ends the refinement: feeds what arrived of a batch cut short (its

@@ -143,6 +143,7 @@ async function sameAsCli(page, fx) {
   const got = JSON.parse(fs.readFileSync(await dl.path(), 'utf8')).pce;
   assert.equal(got.runs, fx.runs);
   assert.deepEqual(got.rounds, fx.rounds);
+  assert.deepEqual(got.rounds_atol, fx.rounds_atol);
   assert.deepEqual(got.pdf_method, fx.pdf_method);
   for (const [what, g, w] of [
     ['mean', got.mean, fx.mean],
@@ -163,6 +164,9 @@ test('runs ahead over several rounds give the CLI report', { timeout: 240000 }, 
   const args = ['--preset', 'sleeper_distance', '--set', 't_end=0.5', '--max-runs', '400'];
   const fx = cliReport(args);
   assert.ok(fx.rounds.length >= 3 && fx.runs === 400, `a case with several rounds, the last cut: ${fx.rounds}`);
+  // from the third round on the loop's runs are settled and run at the integrator's default
+  // tolerance: the runs ahead of the second feed, at the design's, must be dropped, never mixed in
+  assert.ok(fx.rounds_atol.slice(2).every((a) => a > fx.rounds_atol[0]), `rounds_atol ${fx.rounds_atol}`);
   const page = await openPage(env.context, env.url);
   await ready(page);
   const summary = await page.evaluate((c) => window.wheelrail.run(c), { preset: 'sleeper_distance', adaptive: true, set: { t_end: 0.5 }, max_runs: 400 });
