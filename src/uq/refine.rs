@@ -52,6 +52,14 @@ const HOPELESS: f64 = 0.5;
 /// most 18 of 2101 times between surrogate and direct runs, both ways
 /// (docs/adaptive.md).
 const HOPELESS_VS_SAMPLING: f64 = 2.0;
+/// The largest share of the times a settled loop still validates by a
+/// surrogate ([`Refiner::settled`]). Validated against looser runs, a
+/// surrogate certifies fewer times: with no limit, the settled batches of
+/// track_stiffness+track_damping left 199 more of its 2101 times to the
+/// direct runs, lateral 28, track_stiffness 44, track_damping 56; with
+/// this one only sleeper_distance's loosen (it validates one time after
+/// its second round) and no preset's sources move (docs/adaptive.md).
+pub const LIVE_SHARE: f64 = 0.01;
 /// Times per block when sampling surrogates (N × 64 values at a time).
 const TIME_BLOCK: usize = 64;
 
@@ -318,20 +326,24 @@ impl Refiner {
         &self.rounds
     }
 
-    /// Whether the loop's remaining runs are settled: some time not yet
-    /// within the target was left to sampling (two hopeless surrogates in a
-    /// row there; no surrogate is fitted or validated for it again), so the
-    /// loop goes on until the direct runs alone reach the target
-    /// ([`sampling_runs`]) or the budget ends, whatever any validation says.
-    /// Once settled, always settled. From then on a batch's runs serve the
-    /// direct sample, whose stated error (DKW on their count) is the same
-    /// whatever they are; they still validate the surrogates of the times
-    /// not yet left to sampling, which decides only where those times'
-    /// pictures come from, never the runs. The caller may then run them
-    /// more cheaply (the study: at the integrator's default tolerance,
-    /// docs/adaptive.md "The integrator's tolerance").
+    /// Whether the loop's remaining runs are settled and serve the direct
+    /// sample: some time not yet within the target was left to sampling
+    /// (two hopeless surrogates in a row there; no surrogate is fitted or
+    /// validated for it again), so the loop goes on until the direct runs
+    /// alone reach the target ([`sampling_runs`]) or the budget ends,
+    /// whatever any validation says; and at most [`LIVE_SHARE`] of the
+    /// times are still validated by a surrogate. A batch's runs then serve
+    /// the direct sample, whose stated error (DKW on their count) is the
+    /// same whatever they are, and the validation of those few times, which
+    /// decides only where their pictures come from, never the runs. The
+    /// caller may then run them more cheaply (the study: at the
+    /// integrator's default tolerance, docs/adaptive.md "The integrator's
+    /// tolerance"). It stays so: the times left to sampling stay pending to
+    /// the end, and the ones validated only get fewer.
     pub fn settled(&self) -> bool {
-        self.pending.iter().any(|&t| self.hopeless[t] >= 2)
+        let left = self.pending.iter().filter(|&&t| self.hopeless[t] >= 2).count();
+        let live = self.pending.len() - left;
+        left > 0 && live as f64 <= LIVE_SHARE * self.best_err.len() as f64
     }
 
     /// Whether the loop is over: every time within the target, or the budget spent.
@@ -724,7 +736,10 @@ mod tests {
             let pts = fresh_seq.take(fresh_points.len(), batch);
             let info = BatchInfo {
                 planned: fresh_points.len() + batch,
-                settled: pending.iter().any(|&t| hopeless[t] >= 2),
+                settled: {
+                    let left = pending.iter().filter(|&&t| hopeless[t] >= 2).count();
+                    left > 0 && (pending.len() - left) as f64 <= LIVE_SHARE * t_len as f64
+                },
             };
             let y = run(&pts, info)?;
             if y.nrows() != batch || y.ncols() != t_len {

@@ -197,7 +197,9 @@ test('Cancel while the feed runs and points run ahead keeps exactly the batches 
   // way exactly the batches fed are counted, none of the runs ahead beyond them, and the report
   // is the CLI's with the budget ending there.
   assert.deepEqual(summary.rounds.slice(0, 2), [129, 129]);
-  assert.ok(summary.rounds.length <= 3, `rounds ${summary.rounds}`);
+  // (the third batch runs at the integrator's default tolerance, the loop's runs being settled:
+  // it is quick, so a late click may even land in the fourth)
+  assert.ok(summary.rounds.length <= 4, `rounds ${summary.rounds}`);
   const extra = summary.rounds.slice(2).reduce((a, b) => a + b, 0);
   assert.equal(summary.runs, fx.runs + extra, 'the runs run ahead are not counted');
   assert.ok(summary.ahead_runs > 0, 'points ran ahead');
