@@ -23,9 +23,10 @@ import { describeCharts } from './chart-text.js';
 // Run and its charts, not four (each frame is ~10 ms of CPU on this thread, the compositor and
 // the display, taken from the workers' two cores).
 const PROGRESS_MS = 100;
-// The first provisional heatmap is drawn FIRST_PROVISIONAL_MS after Run, and any only while the
-// simulations' ETA exceeds PROVISIONAL_MS (else the exact picture is moments away: a draw would
-// only slow it); redraws follow at most every PROVISIONAL_MS, and at most every
+// The first provisional heatmap is drawn FIRST_PROVISIONAL_MS after Run unless the simulations'
+// ETA is under PROGRESS_MS (a user sees a first picture within ~150 ms of Run: the 70-run preset
+// draws it, marr's exact picture comes sooner), a later one only while the ETA exceeds
+// PROVISIONAL_MS (else the exact picture is moments away: a draw would only slow it); redraws follow at most every PROVISIONAL_MS, and at most every
 // PROVISIONAL_COST times the last draw's time: each costs this thread a draw (~10 ms for 16 runs,
 // ~30 ms for 70: the histogram of every run so far) and the page a frame, taken from the workers'
 // two cores (measured: 120 -> 250 ms took ~15 ms off the marr preset, ~30 ms off 70 runs; a CPU
@@ -394,7 +395,8 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     drawScheduled = false;
     if (over || study.noted === 0) return;
     const now = performance.now();
-    if (!all && ((now - t0) / done) * (total - done) < PROVISIONAL_MS) return;
+    const skipBelow = firstPicture === null ? PROGRESS_MS : PROVISIONAL_MS;
+    if (!all && ((now - t0) / done) * (total - done) < skipBelow) return;
     const note = study.drawProvisional(heat, fitCanvas(heat));
     provisionalAt = performance.now();
     provisionalEvery = Math.max(PROVISIONAL_MS, PROVISIONAL_COST * (provisionalAt - now));
