@@ -15,15 +15,19 @@ fn config(v: Value) -> StudyConfig {
 #[test]
 /// marr's surrogate validates in the first batch at every time but the
 /// instant the largest roughnesses lift the wheel (t ≈ 0.356 s, where μ
-/// turns steeply with ζ and its LOO jumps from 1e-7 to 4e-4). Whether one
-/// of the batch's 129 fresh points lands on that edge moves with the
-/// engine's rounding (docs/adaptive.md, "marr's one edge"), so a second
-/// batch may be needed there: at most two rounds, far below the 738
-/// direct runs of a sampled picture.
-fn marr_stays_with_its_surrogate_and_certifies_it_in_at_most_two_rounds() {
+/// turns steeply with ζ and its LOO jumps from 1e-7 to 4e-4). With one
+/// input the surrogate's samples lie on a grid and its bound has room for
+/// that edge (docs/adaptive.md, "marr's one edge": 39 of 40 seeds take one
+/// batch): the "at most 150 runs" at the default seed, far below
+/// the 738 direct runs of a sampled picture.
+fn marr_stays_with_its_surrogate_and_certifies_it_with_one_batch() {
     let r = adaptive_study(&config(json!({"preset": "marr", "adaptive": true})), &Silent).unwrap();
-    assert!(r.rounds.len() <= 2, "rounds {:?}", r.rounds);
-    assert!(r.runs < sampling_runs(0.05) / 2, "{} runs", r.runs);
+    assert_eq!(r.rounds.len(), 1, "rounds {:?}", r.rounds);
+    assert!(
+        r.runs <= 150 && r.runs < sampling_runs(0.05) / 2,
+        "{} runs",
+        r.runs
+    );
     assert_eq!(r.runs, 1 + 15 + r.rounds.iter().sum::<usize>());
     assert!(r.pdf_method.iter().all(|m| *m == "surrogate"));
     let worst = r.pdf_error.iter().copied().fold(0.0, f64::max);

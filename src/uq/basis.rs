@@ -98,6 +98,16 @@ impl PceBasis {
         self.order
     }
 
+    /// The largest total degree among its terms: a sparse sub-basis's may be
+    /// below [`order`](Self::order), the degree of the basis it came from.
+    pub fn degree(&self) -> usize {
+        self.indices
+            .iter()
+            .map(|i| i.iter().sum::<usize>())
+            .max()
+            .unwrap_or(0)
+    }
+
     pub fn dims(&self) -> &[Jacobi] {
         &self.dims
     }

@@ -23,6 +23,18 @@
 //! buckets of width ≤ ε/16 (an interval of width ε meets at most
 //! ⌊ε/w⌋ + 2 of them), which only over-counts.
 //!
+//! **One input: a grid, not a sample.** With one uncertain input the N
+//! surrogate samples are taken at the midpoints u_i = (i − ½)/N of its
+//! probability scale, ζ_i = F_ζ⁻¹(u_i) ([`SurrogateSamples::MidpointGrid`]).
+//! A surrogate of degree d crosses any level x at most d times, so
+//! {u : g(F_ζ⁻¹(u)) ≤ x} is a union of intervals with at most d ends inside
+//! (0, 1); the midpoints in an interval miscount its length by at most half
+//! a point per inner end, so sup |F̂_g − F_g| ≤ d / (2N) with certainty
+//! (2·10⁻⁴ at d = 20, N = 50 000, against the DKW D = 0.0066). The
+//! validation then takes the whole risk a: p = 1 − a^{1/m} (0.0230 at
+//! m = 129, against 0.0282). The 0.012 this frees is what a time where μ
+//! turns steeply with ζ needs (docs/adaptive.md, "marr's one edge").
+//!
 //! Two honest caveats, checked by the tests on responses with a known
 //! distribution: the fresh points are a randomised quasi-random sequence
 //! (each uniform, not independent, but more evenly spread than independent
@@ -57,31 +69,62 @@ pub fn sampling_error(n: usize) -> f64 {
     dkw(n, RISK)
 }
 
+/// How the N surrogate samples behind a stated error were placed, which
+/// sets how far their empirical distribution can be from the surrogate's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SurrogateSamples {
+    /// Independent random points: within the DKW bound at confidence 1 − a/2.
+    Independent,
+    /// One input at the midpoints of its probability scale, the surrogate of
+    /// total degree ≤ `degree`: within degree / (2N), certainly.
+    MidpointGrid { degree: usize },
+}
+
+impl SurrogateSamples {
+    /// (p, D): the validation's share after `m` clean fresh runs and the
+    /// samples' distance from the surrogate's distribution, with the risk a
+    /// split between them only where both are random.
+    fn terms(self, m: usize, n_samples: usize) -> (f64, f64) {
+        match self {
+            SurrogateSamples::Independent => {
+                (clopper_pearson_none(m, RISK / 2.0), dkw(n_samples, RISK / 2.0))
+            }
+            SurrogateSamples::MidpointGrid { degree } => {
+                let d = if n_samples == 0 {
+                    1.0
+                } else {
+                    (degree as f64 / (2.0 * n_samples as f64)).min(1.0)
+                };
+                (clopper_pearson_none(m, RISK), d)
+            }
+        }
+    }
+}
+
 /// The error stated for a time reported from the surrogate's `samples`
-/// (its N values there, any order) when the largest validation residual
-/// among `m` fresh runs is `eps`.
-pub fn surrogate_error(samples: &[f64], eps: f64, m: usize) -> f64 {
-    let p = clopper_pearson_none(m, RISK / 2.0);
-    let d = dkw(samples.len(), RISK / 2.0);
+/// (its N values there, any order, placed as `kind` says) when the largest
+/// validation residual among `m` fresh runs is `eps`.
+pub fn surrogate_error(samples: &[f64], eps: f64, m: usize, kind: SurrogateSamples) -> f64 {
+    let (p, d) = kind.terms(m, samples.len());
     (widest_band(samples, eps) + p + d).min(1.0)
 }
 
 /// [`surrogate_error`] of a surrogate that is `value` at each of its
 /// `n_samples` samples, the same number without them.
-pub fn surrogate_error_constant(value: f64, n_samples: usize, eps: f64, m: usize) -> f64 {
-    let p = clopper_pearson_none(m, RISK / 2.0);
-    let d = dkw(n_samples, RISK / 2.0);
+pub fn surrogate_error_constant(
+    value: f64,
+    n_samples: usize,
+    eps: f64,
+    m: usize,
+    kind: SurrogateSamples,
+) -> f64 {
+    let (p, d) = kind.terms(m, n_samples);
     let band = if n_samples == 0 {
         1.0
     } else {
         band_without_counting(value, value, eps).unwrap_or(1.0)
     };
     (band + p + d).min(1.0)
-}
-
-/// p + D of [`surrogate_error`]: its part that no surrogate can avoid.
-pub fn surrogate_floor(m: usize, n_samples: usize) -> f64 {
-    clopper_pearson_none(m, RISK / 2.0) + dkw(n_samples, RISK / 2.0)
 }
 
 /// Differences below this (relative 1e-9 of the values' size) are round-off.
@@ -187,11 +230,16 @@ mod tests {
             (2.5, 1.0),
             (0.0, f64::NAN),
         ] {
-            assert_eq!(
-                surrogate_error_constant(value, 500, eps, 129),
-                surrogate_error(&[value; 500], eps, 129),
-                "{value} {eps}"
-            );
+            for kind in [
+                SurrogateSamples::Independent,
+                SurrogateSamples::MidpointGrid { degree: 0 },
+            ] {
+                assert_eq!(
+                    surrogate_error_constant(value, 500, eps, 129, kind),
+                    surrogate_error(&[value; 500], eps, 129, kind),
+                    "{value} {eps} {kind:?}"
+                );
+            }
         }
         assert_eq!(widest_band(&v, 2.0), 1.0);
     }

@@ -28,7 +28,7 @@ use super::fit::Collocation;
 use super::fresh_points::FreshPoints;
 use super::jacobi::Jacobi;
 use super::ks_bound::{
-    clopper_pearson_none, dkw, sampling_error, surrogate_error, surrogate_error_constant, surrogate_floor,
+    clopper_pearson_none, dkw, sampling_error, surrogate_error, surrogate_error_constant, SurrogateSamples,
     RISK,
 };
 use super::multi_index::basis_size;
@@ -37,7 +37,8 @@ use crate::error::{Error, Result};
 use nalgebra::DMatrix;
 
 /// Surrogate samples per time behind a surrogate's stated error: their DKW
-/// term is then 0.0066, leaving room for the validation's share in 0.05.
+/// term is then 0.0066 (with one input, on the grid, at most 2e-4), leaving
+/// room for the validation's share in 0.05.
 pub const MIN_SAMPLES: usize = 50_000;
 /// The richest candidate basis a refinement fits sparsely.
 pub const MAX_CANDIDATES: usize = 500;
@@ -134,9 +135,38 @@ impl Refined {
     }
 }
 
+/// The N points behind every surrogate's stated error and reported PDF.
+/// With one input, the midpoints of its probability scale: their distance
+/// from the surrogate's distribution is then certain and 100 times smaller
+/// than a random sample's, and the validation takes the whole risk
+/// (`ks_bound`, "One input"). With more, seeded independent points, for
+/// which no such count of level crossings holds.
+fn surrogate_sample_points(dims: &[Jacobi], samples: usize, seed: u64) -> Result<Vec<Vec<f64>>> {
+    // Hammersley's first coordinate is (i + ½)/N through the inverse CDF.
+    let scheme = if dims.len() == 1 {
+        Scheme::Hammersley
+    } else {
+        Scheme::Random
+    };
+    collocation_points(scheme, dims, samples, 0, seed)
+}
+
+/// How [`surrogate_sample_points`] placed the samples of a surrogate on `basis`.
+fn samples_kind(basis: &PceBasis) -> SurrogateSamples {
+    if basis.n_dims() == 1 {
+        SurrogateSamples::MidpointGrid {
+            degree: basis.degree(),
+        }
+    } else {
+        SurrogateSamples::Independent
+    }
+}
+
 /// Fresh runs per round: enough that the validation's share p takes 65 %
 /// of what the sampling term D leaves of the target, the rest being the
-/// surrogate's band (m = 129 for 0.05).
+/// surrogate's band (m = 129 for 0.05). Reckoned with independent samples
+/// for any number of inputs: one input's grid leaves its band 0.012 more
+/// room in the same batch, for the times where the response turns steeply.
 pub fn batch_size(target: f64, samples: usize) -> usize {
     let room = 0.65 * (target - dkw(samples.max(MIN_SAMPLES), RISK / 2.0));
     if room <= 0.0 {
@@ -260,7 +290,7 @@ impl Refiner {
         }
         let t_len = design_y.ncols();
         let samples = opts.samples.max(MIN_SAMPLES);
-        let sample_points = collocation_points(Scheme::Random, dims, samples, 0, opts.seed)?;
+        let sample_points = surrogate_sample_points(dims, samples, opts.seed)?;
         let all_times: Vec<usize> = (0..t_len).collect();
         let first = first_surrogate(dims, opts.order, design, design_y)?;
         let mut surrogates = vec![first];
@@ -550,6 +580,7 @@ fn surrogate_errors(
     let psi_b = s.basis.matrix(pts);
     let psi_s = s.basis.matrix(sample_points);
     let reach = sample_reach(&s.basis, &psi_s);
+    let kind = samples_kind(&s.basis);
     let m = pts.len();
     let block = |chunk: &[usize]| -> Vec<f64> {
         let coef = s.coef.select_columns(chunk);
@@ -572,7 +603,7 @@ fn surrogate_errors(
         if !counted.is_empty() {
             let vals = product(&psi_s, &coef.select_columns(&counted));
             for (k, &c) in counted.iter().enumerate() {
-                errs[c] = surrogate_error(vals.column(k).as_slice(), eps[c], m);
+                errs[c] = surrogate_error(vals.column(k).as_slice(), eps[c], m, kind);
             }
         }
         errs
@@ -589,7 +620,7 @@ fn surrogate_errors(
     let n = sample_points.len();
     let constant = |t: usize| -> f64 {
         let eps = (0..m).map(|i| y[(i, t)].abs()).fold(0.0, f64::max);
-        surrogate_error_constant(0.0, n, eps, m)
+        surrogate_error_constant(0.0, n, eps, m, kind)
     };
     let chunks: Vec<&[usize]> = fitted.chunks(TIME_BLOCK).collect();
     #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
@@ -670,11 +701,6 @@ impl SampleReach {
     }
 }
 
-/// The smallest error a surrogate can state after a batch of `m` runs.
-pub fn surrogate_error_floor(m: usize, samples: usize) -> f64 {
-    surrogate_floor(m, samples.max(MIN_SAMPLES))
-}
-
 fn stack(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
     let mut out = DMatrix::zeros(a.nrows() + b.nrows(), b.ncols());
     out.rows_mut(0, a.nrows()).copy_from(a);
@@ -688,6 +714,62 @@ mod tests {
     use crate::uq::design::Scheme;
 
     const TIMES: usize = 21;
+
+    /// sup |F̂ − F| of `values` against the closed-form CDF `cdf`.
+    fn ks_to(values: &[f64], cdf: impl Fn(f64) -> f64) -> f64 {
+        let mut v = values.to_vec();
+        v.sort_by(f64::total_cmp);
+        let n = v.len() as f64;
+        v.iter()
+            .enumerate()
+            .map(|(i, &x)| {
+                let f = cdf(x);
+                ((i + 1) as f64 / n - f).max(f - i as f64 / n)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn one_input_samples_are_within_degree_over_2n_of_the_surrogates_distribution() {
+        // Closed-form distributions of polynomials in ζ: the grid's stated
+        // distance d/(2N) must hold, and be near tight (a random sample of
+        // the same size would be ~1/√N = 0.03 away, and fail it).
+        let n = 1000;
+        let uni = Jacobi::uniform();
+        let beta = Jacobi::new(1.0, 1.0).unwrap();
+        type Case = (Jacobi, usize, fn(f64) -> f64, Box<dyn Fn(f64) -> f64>);
+        let cases: Vec<Case> = vec![
+            // g = ζ, monotone: one crossing of every level.
+            (uni, 1, |z| z, Box::new(move |x: f64| uni.cdf(x))),
+            (beta, 1, |z| z, Box::new(move |x: f64| beta.cdf(x))),
+            // g = ζ²: two crossings, P(ζ² ≤ x) = F(√x) − F(−√x).
+            (
+                uni,
+                2,
+                |z| z * z,
+                Box::new(move |x: f64| uni.cdf(x.sqrt()) - uni.cdf(-x.sqrt())),
+            ),
+            (
+                beta,
+                2,
+                |z| z * z,
+                Box::new(move |x: f64| beta.cdf(x.sqrt()) - beta.cdf(-x.sqrt())),
+            ),
+        ];
+        for (k, (dim, degree, g, cdf)) in cases.into_iter().enumerate() {
+            let pts = surrogate_sample_points(&[dim], n, 7).unwrap();
+            let values: Vec<f64> = pts.iter().map(|p| g(p[0])).collect();
+            let ks = ks_to(&values, cdf);
+            let stated = degree as f64 / (2 * n) as f64;
+            assert!(ks <= stated + 1e-12, "case {k}: {ks} above {stated}");
+            assert!(ks >= 0.4 * stated, "case {k}: {ks}, not the midpoints?");
+        }
+        let basis = PceBasis::new(vec![beta], 6).unwrap();
+        let kind = samples_kind(&PceBasis::subset(&basis, &[0, 1, 3]).unwrap());
+        assert_eq!(kind, SurrogateSamples::MidpointGrid { degree: 3 });
+        let two = PceBasis::new(vec![beta, uni], 2).unwrap();
+        assert_eq!(samples_kind(&two), SurrogateSamples::Independent);
+    }
 
     /// The loop as it was written before [`Refiner`] (one function over a
     /// batch runner), kept as the reference the state machine must equal.
@@ -706,7 +788,7 @@ mod tests {
         }
         let t_len = design_y.ncols();
         let samples = opts.samples.max(MIN_SAMPLES);
-        let sample_points = collocation_points(Scheme::Random, dims, samples, 0, opts.seed)?;
+        let sample_points = surrogate_sample_points(dims, samples, opts.seed)?;
         let all_times: Vec<usize> = (0..t_len).collect();
         let first = first_surrogate(dims, opts.order, design, design_y)?;
         let mut surrogates = vec![first];
@@ -1074,7 +1156,7 @@ mod tests {
             let pred = &psi_b * &c;
             let vals = &psi_s * &c;
             let eps = (0..40).map(|i| (y[(i, t)] - pred[i]).abs()).fold(0.0, f64::max);
-            let want = surrogate_error(vals.as_slice(), eps, 40);
+            let want = surrogate_error(vals.as_slice(), eps, 40, samples_kind(&basis));
             assert_eq!(got[t], want, "time {t}");
             if reach.wider_than(c.as_slice(), eps) {
                 assert_eq!(widest_band(vals.as_slice(), eps), 1.0, "time {t}");
