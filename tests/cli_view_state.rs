@@ -149,17 +149,43 @@ fn same(a: &Value, b: &Value) -> bool {
 
 #[test]
 fn rust_and_state_js_write_the_same_url_and_config() {
-    if Command::new("node").arg("--version").output().is_err() {
-        eprintln!("no node on PATH: state.js not compared");
-        return;
-    }
     let mut runner = TestRunner::new(config(1));
     let strategy = state();
     let mut states: Vec<ViewState> = (0..300)
         .map(|_| strategy.new_tree(&mut runner).unwrap().current())
         .collect();
     states.push(ViewState::default());
-    let dir = std::env::temp_dir().join(format!("wheelrail-view-state-{}", std::process::id()));
+    same_in_state_js(&states);
+}
+
+/// A fresh case's counterexample: t1 = −1140181886979128.25 lies halfway
+/// between two shortest texts, which Rust wrote as …128.3 and the page as
+/// …128.2 (ECMAScript takes the even one).
+#[test]
+fn a_number_halfway_between_two_shortest_texts_is_written_as_the_page_writes_it() {
+    let mut s = ViewState::default();
+    s.fft.t0 = 70956655107661.125;
+    s.fft.t1 = -1140181886979128.3;
+    s.uncertain[0].delta = 858248380479635.25;
+    assert!(
+        s.to_query().contains("t1=-1140181886979128.2&"),
+        "{}",
+        s.to_query()
+    );
+    same_in_state_js(&[s]);
+}
+
+/// `states` give the same URL and config in Rust and in www/state.js, and
+/// state.js reads each URL back as the state it carries.
+fn same_in_state_js(states: &[ViewState]) {
+    if Command::new("node").arg("--version").output().is_err() {
+        eprintln!("no node on PATH: state.js not compared");
+        return;
+    }
+    // one directory a call: the tests of this file run in parallel
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("wheelrail-view-state-{}-{call}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("states.json");
     std::fs::write(&file, serde_json::to_string(&states).unwrap()).unwrap();

@@ -556,7 +556,8 @@ fn form_decode(s: &str) -> String {
 /// A number as JavaScript's `String(x)` writes it (ECMAScript
 /// Number::toString): the shortest digits that read back as `x`, in plain
 /// notation for decimal exponents from −6 to 20 and as `d.ddde±n` outside.
-/// Rust's `{:e}` gives the same shortest digits; only the layout differs.
+/// Rust's `{:e}` gives the same shortest digits but for ties, which
+/// [`even_on_tie`] settles as ECMAScript does; the layout is written here.
 pub fn js_number(x: f64) -> String {
     if x == 0.0 {
         return "0".into(); // also −0
@@ -574,9 +575,11 @@ pub fn js_number(x: f64) -> String {
     let sci = format!("{:e}", x.abs());
     let (mantissa, exp) = sci.split_once('e').expect("{:e} writes an exponent");
     let digits: String = mantissa.chars().filter(|c| *c != '.').collect();
+    let exp = exp.parse::<i32>().expect("{:e}'s exponent is an integer");
+    let digits = even_on_tie(digits, exp, x.abs());
     let k = digits.len() as i32;
     // x = 0.d1…dk × 10^n
-    let n = exp.parse::<i32>().expect("{:e}'s exponent is an integer") + 1;
+    let n = exp + 1;
     let body = if k <= n && n <= 21 {
         format!("{digits}{}", "0".repeat((n - k) as usize))
     } else if 0 < n && n <= 21 {
@@ -594,6 +597,43 @@ pub fn js_number(x: f64) -> String {
         format!("{}{rest}e{sign}{}", &digits[..1], e.abs())
     };
     format!("{sign}{body}")
+}
+
+/// The shortest `digits` (d1…dk, x ≈ d1.d2…dk × 10^exp, x > 0) as
+/// ECMAScript chooses them where two k-digit strings read back as x and
+/// are equally close to it (x exactly halfway, e.g. 1140181886979128.25):
+/// the one whose last digit is even. Rust's shortest formatting may take
+/// the other (it gave …128.3, the page …128.2). A tie means x's exact
+/// decimal expansion (at most 767 significant digits, so `{:.800e}` is
+/// exact) is those k digits and a 5.
+fn even_on_tie(digits: String, exp: i32, x: f64) -> String {
+    let k = digits.len();
+    let odd = |d: &str| (d.as_bytes()[d.len() - 1] - b'0') % 2 == 1;
+    if !odd(&digits) {
+        return digits;
+    }
+    let exact = format!("{x:.800e}");
+    let (mantissa, e) = exact.split_once('e').expect("{:e} writes an exponent");
+    let all: String = mantissa.chars().filter(|c| *c != '.').collect();
+    let all = all.trim_end_matches('0');
+    if e.parse::<i32>() != Ok(exp) || all.len() != k + 1 || !all.ends_with('5') {
+        return digits;
+    }
+    let low = &all[..k];
+    let other = if digits == low {
+        // the tie's upper neighbour: the odd last digit + 1, never a carry
+        let mut up = low.as_bytes().to_vec();
+        up[k - 1] += 1;
+        String::from_utf8(up).expect("ASCII digits")
+    } else {
+        low.to_string()
+    };
+    let reads_back = format!("{other}e{}", exp - k as i32 + 1).parse::<f64>() == Ok(x);
+    if other.len() == k && reads_back {
+        other
+    } else {
+        digits
+    }
 }
 
 #[cfg(test)]
@@ -620,6 +660,11 @@ mod tests {
             (0.1 + 0.2, "0.30000000000000004"),
             (-2.5, "-2.5"),
             (5e-324, "5e-324"),
+            // Halfway between two shortest strings (…128.25): the even one.
+            (-1140181886979128.3, "-1140181886979128.2"),
+            (1140181886979128.25, "1140181886979128.2"),
+            (70956655107661.125, "70956655107661.12"),
+            (858248380479635.25, "858248380479635.2"),
         ] {
             assert_eq!(js_number(x), text, "{x:e}");
         }
