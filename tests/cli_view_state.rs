@@ -162,6 +162,7 @@ fn rust_and_state_js_write_the_same_url_and_config() {
 /// between two shortest texts, which Rust wrote as …128.3 and the page as
 /// …128.2 (ECMAScript takes the even one).
 #[test]
+#[allow(clippy::excessive_precision)] // the exact halfway values are the point
 fn a_number_halfway_between_two_shortest_texts_is_written_as_the_page_writes_it() {
     let mut s = ViewState::default();
     s.fft.t0 = 70956655107661.125;

@@ -641,6 +641,7 @@ mod tests {
     use super::*;
 
     #[test]
+    #[allow(clippy::excessive_precision)] // the exact halfway values are the point
     fn numbers_are_written_as_javascript_writes_them() {
         // Values and texts from ECMAScript's Number::toString (checked in node).
         for (x, text) in [
