@@ -63,6 +63,7 @@ fn ks(name: &str, n: usize) {
             samples: n,
             range: Some((edges[0], edges[edges.len() - 1])),
             seed: 0,
+            grid: false,
         },
     )
     .unwrap();

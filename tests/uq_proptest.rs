@@ -90,6 +90,8 @@ fn config() -> impl Strategy<Value = Config> {
                     samples,
                     range,
                     seed: pdf_seed,
+                    // the adaptive study's grid (one input) in half the cases
+                    grid: pdf_seed % 2 == 0,
                 },
             },
         )

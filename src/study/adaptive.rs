@@ -301,9 +301,12 @@ fn assemble(
             (e[0], e[e.len() - 1])
         }
     };
+    // the surrogate's samples are those its stated errors are of (with one
+    // input the grid, `uq::refine`)
     let opts = PdfOptions {
         samples: base.samples.max(MIN_SAMPLES),
         range: Some(range),
+        grid: true,
         ..base
     };
     let mut mean = vec![0.0; t_len];

@@ -143,6 +143,7 @@ impl StudyConfig {
             samples: self.samples,
             range: self.range.map(|[lo, hi]| (lo, hi)),
             seed: self.seed,
+            grid: false,
         }
     }
 

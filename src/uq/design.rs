@@ -148,6 +148,36 @@ pub(crate) fn open_unit(bits: u64) -> f64 {
     ((bits >> 12) as f64 + 0.5) * (1.0 / (1u64 << 52) as f64)
 }
 
+/// One input's N samples on a grid: ζ at the midpoints (i + ½)/N of its
+/// probability scale, the adaptive study's surrogate samples with one input
+/// (their distribution is certainly within d/(2N) of a degree-d surrogate's,
+/// `ks_bound`). In a scrambled order, the stride `GRID_STRIDE` or the next
+/// one coprime to N, so that any prefix is spread over the whole range
+/// (`pdf`'s pooled range reads a prefix) and consecutive values do not
+/// fall into one histogram bucket after another.
+pub fn midpoint_grid(dim: &Jacobi, n: usize) -> Vec<f64> {
+    if n == 0 {
+        return Vec::new();
+    }
+    let stride = (GRID_STRIDE..)
+        .find(|&s| gcd(s, n) == 1)
+        .expect("a stride coprime to n exists");
+    (0..n)
+        .map(|i| dim.inverse_cdf((((i * stride) % n) as f64 + 0.5) / n as f64))
+        .collect()
+}
+
+/// A prime near N / e² for the default N = 50 000.
+const GRID_STRIDE: usize = 6_761;
+
+fn gcd(a: usize, b: usize) -> usize {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
+
 /// One random point of the input distribution into `out` (length n).
 #[inline]
 pub(crate) fn random_zeta(rng: &mut Pcg64, dims: &[Jacobi], out: &mut [f64]) {

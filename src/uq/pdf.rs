@@ -16,7 +16,7 @@
 
 use super::basis::{BasisEvaluator, PceBasis};
 use super::column_stats::{k_smallest, ColumnStats, Smallest, Tails};
-use super::design::random_zeta;
+use super::design::{midpoint_grid, random_zeta};
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DMatrixViewMut};
 use rand::SeedableRng;
@@ -59,6 +59,11 @@ pub struct PdfOptions {
     pub range: Option<(f64, f64)>,
     /// Seed of the input samples (ignored by [`empirical_pdf`]).
     pub seed: u64,
+    /// With one input, the samples are `design::midpoint_grid` instead of
+    /// seeded random points: the adaptive study's, whose stated errors are
+    /// of that grid (docs/adaptive.md, "The error bound").
+    #[serde(default)]
+    pub grid: bool,
 }
 
 impl Default for PdfOptions {
@@ -68,6 +73,7 @@ impl Default for PdfOptions {
             samples: 5000,
             range: None,
             seed: 1,
+            grid: false,
         }
     }
 }
@@ -145,7 +151,7 @@ fn checked_surrogate<'a>(
 ) -> Result<Surrogate<'a>> {
     opts.validate()?;
     check_coefficients(basis, coef)?;
-    Ok(Surrogate::new(basis, coef, opts.samples, opts.seed, by_zeta))
+    Ok(Surrogate::new(basis, coef, opts, by_zeta))
 }
 
 impl PdfOverTime {
@@ -312,13 +318,19 @@ struct BlockScratch<'a> {
 impl<'a> Surrogate<'a> {
     /// `by_zeta`: also keep the basis rows in ascending ζ (one input only),
     /// for a histogram pass.
-    fn new(basis: &'a PceBasis, coef: &'a DMatrix<f64>, n: usize, seed: u64, by_zeta: bool) -> Self {
-        let (d, s) = (basis.n_dims(), basis.size());
-        let mut rng = Pcg64::seed_from_u64(seed);
-        let mut zeta = vec![0.0; n * d];
-        for z in zeta.chunks_exact_mut(d) {
-            random_zeta(&mut rng, basis.dims(), z);
-        }
+    fn new(basis: &'a PceBasis, coef: &'a DMatrix<f64>, opts: &PdfOptions, by_zeta: bool) -> Self {
+        let (d, s, n) = (basis.n_dims(), basis.size(), opts.samples);
+        let zeta = match basis.dims() {
+            [dim] if opts.grid => midpoint_grid(dim, n),
+            dims => {
+                let mut rng = Pcg64::seed_from_u64(opts.seed);
+                let mut zeta = vec![0.0; n * d];
+                for z in zeta.chunks_exact_mut(d) {
+                    random_zeta(&mut rng, dims, z);
+                }
+                zeta
+            }
+        };
         let mut src = Surrogate {
             basis,
             coef,
@@ -709,7 +721,7 @@ mod tests {
         };
         let got = surrogate_pdf(&basis, &coef, &opts).unwrap();
         // the same values in draw order (no column monotone), through the counting path
-        let src = Surrogate::new(&basis, &coef, opts.samples, opts.seed, true);
+        let src = Surrogate::new(&basis, &coef, &opts, true);
         let mut drawn = DMatrix::zeros(opts.samples, t_len);
         drawn.gemm(1.0, src.phi.as_ref().unwrap(), &coef, 0.0);
         let want = empirical_pdf(&drawn, &opts).unwrap();
@@ -727,6 +739,39 @@ mod tests {
             (10..t_len - 10).contains(&stats.monotone_columns),
             "{} of {t_len} columns monotone",
             stats.monotone_columns
+        );
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn with_grid_one_inputs_pdf_is_that_of_the_midpoint_grid() {
+        // The adaptive study states its errors of the grid's distribution
+        // (uq::refine), so its PDF and quantiles must be the grid's.
+        let dim = Jacobi::new(1.0, 1.0).unwrap();
+        let basis = PceBasis::new(vec![dim], 3).unwrap();
+        let coef = DMatrix::from_fn(4, 7, |j, t| [0.4, 0.1 * (t as f64 + 1.0), 0.03, -0.02][j]);
+        let opts = PdfOptions {
+            samples: 4000,
+            bins: 12,
+            range: Some((0.0, 0.9)),
+            grid: true,
+            ..PdfOptions::default()
+        };
+        let got = surrogate_pdf(&basis, &coef, &opts).unwrap();
+        let grid: Vec<Vec<f64>> = midpoint_grid(&dim, opts.samples)
+            .into_iter()
+            .map(|z| vec![z])
+            .collect();
+        let values = basis.matrix(&grid) * &coef;
+        assert_eq!(got, empirical_pdf(&values, &opts).unwrap());
+        // and not the seeded random points' (which the default still uses)
+        let random = surrogate_pdf(&basis, &coef, &PdfOptions { grid: false, ..opts }).unwrap();
+        assert_ne!(got.density, random.density);
+        // several inputs: the flag changes nothing
+        let two = PceBasis::new(vec![dim, dim], 1).unwrap();
+        let c2 = DMatrix::from_fn(3, 2, |j, _| [0.4, 0.1, 0.05][j]);
+        assert_eq!(
+            surrogate_pdf(&two, &c2, &opts).unwrap(),
+            surrogate_pdf(&two, &c2, &PdfOptions { grid: false, ..opts }).unwrap()
         );
     }
 

@@ -23,7 +23,7 @@
 //! themselves ([`sampling_runs`]) is cut to that many: it ends the loop.
 
 use super::basis::PceBasis;
-use super::design::{collocation_points, Scheme};
+use super::design::{collocation_points, midpoint_grid, Scheme};
 use super::fit::Collocation;
 use super::fresh_points::FreshPoints;
 use super::jacobi::Jacobi;
@@ -135,20 +135,18 @@ impl Refined {
     }
 }
 
-/// The N points behind every surrogate's stated error and reported PDF.
-/// With one input, the midpoints of its probability scale: their distance
+/// The N points behind every surrogate's stated error (and, through
+/// `PdfOptions::grid`, its reported PDF and quantiles). With one input,
+/// the midpoints of its probability scale: their distance
 /// from the surrogate's distribution is then certain and 100 times smaller
 /// than a random sample's, and the validation takes the whole risk
 /// (`ks_bound`, "One input"). With more, seeded independent points, for
 /// which no such count of level crossings holds.
 fn surrogate_sample_points(dims: &[Jacobi], samples: usize, seed: u64) -> Result<Vec<Vec<f64>>> {
-    // Hammersley's first coordinate is (i + ½)/N through the inverse CDF.
-    let scheme = if dims.len() == 1 {
-        Scheme::Hammersley
-    } else {
-        Scheme::Random
-    };
-    collocation_points(scheme, dims, samples, 0, seed)
+    match dims {
+        [dim] => Ok(midpoint_grid(dim, samples).into_iter().map(|z| vec![z]).collect()),
+        _ => collocation_points(Scheme::Random, dims, samples, 0, seed),
+    }
 }
 
 /// How [`surrogate_sample_points`] placed the samples of a surrogate on `basis`.
