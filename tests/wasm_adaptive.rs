@@ -88,7 +88,8 @@ fn adaptive_marr_matches_native() {
     }
     // A stated error counts surrogate samples in a band of width ε: a
     // sample on a bucket's edge may fall either side with the fits'
-    // rounding, one count in 50 000 (2e-5). Measured: 2.1e-5 at most.
+    // rounding, one count in N (marr's grid: 10 000, 1e-4; it was 2.1e-5
+    // at most with 50 000 random samples). Allowed: three counts.
     let want = floats(&fx["pdf_error"]);
     let d = r
         .pdf_error
@@ -96,7 +97,7 @@ fn adaptive_marr_matches_native() {
         .zip(&want)
         .map(|(a, b)| (a - b).abs())
         .fold(0.0, f64::max);
-    if d > 1e-4 {
+    if d > 3e-4 {
         over.push(("pdf_error", d));
     }
     assert!(over.is_empty(), "beyond the linear algebra's rounding: {over:?}");

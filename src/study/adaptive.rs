@@ -20,7 +20,7 @@ use crate::uq::basis::PceBasis;
 use crate::uq::fresh_points::FreshPoints;
 use crate::uq::multi_index::basis_size;
 use crate::uq::pdf::{empirical_pdf, surrogate_pdf, PdfOptions, PdfOverTime};
-use crate::uq::refine::{refine, BatchInfo, RefineOptions, Refined, Source, MIN_SAMPLES};
+use crate::uq::refine::{refine, BatchInfo, RefineOptions, Refined, Source};
 use crate::uq::sobol_sampling::{first_order_given_data, MIN_RUNS};
 use crate::uq::statistics::{loo_error, sobol_indices};
 use nalgebra::DMatrix;
@@ -304,7 +304,7 @@ fn assemble(
     // the surrogate's samples are those its stated errors are of (with one
     // input the grid, `uq::refine`)
     let opts = PdfOptions {
-        samples: base.samples.max(MIN_SAMPLES),
+        samples: r.sample_points.len(),
         range: Some(range),
         grid: true,
         ..base

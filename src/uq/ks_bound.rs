@@ -30,7 +30,8 @@
 //! {u : g(F_ζ⁻¹(u)) ≤ x} is a union of intervals with at most d ends inside
 //! (0, 1); the midpoints in an interval miscount its length by at most half
 //! a point per inner end, so sup |F̂_g − F_g| ≤ d / (2N) with certainty
-//! (2·10⁻⁴ at d = 20, N = 50 000, against the DKW D = 0.0066). The
+//! (at most 0.001 at d = 20 and the grid's N = 10 000, 3·10⁻⁴ for marr's
+//! d ≤ 6, against the DKW D = 0.0066 of 50 000 random samples). The
 //! validation then takes the whole risk a: p = 1 − a^{1/m} (0.0230 at
 //! m = 129, against 0.0282). The 0.012 this frees is what a time where μ
 //! turns steeply with ζ needs (docs/adaptive.md, "marr's one edge").

@@ -37,9 +37,19 @@ use crate::error::{Error, Result};
 use nalgebra::DMatrix;
 
 /// Surrogate samples per time behind a surrogate's stated error: their DKW
-/// term is then 0.0066 (with one input, on the grid, at most 2e-4), leaving
-/// room for the validation's share in 0.05.
+/// term is then 0.0066, leaving room for the validation's share in 0.05.
 pub const MIN_SAMPLES: usize = 50_000;
+/// The same with one input, on the grid ([`surrogate_sample_points`]): its
+/// certain d/(2N) is then at most 0.001 (d ≤ 20; 3e-4 for marr's d ≤ 6),
+/// and every time's samples cost a fifth of [`MIN_SAMPLES`]'.
+pub const GRID_SAMPLES: usize = 10_000;
+
+/// Surrogate samples per time for `n_dims` inputs when `requested` were
+/// asked for: at least [`GRID_SAMPLES`] on one input's grid, else
+/// [`MIN_SAMPLES`].
+pub fn surrogate_samples(n_dims: usize, requested: usize) -> usize {
+    requested.max(if n_dims == 1 { GRID_SAMPLES } else { MIN_SAMPLES })
+}
 /// The richest candidate basis a refinement fits sparsely.
 pub const MAX_CANDIDATES: usize = 500;
 /// Orders a refinement may add to the first surrogate's.
@@ -71,7 +81,7 @@ pub struct RefineOptions {
     pub target: f64,
     /// Fresh runs the loop may spend (the design's are already spent).
     pub budget: usize,
-    /// Surrogate samples per time (raised to [`MIN_SAMPLES`]).
+    /// Surrogate samples per time (raised by [`surrogate_samples`]).
     pub samples: usize,
     pub seed: u64,
     /// The first surrogate's total degree p.
@@ -138,8 +148,8 @@ impl Refined {
 /// The N points behind every surrogate's stated error (and, through
 /// `PdfOptions::grid`, its reported PDF and quantiles). With one input,
 /// the midpoints of its probability scale: their distance
-/// from the surrogate's distribution is then certain and 100 times smaller
-/// than a random sample's, and the validation takes the whole risk
+/// from the surrogate's distribution is then certain and, with a fifth of
+/// the samples, still 7–20 times smaller than a random sample's, and the validation takes the whole risk
 /// (`ks_bound`, "One input"). With more, seeded independent points, for
 /// which no such count of level crossings holds.
 fn surrogate_sample_points(dims: &[Jacobi], samples: usize, seed: u64) -> Result<Vec<Vec<f64>>> {
@@ -287,7 +297,7 @@ impl Refiner {
             ));
         }
         let t_len = design_y.ncols();
-        let samples = opts.samples.max(MIN_SAMPLES);
+        let samples = surrogate_samples(dims.len(), opts.samples);
         let sample_points = surrogate_sample_points(dims, samples, opts.seed)?;
         let all_times: Vec<usize> = (0..t_len).collect();
         let first = first_surrogate(dims, opts.order, design, design_y)?;
@@ -785,7 +795,7 @@ mod tests {
             ));
         }
         let t_len = design_y.ncols();
-        let samples = opts.samples.max(MIN_SAMPLES);
+        let samples = surrogate_samples(dims.len(), opts.samples);
         let sample_points = surrogate_sample_points(dims, samples, opts.seed)?;
         let all_times: Vec<usize> = (0..t_len).collect();
         let first = first_surrogate(dims, opts.order, design, design_y)?;
