@@ -181,12 +181,15 @@ test('runs ahead over several rounds give the CLI report', { timeout: 240000 }, 
 
 test('Cancel while the feed runs and points run ahead keeps exactly the batches fed', { timeout: 240000 }, async () => {
   // sleeper_distance to 0.5 s: batches of 129; Cancel during the second feed, while the pool runs
-  // the third batch ahead, must leave the report of two batches: the CLI's with the budget ending there
-  const fx = cliReport(['--preset', 'sleeper_distance', '--set', 't_end=0.5', '--max-runs', '274']);
+  // the third batch ahead, must leave the report of two batches: the CLI's with the budget ending there.
+  // 50 000 surrogate samples, not the one-input grid's default 10 000: a feed five times as long, so
+  // that the click can land in it (at 10 000 the feed's status came and went between two frames)
+  const slow = ['--samples', '50000'];
+  const fx = cliReport(['--preset', 'sleeper_distance', '--set', 't_end=0.5', '--max-runs', '274', ...slow]);
   assert.deepEqual(fx.rounds, [129, 129]);
   const page = await openPage(env.context, env.url);
   await ready(page);
-  const run = page.evaluate((c) => window.wheelrail.run(c), { preset: 'sleeper_distance', adaptive: true, set: { t_end: 0.5 }, max_runs: 5000 });
+  const run = page.evaluate((c) => window.wheelrail.run(c), { preset: 'sleeper_distance', adaptive: true, set: { t_end: 0.5 }, max_runs: 5000, samples: 50000 });
   // every run of the second batch is in and the fit worker is checking (feeding) it
   await page.waitForFunction(() => /^refining: 274 of ≤ 5000 runs, error .*; checking the batch$/.test(document.getElementById('status').textContent), null, { timeout: 120000, polling: 'raf' });
   await page.click('#cancel');
@@ -204,7 +207,7 @@ test('Cancel while the feed runs and points run ahead keeps exactly the batches 
   assert.equal(summary.runs, fx.runs + extra, 'the runs run ahead are not counted');
   assert.ok(summary.ahead_runs > 0, 'points ran ahead');
   assert.match(await page.textContent('#status'), /^Cancelled while refining/);
-  const cut = extra === 0 ? fx : cliReport(['--preset', 'sleeper_distance', '--set', 't_end=0.5', '--max-runs', String(summary.runs)]);
+  const cut = extra === 0 ? fx : cliReport(['--preset', 'sleeper_distance', '--set', 't_end=0.5', '--max-runs', String(summary.runs), ...slow]);
   await sameAsCli(page, cut);
   assert.deepEqual(page.errors, []);
   await page.close();
