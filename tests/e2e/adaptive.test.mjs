@@ -86,8 +86,10 @@ test('an adaptive run equals the native CLI and shows its runs and largest state
     const d = maxRel(g, w);
     assert.ok(d <= 1e-10, `${what}: ${d} beyond the linear algebra's rounding`);
   }
+  // a stated error counts surrogate samples in a band: the fits' rounding may move a sample on a
+  // bucket's edge, one count in N (1e-4 on one input's grid of 10 000); three are allowed
   const d = Math.max(...got.pdf_error.map((e, i) => Math.abs(e - fx.pdf_error[i])));
-  assert.ok(d <= 1e-4, `pdf_error differs by ${d}`);
+  assert.ok(d <= 3e-4, `pdf_error differs by ${d}`);
   const px = await inkedPixels(page, 'pdf-heatmap');
   assert.ok(px.inked > 0.01 * px.w * px.h && px.colours > 2, 'the heatmap is drawn');
   assert.deepEqual(page.errors, []);
@@ -161,7 +163,9 @@ async function sameAsCli(page, fx) {
 // (runner.js's runAhead): the fit worker must still see exactly the CLI's runs, over several
 // rounds and with a last batch cut by the budget.
 test('runs ahead over several rounds give the CLI report', { timeout: 240000 }, async () => {
-  const args = ['--preset', 'sleeper_distance', '--set', 't_end=0.5', '--max-runs', '400'];
+  // 50 000 surrogate samples (the one-input grid's default is 10 000): feeds long enough that
+  // points run ahead during them, as the test was written against
+  const args = ['--preset', 'sleeper_distance', '--set', 't_end=0.5', '--max-runs', '400', '--samples', '50000'];
   const fx = cliReport(args);
   assert.ok(fx.rounds.length >= 3 && fx.runs === 400, `a case with several rounds, the last cut: ${fx.rounds}`);
   // from the third round on the loop's runs are settled and run at the integrator's default
@@ -169,7 +173,7 @@ test('runs ahead over several rounds give the CLI report', { timeout: 240000 }, 
   assert.ok(fx.rounds_atol.slice(2).every((a) => a > fx.rounds_atol[0]), `rounds_atol ${fx.rounds_atol}`);
   const page = await openPage(env.context, env.url);
   await ready(page);
-  const summary = await page.evaluate((c) => window.wheelrail.run(c), { preset: 'sleeper_distance', adaptive: true, set: { t_end: 0.5 }, max_runs: 400 });
+  const summary = await page.evaluate((c) => window.wheelrail.run(c), { preset: 'sleeper_distance', adaptive: true, set: { t_end: 0.5 }, max_runs: 400, samples: 50000 });
   assert.equal(summary.runs, fx.runs);
   assert.deepEqual(summary.rounds, fx.rounds);
   assert.ok(summary.ahead_used > 0, `batches took runs run ahead (${summary.ahead_used} of ${summary.ahead_runs})`);
