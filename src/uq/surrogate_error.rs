@@ -1,0 +1,305 @@
+//! A surrogate's stated KS error at every time from a batch of fresh runs
+//! it has not seen (docs/adaptive.md, "The error bound"): the N samples
+//! behind it (one input's midpoint grid, else seeded random points), the
+//! largest residual per time, and the band count of `ks_bound`, with the
+//! shortcuts that spare the N × S product where the answer is known.
+
+use super::basis::PceBasis;
+use super::design::{collocation_points, midpoint_grid, Scheme};
+use super::jacobi::Jacobi;
+use super::ks_bound::{resolution, surrogate_error, surrogate_error_constant, SurrogateSamples};
+use super::refine::Surrogate;
+use crate::error::Result;
+use nalgebra::DMatrix;
+
+/// Surrogate samples per time behind a surrogate's stated error: their DKW
+/// term is then 0.0066, leaving room for the validation's share in 0.05.
+pub const MIN_SAMPLES: usize = 50_000;
+/// The same with one input, on the grid ([`surrogate_sample_points`]): its
+/// certain d/(2N) is then at most 0.001 (d ≤ 20; 3e-4 for marr's d ≤ 6),
+/// and every time's samples cost a fifth of [`MIN_SAMPLES`]'.
+pub const GRID_SAMPLES: usize = 10_000;
+
+/// Surrogate samples per time for `n_dims` inputs when `requested` were
+/// asked for: at least [`GRID_SAMPLES`] on one input's grid, else
+/// [`MIN_SAMPLES`].
+pub fn surrogate_samples(n_dims: usize, requested: usize) -> usize {
+    requested.max(if n_dims == 1 { GRID_SAMPLES } else { MIN_SAMPLES })
+}
+
+/// Times per block when sampling surrogates (N × 64 values at a time).
+const TIME_BLOCK: usize = 64;
+
+/// The N points behind every surrogate's stated error (and, through
+/// `PdfOptions::grid`, its reported PDF and quantiles). With one input,
+/// the midpoints of its probability scale: their distance
+/// from the surrogate's distribution is then certain and, with a fifth of
+/// the samples, still 7–20 times smaller than a random sample's, and the validation takes the whole risk
+/// (`ks_bound`, "One input"). With more, seeded independent points, for
+/// which no such count of level crossings holds.
+pub(super) fn surrogate_sample_points(dims: &[Jacobi], samples: usize, seed: u64) -> Result<Vec<Vec<f64>>> {
+    match dims {
+        [dim] => Ok(midpoint_grid(dim, samples).into_iter().map(|z| vec![z]).collect()),
+        _ => collocation_points(Scheme::Random, dims, samples, 0, seed),
+    }
+}
+
+/// How [`surrogate_sample_points`] placed the samples of a surrogate on `basis`.
+pub(super) fn samples_kind(basis: &PceBasis) -> SurrogateSamples {
+    if basis.n_dims() == 1 {
+        SurrogateSamples::MidpointGrid {
+            degree: basis.degree(),
+        }
+    } else {
+        SurrogateSamples::Independent
+    }
+}
+
+/// The stated error of surrogate `s` at each of `times`, from the batch
+/// (points `pts`, responses `y`) it has not seen.
+pub(super) fn surrogate_errors(
+    s: &Surrogate,
+    sample_points: &[Vec<f64>],
+    pts: &[Vec<f64>],
+    y: &DMatrix<f64>,
+    times: &[usize],
+) -> Vec<f64> {
+    let psi_b = s.basis.matrix(pts);
+    let psi_s = s.basis.matrix(sample_points);
+    let reach = sample_reach(&s.basis, &psi_s);
+    let kind = samples_kind(&s.basis);
+    let m = pts.len();
+    let block = |chunk: &[usize]| -> Vec<f64> {
+        let coef = s.coef.select_columns(chunk);
+        let pred = product(&psi_b, &coef);
+        let eps: Vec<f64> = chunk
+            .iter()
+            .enumerate()
+            .map(|(c, &t)| {
+                (0..m)
+                    .map(|i| (y[(i, t)] - pred[(i, c)]).abs())
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        // Only the times whose samples can be narrower than ε need them; at
+        // the others the band is all the samples and the error is 1.
+        let counted: Vec<usize> = (0..chunk.len())
+            .filter(|&c| eps[c].is_finite() && !reach.wider_than(coef.column(c).as_slice(), eps[c]))
+            .collect();
+        let mut errs = vec![1.0; chunk.len()];
+        if !counted.is_empty() {
+            let vals = product(&psi_s, &coef.select_columns(&counted));
+            for (k, &c) in counted.iter().enumerate() {
+                errs[c] = surrogate_error(vals.column(k).as_slice(), eps[c], m, kind);
+            }
+        }
+        errs
+    };
+    // A column of zeros (a time the surrogate was not fitted for, see
+    // `Surrogate`, or one fitted as exactly 0) has all its N samples 0: its
+    // error follows from ε alone, without the N × S product that is most
+    // of the work, and is the same number.
+    let fitted: Vec<usize> = times
+        .iter()
+        .copied()
+        .filter(|&t| s.coef.column(t).iter().any(|&c| c != 0.0))
+        .collect();
+    let n = sample_points.len();
+    let constant = |t: usize| -> f64 {
+        let eps = (0..m).map(|i| y[(i, t)].abs()).fold(0.0, f64::max);
+        surrogate_error_constant(0.0, n, eps, m, kind)
+    };
+    let chunks: Vec<&[usize]> = fitted.chunks(TIME_BLOCK).collect();
+    #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
+    let errs: Vec<f64> = {
+        use rayon::prelude::*;
+        chunks.par_iter().flat_map_iter(|c| block(c)).collect()
+    };
+    #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
+    let errs: Vec<f64> = chunks.iter().flat_map(|c| block(c)).collect();
+    let mut errs = fitted.iter().zip(errs).peekable();
+    times
+        .iter()
+        .map(|&t| match errs.next_if(|(&f, _)| f == t) {
+            Some((_, e)) => e,
+            None => constant(t),
+        })
+        .collect()
+}
+
+/// `psi` × `coef` over the terms `coef` uses. A sparse surrogate keeps the
+/// union of every time's terms, but neighbouring times share one path
+/// (`sparse::PATH_BLOCK`), so a block of them uses far fewer (for `all`
+/// about 50 of 180). The terms left out are zero in every column, so the
+/// product is the same sums without their zero terms.
+fn product(psi: &DMatrix<f64>, coef: &DMatrix<f64>) -> DMatrix<f64> {
+    let terms: Vec<usize> = (0..coef.nrows())
+        .filter(|&j| coef.row(j).iter().any(|&c| c != 0.0))
+        .collect();
+    if terms.len() == coef.nrows() {
+        psi * coef
+    } else {
+        psi.select_columns(&terms) * coef.select_rows(&terms)
+    }
+}
+
+/// How far each basis term reaches over the surrogate's samples: max |ψ_j|
+/// there, and which terms are the constant.
+struct SampleReach {
+    reach: Vec<f64>,
+    constant: Vec<bool>,
+}
+
+fn sample_reach(basis: &PceBasis, psi: &DMatrix<f64>) -> SampleReach {
+    SampleReach {
+        reach: psi
+            .column_iter()
+            .map(|c| c.iter().fold(0.0f64, |m, v| m.max(v.abs())))
+            .collect(),
+        constant: basis
+            .indices()
+            .iter()
+            .map(|a| a.iter().all(|&d| d == 0))
+            .collect(),
+    }
+}
+
+impl SampleReach {
+    /// Whether a residual `eps` is surely at least the span of the samples
+    /// of the surrogate with coefficients `coef`, so that their widest band
+    /// of width ε holds them all (`ks_bound::widest_band` = 1) and the
+    /// stated error is 1, without the samples. Any two samples differ by at
+    /// most 2 Σ |c_j| max|ψ_j| over the non-constant terms; the margins
+    /// cover the products' rounding (relative S·2⁻⁵³, S ≤ 500) and the
+    /// round-off below which `widest_band` counts values as equal.
+    fn wider_than(&self, coef: &[f64], eps: f64) -> bool {
+        let (mut moving, mut fixed) = (0.0, 0.0);
+        for ((c, r), &k) in coef.iter().zip(&self.reach).zip(&self.constant) {
+            if k {
+                fixed += (c * r).abs();
+            } else {
+                moving += (c * r).abs();
+            }
+        }
+        let scale = fixed + moving;
+        scale.is_finite() && eps > 2.0 * moving + 1e-12 * scale && eps > resolution(scale * (1.0 + 1e-12))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::uq::refine::Surrogate;
+
+    /// sup |F̂ − F| of `values` against the closed-form CDF `cdf`.
+    fn ks_to(values: &[f64], cdf: impl Fn(f64) -> f64) -> f64 {
+        let mut v = values.to_vec();
+        v.sort_by(f64::total_cmp);
+        let n = v.len() as f64;
+        v.iter()
+            .enumerate()
+            .map(|(i, &x)| {
+                let f = cdf(x);
+                ((i + 1) as f64 / n - f).max(f - i as f64 / n)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn one_input_samples_are_within_degree_over_2n_of_the_surrogates_distribution() {
+        // Closed-form distributions of polynomials in ζ: the grid's stated
+        // distance d/(2N) must hold, and be near tight (a random sample of
+        // the same size would be ~1/√N = 0.03 away, and fail it).
+        let n = 1000;
+        let uni = Jacobi::uniform();
+        let beta = Jacobi::new(1.0, 1.0).unwrap();
+        type Case = (Jacobi, usize, fn(f64) -> f64, Box<dyn Fn(f64) -> f64>);
+        let cases: Vec<Case> = vec![
+            // g = ζ, monotone: one crossing of every level.
+            (uni, 1, |z| z, Box::new(move |x: f64| uni.cdf(x))),
+            (beta, 1, |z| z, Box::new(move |x: f64| beta.cdf(x))),
+            // g = ζ²: two crossings, P(ζ² ≤ x) = F(√x) − F(−√x).
+            (
+                uni,
+                2,
+                |z| z * z,
+                Box::new(move |x: f64| uni.cdf(x.sqrt()) - uni.cdf(-x.sqrt())),
+            ),
+            (
+                beta,
+                2,
+                |z| z * z,
+                Box::new(move |x: f64| beta.cdf(x.sqrt()) - beta.cdf(-x.sqrt())),
+            ),
+        ];
+        for (k, (dim, degree, g, cdf)) in cases.into_iter().enumerate() {
+            let pts = surrogate_sample_points(&[dim], n, 7).unwrap();
+            let values: Vec<f64> = pts.iter().map(|p| g(p[0])).collect();
+            let ks = ks_to(&values, cdf);
+            let stated = degree as f64 / (2 * n) as f64;
+            assert!(ks <= stated + 1e-12, "case {k}: {ks} above {stated}");
+            assert!(ks >= 0.4 * stated, "case {k}: {ks}, not the midpoints?");
+        }
+        let basis = PceBasis::new(vec![beta], 6).unwrap();
+        let kind = samples_kind(&PceBasis::subset(&basis, &[0, 1, 3]).unwrap());
+        assert_eq!(kind, SurrogateSamples::MidpointGrid { degree: 3 });
+        let two = PceBasis::new(vec![beta, uni], 2).unwrap();
+        assert_eq!(samples_kind(&two), SurrogateSamples::Independent);
+    }
+
+    #[test]
+    fn the_stated_errors_are_those_of_every_sample_where_the_shortcut_applies() {
+        use crate::uq::ks_bound::widest_band;
+        use crate::uq::test_support::lcg;
+        // Two inputs, order 3 (10 terms); 130 times, two blocks of 64 and one
+        // of 2; some terms unused in a whole block, residuals from tiny to
+        // far wider than the surrogate's spread.
+        let dims = vec![Jacobi::new(1.0, 1.0).unwrap(), Jacobi::new(2.0, 0.5).unwrap()];
+        let basis = PceBasis::new(dims.clone(), 3).unwrap();
+        let t_len = 130;
+        let u = lcg(10 * t_len + 40 * t_len, 11);
+        let coef = DMatrix::from_fn(10, t_len, |j, t| {
+            let spread = [1e-3, 0.1, 1.0, 30.0][t % 4];
+            let unused = t < 64 && (j == 4 || j == 7);
+            if unused {
+                0.0
+            } else if j == 0 {
+                5.0
+            } else {
+                spread * (u[j * t_len + t] - 0.5)
+            }
+        });
+        let s = Surrogate {
+            basis: basis.clone(),
+            coef,
+            fitted_on: 0,
+        };
+        let samples = collocation_points(Scheme::Random, &dims, 5000, 0, 4).unwrap();
+        let pts = collocation_points(Scheme::Random, &dims, 40, 0, 9).unwrap();
+        let psi_b = basis.matrix(&pts);
+        let psi_s = basis.matrix(&samples);
+        let y = DMatrix::from_fn(40, t_len, |i, t| {
+            let g: f64 = (0..10).map(|j| psi_b[(i, j)] * s.coef[(j, t)]).sum();
+            g + [1e-6, 0.05, 3.0, 100.0][(t / 4) % 4] * (u[10 * t_len + i * t_len + t] - 0.5)
+        });
+        let times: Vec<usize> = (0..t_len).collect();
+        let got = surrogate_errors(&s, &samples, &pts, &y, &times);
+        let reach = sample_reach(&basis, &psi_s);
+        let (mut short, mut counted) = (0, 0);
+        for t in 0..t_len {
+            let c = s.coef.column(t).into_owned();
+            let pred = &psi_b * &c;
+            let vals = &psi_s * &c;
+            let eps = (0..40).map(|i| (y[(i, t)] - pred[i]).abs()).fold(0.0, f64::max);
+            let want = surrogate_error(vals.as_slice(), eps, 40, samples_kind(&basis));
+            assert_eq!(got[t], want, "time {t}");
+            if reach.wider_than(c.as_slice(), eps) {
+                assert_eq!(widest_band(vals.as_slice(), eps), 1.0, "time {t}");
+                short += 1;
+            } else {
+                counted += 1;
+            }
+        }
+        assert!(short > 10 && counted > 10, "{short} shortcut, {counted} counted");
+    }
+}
