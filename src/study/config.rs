@@ -3,6 +3,7 @@
 
 use super::fields::Fields;
 use crate::error::{Error, Result};
+use crate::signal::Window;
 use crate::uq::pdf::PdfOptions;
 use serde::Serialize;
 use serde_json::Value;
@@ -56,6 +57,13 @@ impl Default for FftConfig {
 }
 
 impl FftConfig {
+    /// The taper named by `window`, refused by name when it is none of them.
+    pub fn taper(&self) -> Result<Window> {
+        self.window
+            .parse()
+            .map_err(|_| Error::new("window", format!("'{}' is not one of hann, rect", self.window)))
+    }
+
     /// The window [t0, t1] for a run ending at `t_end`. Unset ends take the
     /// paper's 1.7–4 s; a run shorter than 4 s keeps the paper's proportion
     /// (the last 57.5 %, past the start-up transient), so a short run still

@@ -4,7 +4,6 @@
 use super::config::StudyConfig;
 use super::presets::preset;
 use super::progress::{Progress, Silent};
-use super::spectrum::parse_window;
 use super::uncertain::UncertainInput;
 use crate::error::{Error, Result};
 use crate::model::{
@@ -179,7 +178,7 @@ fn check_reporting(config: &StudyConfig, base: &Params) -> Result<()> {
     output_id(&fft.series, "series")?;
     let t = sample_times(base.t_end, base.sample_rate);
     let (t0, t1) = fft.window(t.last().copied().unwrap_or(0.0));
-    amplitude_spectrum(&t, &vec![0.0; t.len()], t0, t1, parse_window(&fft.window)?)?;
+    amplitude_spectrum(&t, &vec![0.0; t.len()], t0, t1, fft.taper()?)?;
     Ok(())
 }
 

@@ -38,14 +38,9 @@ pub struct FftReport {
 
 fn spectrum_of(traj: &Trajectory, fft: &FftConfig) -> Result<Spectrum> {
     let output = output_id(&fft.series, "series")?;
-    let window: Window = parse_window(&fft.window)?;
+    let window: Window = fft.taper()?;
     let (t0, t1) = fft.window(traj.t.last().copied().unwrap_or(0.0));
     amplitude_spectrum(&traj.t, traj.get(output), t0, t1, window)
-}
-
-pub(crate) fn parse_window(name: &str) -> Result<Window> {
-    name.parse()
-        .map_err(|_| crate::error::Error::new("window", format!("'{name}' is not one of hann, rect")))
 }
 
 /// The spectrum of the deterministic run and, given runs, their band.

@@ -17,6 +17,7 @@ pub mod refine;
 pub mod sobol_sampling;
 pub mod sparse;
 pub mod statistics;
+pub mod surrogate;
 mod surrogate_error;
 
 #[cfg(test)]

@@ -29,6 +29,7 @@ use super::jacobi::Jacobi;
 use super::ks_bound::{clopper_pearson_none, dkw, sampling_error, RISK};
 use super::multi_index::basis_size;
 use super::sparse::sparse_fit;
+pub use super::surrogate::Surrogate;
 use super::surrogate_error::{surrogate_errors, surrogate_sample_points};
 pub use super::surrogate_error::{surrogate_samples, GRID_SAMPLES, MIN_SAMPLES};
 use crate::error::{Error, Result};
@@ -77,16 +78,6 @@ pub enum Source {
     Surrogate(usize),
     /// The empirical distribution of the fresh direct runs.
     Sampling,
-}
-
-/// A fitted surrogate: a (compact) basis and its coefficients, S × T; only
-/// the columns of the times it was fitted for are meaningful.
-#[derive(Debug, Clone)]
-pub struct Surrogate {
-    pub basis: PceBasis,
-    pub coef: DMatrix<f64>,
-    /// Runs it was fitted on.
-    pub fitted_on: usize,
 }
 
 /// The loop's result.

@@ -8,7 +8,7 @@ use super::basis::PceBasis;
 use super::design::{collocation_points, midpoint_grid, Scheme};
 use super::jacobi::Jacobi;
 use super::ks_bound::{resolution, surrogate_error, surrogate_error_constant, SurrogateSamples};
-use super::refine::Surrogate;
+use super::surrogate::Surrogate;
 use crate::error::Result;
 use nalgebra::DMatrix;
 
@@ -189,7 +189,7 @@ impl SampleReach {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::uq::refine::Surrogate;
+    use crate::uq::surrogate::Surrogate;
 
     /// sup |F̂ − F| of `values` against the closed-form CDF `cdf`.
     fn ks_to(values: &[f64], cdf: impl Fn(f64) -> f64) -> f64 {
