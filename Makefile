@@ -25,16 +25,34 @@ cli-default:
 	$(CARGO) run --release -- simulate --series F_n,a,b,mu_slip,mu_stick,mu_total --format csv --out target/default.csv
 	@echo "wrote target/default.csv (the paper's default case; every output: cargo run --release -- simulate)"
 
+# The CLI that `make test` writes the fixtures with and the browser tests
+# compare against: the test build's own binary. No build setting changes the
+# engine's IEEE arithmetic, so it gives a release build's numbers bit for bit,
+# and the crate graph is not built a second time with LTO.
+TEST_CLI := $(abspath target/debug/wheelrail)
+
 # Every suite: the engine's unit and integration tests natively, then the
 # wasm tests on node and the browser tests (mk/web.mk), after installing
-# whatever is missing (idempotent).
-test: test-native
-	@if [ -f mk/web.mk ]; then $(MAKE) --no-print-directory web-tools && $(MAKE) --no-print-directory web-test; fi
+# whatever is missing (idempotent). Each phase is announced with the clock and
+# the time since the start (scripts/phase.sh).
+test:
+	@bash scripts/phase.sh begin
+	@$(MAKE) --no-print-directory test-native WEB_CLI=$(TEST_CLI)
+	@if [ -f mk/web.mk ]; then \
+	  bash scripts/phase.sh "install what is missing (make web-tools)" && \
+	  $(MAKE) --no-print-directory web-tools && \
+	  $(MAKE) --no-print-directory web-test WEB_CLI=$(TEST_CLI); fi
+	@bash scripts/phase.sh end
 
-# The native CLI's fixtures first: tests/wasm_engine.rs also runs natively and
-# reads them when present, so ones left by an older engine would fail it.
+# The native CLI's fixtures before the tests run: tests/wasm_engine.rs also
+# runs natively and reads them when present, so ones left by an older engine
+# would fail it.
 test-native:
-	@if [ -f mk/web.mk ]; then $(MAKE) --no-print-directory web-fixtures; fi
+	@bash scripts/phase.sh "native: build every target's tests"
+	$(CARGO) test --all-targets --no-run
+	@if [ -f mk/web.mk ]; then bash scripts/phase.sh "native: the CLI's fixtures" && \
+	  $(MAKE) --no-print-directory web-fixtures; fi
+	@bash scripts/phase.sh "native: run the tests"
 	$(CARGO) test --all-targets
 
 bench:

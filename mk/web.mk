@@ -44,6 +44,7 @@ web-tools:
 	bash scripts/install-web-tools.sh
 
 web-build:
+	@bash scripts/phase.sh "wasm: build the page's engine"
 	$(WEB_CARGO) build --lib --profile $(WEB_PROFILE) --target wasm32-unknown-unknown $(WEB_CARGO_ARGS)
 	wasm-bindgen --target $(WEB_TARGET) --out-dir $(WEB_OUT_DIR) --no-typescript $(WEB_WASM)
 ifeq ($(WEB_OPT),true)
@@ -78,21 +79,29 @@ web-serve: web-build
 	@echo "wheelrail: open http://127.0.0.1:$(PORT)/"
 	PORT=$(PORT) $(WEB_NODE) scripts/serve.mjs www
 
+# The native CLI the fixtures come from and the browser tests compare with:
+# WEB_CLI names a built binary (make test passes the test build's), else a
+# release build through cargo.
+WEB_CLI ?=
+WEB_CLI_CMD = $(if $(WEB_CLI),$(WEB_CLI),$(WEB_CARGO) run --release --quiet --)
+
 # The native CLI's answers, which the wasm tests must reproduce (tests/wasm_engine.rs).
 web-fixtures:
 	mkdir -p $(WEB_FIXTURES)
-	$(WEB_CARGO) run --release --quiet -- simulate --format json --out $(WEB_FIXTURES)/simulate.json
-	$(WEB_CARGO) run --release --quiet -- pce --preset marr --format json --out $(WEB_FIXTURES)/pce_marr.json
-	$(WEB_CARGO) run --release --quiet -- pce --uncertain marr --alpha 0 --beta 0 --format json --out $(WEB_FIXTURES)/pce_marr_uniform.json
-	$(WEB_CARGO) run --release --quiet -- pce --preset marr --adaptive --set t_end=1 --format json --out $(WEB_FIXTURES)/pce_marr_adaptive.json
+	$(WEB_CLI_CMD) simulate --format json --out $(WEB_FIXTURES)/simulate.json
+	$(WEB_CLI_CMD) pce --preset marr --format json --out $(WEB_FIXTURES)/pce_marr.json
+	$(WEB_CLI_CMD) pce --uncertain marr --alpha 0 --beta 0 --format json --out $(WEB_FIXTURES)/pce_marr_uniform.json
+	$(WEB_CLI_CMD) pce --preset marr --adaptive --set t_end=1 --format json --out $(WEB_FIXTURES)/pce_marr_adaptive.json
 
 web-test-wasm: web-fixtures
+	@bash scripts/phase.sh "wasm: the engine's tests on node"
 	CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
 	  $(WEB_CARGO) test --release --target wasm32-unknown-unknown $(WEB_CARGO_ARGS) $(WEB_WASM_TESTS)
 
 # The browser tests run on dist/, the site as published, served by a plain static server.
 web-test-e2e: dist web-fixtures
-	cd tests/e2e && WHEELRAIL_WWW=$(abspath $(DIST)) $(WEB_NODE) --test --test-concurrency=1 *.test.mjs
+	@bash scripts/phase.sh "browsers: the page's end-to-end tests"
+	cd tests/e2e && WHEELRAIL_WWW=$(abspath $(DIST)) WHEELRAIL_CLI="$(WEB_CLI)" $(WEB_NODE) --test --test-concurrency=1 *.test.mjs
 
 web-test: web-test-wasm web-test-e2e
 

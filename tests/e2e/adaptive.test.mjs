@@ -131,7 +131,12 @@ test('Cancel while refining keeps a picture and the report of the best so far', 
 function cliReport(args) {
   const root = path.resolve(here, '../..');
   const out = path.join(os.tmpdir(), `wheelrail-adaptive-${process.pid}-${Date.now()}.json`);
-  const r = spawnSync('cargo', ['run', '--release', '--quiet', '--', 'pce', ...args, '--adaptive', '--format', 'json', '--quiet', '--out', out], { cwd: root, encoding: 'utf8' });
+  // WHEELRAIL_CLI: a built binary (make test passes its test build's), else a release build.
+  const cli = process.env.WHEELRAIL_CLI;
+  const argv = ['pce', ...args, '--adaptive', '--format', 'json', '--quiet', '--out', out];
+  const r = cli
+    ? spawnSync(cli, argv, { cwd: root, encoding: 'utf8' })
+    : spawnSync('cargo', ['run', '--release', '--quiet', '--', ...argv], { cwd: root, encoding: 'utf8' });
   assert.equal(r.status, 0, `the CLI failed: ${r.stderr}`);
   const report = JSON.parse(fs.readFileSync(out, 'utf8'));
   fs.rmSync(out, { force: true });
