@@ -5,6 +5,7 @@
 #   make dist        the built page as static files in dist/ (every top-level www/ file, pkg/, vendor/)
 #   make web-serve   build, then serve www/ on http://127.0.0.1:$(PORT)/ (PORT=8080 by default)
 #   make web-test    wasm-bindgen tests on node (against native fixtures) + browser end-to-end tests (on dist/)
+#   make web-test-firefox  the Firefox smoke suite alone (web-test-e2e runs it with the others)
 #   make web-measure print the page's speed and size figures (headless chromium)
 #   make web-compare OLD=dir [NEW=www]   the page's speed of two builds side by side, as ratios
 #                    (each dir a www/ with its pkg/; OLD is e.g. a copy of www/ built at main)
@@ -93,6 +94,12 @@ web-test-wasm: web-fixtures
 # The browser tests run on dist/, the site as published, served by a plain static server.
 web-test-e2e: dist web-fixtures
 	cd tests/e2e && WHEELRAIL_WWW=$(abspath $(DIST)) $(WEB_NODE) --test --test-concurrency=1 *.test.mjs
+
+# Firefox: tests/e2e/firefox.test.mjs drives Debian's firefox-esr over WebDriver BiDi
+# (puppeteer-core). It is one of the *.test.mjs above; this target runs it alone.
+.PHONY: web-test-firefox
+web-test-firefox: dist web-fixtures
+	cd tests/e2e && WHEELRAIL_WWW=$(abspath $(DIST)) $(WEB_NODE) --test --test-concurrency=1 firefox.test.mjs
 
 web-test: web-test-wasm web-test-e2e
 

@@ -4,9 +4,11 @@
 #   - the Rust target wasm32-unknown-unknown
 #   - wasm-bindgen-cli at exactly the wasm-bindgen version in Cargo.lock
 #     (brings wasm-bindgen-test-runner too)
-#   - Debian's chromium (for the e2e tests; never a downloaded browser)
-#   - the e2e node packages via npm ci: playwright-core (no browser download) and
-#     binaryen@132, whose wasm-opt the build runs (wasm-pack.toml [wasm-opt])
+#   - Debian's chromium and firefox-esr (for the e2e tests; never a downloaded browser;
+#     WEB_TOOLS_NO_BROWSER=1 skips them)
+#   - the e2e node packages via npm ci: playwright-core (chromium) and puppeteer-core
+#     (firefox-esr), neither downloading a browser, and binaryen@132, whose wasm-opt
+#     the build runs (wasm-pack.toml [wasm-opt])
 set -euo pipefail
 cd "$(dirname "$0")/.."
 log() { echo "install-web-tools: $*"; }
@@ -30,19 +32,26 @@ else
   cargo install wasm-bindgen-cli --version "$want" --force
 fi
 
-# 3. Chromium from Debian (only for the browser tests)
+# 3. The browsers from Debian (only for the browser tests): chromium, and firefox-esr for the
+#    Firefox smoke suite; one apt-get update for whichever is missing
 if [ "${WEB_TOOLS_NO_BROWSER:-0}" != 1 ]; then
-  if [ -x /usr/bin/chromium ]; then
-    # Its version from dpkg, not from running it: a `chromium --version` here
-    # was followed, in every fresh clone, by cargo's probe of the wasm32 target
-    # failing (rustc read the wrapper's "ls: cannot access …/extensions/*" as
-    # its source), and cargo caches that failure in target/.rustc_info.json.
-    log "chromium: present ($(dpkg-query -W -f='${Version}' chromium 2>/dev/null || echo '?'))"
-  else
-    log "installing chromium from Debian"
+  missing=()
+  # Versions from dpkg, not from running the browsers: a `chromium --version` here
+  # was followed, in every fresh clone, by cargo's probe of the wasm32 target
+  # failing (rustc read the wrapper's "ls: cannot access …/extensions/*" as
+  # its source), and cargo caches that failure in target/.rustc_info.json.
+  for pkg in chromium firefox-esr; do
+    if [ -x "/usr/bin/$pkg" ]; then
+      log "$pkg: present ($(dpkg-query -W -f='${Version}' "$pkg" 2>/dev/null || echo '?'))"
+    else
+      missing+=("$pkg")
+    fi
+  done
+  if [ "${#missing[@]}" -gt 0 ]; then
+    log "installing ${missing[*]} from Debian"
     SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"
     $SUDO apt-get update
-    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends chromium fonts-dejavu-core
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}" fonts-dejavu-core
   fi
 fi
 
@@ -53,7 +62,7 @@ if [ -f "$stamp" ] && cmp -s "$stamp" "$e2e/package-lock.json"; then
   log "e2e node_modules: up to date"
 else
   log "npm ci in $e2e"
-  (cd "$e2e" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund)
+  (cd "$e2e" && PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund)
   cp "$e2e/package-lock.json" "$stamp"
 fi
 log "done"
