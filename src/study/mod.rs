@@ -38,6 +38,9 @@ pub use presets::{preset, PRESETS};
 pub use progress::{Progress, Silent};
 pub use spectrum::{fft_report, plan_fft, FftReport};
 pub use table::{describe, parameter_table, uncertain_table, Description, ParamRow, UncertainRow};
-pub use tables::{adaptive_stats_csv, fft_csv, heatmap_csv, mc_stats_csv, pce_stats_csv};
+pub use tables::{
+    adaptive_stats_csv, fft_csv, heatmap_csv, mc_stats_csv, pce_stats_csv, write_adaptive_stats_csv,
+    write_fft_csv, write_heatmap_csv, write_mc_stats_csv, write_pce_stats_csv,
+};
 pub use uncertain::{UncertainInput, UNCERTAIN_QUANTITIES};
 pub use view_state::{js_number, ViewFft, ViewInput, ViewState};

@@ -1,7 +1,8 @@
 //! The reports as CSV tables for spreadsheets and pandas: one function per
 //! table, called by the CLI (`--format csv`, `--pdf-csv`) and by the page's
 //! downloads (`Study.statsCsv`, `Study.heatmapCsv`), so both write the same
-//! columns from the same code.
+//! columns from the same code. Each table is written row by row into a
+//! writer (`write_…`, the CLI's file) or, for the page, into a `String`.
 //!
 //! Written by hand rather than with a CSV crate: every cell is a number or
 //! an id (ids have no commas, quotes or line breaks), so there is nothing to
@@ -15,6 +16,7 @@ use super::analysis::{PceReport, PdfReport, Quantiles};
 use super::monte_carlo::McReport;
 use super::spectrum::FftReport;
 use std::collections::BTreeMap;
+use std::io::{self, Write};
 
 /// Named columns of equal length, written as CSV.
 struct Table<'a> {
@@ -52,38 +54,54 @@ impl<'a> Table<'a> {
         self
     }
 
-    fn csv(&self) -> String {
+    fn write_csv(&self, w: &mut dyn Write) -> io::Result<()> {
         let rows = self.columns.iter().map(|(_, v)| v.len()).max().unwrap_or(0);
         let names: Vec<&str> = self.columns.iter().map(|(n, _)| n.as_str()).collect();
-        let mut s = names.join(",");
-        s.push('\n');
+        writeln!(w, "{}", names.join(","))?;
         for k in 0..rows {
             for (j, (_, values)) in self.columns.iter().enumerate() {
                 if j > 0 {
-                    s.push(',');
+                    w.write_all(b",")?;
                 }
                 if let Some(&x) = values.get(k) {
-                    push_number(&mut s, x);
+                    write_number(w, x)?;
                 }
             }
-            s.push('\n');
+            w.write_all(b"\n")?;
         }
-        s
+        Ok(())
+    }
+
+    #[cfg(test)]
+    fn csv(&self) -> String {
+        to_string(|w| self.write_csv(w))
     }
 }
 
+/// What a table writer writes, as text (the page's downloads).
+fn to_string(write: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> String {
+    let mut bytes = Vec::new();
+    write(&mut bytes).expect("writing to memory cannot fail");
+    String::from_utf8(bytes).expect("tables are ASCII")
+}
+
 /// The shortest text that parses back to `x`; nothing for NaN or ±∞.
-fn push_number(s: &mut String, x: f64) {
-    use std::fmt::Write;
+fn write_number(w: &mut dyn Write, x: f64) -> io::Result<()> {
     if x.is_finite() {
-        let _ = write!(s, "{x:?}");
+        write!(w, "{x:?}")?;
     }
+    Ok(())
 }
 
 /// The PCE statistics over time: `t, deterministic, mean, std, p05, p50,
 /// p95, loo_error`, then `sobol_first:ID` and `sobol_total:ID` per
 /// uncertain parameter.
 pub fn pce_stats_csv(r: &PceReport) -> String {
+    to_string(|w| write_pce_stats_csv(r, w))
+}
+
+/// [`pce_stats_csv`] written into `w`.
+pub fn write_pce_stats_csv(r: &PceReport, w: &mut dyn Write) -> io::Result<()> {
     Table::new()
         .column("t", &r.t)
         .column("deterministic", &r.deterministic)
@@ -91,7 +109,7 @@ pub fn pce_stats_csv(r: &PceReport) -> String {
         .column("loo_error", &r.loo_error)
         .per_parameter("sobol_first", &r.sobol_first)
         .per_parameter("sobol_total", &r.sobol_total)
-        .csv()
+        .write_csv(w)
 }
 
 /// The adaptive study's statistics over time: the columns of
@@ -100,6 +118,11 @@ pub fn pce_stats_csv(r: &PceReport) -> String {
 /// first-order index estimated from direct runs; a value that is not
 /// available at a time is an empty cell, as it is `null` in the JSON.
 pub fn adaptive_stats_csv(r: &AdaptiveReport) -> String {
+    to_string(|w| write_adaptive_stats_csv(r, w))
+}
+
+/// [`adaptive_stats_csv`] written into `w`.
+pub fn write_adaptive_stats_csv(r: &AdaptiveReport, w: &mut dyn Write) -> io::Result<()> {
     let nulls_empty = |by_id: &BTreeMap<String, Vec<Option<f64>>>| -> BTreeMap<String, Vec<f64>> {
         by_id
             .iter()
@@ -124,13 +147,18 @@ pub fn adaptive_stats_csv(r: &AdaptiveReport) -> String {
         .per_parameter("sobol_total", &total)
         .per_parameter("sobol_first_lo", &lo)
         .per_parameter("sobol_first_hi", &hi)
-        .csv()
+        .write_csv(w)
 }
 
 /// The Monte Carlo statistics over time: `t, mean, std, p05, p50, p95`,
 /// then the surrogate's `pce_mean, pce_std` and the distances to it per
 /// time `wasserstein, ks, rmse`.
 pub fn mc_stats_csv(r: &McReport) -> String {
+    to_string(|w| write_mc_stats_csv(r, w))
+}
+
+/// [`mc_stats_csv`] written into `w`.
+pub fn write_mc_stats_csv(r: &McReport, w: &mut dyn Write) -> io::Result<()> {
     let c = &r.comparison;
     Table::new()
         .column("t", &r.t)
@@ -140,12 +168,17 @@ pub fn mc_stats_csv(r: &McReport) -> String {
         .column("wasserstein", &c.wasserstein)
         .column("ks", &c.ks)
         .column("rmse", &c.rmse)
-        .csv()
+        .write_csv(w)
 }
 
 /// The spectrum: `freq, amplitude`, and with uncertain inputs the band of
 /// the collocation spectra `mean, p05, p95`.
 pub fn fft_csv(r: &FftReport) -> String {
+    to_string(|w| write_fft_csv(r, w))
+}
+
+/// [`fft_csv`] written into `w`.
+pub fn write_fft_csv(r: &FftReport, w: &mut dyn Write) -> io::Result<()> {
     let table = Table::new()
         .column("freq", &r.freq)
         .column("amplitude", &r.amplitude);
@@ -156,13 +189,18 @@ pub fn fft_csv(r: &FftReport) -> String {
             .column("p05", &s.p05)
             .column("p95", &s.p95),
     }
-    .csv()
+    .write_csv(w)
 }
 
 /// The PDF over time as a long table `t, bin_lo, bin_hi, density`: one row
 /// per sample time and bin, times in order, bins from low to high.
 pub fn heatmap_csv(t: &[f64], pdf: &PdfReport) -> String {
-    let mut s = String::from("t,bin_lo,bin_hi,density\n");
+    to_string(|w| write_heatmap_csv(t, pdf, w))
+}
+
+/// [`heatmap_csv`] written into `w`.
+pub fn write_heatmap_csv(t: &[f64], pdf: &PdfReport, w: &mut dyn Write) -> io::Result<()> {
+    w.write_all(b"t,bin_lo,bin_hi,density\n")?;
     for (&tk, row) in t.iter().zip(&pdf.density) {
         for (b, &density) in row.iter().enumerate() {
             for (j, x) in [tk, pdf.edges[b], pdf.edges[b + 1], density]
@@ -170,14 +208,14 @@ pub fn heatmap_csv(t: &[f64], pdf: &PdfReport) -> String {
                 .enumerate()
             {
                 if j > 0 {
-                    s.push(',');
+                    w.write_all(b",")?;
                 }
-                push_number(&mut s, x);
+                write_number(w, x)?;
             }
-            s.push('\n');
+            w.write_all(b"\n")?;
         }
     }
-    s
+    Ok(())
 }
 
 #[cfg(test)]
