@@ -21,17 +21,16 @@ pub fn run() -> i32 {
         Ok(cli) => cli,
         Err(e) => return clap_failure(e),
     };
-    // Only the studies check for Ctrl-C; elsewhere it ends the process as usual.
-    if matches!(
+    // Only the studies check for Ctrl-C; elsewhere it ends the process at
+    // once, and during a write it never leaves a temporary file behind.
+    progress::catch_ctrl_c(matches!(
         cli.command,
         args::Command::Pce(_)
             | args::Command::Mc(_)
             | args::Command::Fft(_)
             | args::Command::Bench(_)
             | args::Command::Plot(_)
-    ) {
-        progress::catch_ctrl_c();
-    }
+    ));
     let ui = progress::Ui::new(cli.quiet);
     let result = match cli.command {
         args::Command::Params(a) => params::run(&a),
@@ -63,7 +62,7 @@ fn completions(args: &args::CompletionsArgs) -> Result<(), Error> {
     use clap::CommandFactory;
     let mut script = Vec::new();
     clap_complete::generate(args.shell, &mut args::Cli::command(), "wheelrail", &mut script);
-    output::write_out(None, &String::from_utf8_lossy(&script))
+    output::print(&String::from_utf8_lossy(&script))
 }
 
 /// Help and version go to stdout as clap writes them; a usage error

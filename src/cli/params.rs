@@ -1,7 +1,7 @@
 //! `wheelrail params`: the parameter table.
 
 use super::args::{ParamsArgs, TableFormat};
-use super::output::write_out;
+use super::output::print;
 use wheelrail::error::Error;
 use wheelrail::model::parameters::parameters;
 use wheelrail::study::parameter_table;
@@ -12,7 +12,7 @@ pub fn run(args: &ParamsArgs) -> Result<(), Error> {
         TableFormat::Text => text_table(),
         TableFormat::Markdown => markdown_table(),
     };
-    write_out(None, &text)
+    print(&text)
 }
 
 fn text_table() -> String {

@@ -3,7 +3,7 @@
 //! `<text>` elements so a document can restyle or search it.
 
 use super::args::PlotArgs;
-use super::output::write_out;
+use super::output::Out;
 use super::progress::Ui;
 use super::study::config_from;
 use plotters::prelude::*;
@@ -40,10 +40,12 @@ pub fn run(args: &PlotArgs, ui: Ui) -> Result<()> {
         .out
         .as_deref()
         .ok_or_else(|| Error::new("out", "missing: give the SVG file to write, --out FILE.svg"))?;
-    if out.extension().and_then(|e| e.to_str()) != Some("svg") {
+    // A stream or a device has no name to check; a file's name says what it holds.
+    let out = Out::check("out", Some(out))?;
+    if out.is_file() && !out.shown().ends_with(".svg") {
         return Err(Error::new(
             "out",
-            format!("'{}' must be a file name ending in .svg", out.display()),
+            format!("'{}' must be a file name ending in .svg", out.shown()),
         ));
     }
     let mut config = config_from(&args.uq, &args.model)?;
@@ -62,7 +64,8 @@ pub fn run(args: &PlotArgs, ui: Ui) -> Result<()> {
     let report = analyse(&plan, &det, &runs, None)?;
     let fft = plan_fft(&plan, &det, &runs)?;
     let data = ChartData::from_reports(output, &report, &fft);
-    write_out(Some(out), &svg(&data, chart, (width, height))?)
+    let text = svg(&data, chart, (width, height))?;
+    out.write(&|w| w.write_all(text.as_bytes()))
 }
 
 fn chart_name(name: &str) -> Result<&'static str> {

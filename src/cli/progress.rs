@@ -5,8 +5,10 @@
 //! and stdout carries only the result. Ctrl-C asks the study to stop: the
 //! runs in flight finish, no new one starts, and the command fails with
 //! `error: cancelled: …` before anything is written. A second Ctrl-C exits
-//! at once.
+//! at once, as does one during the writing of the results (which then
+//! leaves every file as it was: `output::abandon_writes`).
 
+use super::output::abandon_writes;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -14,15 +16,28 @@ use wheelrail::error::{Error, Result};
 use wheelrail::study::Progress;
 
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+/// Whether the command checks for Ctrl-C (a study); others stop at once.
+static CANCELLABLE: AtomicBool = AtomicBool::new(false);
 
 /// Exit status of a command stopped by Ctrl-C (128 + SIGINT, the shells' convention).
 pub const CANCELLED_EXIT: i32 = 130;
 
-/// Installs the Ctrl-C handler (once, at start).
-pub fn catch_ctrl_c() {
+/// Installs the Ctrl-C handler (once, at start). During a write it
+/// removes the temporary files and exits; before, a `cancellable` command
+/// (a study) is asked to stop and any other exits at once.
+pub fn catch_ctrl_c(cancellable: bool) {
+    CANCELLABLE.store(cancellable, Ordering::SeqCst);
     // Without a handler (it cannot be installed) Ctrl-C ends the process
-    // as usual, which also writes nothing half-done.
+    // as usual, which also replaces no file (a temporary one may remain).
     let _ = ctrlc::set_handler(|| {
+        if let Some(what) = abandon_writes() {
+            eprintln!("\nerror: cancelled: {what}");
+            std::process::exit(CANCELLED_EXIT);
+        }
+        if !CANCELLABLE.load(Ordering::SeqCst) {
+            eprintln!("\nerror: cancelled: interrupted (Ctrl-C); nothing written");
+            std::process::exit(CANCELLED_EXIT);
+        }
         if INTERRUPTED.swap(true, Ordering::SeqCst) {
             eprintln!("\nerror: cancelled: interrupted twice; nothing written");
             std::process::exit(CANCELLED_EXIT);

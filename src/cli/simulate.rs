@@ -1,11 +1,14 @@
 //! `wheelrail simulate`: one deterministic run as JSON or CSV.
 
 use super::args::{ModelArgs, SeriesFormat, SimulateArgs};
-use super::output::write_out;
+use super::output::Out;
 use super::parse_assignment;
-use serde_json::{json, Map, Value};
+use serde::Serialize;
+use serde_json::Value;
+use std::collections::BTreeMap;
+use std::io::{self, Write};
 use wheelrail::error::{Error, Result};
-use wheelrail::model::{simulate, ContactFactors, Method, Model, Output, Params, SolverOptions};
+use wheelrail::model::{simulate, ContactFactors, Method, Model, Output, Params, SolverOptions, Trajectory};
 
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let method = match &args.method {
@@ -14,32 +17,50 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     };
     let (model, options) = model_for(method, &args.model)?;
     let outputs = selected_outputs(&args.series)?;
+    let out = Out::check("out", args.out.as_deref())?;
     let traj = simulate(&model, &options)?;
-    let text = match args.format {
-        SeriesFormat::Json => {
-            let series: Map<String, Value> = outputs
-                .iter()
-                .map(|&o| (o.id().to_string(), json!(traj.get(o))))
-                .collect();
-            json!({"t": traj.t, "series": series, "stats": traj.stats}).to_string()
-        }
-        SeriesFormat::Csv => {
-            let mut s = std::iter::once("t")
-                .chain(outputs.iter().map(|o| o.id()))
-                .collect::<Vec<_>>()
-                .join(",");
-            s.push('\n');
-            for (k, t) in traj.t.iter().enumerate() {
-                s += &t.to_string();
-                for &o in &outputs {
-                    s += &format!(",{}", traj.get(o)[k]);
-                }
-                s.push('\n');
-            }
-            s
-        }
+    out.write(&|w| match args.format {
+        SeriesFormat::Json => write_json(&traj, &outputs, w),
+        SeriesFormat::Csv => write_csv(&traj, &outputs, w),
+    })
+}
+
+/// The run as JSON. Keys in alphabetical order, the series' too: the
+/// order of the `serde_json::Map` this object was first built as, so the
+/// bytes stay those of the page's fixtures.
+#[derive(Serialize)]
+struct RunJson<'a> {
+    series: BTreeMap<&'static str, &'a [f64]>,
+    stats: Value,
+    t: &'a [f64],
+}
+
+/// Streams the run's JSON into `w`: the series are serialised from the
+/// trajectory, never held as text.
+fn write_json(traj: &Trajectory, outputs: &[Output], w: &mut dyn Write) -> io::Result<()> {
+    let run = RunJson {
+        series: outputs.iter().map(|&o| (o.id(), traj.get(o))).collect(),
+        // Through a Value, so its keys are sorted as they were.
+        stats: serde_json::to_value(traj.stats).map_err(io::Error::from)?,
+        t: &traj.t,
     };
-    write_out(args.out.as_deref(), &text)
+    serde_json::to_writer(w, &run).map_err(io::Error::from)
+}
+
+/// Streams the run as CSV, one row per sample (numbers as `Display` prints them).
+fn write_csv(traj: &Trajectory, outputs: &[Output], w: &mut dyn Write) -> io::Result<()> {
+    let header: Vec<&str> = std::iter::once("t")
+        .chain(outputs.iter().map(|o| o.id()))
+        .collect();
+    writeln!(w, "{}", header.join(","))?;
+    for (k, t) in traj.t.iter().enumerate() {
+        write!(w, "{t}")?;
+        for &o in outputs {
+            write!(w, ",{}", traj.get(o)[k])?;
+        }
+        w.write_all(b"\n")?;
+    }
+    Ok(())
 }
 
 /// The parameters of `--set` and the tolerances, validated, for the default method.

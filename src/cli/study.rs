@@ -2,17 +2,18 @@
 //! library does the rest.
 
 use super::args::{FftArgs, McArgs, ModelArgs, ReportFormat, StudyArgs, UqArgs};
-use super::output::write_out;
+use super::output::{write_all, Body, Out};
 use super::parse_assignment;
 use super::progress::{check_interrupted, Ui};
 use super::simulate::model_from;
 use super::view::read_view_state;
+use std::io::{self, Write};
 use wheelrail::error::{Error, Result};
 use wheelrail::model::simulate;
 use wheelrail::study::{
-    adaptive_stats_csv, adaptive_study, analyse, fft_csv, fft_report, heatmap_csv, mc_stats_csv,
-    monte_carlo_with, pce_stats_csv, run_all_with, FftConfig, StudyConfig, StudyPlan, UncertainSpec,
-    LOO_WARNING,
+    adaptive_study, analyse, fft_report, monte_carlo_with, run_all_with, write_adaptive_stats_csv,
+    write_fft_csv, write_heatmap_csv, write_mc_stats_csv, write_pce_stats_csv, FftConfig, StudyConfig,
+    StudyPlan, UncertainSpec, LOO_WARNING,
 };
 
 /// The study config: the `--config` file's (or the defaults), then every
@@ -76,8 +77,32 @@ fn with_flags(mut c: StudyConfig, uq: &UqArgs, model: &ModelArgs) -> Result<Stud
     Ok(c)
 }
 
-fn json<T: serde::Serialize>(value: &T) -> String {
-    serde_json::to_string(value).expect("reports are plain data")
+/// Streams a report as JSON into `w`.
+fn write_json<T: serde::Serialize>(value: &T, w: &mut dyn Write) -> io::Result<()> {
+    serde_json::to_writer(w, value).map_err(io::Error::from)
+}
+
+/// A study's output paths (`--out`, `--pdf-csv`), checked before any run.
+struct StudyOuts {
+    report: Out,
+    pdf_csv: Option<Out>,
+}
+
+impl StudyOuts {
+    fn check(args: &StudyArgs) -> Result<StudyOuts> {
+        let report = Out::check("out", args.out.as_deref())?;
+        let pdf_csv = match args.pdf_csv.as_deref() {
+            None => None,
+            Some(p) => Some(Out::check("pdf-csv", Some(p))?),
+        };
+        if let Some(pdf) = pdf_csv.as_ref().filter(|pdf| pdf.same_file(&report)) {
+            return Err(Error::new(
+                "pdf-csv",
+                format!("'{}' is the file of --out too: give each its own", pdf.shown()),
+            ));
+        }
+        Ok(StudyOuts { report, pdf_csv })
+    }
 }
 
 /// Warns on stderr where the surrogate is poor (stdout stays pure JSON).
@@ -88,21 +113,21 @@ fn warn_loo(loo: &[f64]) {
     }
 }
 
-/// Writes the report (and the PDF table) once the study is complete, and
-/// nothing if it was interrupted.
-fn write_report(args: &StudyArgs, report: String, pdf_csv: Option<String>) -> Result<()> {
+/// Writes the report (and the PDF table: `pce`, `mc`) once the study is
+/// complete, and nothing if it was interrupted.
+fn write_report(outs: &StudyOuts, report: Body<'_>, pdf: Option<Body<'_>>) -> Result<()> {
     check_interrupted()?;
-    write_out(args.out.as_deref(), &report)?;
-    match (&args.pdf_csv, pdf_csv) {
-        (Some(path), Some(table)) => write_out(Some(path), &table),
-        _ => Ok(()),
+    match (&outs.pdf_csv, pdf) {
+        (Some(out), Some(table)) => write_all(&[(&outs.report, report), (out, table)]),
+        _ => outs.report.write(report),
     }
 }
 
 pub fn pce(args: &StudyArgs, ui: Ui) -> Result<()> {
     let config = config_from(&args.uq, &args.model)?;
+    let outs = StudyOuts::check(args)?;
     if config.adaptive {
-        return pce_adaptive(&config, args, ui);
+        return pce_adaptive(&config, args, &outs, ui);
     }
     let plan = StudyPlan::new(config)?;
     let bar = ui.bar("pce", plan.n_points());
@@ -111,35 +136,42 @@ pub fn pce(args: &StudyArgs, ui: Ui) -> Result<()> {
     drop(bar);
     let report = analyse(&plan, &det, &runs, None)?;
     warn_loo(&report.loo_error);
-    let text = match args.format {
-        ReportFormat::Json => json(&report),
-        ReportFormat::Csv => pce_stats_csv(&report),
+    let body = |w: &mut dyn Write| match args.format {
+        ReportFormat::Json => write_json(&report, w),
+        ReportFormat::Csv => write_pce_stats_csv(&report, w),
     };
-    let pdf = args.pdf_csv.as_ref().map(|_| heatmap_csv(&report.t, &report.pdf));
-    write_report(args, text, pdf)
+    write_report(
+        &outs,
+        &body,
+        Some(&|w| write_heatmap_csv(&report.t, &report.pdf, w)),
+    )
 }
 
 /// `pce --adaptive`: warnings say what the picture is made of; the LOO
 /// stays in the report (its chart), not in the warnings. The bar's total
 /// grows as the study adds runs.
-fn pce_adaptive(config: &StudyConfig, args: &StudyArgs, ui: Ui) -> Result<()> {
+fn pce_adaptive(config: &StudyConfig, args: &StudyArgs, outs: &StudyOuts, ui: Ui) -> Result<()> {
     let bar = ui.bar("pce --adaptive", config.max_runs);
     let report = adaptive_study(config, &bar.stage(0, 0))?;
     drop(bar);
     for note in &report.notes {
         eprintln!("warning: {note}");
     }
-    let text = match args.format {
-        ReportFormat::Json => json(&report),
-        ReportFormat::Csv => adaptive_stats_csv(&report),
+    let body = |w: &mut dyn Write| match args.format {
+        ReportFormat::Json => write_json(&report, w),
+        ReportFormat::Csv => write_adaptive_stats_csv(&report, w),
     };
-    let pdf = args.pdf_csv.as_ref().map(|_| heatmap_csv(&report.t, &report.pdf));
-    write_report(args, text, pdf)
+    write_report(
+        outs,
+        &body,
+        Some(&|w| write_heatmap_csv(&report.t, &report.pdf, w)),
+    )
 }
 
 pub fn mc(args: &McArgs, ui: Ui) -> Result<()> {
     let mut config = config_from(&args.study.uq, &args.study.model)?;
     config.runs = args.runs.unwrap_or(config.runs);
+    let outs = StudyOuts::check(&args.study)?;
     let plan = StudyPlan::new(config)?;
     let n = plan.config().runs;
     let bar = ui.bar("mc", plan.n_points() + n);
@@ -150,16 +182,15 @@ pub fn mc(args: &McArgs, ui: Ui) -> Result<()> {
     let edges = (pce.pdf.edges[0], *pce.pdf.edges.last().expect("bins ≥ 1"));
     let report = monte_carlo_with(&plan, &runs, n, Some(edges), &bar.stage(plan.n_points(), 0))?;
     drop(bar);
-    let text = match args.study.format {
-        ReportFormat::Json => json(&report),
-        ReportFormat::Csv => mc_stats_csv(&report),
+    let body = |w: &mut dyn Write| match args.study.format {
+        ReportFormat::Json => write_json(&report, w),
+        ReportFormat::Csv => write_mc_stats_csv(&report, w),
     };
-    let pdf = args
-        .study
-        .pdf_csv
-        .as_ref()
-        .map(|_| heatmap_csv(&report.t, &report.pdf));
-    write_report(&args.study, text, pdf)
+    write_report(
+        &outs,
+        &body,
+        Some(&|w| write_heatmap_csv(&report.t, &report.pdf, w)),
+    )
 }
 
 pub fn fft(args: &FftArgs, ui: Ui) -> Result<()> {
@@ -169,6 +200,7 @@ pub fn fft(args: &FftArgs, ui: Ui) -> Result<()> {
             "a spectrum has no PDF: give it to pce or mc",
         ));
     }
+    let outs = StudyOuts::check(&args.study)?;
     let uq = &args.study.uq;
     let stochastic = uq.config.is_some() || uq.preset.is_some() || !uq.uncertain.is_empty();
     let mut config = config_from(uq, &args.study.model)?;
@@ -189,9 +221,9 @@ pub fn fft(args: &FftArgs, ui: Ui) -> Result<()> {
         let runs = run_all_with(&plan, &bar.stage(0, 0))?;
         fft_report(&fft, &det, Some(&runs))?
     };
-    let text = match args.study.format {
-        ReportFormat::Json => json(&report),
-        ReportFormat::Csv => fft_csv(&report),
+    let body = |w: &mut dyn Write| match args.study.format {
+        ReportFormat::Json => write_json(&report, w),
+        ReportFormat::Csv => write_fft_csv(&report, w),
     };
-    write_report(&args.study, text, None)
+    write_report(&outs, &body, None)
 }

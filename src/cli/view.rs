@@ -2,7 +2,7 @@
 //! to a page link and back, and reading a study file for `--config`.
 
 use super::args::{ConfigArgs, UrlArgs};
-use super::output::write_out;
+use super::output::print;
 use std::io::Read;
 use std::path::Path;
 use wheelrail::error::{Error, Result};
@@ -41,14 +41,11 @@ pub fn url(args: &UrlArgs) -> Result<()> {
     let state = read_view_state(&args.file)?;
     check(&state)?;
     let base = args.base.split(['?', '#']).next().unwrap_or("");
-    write_out(None, &format!("{base}{}", state.to_query()))
+    print(&format!("{base}{}", state.to_query()))
 }
 
 pub fn config(args: &ConfigArgs) -> Result<()> {
     let state = ViewState::from_url(&args.from_url)?;
     check(&state)?;
-    write_out(
-        None,
-        &serde_json::to_string_pretty(&state).expect("the view state is plain data"),
-    )
+    print(&serde_json::to_string_pretty(&state).expect("the view state is plain data"))
 }
