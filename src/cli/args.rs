@@ -105,7 +105,8 @@ pub struct SimulateArgs {
     pub series: Vec<String>,
     #[arg(long, value_enum, default_value = "json")]
     pub format: SeriesFormat,
-    /// Write to FILE instead of stdout.
+    /// Write to FILE instead of stdout, whole or not at all (a link's target is
+    /// replaced, the link kept; a FIFO, a device or /dev/stdout is written in place; `-` is stdout).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
@@ -175,7 +176,7 @@ pub struct StudyArgs {
     /// json: the whole report; csv: the statistics over time (or the spectrum), one row per time.
     #[arg(long, value_enum, default_value = "json")]
     pub format: ReportFormat,
-    /// Write to FILE instead of stdout (only once the study is complete).
+    /// Write to FILE instead of stdout, only once the study is complete (as simulate's --out).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Also write the PDF over time as a long table t,bin_lo,bin_hi,density (pce and mc).
@@ -259,7 +260,7 @@ pub struct PlotArgs {
     /// Height of the SVG in pixels.
     #[arg(long)]
     pub height: Option<u32>,
-    /// The SVG file to write (must end in .svg; required).
+    /// The SVG file to write (a file's name must end in .svg; `-` is stdout; required).
     #[arg(long)]
     pub out: Option<PathBuf>,
     #[command(flatten)]

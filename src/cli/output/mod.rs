@@ -13,16 +13,17 @@
 //!
 //! A folder, a missing folder, a block device or a socket is refused by
 //! name. Ctrl-C during a write removes the temporary files and exits
-//! (`sink::abandon_writes`).
+//! (`writing::abandon_writes`).
 
 mod sink;
 mod target;
+mod writing;
 
-pub use sink::abandon_writes;
 use std::io::{self, Write};
 use std::path::Path;
 use target::Target;
 use wheelrail::error::{Error, Result};
+pub use writing::abandon_writes;
 
 /// An output path checked for its option: where the bytes will go.
 pub struct Out {
@@ -80,23 +81,23 @@ impl Out {
 /// renamed into place together. On failure no file is replaced.
 pub fn write_all(outputs: &[(&Out, Body<'_>)]) -> Result<()> {
     let (files, through): (Vec<_>, Vec<_>) = outputs.iter().partition(|(o, _)| o.is_file());
-    sink::begin();
+    writing::begin();
     let mut done = Vec::new();
     for (out, body) in files.iter().chain(&through) {
         match write_one(out, *body) {
             Ok(Some(temp)) => done.push(temp),
             Ok(None) => {}
             Err(e) => {
-                sink::abort();
+                writing::abort();
                 return Err(out.failed(e));
             }
         }
     }
-    sink::commit(&done).map_err(|(k, e)| files[k].0.failed(e))
+    writing::commit(&done).map_err(|(k, e)| files[k].0.failed(e))
 }
 
 /// One output; a reader that stops early (`… | head`) is not an error.
-fn write_one(out: &Out, body: Body<'_>) -> io::Result<Option<sink::Finished>> {
+fn write_one(out: &Out, body: Body<'_>) -> io::Result<Option<writing::Finished>> {
     let result =
         sink::Sink::open(&out.target, &out.shown).and_then(|mut s| body(&mut s).and_then(|_| s.finish()));
     match result {

@@ -137,23 +137,11 @@ pub fn same_name(a: &Path, b: &Path) -> bool {
     entry(a) == entry(b)
 }
 
-/// The temporary name beside `path` that a file is written under.
-pub fn temp_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map_or("out".into(), |n| n.to_string_lossy().into_owned());
-    path.with_file_name(format!(".{name}.{}.part", std::process::id()))
-}
-
 /// Creates and removes a temporary file beside `path`, so an unwritable
 /// folder is refused now rather than after the run.
 fn writable_folder(path: &Path) -> std::result::Result<(), String> {
-    let probe = temp_path(path);
-    match fs::OpenOptions::new().write(true).create_new(true).open(&probe) {
-        Ok(_) => {
-            let _ = fs::remove_file(&probe);
-            Ok(())
-        }
+    match super::writing::probe(path) {
+        Ok(()) => Ok(()),
         Err(e) => Err(format!(
             "cannot be written: no new file can be made in '{}': {e}",
             folder_of(path).display()
