@@ -29,7 +29,10 @@ if [ "$have" = "$want" ] && command -v wasm-bindgen-test-runner >/dev/null; then
   log "wasm-bindgen-cli $have: present"
 else
   log "installing wasm-bindgen-cli $want (was: ${have:-none}; takes a few minutes)"
-  cargo install wasm-bindgen-cli --version "$want" --force
+  # Without its default TLS feature: the runner's TLS only downloads web drivers,
+  # which our tests never do (they run on node), and it brings aws-lc-sys, a C
+  # library built with cmake: 16 crates of the 166 and much of the install's time.
+  cargo install wasm-bindgen-cli --version "$want" --no-default-features --force
 fi
 
 # 3. The browsers from Debian (only for the browser tests): chromium, and firefox-esr for the
