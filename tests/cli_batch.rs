@@ -363,7 +363,9 @@ fn mc_and_fft_csv_hold_their_json() {
 
 // ------------------------------------------------------------------ study files
 
-/// What the page's `wheelrail.getState()` returns for its default view.
+/// What the page's `wheelrail.getState()` returns for its default view
+/// with the adaptive study unticked (`?adaptive=0`): the paper's method,
+/// the CLI's default, so the files below run what the flags run.
 fn page_default_state() -> Value {
     json!({
         "preset": "marr", "uncertain": [{"id": "marr", "delta": 0.5, "alpha": 1}], "order": 4, "points": null,
@@ -541,7 +543,8 @@ fn url_and_config_move_a_view_both_ways() {
     assert_eq!(
         url.trim(),
         "http://127.0.0.1:8080/?preset=a%2Bb&u=a:0.25:1,b:0.5:3&order=4&scheme=hammersley&seed=1&bins=10\
-         &samples=5000&range=0.1,0.4&output=mu_total&fft=z_r&t0=1.7&t1=4&window=hann&set=marr:0.00004,train_speed:30"
+         &samples=5000&range=0.1,0.4&output=mu_total&fft=z_r&t0=1.7&t1=4&window=hann&set=marr:0.00004,train_speed:30\
+         &adaptive=0"
     );
     let back: Value = serde_json::from_str(&text_of(&["config", "--from-url", url.trim()])).unwrap();
     assert!(same(&back, &state), "the link gives back the state: {back}");

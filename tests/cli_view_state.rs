@@ -217,3 +217,45 @@ fn same_in_state_js(states: &[ViewState]) {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The page's default is the adaptive study, and a link or study file read by the
+/// CLI means what it means in the page: without `adaptive=0` it is adaptive, while
+/// the CLI's own flags keep the paper's method (`pce --help` says how to ask).
+#[test]
+fn a_link_without_adaptive_0_is_adaptive_in_the_cli_too() {
+    let cli = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_wheelrail"))
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let state = |url: &str| -> Value { serde_json::from_str(&cli(&["config", "--from-url", url])).unwrap() };
+    assert_eq!(
+        state("http://127.0.0.1:8080/?preset=marr")["adaptive"],
+        Value::Bool(true)
+    );
+    assert_eq!(state("http://127.0.0.1:8080/")["adaptive"], Value::Bool(true));
+    assert_eq!(
+        state("http://127.0.0.1:8080/?preset=marr&adaptive=0")["adaptive"],
+        Value::Bool(false)
+    );
+    // the page's default link is the default state's, short; the paper's method adds adaptive=0
+    let default = ViewState::default();
+    assert!(!default.to_query().contains("adaptive"), "{}", default.to_query());
+    let paper = ViewState {
+        adaptive: false,
+        ..ViewState::default()
+    };
+    assert!(paper.to_query().ends_with("&adaptive=0"));
+    let help = cli(&["pce", "--help"]);
+    assert!(
+        help.contains("--adaptive") && help.contains("paper's method"),
+        "{help}"
+    );
+    assert!(
+        help.contains("adaptive=0"),
+        "pce --help says what a link means: {help}"
+    );
+}

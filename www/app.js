@@ -4,7 +4,7 @@
 // window.wheelrail (api.js). Drawing stays on this thread, the one job
 // it keeps, since plotters-canvas measures text through the document.
 import { engine, engineModule, loadEngine, startWorkers } from './engine.js';
-import { $, fmt, fitCanvas, abortError, stopper, fieldOf } from './dom.js';
+import { $, el, fmt, fitCanvas, abortError, stopper, fieldOf } from './dom.js';
 import { installApi } from './api.js';
 import { buildControls, readControls, writeControls, updateBasisInfo, matchPreset, setStatus, showError, clearError, readSet, writeSet, applyGroup, paramOf } from './controls.js';
 import { Previewer, drawPreview, stepsOf } from './preview.js';
@@ -12,7 +12,7 @@ import { GROUPS, fromPosition, rangeOf } from './sliders.js';
 import { startStudy, fitSpread, nextJob } from './runner.js';
 import { chartsOf, drawSimulator, drawChart, SIMULATOR_CANVASES } from './charts.js';
 import { download, setDownloads } from './exports.js';
-import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig } from './state.js';
+import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig, paperConfig, defaultPoints } from './state.js';
 import { embedChart } from './embed.js';
 import { describeCharts } from './chart-text.js';
 
@@ -57,7 +57,7 @@ const preview = { shown: null, pinned: null, owner: 'study', draws: 0, error: fa
 
 // ---------------------------------------------------------------- public API
 const api = installApi({
-  run: (config) => runConfig(config, { fromApi: true }),
+  run: (config) => runConfig(withDefaultMode(config), { fromApi: true }),
   getState: () => clone(state),
   setState: (s) => setState(s),
   preview: (req) => previewApi(req),
@@ -98,14 +98,30 @@ async function main() {
   setStatus('Ready.');
   api.resolve();
   // A first picture (or the view the link describes) without a click; its summary is
-  // wheelrail.firstRun (null if something newer took over), its span marked for traces.
+  // wheelrail.firstRun (null if something newer took over), its span marked for traces. With the
+  // adaptive study (the default) that picture is the paper's surrogate, and the refinement that
+  // follows is wheelrail.firstRefined: the refined summary, or a cancelled one (`cancelled`) when
+  // it was stopped; null when the load ran the paper's method alone or failed.
   performance.mark('wheelrail-first-run-start');
-  const first = runState(state);
-  window.wheelrail.firstRun = first.then(
-    (s) => (performance.mark('wheelrail-first-run-end'), s),
-    () => null,
+  let shown;
+  const firstShown = new Promise((resolve) => (shown = resolve));
+  const first = runState(state, { onFirst: shown });
+  first.then(shown, () => shown(null)); // the paper's method alone: its end is its first picture
+  window.wheelrail.firstRun = firstShown.then((s) => (s && performance.mark('wheelrail-first-run-end'), s));
+  window.wheelrail.firstRefined = first.then(
+    (s) => (s.picture === 'adaptive' || s.cancelled ? s : null),
+    (err) => (err && err.summary) || null,
   );
-  window.wheelrail.firstRun.then(startPreviewer);
+  // the preview's worker once the load's study is over: its start-up would take a core from the
+  // refinement (a drag before that starts it, and stops the refinement)
+  first.finally(startPreviewer).catch(() => {});
+}
+
+/** wheelrail.run(config): a config that does not say `adaptive` runs the adaptive study, the page's
+ *  default; `adaptive: false` the paper's method alone. */
+function withDefaultMode(config) {
+  if (config === null || typeof config !== 'object' || Array.isArray(config)) return config;
+  return config.adaptive === undefined || config.adaptive === null ? { ...config, adaptive: DEFAULTS.adaptive } : config;
 }
 
 function syncUrl() {
@@ -150,6 +166,8 @@ function wireEvents() {
     writeControls({ ...cur, preset: $('preset').value, uncertain: ids.map((id) => keep.get(id) || { id, delta: 0.5, alpha: 1 }) }, presets);
   });
   form.addEventListener('input', (e) => {
+    // a drag or a new setting: the refinement on screen is of the old values, stop it at once
+    stopRefining(e.target.dataset.role === 'slide' ? 'preview' : 'setting');
     if (e.target.dataset.role === 'slide') return onSlide(e.target);
     const row = e.target.closest('.uparam');
     if (row) {
@@ -167,8 +185,10 @@ function wireEvents() {
       running.cancel();
       running = null;
     }
-    // an adaptive study refined one output: another one is a study of its own
-    if (lastRun && !running && lastRun.summary && lastRun.summary.adaptive) runState(readControls(state)).catch(() => {});
+    // an adaptive study refined one output: another one is a study of its own (one still refining
+    // gives way to it at once)
+    const refining = running && running.refining && running.refining();
+    if (refining || (lastRun && !running && lastRun.summary && lastRun.summary.adaptive)) runState(readControls(state)).catch(() => {});
     else if (lastRun && !running) refitOutput($('output').value).catch(() => {});
   });
   // a typed value previews once it is complete (on change, not on every keystroke)
@@ -180,6 +200,12 @@ function wireEvents() {
     requestPreview(readSet(state.set)).catch(() => {});
   });
   $('pin').addEventListener('click', () => togglePin().catch(() => {}));
+  // the warning beside a picture without a stated error offers the adaptive study
+  $('quality').addEventListener('click', (e) => {
+    if (e.target.id !== 'run-adaptive') return;
+    $('adaptive').checked = true;
+    runState(readControls(state)).catch(() => {});
+  });
   $('stale-run').addEventListener('click', () => $('controls').requestSubmit());
   $('mc-run').addEventListener('click', () => runMonteCarlo().catch(() => {}));
   document.querySelectorAll('[data-download]').forEach((b) => b.addEventListener('click', () => downloadKind(b.dataset.download)));
@@ -203,16 +229,20 @@ function wireEvents() {
 
 // ---------------------------------------------------------------- charts
 /** A finished study's charts; the time series becomes the study's again. */
-function drawAll(charts) {
-  preview.owner = 'study';
-  $('series-note').textContent = 'deterministic, mean ± std';
-  drawSimulator(charts, LOO_WARN, { mc: !$('mc-plot').hidden });
+function drawAll(charts, { keepPreview = false } = {}) {
+  const skip = keepPreview && preview.owner === 'preview' ? ['series'] : [];
+  if (!skip.length) {
+    preview.owner = 'study';
+    $('series-note').textContent = 'deterministic, mean ± std';
+  }
+  drawSimulator(charts, LOO_WARN, { mc: !$('mc-plot').hidden, skip });
   describeCharts(charts, LOO_WARN);
 }
 
 function redraw() {
   try {
-    if (lastRun && !running) drawSimulator(lastRun.charts, LOO_WARN, { mc: !$('mc-plot').hidden, skip: preview.owner === 'preview' ? ['series'] : [] });
+    const charts = running && running.shown ? running.shown : lastRun && !running ? lastRun.charts : null;
+    if (charts) drawSimulator(charts, LOO_WARN, { mc: !running && !$('mc-plot').hidden, skip: preview.owner === 'preview' ? ['series'] : [] });
     if (preview.owner === 'preview' && preview.shown) drawShown();
   } catch (err) {
     showError(err.message);
@@ -235,6 +265,7 @@ function onSlide(slider) {
 
 /** Asks the preview worker for a run with `set`; a bad value is shown at its field and rejects. */
 async function requestPreview(set) {
+  stopRefining('preview');
   try {
     return await startPreviewer().request(set, state.output);
   } catch (err) {
@@ -320,6 +351,12 @@ function cancel() {
   running.cancel();
 }
 
+/** A drag (`preview`) or a new setting (`setting`) while an adaptive study refines: the refinement
+ *  stops at once, and the best so far (or the paper's picture, if no fresh run had arrived) stays. */
+function stopRefining(reason) {
+  if (running && running.refining && running.refining()) running.cancel(reason);
+}
+
 async function setState(partial) {
   const next = normalize({ ...clone(state), ...partial, fft: { ...state.fft, ...(partial.fft || {}) } });
   if ('embed' in partial) document.body.classList.toggle('embed', !!partial.embed);
@@ -327,15 +364,19 @@ async function setState(partial) {
   return runState(next);
 }
 
-async function runState(s) {
+async function runState(s, { onFirst = null } = {}) {
   const st = normalize(s);
-  return runConfig(toConfig(st), { viewState: st });
+  return runConfig(toConfig(st), { viewState: st, onFirst });
 }
 
 /** Runs one study; resolves to the summary of the page's interface or rejects with the engine's
  *  Error. The runner (runner.js) runs the simulations on the pool and the fit in the fit worker;
- *  this thread keeps each run's chosen output for the provisional heatmap, and draws. */
-async function runConfig(config, { fromApi = false, viewState = null } = {}) {
+ *  this thread keeps each run's chosen output for the provisional heatmap, and draws. An adaptive
+ *  study draws the paper's picture first (its summary goes to `onFirst`), then refines; the promise
+ *  resolves once the refinement is over or stopped. Every summary says what its picture is
+ *  (`picture`: 'paper' or 'adaptive') and its largest stated error (`pdf_error_max`, null for the
+ *  paper's surrogate, which states none). */
+async function runConfig(config, { fromApi = false, viewState = null, onFirst = null } = {}) {
   if (running) (running.abort || running.cancel)(); // a newer run: the older stops at once
   clearError();
   let study; // this thread's: checks the config, S, Q, cond, the provisional picture
@@ -352,16 +393,24 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   state = viewState ? normalize(viewState) : normalize({ ...fromConfig(config, presets), embed: state.embed });
   if (fromApi) writeControls(state, presets);
 
-  const job = nextJob();
   const gen = fitter.generation;
   const t0 = performance.now();
   const Q = study.nPoints;
   const total = Q + 1;
   const adaptive = config.adaptive === true;
+  // the first picture by the paper's method itself where the adaptive study's first design is the
+  // paper's (the same points; its runs at a tighter tolerance take ~1.7× as long): as fast as the
+  // paper's method alone, and the same numbers (runner.js, `paperFirst`)
+  const paperQ = () => config.points ?? defaultPoints(study.parameterIds().length, config.order ?? DEFAULTS.order, config.scheme ?? DEFAULTS.scheme);
+  const paperFirst = adaptive && Q === paperQ() ? { config: paperConfig(config), job: nextJob() } : null;
+  const job = nextJob(); // the study's own (the adaptive study's, when the paper's comes first)
   let done = 0;
   let firstCharts = null; // an adaptive study's first picture, shown while it refines
+  let firstSummary = null; // and its summary (wheelrail.firstRun's on the load)
+  let stoppedBy = null; // what stopped the refinement: 'cancel', 'preview' or 'setting'
   let refineAt = null; // the last progress of the refinement
   let freshDone = 0;
+  let recheckDone = 0; // the adaptive study's design runs after the paper's picture (paperFirst)
   let checking = false; // a batch is in and being fed
   let firstPicture = null;
   let drawScheduled = false;
@@ -383,7 +432,6 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   $('sum-loo').textContent = '…';
   $('sum-time').textContent = '…';
   $('sum-runs-box').hidden = !adaptive;
-  $('sum-err-box').hidden = !adaptive;
   $('sum-runs').textContent = '…';
   $('sum-err').textContent = '…';
   $('quality').textContent = '';
@@ -410,6 +458,7 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     config,
     job,
     Q,
+    paperFirst,
     // keep the chosen output here (a copy); the runner hands the whole run to the fit worker
     note: (task, flat) => (task.kind === 'det' ? study.noteDeterministic(flat) : study.notePoint(task.i, flat)),
     onRun: () => {
@@ -449,17 +498,34 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
       if (firstPicture !== null) provisionalTimer = setTimeout(() => provisional(true), FIT_PICTURE_MS);
     },
     // an adaptive study: the paper's picture now, then the refinement's progress
-    onFirstPicture: (reply) => {
+    onFirstPicture: (reply, timing) => {
       over = true; // no provisional picture after this one
       clearTimeout(fittingTimer);
       firstCharts = chartsOf(reply);
+      mine.shown = firstCharts;
+      const td = performance.now();
       drawAll(firstCharts);
-      if (firstPicture === null) firstPicture = performance.now() - t0;
-      $('heatmap-note').textContent = `the paper's surrogate (${total} runs); checking it with fresh runs…`;
-      $('heatmap-note').className = 'note provisional';
-      $('progress').max = state.max_runs;
-      $('progress').value = total;
-      setStatus(`refining: ${total} of ≤ ${state.max_runs} runs, validating the surrogate (target error ${state.target_error})`);
+      const drawn = performance.now();
+      if (firstPicture === null) firstPicture = drawn - t0;
+      firstSummary = { ...reply.summary, ...paperPicture(true), ...timed(timing, t0, drawn, drawn - td) };
+      showSummary(firstSummary);
+      $('progress').max = config.max_runs ?? state.max_runs;
+      $('progress').value = paperFirst ? 0 : total;
+      setStatus(
+        paperFirst
+          ? `refining: the paper's picture is drawn; the adaptive study's ${total} design runs follow, then fresh runs check it (target error ${config.target_error ?? state.target_error})`
+          : `refining: ${total} of ≤ ${config.max_runs ?? state.max_runs} runs, validating the surrogate (target error ${config.target_error ?? state.target_error})`,
+      );
+      if (onFirst) onFirst(firstSummary);
+    },
+    // after the paper's picture, the adaptive study's own design (the runs its loop starts from)
+    onRecheck: () => {
+      recheckDone += 1;
+      const now = performance.now();
+      if (now - progressAt < PROGRESS_MS && recheckDone < total) return;
+      progressAt = now;
+      $('progress').value = recheckDone;
+      setStatus(`refining: ${recheckDone} of ≤ ${config.max_runs ?? state.max_runs} runs, the adaptive study's design at its tighter integrator tolerance`);
     },
     onRefine: (p) => {
       refineAt = p;
@@ -487,7 +553,18 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
     const err = p.rounds.length ? `error ${fmt(p.error)} → ${p.target_error}` : `validating the surrogate (target error ${p.target_error})`;
     setStatus(`refining: ${runs} of ≤ ${p.max_runs} runs, ${err}${checking ? '; checking the batch' : ''}`);
   };
-  running = { cancel: handle.cancel, abort: handle.abort, job };
+  const mine = {
+    // Cancel, or (while refining) a drag or a new setting: `reason` says which, for the status
+    cancel: (reason = 'cancel') => {
+      if (handle.refining && !stoppedBy) stoppedBy = reason;
+      handle.cancel();
+    },
+    abort: handle.abort,
+    refining: () => handle.refining,
+    shown: null, // the charts on screen while refining
+    job,
+  };
+  running = mine;
   const cleanUp = () => {
     over = true;
     clearTimeout(provisionalTimer);
@@ -504,6 +581,8 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   } catch (err) {
     cleanUp();
     if (firstCharts) firstCharts.free();
+    // the paper's picture had been drawn: what the refinement's promise reports (wheelrail.firstRefined)
+    if (firstSummary) err.summary = { ...firstSummary, refining: false, cancelled: true };
     if (running) throw err; // a newer run or check took over the page: leave its status alone
     $('cancel').disabled = true;
     if (lastRun) {
@@ -522,19 +601,25 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   cleanUp();
   $('cancel').disabled = true;
   const { reply, refined } = result;
+  // an adaptive study stopped before a fresh run arrived keeps the paper's picture, drawn already
+  const unrefined = adaptive && !refined;
   let summary;
   try {
-    const charts = chartsOf(refined || reply);
-    if (firstCharts) firstCharts.free();
-    summary = refined ? { ...reply.summary, ...refined.summary } : reply.summary;
+    const charts = refined ? chartsOf(refined) : firstCharts || chartsOf(reply);
+    if (firstCharts && charts !== firstCharts) firstCharts.free();
+    summary = refined ? { ...reply.summary, ...refined.summary, picture: 'adaptive', refining: false } : { ...reply.summary, ...paperPicture(false) };
+    if (unrefined) Object.assign(summary, { adaptive: true, complete: false, cancelled: true, runs: total + freshDone });
     if (lastRun) lastRun.charts.free();
-    lastRun = { job, gen, charts, config, summary: null };
-    fitter.call('keep', { job }).catch(() => {});
+    // the fit worker's study of the picture drawn (the paper's, if the refinement stopped before one)
+    const held = result.job;
+    lastRun = { job: held, gen, charts, config: unrefined && paperFirst ? paperFirst.config : config, summary: null };
+    fitter.call('keep', { job: held }).catch(() => {});
     $('mc-plot').hidden = true;
     $('mc-result').textContent = '';
     const td = performance.now();
-    drawAll(charts);
-    summary.draw_ms = performance.now() - td;
+    // a refinement stopped by a drag leaves the time series to the preview being dragged
+    if (!unrefined) drawAll(charts, { keepPreview: stoppedBy === 'preview' });
+    summary.draw_ms = unrefined ? firstSummary.draw_ms : performance.now() - td;
     if (firstPicture === null) firstPicture = performance.now() - t0;
   } catch (err) {
     showError(err.message, fieldOf(err.message));
@@ -552,13 +637,27 @@ async function runConfig(config, { fromApi = false, viewState = null } = {}) {
   lastRun.summary = summary;
   showSummary(summary);
   showStale();
-  if (!refined) $('progress').value = total; // (a short fit never showed its "Fitting" status)
-  if (!refined) setStatus(`Done: ${total} simulations and the fit in ${(elapsed / 1000).toFixed(2)} s.`);
+  const why = { cancel: 'Cancelled while refining', preview: 'Refinement stopped by the preview', setting: 'Refinement stopped by a new setting' }[stoppedBy || 'cancel'];
+  if (!adaptive) $('progress').value = total; // (a short fit never showed its "Fitting" status)
+  if (!adaptive) setStatus(`Done: ${total} simulations and the fit in ${(elapsed / 1000).toFixed(2)} s.`);
+  else if (unrefined) setStatus(`${why}, before any fresh run: the paper's surrogate, which states no error.`);
   else if (summary.complete) setStatus(`Done: adaptive study, ${summary.runs} simulations in ${(elapsed / 1000).toFixed(2)} s, largest stated error ${fmt(summary.pdf_error_max)}.`);
-  else setStatus(`Cancelled while refining: the best so far, ${summary.runs} simulations, largest stated error ${fmt(summary.pdf_error_max)}.`);
+  else setStatus(`${why}: the best so far, ${summary.runs} simulations, largest stated error ${fmt(summary.pdf_error_max)}.`);
   $('mc-run').disabled = false;
   setDownloads(true);
   return summary;
+}
+
+/** What a summary of the paper's picture says of it: the paper's surrogate states no error of its
+ *  PDF (`refining`: fresh runs are checking it now). */
+function paperPicture(refining) {
+  return { picture: 'paper', pdf_error_max: null, refining };
+}
+
+/** Where the time to the first picture went ({simulations_ms, run_ms, boot_runs} from the runner). */
+function timed({ simulations_ms, run_ms, boot_runs }, t0, drawn, draw_ms) {
+  const run_mean_ms = run_ms.reduce((a, b) => a + b, 0) / run_ms.length;
+  return { elapsed_ms: drawn - t0, first_picture_ms: drawn - t0, simulations_ms, run_mean_ms, workers: pool.size, boot_runs, draw_ms };
 }
 
 function showSummary(s) {
@@ -568,15 +667,30 @@ function showSummary(s) {
   $('sum-loo').textContent = fmt(s.loo_max);
   $('sum-time').textContent = `${(s.elapsed_ms / 1000).toFixed(2)} s`;
   $('sum-runs-box').hidden = !s.adaptive;
-  $('sum-err-box').hidden = !s.adaptive;
-  if (s.adaptive) return showAdaptiveSummary(s);
+  if (s.picture === 'adaptive') return showAdaptiveSummary(s);
+  if (s.adaptive) $('sum-runs').textContent = s.runs ?? '…';
+  // the largest stated error of the picture on screen: the paper's surrogate states none
+  $('sum-err').textContent = s.refining ? 'none yet' : 'none';
+  $('sum-err').title = "the paper's surrogate states no error of its PDF";
   const notes = [];
-  if (s.loo_max > LOO_WARN) notes.push(`The surrogate is poor where the leave-one-out error exceeds ${LOO_WARN} (max ${fmt(s.loo_max)} at t = ${fmt(s.loo_max_t)} s): raise the order or check with Monte Carlo.`);
+  if (s.loo_max > LOO_WARN) notes.push(`The surrogate misses its own runs where the leave-one-out error exceeds ${LOO_WARN} (max ${fmt(s.loo_max)} at t = ${fmt(s.loo_max_t)} s).`);
   if (s.cond > 1e6) notes.push(`cond(A) = ${fmt(s.cond)} is large: the design is nearly singular.`);
-  $('quality').textContent = notes.length ? notes.join(' ') : `Surrogate looks good: leave-one-out error ≤ ${fmt(s.loo_max)}.`;
-  $('quality').className = notes.length ? 'quality bad' : 'quality';
+  const q = $('quality');
+  q.className = notes.length ? 'quality bad' : 'quality';
   const clip = s.clipped ? `, ${s.clipped} of ${s.samples_total} samples outside the range (clipped)` : '';
-  $('heatmap-note').textContent = `surrogate, ${s.samples} samples per time${clip}`;
+  if (s.refining) {
+    q.textContent = `${notes.join(' ')} The paper's surrogate: fresh runs are checking its PDF, which states no error until they are in.`.trim();
+    $('heatmap-note').textContent = `the paper's surrogate (${s.Q + 1} runs); checking it with fresh runs…`;
+    $('heatmap-note').className = 'note provisional';
+    return;
+  }
+  // no stated error: the leave-one-out error is no measure of the PDF's (docs/MODEL.md §12), and a
+  // higher order can make it worse (sleeper distance); the adaptive study states one
+  const loo = notes.length ? '' : `Leave-one-out error ≤ ${fmt(s.loo_max)}, but that measures the surrogate at its design points, not its PDF. `;
+  const button = el('button', { type: 'button', id: 'run-adaptive', text: 'Run the adaptive study' });
+  q.replaceChildren(`${notes.join(' ')} ${loo}This picture states no error of its PDF. `.trimStart(), button, ' states each time’s error (or check with Monte Carlo below).');
+  q.className = 'quality bad';
+  $('heatmap-note').textContent = `the paper's surrogate, ${s.samples} samples per time, no stated error${clip}`;
   $('heatmap-note').className = 'note';
 }
 
@@ -585,6 +699,7 @@ function showSummary(s) {
 function showAdaptiveSummary(s) {
   $('sum-runs').textContent = s.runs;
   $('sum-err').textContent = fmt(s.pdf_error_max);
+  $('sum-err').title = 'the largest Kolmogorov–Smirnov error stated for a time of the picture (≈ 95 % confidence)';
   const within = s.over_target === 0;
   $('quality').textContent = s.notes.length
     ? s.notes.map((n) => n.charAt(0).toUpperCase() + n.slice(1).replace('--max-runs', 'the budget') + '.').join(' ')

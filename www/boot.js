@@ -8,7 +8,7 @@
 // engine.js, pool.js and fit.js take what it holds (`compiled`, `bootWorker`, `bootStudy`);
 // workers started later (after a Cancel) are new ones.
 
-import { fromQuery, normalize, toConfig } from './state.js';
+import { fromQuery, normalize, toConfig, paperConfig, paperFirst } from './state.js';
 
 // the workers the page's inline script started (index.html, gallery.html), if it did
 const inline = globalThis.wheelrailBoot || null;
@@ -76,7 +76,9 @@ if (bootStudy) {
 
 function firstConfig() {
   try {
-    return toConfig(normalize(fromQuery(location.search).partial));
+    // an adaptive study whose first picture is the paper's method's runs that one first (app.js)
+    const s = normalize(fromQuery(location.search).partial);
+    return paperFirst(s) ? paperConfig(toConfig(s)) : toConfig(s);
   } catch {
     return null; // the page will say what is wrong with the link
   }

@@ -16,12 +16,17 @@
 // downloads) until the page says `keep` (a new run finished) or `drop` (a run
 // was cancelled or failed).
 import init, { Study } from './pkg/wheelrail.js';
+import { engineError } from './trap.js';
 
 // The page's first message is {module}: the engine it compiled (instantiating it is quick);
 // with module undefined the worker fetches and compiles it itself.
 let resolveModule;
 const moduleGiven = new Promise((resolve) => (resolveModule = resolve));
 const ready = moduleGiven.then((module) => init(module ? { module_or_path: module } : undefined));
+let engine = null; // the instance's exports (its memory), once instantiated
+ready.then((e) => (engine = e), () => {});
+// what a request does, for a named error
+const STEP = { begin: 'planning the study', det: 'keeping the runs', point: 'keeping the runs', fresh: 'keeping the runs', 'pdf-inputs': 'the fit', finish: 'the fit', 'refine-begin': 'the refinement', 'refine-next': 'the refinement', 'refine-feed': 'the refinement', 'refine-finish': 'the refinement', 'mc-start': 'the Monte Carlo check', mc: 'the Monte Carlo check', 'mc-finish': 'the Monte Carlo check', export: 'an export' };
 const studies = new Map(); // job -> Study
 
 function get(job) {
@@ -117,9 +122,10 @@ self.onmessage = async (ev) => {
     const out = op(msg) || {};
     self.postMessage({ rid: msg.rid, value: out.value }, out.transfer || []);
   } catch (err) {
-    // a trap (a panic in the engine) leaves this instance unusable: the page starts a fresh worker
-    const trap = err instanceof WebAssembly.RuntimeError;
-    self.postMessage({ rid: msg.rid, error: err && err.message ? err.message : String(err), trap });
+    // a trap (a failed allocation or a panic) leaves this instance unusable: the page starts a
+    // fresh worker
+    const { message, trap } = engineError(err, engine, STEP[msg.op] || 'the fit worker');
+    self.postMessage({ rid: msg.rid, error: message, trap });
   }
 };
 

@@ -1,8 +1,9 @@
 // The page's side of the fit worker (www/fit-worker.js): call(op, args,
 // transfer) posts one request and resolves to its reply (or rejects with the
 // engine's Error). Requests are answered in the order they were sent. If the
-// engine traps (a bug: a panic), the worker is replaced by a fresh one and
-// `generation` goes up: the studies the old one held are gone.
+// engine traps (out of memory, or a bug: a panic; www/trap.js names which),
+// the worker is replaced by a fresh one and `generation` goes up: the studies
+// the old one held are gone.
 import { bootWorker } from './boot.js';
 
 export class Fitter {
@@ -30,7 +31,8 @@ export class Fitter {
         if ('error' in m) p.reject(new Error(m.error));
         else p.resolve(m.value);
       }
-      if (m.trap) this.restart(new Error(`fit worker: the engine failed (${m.error}); its data is gone, run again`));
+      // the worker's message names the failure (fit-worker.js); whatever else waited on it fails alike
+      if (m.trap) this.restart(new Error(m.error));
     };
     w.onerror = (e) => this.restart(new Error(`fit worker: ${e.message || 'failed'}`));
     this.module.then((module) => w.postMessage({ module }), () => w.postMessage({ module: undefined }));

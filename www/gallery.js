@@ -121,7 +121,7 @@ function simulatorLink(f) {
 function deterministicRun() {
   if (!deterministic) {
     deterministic = enqueue(async () => {
-      const config = toConfig(normalize({ preset: 'marr' }));
+      const config = toConfig(normalize({ preset: 'marr', adaptive: false }));
       let flat;
       await workers.pool.run(config, [{ kind: 'det' }], (_, f) => (flat = f));
       const n = flat[0];
@@ -149,7 +149,7 @@ function caseOfPreset(preset, firstOutput) {
     const entry = { charts: new Map(), left: new Set(outputsOfCase(preset)), ms: 0 };
     entry.ready = enqueue(async () => {
       const t0 = performance.now();
-      const config = toConfig(normalize({ preset, uncertain: presets[preset].map((id) => ({ id, delta: 0.5, alpha: 1 })), output: firstOutput }));
+      const config = toConfig(normalize({ preset, uncertain: presets[preset].map((id) => ({ id, delta: 0.5, alpha: 1 })), output: firstOutput, adaptive: false }));
       const { pool, fitter } = workers;
       const job = nextJob();
       const probe = new engine.Study(config);

@@ -134,6 +134,7 @@ export class Pool {
    *  already out running (else they are replaced); `spare`: a job that a later one may drop.
    *  Typed arrays in a task are transferred to its worker, not copied. */
   run(config, tasks, onResult, { workers = null, keep = false, spare = false } = {}) {
+    if (!keep && this.broken) this.restart();
     const claim = this.claimAhead(config, tasks);
     if (!keep) this.replace(claim ? BOOT_JOB : null);
     const job = ++this.job;
@@ -178,11 +179,17 @@ export class Pool {
 
   onMessage(msg) {
     const cur = this.jobs.get(msg.job);
-    if (!cur) return; // a stale message from a cancelled or dropped job
+    if (!cur) {
+      // a stale message from a cancelled or dropped job; if its engine trapped, the workers are
+      // replaced before the next job that may stop the others (run without `keep`)
+      if (msg.trap) this.broken = true;
+      return;
+    }
     if (msg.error) {
       this.jobs.delete(msg.job);
-      // boot.js's first run failed (a bad link): the page's own run will say why
-      if (msg.job !== BOOT_JOB) this.restart();
+      // boot.js's first run failed (a bad link): the page's own run will say why; a trapped
+      // engine (msg.trap: out of memory, or a bug) is never called again, whichever job it ran
+      if (msg.job !== BOOT_JOB || msg.trap) this.restart();
       cur.reject(new Error(msg.error));
     } else if (msg.done) {
       this.partDone(msg.job);
@@ -199,6 +206,7 @@ export class Pool {
 
   /** Terminates every worker (any job still out rejects with an AbortError) and starts fresh ones. */
   restart() {
+    this.broken = false;
     for (const w of this.workers) w.terminate();
     const left = [...this.jobs.values()];
     this.jobs.clear();

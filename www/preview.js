@@ -17,10 +17,15 @@ export class Previewer {
     this.rid = 0;
     this.inFlight = null;
     this.waiting = null;
+    this.module = module;
+    this.spawn();
+  }
+
+  spawn() {
     this.worker = new Worker(new URL('./preview-worker.js', import.meta.url), { type: 'module', name: 'wheelrail-preview' });
     this.worker.onmessage = (ev) => this.onMessage(ev.data);
     this.worker.onerror = (e) => this.failAll(new Error(`preview: the worker failed (${e.message || 'no message'})`));
-    this.worker.postMessage({ module });
+    this.worker.postMessage({ module: this.module });
   }
 
   /** The worker is gone: every request still open rejects. */
@@ -55,6 +60,11 @@ export class Previewer {
     const req = this.inFlight;
     if (!req || msg.rid !== req.rid) return;
     this.inFlight = null;
+    // a trapped engine (out of memory, or a bug: www/trap.js) is never called again: a fresh worker
+    if (msg.trap) {
+      this.worker.terminate();
+      this.spawn();
+    }
     if (this.waiting) {
       const next = this.waiting;
       this.waiting = null;

@@ -26,27 +26,32 @@ export function studyTasks(Q) {
  *   onFitting():       every run is in, the fit starts
  *   onPartsOut():      the fit's PDF parts are out on the pool (this thread is free to draw)
  * An adaptive study (config.adaptive) goes on after that first fit (refineStudy): then
- *   onFirstPicture(reply):  the paper's design and surrogate, {summary, charts} (draw it now)
+ *   onFirstPicture(reply, {simulations_ms, run_ms, boot_runs}):  the paper's design and
+ *                           surrogate, {summary, charts} (draw it now), and where its time went
  *   onRefine(progress):     after each batch, {runs, max_runs, error, target_error, rounds}
  *   onFresh(last):          each fresh run in (last: the batch's last, the feed follows)
  * and the promise resolves with `refined` ({summary, charts} of the adaptive report) too; a
- * cancel() while refining stops the runs and resolves with the best so far (refined.summary
- * .complete false) instead of rejecting.
+ * cancel() while refining (`refining` true) stops the runs and resolves with the best so far
+ * (refined.summary.complete false) instead of rejecting, or with `refined` null when no fresh run
+ * had reached the fit worker (nothing states an error yet: the paper's picture stays).
+ *
+ * `paperFirst` ({config, job}: the paper's method's config and its own fit-worker job), for an
+ * adaptive study whose first design is the paper's: the first picture is then the paper's method
+ * itself, the same runs and numbers as without the adaptive study (its runs at the default
+ * integrator tolerance, ~1.7× quicker than the adaptive study's), and the adaptive study runs
+ * its own design after it (onRecheck(task) each run), fits it (not drawn) and refines. The
+ * promise's `job` is the fit-worker job that holds what is drawn last (the other is dropped),
+ * `reply` the adaptive study's own first fit, `paper` the paper's.
  */
-export function startStudy({ pool, fitter, config, job, Q, note = () => {}, onRun = () => {}, onFitting = () => {}, onPartsOut = () => {}, onFirstPicture = () => {}, onRefine = () => {}, onFresh = () => {} }) {
+export function startStudy({ pool, fitter, config, job, Q, paperFirst = null, note = () => {}, onRun = () => {}, onFitting = () => {}, onPartsOut = () => {}, onFirstPicture = () => {}, onRecheck = () => {}, onRefine = () => {}, onFresh = () => {} }) {
   const stop = stopper();
   const fail = (err) => stop.stop(err);
   const soft = stopper(); // Cancel while refining: keep the best so far
   let refining = false;
   const t0 = performance.now();
   const runMs = []; // each simulation's own time in its worker
-  fitter.call('begin', { job, config }).catch(fail);
-  const sims = pool.run(config, studyTasks(Q), (task, flat, ms) => {
-    runMs.push(ms);
-    note(task, flat);
-    fitter.call(task.kind === 'det' ? 'det' : 'point', { job, i: task.i, flat }, [flat.buffer]).catch(fail);
-    onRun(task);
-  });
+  const first = paperFirst || { config, job }; // the study of the first picture
+  const sims = runDesign({ pool, fitter, config: first.config, job: first.job, Q, fail, runMs, note, onRun });
   let poolJob = pool.job; // the simulations, then the fit's PDF parts
   // the runs boot.js started as the page loaded, which this study took (the load's first run)
   const boot_runs = pool.claimed.job === pool.job ? pool.claimed.tasks : 0;
@@ -55,23 +60,42 @@ export function startStudy({ pool, fitter, config, job, Q, note = () => {}, onRu
       await Promise.race([sims, stop.promise]);
       const simulations_ms = performance.now() - t0;
       onFitting();
-      const reply = await fitSpread({ pool, fitter, job, config, stop, onPoolJob: (id) => ((poolJob = id), onPartsOut()) });
-      if (!config.adaptive) return { reply, simulations_ms, run_ms: runMs, boot_runs };
+      const reply = await fitSpread({ pool, fitter, job: first.job, config: first.config, stop, onPoolJob: (id) => ((poolJob = id), onPartsOut()) });
+      if (!config.adaptive) return { reply, job, simulations_ms, run_ms: runMs, boot_runs };
+      // stopped while the fit was being joined (that step is not raced): no first picture then
+      if (stop.stopped) await stop.promise;
       refining = true;
-      onFirstPicture(reply);
+      onFirstPicture(reply, { simulations_ms, run_ms: runMs.slice(), boot_runs });
       const t1 = performance.now();
+      // the paper's picture stays (its job) when the refinement stops before stating an error
+      const unrefined = () => {
+        if (paperFirst) fitter.call('drop', { job }).catch(() => {});
+        return { reply, refined: null, job: first.job, simulations_ms, run_ms: runMs, boot_runs };
+      };
+      let own = reply; // the adaptive study's first fit
+      if (paperFirst) {
+        own = await redesign({ pool, fitter, config, job, Q, stop, soft, fail, runMs, onRecheck, onPoolJob: (id) => (poolJob = id) });
+        if (!own) return unrefined();
+      }
       const refined = await refineStudy({ pool, fitter, job, config, Q, stop, soft, onRefine, onFresh, runMs, onPoolJob: (id) => (poolJob = id) });
+      if (!refined) return unrefined();
+      if (paperFirst) fitter.call('drop', { job: first.job }).catch(() => {});
       refined.summary.refine_ms = performance.now() - t1;
-      return { reply, refined, simulations_ms, run_ms: runMs, boot_runs };
+      return { reply: own, paper: reply, refined, job, simulations_ms, run_ms: runMs, boot_runs };
     } catch (err) {
       pool.cancelJob(poolJob); // a failed fit or a forwarding error: stop the simulations too
       fitter.call('drop', { job }).catch(() => {});
+      if (paperFirst) fitter.call('drop', { job: first.job }).catch(() => {});
       throw err;
     }
   })();
   promise.catch(() => {});
   return {
     promise,
+    /** Whether the study is past its first picture and refining (a cancel() then keeps the best so far). */
+    get refining() {
+      return refining;
+    },
     cancel: () => {
       pool.cancelJob(poolJob); // rejects the simulations (or the PDF parts) with an AbortError
       if (refining) soft.stop(abortError()); // the refinement ends with what it has
@@ -83,6 +107,37 @@ export function startStudy({ pool, fitter, config, job, Q, note = () => {}, onRu
       fail(abortError());
     },
   };
+}
+
+/** The nominal run and the Q design points of `config` on the pool, each run forwarded, transferred,
+ *  to the fit worker's study `job` (begun here); resolves once all are in. */
+function runDesign({ pool, fitter, config, job, Q, fail, runMs, note = () => {}, onRun = () => {} }) {
+  fitter.call('begin', { job, config }).catch(fail);
+  return pool.run(config, studyTasks(Q), (task, flat, ms) => {
+    runMs.push(ms);
+    note(task, flat);
+    fitter.call(task.kind === 'det' ? 'det' : 'point', { job, i: task.i, flat }, [flat.buffer]).catch(fail);
+    onRun(task);
+  });
+}
+
+/** After the paper's picture (startStudy's `paperFirst`): the adaptive study's own design and
+ *  first fit, which its loop starts from; resolves to that fit's {summary, charts}, or to null when
+ *  `soft` stopped it (the paper's picture stays), and rejects when `stop` did. */
+async function redesign({ pool, fitter, config, job, Q, stop, soft, fail, runMs, onRecheck, onPoolJob }) {
+  const either = stopper(); // a newer run or a failure (stop), or Cancel (soft)
+  stop.promise.catch((err) => either.stop(err));
+  soft.promise.catch((err) => either.stop(err));
+  try {
+    const sims = runDesign({ pool, fitter, config, job, Q, fail, runMs, onRun: onRecheck });
+    onPoolJob(pool.job);
+    await Promise.race([sims, either.promise]);
+    const own = await fitSpread({ pool, fitter, job, config, stop: either, onPoolJob });
+    return soft.stopped ? null : own;
+  } catch (err) {
+    if (err.name === 'AbortError' && soft.stopped && !stop.stopped) return null;
+    throw err;
+  }
 }
 
 /** Fits `output` (undefined: the config's) of run `job` in the fit worker, with the PDF, the bulk
@@ -120,7 +175,8 @@ export async function fitSpread({ pool, fitter, job, config, output, stop, onPoo
  *  it asked for, so the report is the same. `Q`: the design's size (to run ahead from the start).
  *  `soft` stopped (Cancel): the runs stop and the fit worker assembles the best so far from what
  *  arrived. `stop` stopped (a failure, a newer run): rejects. Resolves to the fit worker's
- *  {summary, charts} of the adaptive report. */
+ *  {summary, charts} of the adaptive report, or to null when `soft` stopped it before any fresh
+ *  run reached the fit worker (the fit worker then still shows the first fit). */
 export async function refineStudy({ pool, fitter, job, config, Q = null, stop, soft, onRefine = () => {}, onFresh = () => {}, runMs = [], onPoolJob = () => {} }) {
   const race = (p) => Promise.race([p, stop.promise, soft.promise]);
   const fail = (err) => stop.stop(err);
@@ -134,6 +190,7 @@ export async function refineStudy({ pool, fitter, job, config, Q = null, stop, s
     return v;
   };
   const ahead = runAhead({ pool, config, counts: ms });
+  const sent = { fresh: 0 }; // fresh runs forwarded to the fit worker
   // the fresh runs the loop may ask for in all: the budget left after the nominal run and the design
   let budget = Q === null ? 0 : config.max_runs - 1 - Q;
   try {
@@ -152,7 +209,7 @@ export async function refineStudy({ pool, fitter, job, config, Q = null, stop, s
       if (!next) break;
       const { start, count } = next;
       const atol = next.atol ?? null;
-      await timed('runs_ms', runBatch({ pool, fitter, job, config, ahead, start, count, atol, fail, onFresh, runMs, onPoolJob }));
+      await timed('runs_ms', runBatch({ pool, fitter, job, config, ahead, start, count, atol, fail, onFresh, runMs, onPoolJob, sent }));
       from = start + count;
       // the next batch follows this one, as large or cut by the budget: run it ahead during the
       // feed (at this batch's tolerance: if the feed names another, they are dropped), once a feed
@@ -168,6 +225,8 @@ export async function refineStudy({ pool, fitter, job, config, Q = null, stop, s
     ahead.stop();
     ahead.clear();
   }
+  // stopped before any fresh run arrived: no stated error to assemble, the first fit stays
+  if (soft.stopped && sent.fresh === 0) return null;
   // not raced against `soft`: the fit worker answers once what it holds is assembled
   const reply = await Promise.race([fitter.call('refine-finish', { job }), stop.promise]);
   Object.assign(reply.summary, ms);
@@ -178,13 +237,14 @@ export async function refineStudy({ pool, fitter, job, config, Q = null, stop, s
  *  runs already run ahead at that tolerance go to the fit worker first (in order, so a batch cut
  *  short by Cancel keeps the most), the one in flight when it lands, and the pool runs the rest.
  *  Resolves once every run of the batch went to the fit worker. */
-function runBatch({ pool, fitter, job, config, ahead, start, count, atol, fail, onFresh, runMs, onPoolJob }) {
+function runBatch({ pool, fitter, job, config, ahead, start, count, atol, fail, onFresh, runMs, onPoolJob, sent }) {
   let left = count;
   let allIn;
   const all = new Promise((resolve) => (allIn = resolve));
   const forward = (k, flat, ms) => {
     runMs.push(ms);
     fitter.call('fresh', { job, k, flat }, [flat.buffer]).catch(fail);
+    sent.fresh += 1;
     left -= 1;
     onFresh(left === 0);
     if (left === 0) allIn();

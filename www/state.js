@@ -4,10 +4,13 @@
 // URL (query string), e.g.
 //   ?preset=marr&u=marr:0.5:1&order=4&scheme=hammersley&seed=1&bins=10&samples=5000
 //    &output=mu_total&fft=z_r&t0=1.7&t1=4&window=hann[&points=30][&range=0,1]
-//    [&set=train_speed:30,marr:4e-05][&adaptive=1&target_error=0.05&max_runs=1000][&embed=1]
+//    [&set=train_speed:30,marr:4e-05][&target_error=0.02][&max_runs=2000][&adaptive=0][&embed=1]
 // u = uncertain parameters, comma separated, each id:delta:alpha (alpha = beta).
 // set = model parameters away from their defaults, comma separated, each id:value (sorted by id).
-// adaptive, target_error, max_runs: the adaptive study; carried only when adaptive is on.
+// The adaptive study is the default (the picture on screen states its error): adaptive=0 asks for
+// the paper's method alone; target_error and max_runs are carried only when adaptive is on and
+// they differ from their defaults, so a default link stays short. (Links written before the
+// default changed carry adaptive=1&target_error=…&max_runs=…, which read as they did.)
 
 export const DEFAULTS = Object.freeze({
   preset: 'marr',
@@ -22,7 +25,7 @@ export const DEFAULTS = Object.freeze({
   output: 'mu_total',
   fft: { series: 'z_r', t0: 1.7, t1: 4, window: 'hann' },
   set: {},
-  adaptive: false,
+  adaptive: true,
   target_error: 0.05,
   max_runs: 1000,
   embed: false,
@@ -41,7 +44,8 @@ export function normalize(partial = {}) {
   const s = { ...d, ...partial };
   s.fft = { ...d.fft, ...(partial.fft || {}) };
   s.set = { ...(partial.set || {}) };
-  s.adaptive = !!s.adaptive;
+  // absent (or null) is the default, as src/study/view_state.rs reads it
+  s.adaptive = partial.adaptive === undefined || partial.adaptive === null ? d.adaptive : !!partial.adaptive;
   s.uncertain = (partial.uncertain ?? d.uncertain).map((u) =>
     typeof u === 'string' ? { id: u, delta: 0.5, alpha: 1 } : { id: u.id, delta: u.delta ?? 0.5, alpha: u.alpha ?? u.beta ?? 1 },
   );
@@ -71,10 +75,9 @@ export function toQuery(state) {
   const set = Object.keys(s.set).sort();
   if (set.length) q.set('set', set.map((id) => `${id}:${s.set[id]}`).join(','));
   if (s.adaptive) {
-    q.set('adaptive', '1');
-    q.set('target_error', s.target_error);
-    q.set('max_runs', s.max_runs);
-  }
+    if (s.target_error !== DEFAULTS.target_error) q.set('target_error', s.target_error);
+    if (s.max_runs !== DEFAULTS.max_runs) q.set('max_runs', s.max_runs);
+  } else q.set('adaptive', '0');
   if (s.embed) q.set('embed', '1');
   return '?' + q.toString().replace(/%2C/gi, ',').replace(/%3A/gi, ':');
 }
@@ -145,6 +148,21 @@ export function toConfig(state) {
     c.max_runs = s.max_runs;
   }
   return c;
+}
+
+/** The paper's method's config of an (adaptive) config: the same study without the adaptive keys,
+ *  as toConfig writes a state with adaptive off. */
+export function paperConfig(config) {
+  const { adaptive, target_error, max_runs, ...paper } = config;
+  return paper;
+}
+
+/** Whether an adaptive state's first design is the paper's (so that its first picture comes from the
+ *  paper's method itself: app.js, runner.js's `paperFirst`): with fewer than four uncertain inputs,
+ *  or given points (from four on the adaptive study starts from the order-2 design, src/study/
+ *  adaptive.rs SPARSE_FROM_DIMS). boot.js starts that study's runs as the page loads. */
+export function paperFirst(state) {
+  return !!state.adaptive && (state.points !== null && state.points !== undefined ? true : state.uncertain.length < 4);
 }
 
 /** Best-effort inverse of toConfig, for wheelrail.run(config): which view shows this config.

@@ -4,6 +4,7 @@
 // a trajectory, or (once the runs are in) a block of times of the fit's PDF.
 // Cancel = the page terminates this worker and starts a fresh one.
 import init, { Study } from './pkg/wheelrail.js';
+import { engineError } from './trap.js';
 
 // The page's first message is {module}: the engine it compiled (instantiating it is quick);
 // with module undefined the worker fetches and compiles it itself.
@@ -14,6 +15,9 @@ const startup = { script: clock() };
 let resolveModule;
 const moduleGiven = new Promise((resolve) => (resolveModule = resolve)).then((m) => ((startup.module = clock()), m));
 const ready = moduleGiven.then((module) => init(module ? { module_or_path: module } : undefined));
+let engine = null; // the instance's exports (its memory), once instantiated
+ready.then((e) => (engine = e), () => {});
+const WHAT = { det: 'the nominal run', point: 'a simulation', fresh: 'a simulation', mc: 'a Monte Carlo run', pdf: "the PDF's block of times" };
 let cached = { key: null, study: null };
 
 function studyFor(config) {
@@ -35,11 +39,13 @@ function shareOf(study, { of, at }) {
 self.onmessage = async (ev) => {
   if (ev.data && 'module' in ev.data && !('op' in ev.data) && !('job' in ev.data)) return resolveModule(ev.data.module);
   const { job, config } = ev.data;
+  let doing = 'planning the study';
   try {
     await ready;
     const study = studyFor(config);
     for (const task of ev.data.tasks.flatMap((t) => (t.kind === 'share' ? shareOf(study, t) : [t]))) {
       const t0 = performance.now();
+      doing = WHAT[task.kind] || 'a task';
       let flat;
       if (task.kind === 'det') flat = study.runDeterministic();
       else if (task.kind === 'point') flat = study.runPoint(task.i);
@@ -52,7 +58,9 @@ self.onmessage = async (ev) => {
     }
     self.postMessage({ job, done: true });
   } catch (err) {
-    self.postMessage({ job, error: err && err.message ? err.message : String(err) });
+    // a trap: the page replaces this worker (its instance must not run again)
+    const { message, trap } = engineError(err, engine, doing);
+    self.postMessage({ job, error: message, trap });
   }
 };
 

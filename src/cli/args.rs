@@ -115,6 +115,7 @@ pub struct SimulateArgs {
 pub struct UqArgs {
     /// A study file: the page's view state (`wheelrail.getState()`, or its
     /// "Whole result (JSON)" download), `-` for stdin; the flags given override it.
+    /// As in the page, a file without `"adaptive": false` is the adaptive study.
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
     /// One of the paper's twelve cases, e.g. marr or marr+track_stiffness+sleeper_distance.
@@ -154,8 +155,9 @@ pub struct UqArgs {
     /// PDF value range LO,HI (default: 0.5–99.5 % quantiles over all times).
     #[arg(long, value_delimiter = ',', num_args = 1)]
     pub range: Vec<f64>,
-    /// The adaptive study: validate the surrogate's distribution with fresh
-    /// runs and refine until every time's stated KS error is within the target.
+    /// The adaptive study (the page's default; without it, the paper's method):
+    /// validate the surrogate's distribution with fresh runs and refine until
+    /// every time's stated KS error is within the target.
     #[arg(long)]
     pub adaptive: bool,
     /// Adaptive: the KS error every time's PDF should reach, in (0, 1) (default 0.05).

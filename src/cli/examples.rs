@@ -15,7 +15,13 @@ Examples:
   wheelrail pce --preset marr                          # the paper's one-parameter case: S = 5, Q = 15
   wheelrail pce --preset marr+lateral --output F_n --format csv > stats.csv
   wheelrail pce --uncertain marr,train_speed --delta 0.2 --alpha 0 --beta 0 --pdf-csv pdf.csv
+  wheelrail pce --preset sleeper_distance --adaptive  # refine until each time's PDF states its error
   wheelrail pce --config study.json --seed 7          # the page's view state; flags override it
+
+The flags alone run the paper's method (its surrogate, no stated error of the PDF); --adaptive
+runs the adaptive study, which the page runs by default: it validates the surrogate with fresh
+runs and states each time's KS error (--target-error, --max-runs). A study file or page link
+means what it means in the page: without \"adaptive\": false (adaptive=0 in a link) it is adaptive.
 
 Progress goes to stderr when it is a terminal (--quiet hides it); Ctrl-C stops and writes nothing.";
 
@@ -46,7 +52,9 @@ Examples:
 pub const CONFIG: &str = "\
 Examples:
   wheelrail config --from-url 'http://127.0.0.1:8080/?preset=a%2Bb&u=a:0.5:1,b:0.5:1' > study.json
-  wheelrail pce --config study.json";
+  wheelrail pce --config study.json
+
+A link without adaptive=0 is the page's default, the adaptive study, and so is the file it gives.";
 
 pub const COMPLETIONS: &str = "\
 Examples:

@@ -87,7 +87,8 @@ impl Default for ViewState {
                 window: "hann".into(),
             },
             set: BTreeMap::new(),
-            adaptive: false,
+            // The adaptive study is the page's default: its picture states its error.
+            adaptive: true,
             target_error: 0.05,
             max_runs: 1000,
             embed: false,
@@ -220,10 +221,19 @@ impl ViewState {
                 .collect();
             q.push(("set", set.join(",")));
         }
+        // The adaptive study is the default: `adaptive=0` asks for the paper's
+        // method alone, and its settings are carried only where they differ
+        // from their defaults, so a default link stays short.
+        let d = ViewState::default();
         if self.adaptive {
-            q.push(("adaptive", "1".into()));
-            q.push(("target_error", js_number(self.target_error)));
-            q.push(("max_runs", self.max_runs.to_string()));
+            if self.target_error != d.target_error {
+                q.push(("target_error", js_number(self.target_error)));
+            }
+            if self.max_runs != d.max_runs {
+                q.push(("max_runs", self.max_runs.to_string()));
+            }
+        } else {
+            q.push(("adaptive", "0".into()));
         }
         if self.embed {
             q.push(("embed", "1".into()));
@@ -754,17 +764,36 @@ mod tests {
     }
 
     #[test]
-    fn adaptive_is_refused_where_the_study_does_not_know_it() {
-        let s = ViewState {
-            adaptive: true,
-            ..ViewState::default()
-        };
-        assert!(s
-            .to_query()
-            .ends_with("&adaptive=1&target_error=0.05&max_runs=1000"));
+    fn the_default_view_is_the_adaptive_study_and_adaptive_0_the_papers_method() {
+        let s = ViewState::default();
         let c = s.to_config().unwrap();
         assert!(c.adaptive);
         assert_eq!((c.target_error, c.max_runs), (0.05, 1000));
+        let paper = ViewState {
+            adaptive: false,
+            ..ViewState::default()
+        };
+        assert!(paper.to_query().ends_with("&window=hann&adaptive=0"));
+        assert_eq!(ViewState::from_url("?adaptive=0").unwrap(), paper);
+        assert!(!paper.to_config().unwrap().adaptive);
+        // Settings away from their defaults are carried, and only those.
+        let tight = ViewState {
+            target_error: 0.02,
+            ..ViewState::default()
+        };
+        assert!(tight.to_query().ends_with("&window=hann&target_error=0.02"));
+        assert_eq!(ViewState::from_url(&tight.to_query()).unwrap(), tight);
+        // A link written before the default changed reads as it did.
+        let old = ViewState::from_url("?preset=marr&adaptive=1&target_error=0.05&max_runs=1000").unwrap();
+        assert_eq!(old, ViewState::default());
+        assert!(
+            ViewState::from_url("?preset=marr&adaptive=1&max_runs=2000")
+                .unwrap()
+                .adaptive
+        );
+        // A study file without the field is adaptive, as in the page.
+        assert!(ViewState::from_json(json!({"preset": "marr"})).unwrap().adaptive);
+        assert!(ViewState::from_json(json!({"adaptive": null})).unwrap().adaptive);
     }
 
     #[test]

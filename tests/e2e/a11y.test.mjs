@@ -36,11 +36,12 @@ function report(v) {
   return v.map((x) => `${x.impact} ${x.id} (${x.nodes}×): ${x.help}; e.g. ${x.first.join(', ')}`).join('\n');
 }
 
-for (const scheme of ['light', 'dark']) {
-  test(`the page after a run has no serious axe-core violation (WCAG 2 A/AA, ${scheme})`, async () => {
+// the default (the adaptive study) in both schemes, and the paper's method, whose warning holds a button
+for (const [scheme, query] of [['light', ''], ['dark', ''], ['light', '?adaptive=0']]) {
+  test(`the page after a run has no serious axe-core violation (WCAG 2 A/AA, ${scheme}${query})`, async () => {
     const page = await openPage(env.context);
     await page.emulateMedia({ colorScheme: scheme });
-    await page.goto(env.url);
+    await page.goto(env.url + query);
     await page.waitForFunction(() => window.wheelrail && window.wheelrail.ready);
     await waitDone(page);
     // every control on show: the other model parameters' inactive δ and α fields too
@@ -73,7 +74,8 @@ async function texts(page) {
 test('each chart has a text alternative with its key numbers, kept in step with the chart', async () => {
   const page = await openPage(env.context, env.url);
   await page.waitForFunction(() => window.wheelrail && window.wheelrail.ready);
-  const summary = await page.evaluate(() => window.wheelrail.run({ preset: 'marr+lateral', output: 'mu_total', samples: 1000 }));
+  // the paper's method: its refit for another output follows
+  const summary = await page.evaluate(() => window.wheelrail.run({ preset: 'marr+lateral', output: 'mu_total', samples: 1000, adaptive: false }));
   let t = await texts(page);
   assert.match(t['pdf-heatmap'], /^Probability of each value of μ_total at each time over 0–4 s, 10 bins from /);
   // the summary's last mean, as the page rounds it, is in the heatmap's and the series' text

@@ -62,11 +62,9 @@ test('an adaptive run equals the native CLI and shows its runs and largest state
   assert.ok(!(await page.isHidden('#sum-err')));
   assert.ok(Math.abs(Number(await page.textContent('#sum-err')) - worst) <= 1e-3, 'the summary shows the largest stated error');
   assert.match(await page.textContent('#status'), /^Done: adaptive study/);
-  // the URL carries the mode and its settings
+  // the adaptive study at its default settings is the page's default: its URL says nothing of it
   const url = new URL(page.url());
-  assert.equal(url.searchParams.get('adaptive'), '1');
-  assert.equal(url.searchParams.get('target_error'), '0.05');
-  assert.equal(url.searchParams.get('max_runs'), '1000');
+  for (const k of ['adaptive', 'target_error', 'max_runs']) assert.equal(url.searchParams.get(k), null, `${k} in ${url.search}`);
   assert.equal(await page.isChecked('#adaptive'), true);
   // the whole result (the JSON download) is the adaptive report, the CLI's numbers
   const [dl] = await Promise.all([page.waitForEvent('download'), page.click('[data-download=json]')]);
@@ -236,5 +234,161 @@ test('bad adaptive settings are refused naming the field', { timeout: 120000 }, 
   await page.waitForFunction(() => !document.getElementById('error').hidden);
   assert.match(await page.textContent('#error'), /^target_error:/);
   assert.equal(await page.getAttribute('#target-error', 'aria-invalid'), 'true');
+  await page.close();
+});
+
+// ---------------------------------------------------------------- the page's default (issue: trust)
+
+/** Before the page loads: records, when wheelrail.firstRun and wheelrail.firstRefined resolve, what
+ *  the page then shows (its status, the summary's stated error, the quality line), and runs
+ *  `atFirst` (a function's source) right as the first picture is reported. */
+async function watchFirst(page, atFirst = null) {
+  await page.addInitScript((atFirst) => {
+    window.__seen = {};
+    const seen = (key) => (s) => {
+      const $ = (id) => document.getElementById(id);
+      window.__seen[key] = { summary: s, status: $('status').textContent, err: $('sum-err').textContent, quality: $('quality').textContent, at: performance.now() };
+      return s;
+    };
+    const poll = setInterval(() => {
+      const w = window.wheelrail;
+      if (!w || !w.firstRun) return;
+      clearInterval(poll);
+      w.firstRun.then(seen('first')).then((s) => atFirst && (0, eval)(`(${atFirst})`)(s));
+      w.firstRefined.then(seen('refined'));
+    }, 1);
+  }, atFirst);
+}
+
+const seenAll = (page) =>
+  page.waitForFunction(() => window.__seen && window.__seen.first && 'refined' in window.__seen, null, { timeout: 120000 }).then(() => page.evaluate(() => window.__seen));
+
+test('the default load draws the paper\'s picture first, then refines and states its error', { timeout: 180000 }, async () => {
+  const page = await openPage(env.context);
+  await watchFirst(page);
+  await page.goto(env.url);
+  const { first, refined } = await seenAll(page);
+  // firstRun: the paper's surrogate, drawn while the refinement starts, and says so
+  assert.equal(first.summary.picture, 'paper');
+  assert.equal(first.summary.refining, true);
+  assert.equal(first.summary.pdf_error_max, null, 'the paper\'s surrogate states no error');
+  assert.equal(first.summary.boot_runs, first.summary.Q + 1, 'its simulations started at boot');
+  assert.match(first.status, /^refining: the paper's picture is drawn; the adaptive study's 16 design runs follow/);
+  assert.equal(first.err, 'none yet');
+  assert.match(first.quality, /fresh runs are checking its PDF/);
+  // firstRefined: the refined picture, after it, with its largest stated error on screen
+  assert.ok(refined.at >= first.at);
+  assert.equal(refined.summary.picture, 'adaptive');
+  assert.equal(refined.summary.complete, true);
+  assert.ok(refined.summary.pdf_error_max > 0 && refined.summary.pdf_error_max <= 0.05, `stated error ${refined.summary.pdf_error_max}`);
+  assert.match(refined.status, /^Done: adaptive study, \d+ simulations .* largest stated error /);
+  assert.equal(Number(await page.textContent('#sum-err')), Number(refined.summary.pdf_error_max.toPrecision(4)));
+  assert.equal(await page.isChecked('#adaptive'), true);
+  // the default view keeps its short link
+  assert.equal(new URL(page.url()).search, '?preset=marr&u=marr:0.5:1&order=4&scheme=hammersley&seed=1&bins=10&samples=5000&output=mu_total&fft=z_r&t0=1.7&t1=4&window=hann');
+  const px = await inkedPixels(page, 'pdf-heatmap');
+  assert.ok(px.inked > 0.01 * px.w * px.h && px.colours > 2, 'the heatmap is drawn');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('adaptive=0 gives the paper\'s method alone, and its warning\'s button runs the adaptive study', { timeout: 180000 }, async () => {
+  const page = await openPage(env.context);
+  await watchFirst(page);
+  await page.goto(env.url + '?adaptive=0');
+  const { first, refined } = await seenAll(page);
+  assert.equal(first.summary.picture, 'paper');
+  assert.equal(first.summary.refining, false);
+  assert.equal(first.summary.pdf_error_max, null);
+  assert.equal(refined.summary, null, 'nothing refines');
+  assert.match(first.status, /^Done: 16 simulations and the fit/);
+  assert.equal(await page.isChecked('#adaptive'), false);
+  assert.equal(await page.textContent('#sum-err'), 'none');
+  // the warning says the picture states no error and offers the remedy that works
+  const quality = await page.textContent('#quality');
+  assert.match(quality, /states no error of its PDF/);
+  assert.doesNotMatch(quality, /raise the order/);
+  assert.equal(await page.getAttribute('#quality', 'class'), 'quality bad');
+  await page.click('#quality button#run-adaptive');
+  await page.waitForFunction(() => /^Done: adaptive study/.test(document.getElementById('status').textContent), null, { timeout: 120000 });
+  assert.equal(await page.isChecked('#adaptive'), true);
+  assert.ok(Number(await page.textContent('#sum-err')) <= 0.05);
+  assert.equal(await page.locator('#run-adaptive').count(), 0, 'a stated error: no button');
+  assert.equal(new URL(page.url()).searchParams.get('adaptive'), null, 'the link is the default again');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('a new setting the moment the paper\'s picture is drawn stops the refinement before any fresh run: the paper\'s picture stays, no error stated', { timeout: 180000 }, async () => {
+  const page = await openPage(env.context);
+  // right as firstRun resolves (no fresh run can have arrived yet): a change of the bins field
+  await watchFirst(page, `() => document.getElementById('bins').dispatchEvent(new Event('input', { bubbles: true }))`);
+  await page.goto(env.url);
+  const { first, refined } = await seenAll(page);
+  assert.equal(first.summary.refining, true);
+  assert.equal(refined.summary.cancelled, true);
+  assert.equal(refined.summary.picture, 'paper');
+  assert.equal(refined.summary.pdf_error_max, null);
+  assert.match(refined.status, /^Refinement stopped by a new setting, before any fresh run: the paper's surrogate/);
+  assert.equal(await page.textContent('#sum-err'), 'none');
+  assert.equal(await page.locator('#quality button#run-adaptive').count(), 1, 'the warning offers the adaptive study');
+  const px = await inkedPixels(page, 'pdf-heatmap');
+  assert.ok(px.inked > 0.01 * px.w * px.h, 'the paper\'s picture stays');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+/** A load whose refinement runs long (target 0.01 on marr to 1 s), once some fresh runs are in. */
+async function refiningLoad() {
+  const page = await openPage(env.context);
+  await watchFirst(page);
+  await page.goto(env.url + '?set=t_end:1&t0=0.2&t1=0.9&target_error=0.01&max_runs=5000');
+  await page.waitForFunction(() => Number(document.getElementById('status').textContent.match(/^refining: (\d+)/)?.[1]) > 40, null, { timeout: 60000, polling: 'raf' });
+  return page;
+}
+
+for (const [what, stop, status] of [
+  ['a drag', (page) => page.evaluate(() => {
+    const s = document.getElementById('s-train_speed');
+    s.value = String(Number(s.value) + 10);
+    s.dispatchEvent(new Event('input', { bubbles: true }));
+  }), /^Refinement stopped by the preview: the best so far, \d+ simulations, largest stated error /],
+  ['a new setting', (page) => page.fill('#samples', '4000'), /^Refinement stopped by a new setting: the best so far/],
+]) {
+  test(`${what} stops the refinement at once and keeps the best so far, with its stated error`, { timeout: 180000 }, async () => {
+    const page = await refiningLoad();
+    await stop(page);
+    const { refined } = await seenAll(page);
+    assert.equal(refined.summary.picture, 'adaptive');
+    assert.equal(refined.summary.complete, false, 'stopped, not finished');
+    assert.ok(refined.summary.runs < 5000);
+    assert.ok(refined.summary.pdf_error_max > 0.01 && refined.summary.pdf_error_max <= 1);
+    assert.match(refined.status, status);
+    assert.equal(await page.textContent('#sum-err'), String(Number(refined.summary.pdf_error_max.toPrecision(4))));
+    // nothing runs on: the pool is idle, and Cancel is off
+    assert.equal(await page.isDisabled('#cancel'), true);
+    if (what === 'a drag') {
+      // the preview that stopped it is drawn, and stays on the time series
+      await page.waitForFunction(() => window.wheelrail.previewShown && window.wheelrail.previewShown.idle);
+      assert.ok((await page.evaluate(() => window.wheelrail.previewShown.set.train_speed)) > 0);
+      assert.equal(await page.isVisible('#stale'), true, 'the study shown is stale');
+    }
+    assert.deepEqual(page.errors, []);
+    await page.close();
+  });
+}
+
+test('a Run while refining stops the refinement at once and runs the new study', { timeout: 180000 }, async () => {
+  const page = await refiningLoad();
+  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', adaptive: false }));
+  assert.equal(s.picture, 'paper');
+  assert.equal(s.Q, 15);
+  const { first, refined } = await seenAll(page);
+  // the load's refinement reports its stop: the paper's picture it showed, cancelled
+  assert.equal(refined.summary.cancelled, true);
+  assert.equal(refined.summary.Q, first.summary.Q);
+  assert.match(await page.textContent('#status'), /^Done: 16 simulations/);
+  assert.equal(await page.isChecked('#adaptive'), false);
+  assert.deepEqual(page.errors, []);
   await page.close();
 });

@@ -33,6 +33,9 @@ async function assertChartsDrawn(page, ids = CHART_IDS) {
 function noErrors(page) {
   assert.deepEqual(page.errors, [], 'no console errors');
 }
+// The tests of the paper's method (its design, surrogate, refit, Monte Carlo check) ask for it:
+// the page's default is the adaptive study (adaptive.test.mjs).
+const PAPER = '?adaptive=0';
 
 test('the page loads, exposes window.wheelrail and labels every control', async () => {
   const page = await openPage(env.context, env.url);
@@ -53,7 +56,7 @@ test('the page loads, exposes window.wheelrail and labels every control', async 
 });
 
 test('a preset runs through the UI and every chart draws', async () => {
-  const page = await openPage(env.context, env.url);
+  const page = await openPage(env.context, env.url + PAPER);
   await ready(page);
   await waitDone(page);
   await page.selectOption('#preset', 'marr+lateral');
@@ -81,8 +84,11 @@ test('a preset runs through the UI and every chart draws', async () => {
 test('window.wheelrail.run resolves to the summary of docs/MODEL.md §15', async () => {
   const page = await openPage(env.context, env.url);
   await ready(page);
-  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', output: 'mu_total' }));
-  for (const k of ['S', 'Q', 'cond', 'elapsed_ms', 'output', 'mean_last', 'std_last']) assert.ok(k in s, `summary has ${k}`);
+  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', output: 'mu_total', adaptive: false }));
+  for (const k of ['S', 'Q', 'cond', 'elapsed_ms', 'output', 'mean_last', 'std_last', 'picture', 'pdf_error_max']) assert.ok(k in s, `summary has ${k}`);
+  // the paper's surrogate alone: the summary says its picture states no error
+  assert.equal(s.picture, 'paper');
+  assert.equal(s.pdf_error_max, null);
   assert.equal(s.S, 5);
   assert.equal(s.Q, 15);
   assert.equal(s.output, 'mu_total');
@@ -97,7 +103,7 @@ test('window.wheelrail.run resolves to the summary of docs/MODEL.md §15', async
 });
 
 test('the URL reproduces the view in a new page', async () => {
-  const page = await openPage(env.context, env.url);
+  const page = await openPage(env.context, env.url + PAPER);
   await ready(page);
   const s1 = await page.evaluate(() =>
     window.wheelrail.setState({ preset: 'a+b', uncertain: [{ id: 'a', delta: 0.3, alpha: 2 }, { id: 'b', delta: 0.4, alpha: 0 }], order: 3, seed: 7, bins: 12, output: 'mu_stick', fft: { series: 'z_w', t0: 1, t1: 3.5, window: 'rect' } }),
@@ -105,6 +111,7 @@ test('the URL reproduces the view in a new page', async () => {
   const state1 = await page.evaluate(() => window.wheelrail.getState());
   const url = page.url();
   assert.match(url, /bins=12/);
+  assert.match(url, /adaptive=0/);
   const page2 = await openPage(env.context, url);
   await ready(page2);
   await waitDone(page2);
@@ -121,7 +128,7 @@ test('the URL reproduces the view in a new page', async () => {
 });
 
 test('bad input shows a message naming the field and the page keeps working', async () => {
-  const page = await openPage(env.context, env.url);
+  const page = await openPage(env.context, env.url + PAPER);
   await ready(page);
   await waitDone(page);
   await page.fill('#bins', '0');
@@ -143,7 +150,7 @@ test('bad input shows a message naming the field and the page keeps working', as
 });
 
 test('Cancel stops a run at once and the page stays usable', async () => {
-  const page = await openPage(env.context, env.url);
+  const page = await openPage(env.context, env.url + PAPER);
   await ready(page);
   await waitDone(page);
   await page.selectOption('#preset', 'marr+track_stiffness+sleeper_distance');
@@ -154,7 +161,7 @@ test('Cancel stops a run at once and the page stays usable', async () => {
   await page.click('#cancel');
   await page.waitForFunction(() => /^Cancelled/.test(document.getElementById('status').textContent), null, { timeout: 2000 });
   assert.ok(Date.now() - t < 2000, 'cancelled within 2 s');
-  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr' }));
+  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', adaptive: false }));
   assert.equal(s.Q, 15);
   await assertChartsDrawn(page);
   noErrors(page);
@@ -162,7 +169,7 @@ test('Cancel stops a run at once and the page stays usable', async () => {
 });
 
 test('Monte Carlo check overlays the comparison; downloads work', async () => {
-  const page = await openPage(env.context, env.url);
+  const page = await openPage(env.context, env.url + PAPER);
   await ready(page);
   await waitDone(page);
   await page.fill('#mc-runs', '20');
@@ -230,7 +237,7 @@ async function watchLongTasks(page) {
 test('the fit runs off the main thread: no long task while the surrogate is fitted', async () => {
   const page = await openPage(env.context);
   await watchLongTasks(page);
-  await page.goto(env.url);
+  await page.goto(env.url + PAPER);
   await ready(page);
   await waitDone(page);
   // 100 000 samples per time: a fit of seconds, which used to freeze the page for as long
@@ -245,7 +252,7 @@ test('the fit runs off the main thread: no long task while the surrogate is fitt
       last = now;
       ticks++;
     }, 20);
-    const s = await window.wheelrail.run({ preset: 'marr', samples: 100000 });
+    const s = await window.wheelrail.run({ preset: 'marr', samples: 100000, adaptive: false });
     clearInterval(timer);
     await new Promise((res) => setTimeout(res, 100));
     const lt = window.__longtasks.filter((e) => e.start >= t0);
@@ -261,7 +268,7 @@ test('the fit runs off the main thread: no long task while the surrogate is fitt
 });
 
 test('Cancel during the fit stops at once; refit on another output works after it', async () => {
-  const page = await openPage(env.context, env.url);
+  const page = await openPage(env.context, env.url + PAPER);
   await ready(page);
   await waitDone(page);
   await page.fill('#samples', '100000');
@@ -280,18 +287,18 @@ test('Cancel during the fit stops at once; refit on another output works after i
   assert.match(page.url(), /output=F_n/);
   await assertChartsDrawn(page, CHART_IDS.concat(['loo-plot']));
   await page.fill('#samples', '5000');
-  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', output: 'mu_slip' }));
+  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', output: 'mu_slip', adaptive: false }));
   assert.equal(s.output, 'mu_slip');
   noErrors(page);
   await page.close();
 });
 
 test('a refit can be cancelled, or replaced by choosing another output, and the page stays consistent', async () => {
-  const page = await openPage(env.context, env.url);
+  const page = await openPage(env.context, env.url + PAPER);
   await ready(page);
   await waitDone(page);
   // many samples, so that a refit takes long enough to interrupt
-  await page.evaluate(() => window.wheelrail.run({ preset: 'marr', samples: 200000 }));
+  await page.evaluate(() => window.wheelrail.run({ preset: 'marr', samples: 200000, adaptive: false }));
   await page.selectOption('#output', 'F_n');
   await page.waitForFunction(() => /^Fitting F_n/.test(document.getElementById('status').textContent));
   assert.equal(await page.isDisabled('#cancel'), false, 'Cancel is live during a refit');
@@ -358,11 +365,35 @@ test('an engine failure in the fit worker is reported, and the next run gets a f
   await page.goto(env.url);
   await ready(page);
   await page.waitForFunction(() => /failed/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
-  assert.match(await page.textContent('#error'), /unreachable/);
+  // a trap without a panic is an allocation that failed: named, never the bare "unreachable"
+  const said = await page.textContent('#error');
+  assert.match(said, /^the study needs more memory than this browser gives a page: the fit ran out of memory at /);
+  assert.doesNotMatch(said, /unreachable/);
   page.errors.length = 0;
-  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr' }));
+  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', adaptive: false }));
   assert.equal(s.Q, 15);
   assert.equal(served, 2, 'a second fit worker was started');
+  await assertChartsDrawn(page);
+  noErrors(page);
+  await page.close();
+});
+
+// A study too large for the page's memory (t_end 60 s at 20 kHz: 1.2 million samples of 41 outputs
+// a run, ~390 MB; the fit worker holds every run) used to reject with the wasm trap's bare
+// "unreachable". Either the engine refuses it before it starts (its memory estimate), or the
+// trapped worker names the failure and is replaced; the next run works either way.
+test('a study that needs more memory than the page has is refused or named, never "unreachable", and the next run works', { timeout: 300000 }, async () => {
+  const page = await openPage(env.context, env.url + PAPER);
+  await ready(page);
+  await waitDone(page);
+  const msg = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', adaptive: false, set: { t_end: 60, sample_rate: 20000 } }).then(() => 'resolved', (e) => `${e instanceof Error}:${e.message}`));
+  assert.doesNotMatch(msg, /unreachable/);
+  // the page's own name for it, or the engine's refusal (which names the settings and the memory)
+  assert.match(msg, /^true:(the study needs more memory than this browser gives a page: .* ran out of memory at [\d.]+ GB|.*(memory|GB))/, msg);
+  assert.match(await page.textContent('#error'), /memory|GB/);
+  assert.doesNotMatch(await page.textContent('#error'), /unreachable/);
+  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', adaptive: false }));
+  assert.equal(s.Q, 15);
   await assertChartsDrawn(page);
   noErrors(page);
   await page.close();
