@@ -10,7 +10,8 @@
 // `make web-build` at the commit to compare against).
 //   FIRST=1 node tests/e2e/compare.mjs OLD NEW   the load's own first run instead: alternating loads
 // of `?preset=marr&u=marr:0.5:1`, each in a fresh browser context (empty caches: a first visit),
-// timing the first run (its status line) and navigation start -> its "Done".
+// timing the first picture (wheelrail.firstRun: with the adaptive default, the paper's picture
+// before the refinement) and navigation start -> its end (the mark wheelrail-first-run-end).
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -26,7 +27,9 @@ if (roots.length !== 2 || !roots.every((r) => fs.existsSync(path.join(r, 'pkg', 
 const preset = process.env.PRESET || 'marr';
 // ADAPTIVE=1: the adaptive study of the preset at its defaults (e.g. PRESET=sleeper_distance)
 const adaptive = !!process.env.ADAPTIVE;
-const config = adaptive ? { preset, adaptive: true } : { preset };
+// (the paper's method said explicitly: the page's default is the adaptive study, a build before
+// that read `adaptive: false` as its default)
+const config = adaptive ? { preset, adaptive: true } : { preset, adaptive: false };
 const rounds = Number(process.env.ROUNDS || 9);
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 if (process.env.FIRST) {
@@ -78,23 +81,13 @@ async function compareFirstRuns() {
       for (let i = 0; i < roots.length; i++) {
         const context = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
         const page = await context.newPage();
-        // the time the status first says Done (both builds write "Done: … in X.XX s.")
-        await page.addInitScript(() => {
-          addEventListener('DOMContentLoaded', () => {
-            const status = document.getElementById('status');
-            new MutationObserver(() => {
-              if (window.__done === undefined && /^Done/.test(status.textContent)) window.__done = performance.now();
-            }).observe(status, { childList: true, characterData: true, subtree: true });
-          });
-        });
         await page.goto(servers[i].url + '?preset=marr&u=marr:0.5:1');
-        await page.waitForFunction(() => window.__done !== undefined, null, { timeout: 60000, polling: 200 });
+        await page.waitForFunction(() => window.wheelrail && window.wheelrail.firstRun, null, { timeout: 60000, polling: 50 });
         loads[i].push(
-          await page.evaluate(() => ({
-            done_ms: window.__done,
-            ready_ms: window.wheelrail.interactive_at_ms,
-            elapsed_ms: 1000 * Number(/in ([0-9.]+) s/.exec(document.getElementById('status').textContent)[1]),
-          })),
+          await page.evaluate(async () => {
+            const s = await window.wheelrail.firstRun;
+            return { done_ms: performance.getEntriesByName('wheelrail-first-run-end')[0].startTime, ready_ms: window.wheelrail.interactive_at_ms, elapsed_ms: s.elapsed_ms };
+          }),
         );
         await context.close();
       }

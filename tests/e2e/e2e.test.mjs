@@ -407,7 +407,10 @@ test('the load\'s first run takes the simulations started at boot and equals a f
   await page.waitForFunction(() => window.wheelrail && window.wheelrail.firstRun, null, { timeout: 60000 });
   const first = await page.evaluate(() => window.wheelrail.firstRun);
   assert.equal(first.boot_runs, first.Q + 1, 'every simulation of the first run came from boot');
-  const again = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', seed: 3 }));
+  // the load's first picture (the default: the adaptive study, whose first picture is the paper's
+  // method itself) equals the paper's method run from scratch
+  assert.equal(first.picture, 'paper');
+  const again = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', seed: 3, adaptive: false }));
   assert.equal(again.boot_runs, 0);
   for (const k of ['mean_last', 'std_last', 'loo_max', 'cond']) assert.equal(first[k], again[k], k);
   await assertChartsDrawn(page);
@@ -418,7 +421,7 @@ test('the load\'s first run takes the simulations started at boot and equals a f
   await bad.waitForFunction(() => window.wheelrail && window.wheelrail.firstRun, null, { timeout: 60000 });
   assert.equal(await bad.evaluate(() => window.wheelrail.firstRun), null);
   assert.match(await bad.textContent('#error'), /delta/);
-  const ok = await bad.evaluate(() => window.wheelrail.run({ preset: 'marr' }));
+  const ok = await bad.evaluate(() => window.wheelrail.run({ preset: 'marr', adaptive: false }));
   assert.equal(ok.boot_runs, 0);
   await bad.close();
 });

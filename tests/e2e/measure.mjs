@@ -4,7 +4,7 @@
 // - interactive: navigation start -> window.wheelrail.ready resolved
 // - the first run after load: the study the page runs by itself (wheelrail.firstRun), its parts,
 //   and when the pool's workers were ready
-// - marr: wheelrail.run({preset: 'marr'}) elapsed_ms, the median of 7 warm runs (the machine is noisy)
+// - marr: wheelrail.run({preset: 'marr', adaptive: false}) elapsed_ms, the median of 7 warm runs (the machine is noisy)
 // - three parameters: marr+track_stiffness+sleeper_distance (70 runs), elapsed and first heatmap
 // - the main thread's longest task during each run (PerformanceObserver 'longtask': tasks > 50 ms)
 // - live preview: one preview (run in its worker + draw), and redraws per second sustained while
@@ -43,8 +43,10 @@ try {
   await page.goto(env.url + '?preset=marr&u=marr:0.5:1');
   await page.waitForFunction(() => window.wheelrail && window.wheelrail.interactive_at_ms);
   const interactive = await page.evaluate(() => window.wheelrail.ready.then(() => window.wheelrail.interactive_at_ms));
-  // the load's own run (cold: workers just started, the engine's code not yet optimised), then warm runs
-  await page.waitForFunction(() => /^Done/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
+  // the load's own run (cold: workers just started, the engine's code not yet optimised), then warm
+  // runs; with the adaptive default its first picture is wheelrail.firstRun, and its refinement
+  // ends with "Done" too
+  await page.waitForFunction(() => /^Done/.test(document.getElementById('status').textContent), null, { timeout: 120000 });
   const first = await page.evaluate(async () => {
     // a build before wheelrail.firstRun: the figure its status line gives (10 ms steps)
     const s = (await window.wheelrail.firstRun) || { elapsed_ms: 1000 * Number(/in ([0-9.]+) s/.exec(document.getElementById('status').textContent)[1]) };
@@ -54,6 +56,8 @@ try {
     const workers = (window.wheelrail.workerStartup || []).map((w) => w.ready - start);
     return { ...s, start_at_ms: start, end_at_ms: at('wheelrail-first-run-end'), workers_ready_ms: workers };
   });
+  // the adaptive default's refinement of that first picture (a build before it: none)
+  const refinedFirst = await page.evaluate(() => window.wheelrail.firstRefined || null);
   const run = (config) =>
     page.evaluate(async (config) => {
       const t0 = performance.now();
@@ -66,9 +70,10 @@ try {
       return s;
     }, config);
   const marr = [];
-  for (let k = 0; k < 7; k++) marr.push(await run({ preset: 'marr' }));
+  // the paper's method, said explicitly: the page's default is the adaptive study
+  for (let k = 0; k < 7; k++) marr.push(await run({ preset: 'marr', adaptive: false }));
   const three = [];
-  for (let k = 0; k < 3; k++) three.push(await run({ preset: 'marr+track_stiffness+sleeper_distance' }));
+  for (let k = 0; k < 3; k++) three.push(await run({ preset: 'marr+track_stiffness+sleeper_distance', adaptive: false }));
   const adaptive = [];
   for (const preset of ['marr', 'sleeper_distance']) adaptive.push({ preset, ...(await run({ preset, adaptive: true })) });
   const loadRun = await page.evaluate(() => performance.getEntriesByType('navigation')[0].duration);
@@ -126,6 +131,7 @@ try {
   console.log(`    page ready at ${first.start_at_ms.toFixed(0)} ms, the run done at ${first.end_at_ms.toFixed(0)} ms after navigation start; pool workers ready ${ms(first.workers_ready_ms)} ms after the run began; ${first.boot_runs} of its ${first.Q + 1} simulations started at boot`);
   console.log(`    simulations all in after ${first.simulations_ms.toFixed(0)} ms (one run ${first.run_mean_ms.toFixed(0)} ms in its worker), fit ${first.fit_ms.toFixed(0)} ms (inputs ${first.inputs_ms.toFixed(0)}, PDF parts ${first.parts_ms.toFixed(0)}, finish ${first.finish_ms.toFixed(0)}), drawing ${first.draw_ms.toFixed(0)} ms`);
   }
+  if (refinedFirst) console.log(`    then refined (the adaptive default): ${refinedFirst.runs} runs, done ${refinedFirst.elapsed_ms.toFixed(0)} ms after the run began, largest stated error ${refinedFirst.pdf_error_max}`);
   console.log(`  marr preset, 15 runs + fit                ${median(marr.map((s) => s.elapsed_ms)).toFixed(0)} ms median of ${marr.length} (${ms(marr.map((s) => s.elapsed_ms))})   (target < 300 ms)`);
   console.log(`  marr+track_stiffness+sleeper_distance, 70 runs + fit on ${w} workers: ${ms(three.map((s) => s.elapsed_ms))} ms   (target < 1500 ms)`);
   console.log(`    of which fit ${ms(three.map((s) => s.fit_ms))} ms, drawing ${ms(three.map((s) => s.draw_ms))} ms; marr fit ${ms(marr.map((s) => s.fit_ms))} ms`);
