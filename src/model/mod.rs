@@ -40,5 +40,5 @@ pub mod twentieth_root;
 pub use integrator::{Method, SolverStats};
 pub use outputs::Output;
 pub use parameters::{ParamSpec, Params};
-pub use simulation::{sample_times, simulate, SolverOptions, Trajectory};
+pub use simulation::{sample_times, simulate, simulate_recording, SolverOptions, Trajectory};
 pub use system::{ContactFactors, Model};

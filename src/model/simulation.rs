@@ -116,8 +116,15 @@ impl Trajectory {
     /// How many stats follow the series in [`to_flat`](Self::to_flat).
     pub const FLAT_STATS: usize = 6;
 
+    /// `output` at every sample; empty if the run did not record it
+    /// ([`simulate_recording`]).
     pub fn get(&self, output: Output) -> &[f64] {
-        &self.series[output as usize]
+        self.series.get(output as usize).map_or(&[], Vec::as_slice)
+    }
+
+    /// Whether the run recorded `output` (every sample of it).
+    pub fn recorded(&self, output: Output) -> bool {
+        self.get(output).len() == self.t.len()
     }
 
     /// All series back to back in `Output::ALL` order, then the stats:
@@ -180,12 +187,29 @@ pub fn sample_times(t_end: f64, sample_rate: f64) -> Vec<f64> {
 const MAX_DISPLACEMENT: f64 = 1.0;
 const MAX_YAW: f64 = 1.0;
 
-/// Runs the model over [0, T_end].
+/// Runs the model over [0, T_end], recording every output.
 pub fn simulate(model: &Model, options: &SolverOptions) -> Result<Trajectory> {
+    simulate_recording(model, options, Output::ALL)
+}
+
+/// [`simulate`] keeping only the series of `recorded` (the others stay
+/// empty): a study holds only what it reports (docs/MODEL.md §15). Every
+/// output is still computed and checked at every sample, so the run, and
+/// where it stops, are those of [`simulate`].
+pub fn simulate_recording(model: &Model, options: &SolverOptions, recorded: &[Output]) -> Result<Trajectory> {
     options.validate()?;
     let p = &model.params;
     let t = sample_times(p.t_end, p.sample_rate);
-    let mut series = vec![vec![0.0; t.len()]; Output::ALL.len()];
+    let mut series: Vec<Vec<f64>> = Output::ALL
+        .iter()
+        .map(|o| {
+            if recorded.contains(o) {
+                vec![0.0; t.len()]
+            } else {
+                Vec::new()
+            }
+        })
+        .collect();
     let tol = Tolerances {
         rtol: options.rtol,
         atol: options.atol,
@@ -372,7 +396,9 @@ fn record(
         return Err(Output::ALL[bad]);
     }
     for (column, v) in series.iter_mut().zip(values) {
-        column[k] = v;
+        if let Some(slot) = column.get_mut(k) {
+            *slot = v;
+        }
     }
     Ok(())
 }

@@ -15,7 +15,7 @@ use super::plan::StudyPlan;
 use super::presets::preset;
 use super::progress::Progress;
 use crate::error::{Error, Result};
-use crate::model::{simulate, Output, SolverOptions, Trajectory};
+use crate::model::{Output, SolverOptions, Trajectory};
 use crate::uq::basis::PceBasis;
 use crate::uq::fresh_points::FreshPoints;
 use crate::uq::multi_index::basis_size;
@@ -165,8 +165,9 @@ pub fn adaptive_plan(config: &StudyConfig) -> Result<StudyPlan> {
 }
 
 /// The whole adaptive study of `config` (whose `adaptive` flag is not read).
+/// Its runs keep only the studied output.
 pub fn adaptive_study(config: &StudyConfig, progress: &dyn Progress) -> Result<AdaptiveReport> {
-    let plan = adaptive_plan(config)?;
+    let plan = adaptive_plan(config)?.recording(&[]);
     let output = plan.output();
     let q0 = plan.n_points();
     let done = AtomicUsize::new(0);
@@ -181,7 +182,7 @@ pub fn adaptive_study(config: &StudyConfig, progress: &dyn Progress) -> Result<A
         let total = q0 + 1 + info.planned;
         let solver = batch_solver(&plan, fresh_atol(config, info.settled))?;
         let trajs = run_parallel(pts.len(), progress, &done, total, |i| {
-            simulate(&plan.model_at(&pts[i])?, &solver)
+            plan.simulate(&plan.model_at(&pts[i])?, &solver)
         })?;
         Ok(rows(&trajs, output))
     };
@@ -214,7 +215,7 @@ pub fn run_fresh_at(plan: &StudyPlan, k: usize, atol: Option<f64>) -> Result<Tra
     let dims = plan.basis().dims();
     let fresh = FreshPoints::new(dims, plan.n_points(), plan.config().seed);
     let point = fresh.take(k, 1).pop().unwrap_or_default();
-    simulate(&plan.model_at(&point)?, &batch_solver(plan, atol)?)
+    plan.simulate(&plan.model_at(&point)?, &batch_solver(plan, atol)?)
 }
 
 /// The plan's integrator settings with `atol` (if given) in place of its own.

@@ -75,6 +75,12 @@ pub fn response_matrix(runs: &[Trajectory], output: Output) -> Result<DMatrix<f6
     if runs.iter().any(|r| r.t.len() != t_len) {
         return Err(Error::new("runs", "trajectories of different lengths"));
     }
+    if runs.iter().any(|r| !r.recorded(output)) {
+        return Err(Error::new(
+            "output",
+            format!("the runs did not record {}: run the study for it", output.id()),
+        ));
+    }
     Ok(DMatrix::from_fn(runs.len(), t_len, |i, k| runs[i].get(output)[k]))
 }
 
@@ -184,6 +190,12 @@ fn report(
         p95,
         samples_total,
     } = pdf(basis, &coef, &c.pdf_options())?;
+    if !deterministic.recorded(output) {
+        return Err(Error::new(
+            "output",
+            format!("the nominal run did not record {}", output.id()),
+        ));
+    }
     Ok(PceReport {
         t: deterministic.t.clone(),
         output: output.id().into(),

@@ -5,7 +5,7 @@ use super::analysis::{response_matrix, PdfReport, Quantiles};
 use super::plan::{output_id, run_each, StudyPlan};
 use super::progress::{Progress, Silent};
 use crate::error::{Error, Result};
-use crate::model::{simulate, Trajectory};
+use crate::model::Trajectory;
 use crate::uq::compare::{ks_statistic, wasserstein1};
 use crate::uq::pdf::{empirical_pdf, PdfOptions};
 use nalgebra::DMatrix;
@@ -69,7 +69,7 @@ pub fn mc_points(plan: &StudyPlan, n: usize) -> Result<Vec<Vec<f64>>> {
 
 /// One direct run at ζ.
 pub fn run_at(plan: &StudyPlan, zeta: &[f64]) -> Result<Trajectory> {
-    simulate(&plan.model_at(zeta)?, &plan.solver_options())
+    plan.simulate(&plan.model_at(zeta)?, &plan.solver_options())
 }
 
 /// Compares direct runs at `points` with the surrogate fitted to `pce_runs`.

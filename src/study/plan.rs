@@ -8,7 +8,7 @@ use super::spectrum::parse_window;
 use super::uncertain::UncertainInput;
 use crate::error::{Error, Result};
 use crate::model::{
-    sample_times, simulate, ContactFactors, Model, Output, Params, SolverOptions, Trajectory,
+    sample_times, simulate_recording, ContactFactors, Model, Output, Params, SolverOptions, Trajectory,
 };
 use crate::signal::amplitude_spectrum;
 use crate::uq::basis::PceBasis;
@@ -31,6 +31,9 @@ pub struct StudyPlan {
     options: SolverOptions,
     output: Output,
     collocation: Collocation,
+    /// The outputs every run keeps (all by default: the page switches
+    /// between them without a run; the CLI keeps only what it reports).
+    recorded: Vec<Output>,
 }
 
 impl StudyPlan {
@@ -55,7 +58,35 @@ impl StudyPlan {
             options,
             output,
             collocation,
+            recorded: Output::ALL.to_vec(),
         })
+    }
+
+    /// The same plan with runs that keep only `outputs` (and the plan's own
+    /// output): **Decision (recorded outputs)**, docs/MODEL.md §15, a study
+    /// holds only what it reports.
+    pub fn recording(mut self, outputs: &[Output]) -> StudyPlan {
+        let mut kept = vec![self.output];
+        kept.extend(outputs.iter().filter(|o| **o != self.output));
+        kept.sort();
+        kept.dedup();
+        self.recorded = kept;
+        self
+    }
+
+    /// The outputs every run keeps.
+    pub fn recorded(&self) -> &[Output] {
+        &self.recorded
+    }
+
+    /// The parameters at every ζ = 0.
+    pub fn base(&self) -> &Params {
+        &self.base
+    }
+
+    /// Runs `model` keeping the plan's recorded outputs.
+    pub fn simulate(&self, model: &Model, options: &SolverOptions) -> Result<Trajectory> {
+        simulate_recording(model, options, &self.recorded)
     }
 
     pub fn config(&self) -> &StudyConfig {
@@ -110,12 +141,13 @@ impl StudyPlan {
                 format!("{i} is beyond the {} collocation points", self.n_points()),
             )
         })?;
-        simulate(&self.model_at(zeta)?, &self.options).map_err(|e| at_point(e, i, zeta))
+        self.simulate(&self.model_at(zeta)?, &self.options)
+            .map_err(|e| at_point(e, i, zeta))
     }
 
     /// The nominal run (every ζ = 0), drawn against the distribution.
     pub fn run_deterministic(&self) -> Result<Trajectory> {
-        simulate(
+        self.simulate(
             &Model::new(self.base.clone(), ContactFactors::default())?,
             &self.options,
         )
