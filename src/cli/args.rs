@@ -108,6 +108,10 @@ pub struct SimulateArgs {
     /// Write to FILE instead of stdout.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// The most memory the command may take, e.g. 2G or 500M (default: 3/4 of
+    /// the memory available); a study estimated above it is refused before it runs.
+    #[arg(long, value_name = "SIZE")]
+    pub max_memory: Option<String>,
 }
 
 /// The uncertainty study options of `pce` (and of `mc` and `fft`).
@@ -181,6 +185,10 @@ pub struct StudyArgs {
     /// Also write the PDF over time as a long table t,bin_lo,bin_hi,density (pce and mc).
     #[arg(long, value_name = "FILE")]
     pub pdf_csv: Option<PathBuf>,
+    /// The most memory the command may take, e.g. 2G or 500M (default: 3/4 of
+    /// the memory available); a study estimated above it is refused before it runs.
+    #[arg(long, value_name = "SIZE")]
+    pub max_memory: Option<String>,
 }
 
 #[derive(Args)]
@@ -262,6 +270,10 @@ pub struct PlotArgs {
     /// The SVG file to write (must end in .svg; required).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// The most memory the command may take, e.g. 2G or 500M (default: 3/4 of
+    /// the memory available); a study estimated above it is refused before it runs.
+    #[arg(long, value_name = "SIZE")]
+    pub max_memory: Option<String>,
     #[command(flatten)]
     pub uq: UqArgs,
     #[command(flatten)]

@@ -5,12 +5,12 @@
 use super::args::PlotArgs;
 use super::output::write_out;
 use super::progress::Ui;
-use super::study::config_from;
+use super::study::{config_from, plan_within};
 use plotters::prelude::*;
 use wheelrail::error::{Error, Result};
 use wheelrail::model::Output;
 use wheelrail::study::chart_data::ChartData;
-use wheelrail::study::{analyse, plan_fft, run_all_with, StudyPlan, LOO_WARNING};
+use wheelrail::study::{analyse, plan_fft, run_all_with, LOO_WARNING};
 
 /// The chart names of `--chart`, each with the title of the page's card.
 const CHARTS: [(&str, &str); 5] = [
@@ -51,7 +51,10 @@ pub fn run(args: &PlotArgs, ui: Ui) -> Result<()> {
         // The page's first picture: the paper's one-parameter case.
         config.preset = Some("marr".into());
     }
-    let plan = StudyPlan::new(config)?;
+    let series = Output::from_id(&config.fft.series)
+        .into_iter()
+        .collect::<Vec<_>>();
+    let plan = plan_within(config, &series, args.max_memory.as_deref())?;
     let id = &plan.config().output;
     let output =
         Output::from_id(id).ok_or_else(|| Error::new("output", format!("'{id}' is not an output id")))?;

@@ -5,7 +5,8 @@ use super::output::write_out;
 use super::parse_assignment;
 use serde_json::{json, Map, Value};
 use wheelrail::error::{Error, Result};
-use wheelrail::model::{simulate, ContactFactors, Method, Model, Output, Params, SolverOptions};
+use wheelrail::model::{simulate_recording, ContactFactors, Method, Model, Output, Params, SolverOptions};
+use wheelrail::study::simulate_estimate;
 
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let method = match &args.method {
@@ -14,7 +15,9 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     };
     let (model, options) = model_for(method, &args.model)?;
     let outputs = selected_outputs(&args.series)?;
-    let traj = simulate(&model, &options)?;
+    super::study::budget(args.max_memory.as_deref())?
+        .check(&simulate_estimate(&model.params, outputs.len()))?;
+    let traj = simulate_recording(&model, &options, &outputs)?;
     let text = match args.format {
         SeriesFormat::Json => {
             let series: Map<String, Value> = outputs

@@ -8,12 +8,30 @@ use super::progress::{check_interrupted, Ui};
 use super::simulate::model_from;
 use super::view::read_view_state;
 use wheelrail::error::{Error, Result};
-use wheelrail::model::simulate;
+use wheelrail::model::simulate_recording;
+use wheelrail::model::Output;
 use wheelrail::study::{
-    adaptive_stats_csv, adaptive_study, analyse, fft_csv, fft_report, heatmap_csv, mc_stats_csv,
-    monte_carlo_with, pce_stats_csv, run_all_with, FftConfig, StudyConfig, StudyPlan, UncertainSpec,
-    LOO_WARNING,
+    adaptive_estimate, adaptive_plan, adaptive_stats_csv, adaptive_study, analyse, fft_csv, fft_report,
+    heatmap_csv, mc_estimate, mc_stats_csv, monte_carlo_with, parse_size, pce_estimate, pce_stats_csv,
+    run_all_with, run_estimate, FftConfig, MemoryBudget, StudyConfig, StudyPlan, UncertainSpec, LOO_WARNING,
 };
+
+/// The memory budget of a command: `--max-memory`, else the machine's share.
+pub fn budget(max_memory: Option<&str>) -> Result<MemoryBudget> {
+    match max_memory {
+        Some(text) => Ok(MemoryBudget::given(parse_size("max-memory", text)?)),
+        None => Ok(MemoryBudget::native_default()),
+    }
+}
+
+/// The plan of `config`, its runs keeping the output and `also` only,
+/// refused by name if its estimate exceeds the budget.
+pub fn plan_within(config: StudyConfig, also: &[Output], max_memory: Option<&str>) -> Result<StudyPlan> {
+    let budget = budget(max_memory)?;
+    let plan = StudyPlan::new(config)?.recording(also);
+    budget.check(&pce_estimate(&plan))?;
+    Ok(plan)
+}
 
 /// The study config: the `--config` file's (or the defaults), then every
 /// flag that was given on top of it.
@@ -104,7 +122,7 @@ pub fn pce(args: &StudyArgs, ui: Ui) -> Result<()> {
     if config.adaptive {
         return pce_adaptive(&config, args, ui);
     }
-    let plan = StudyPlan::new(config)?;
+    let plan = plan_within(config, &[], args.max_memory.as_deref())?;
     let bar = ui.bar("pce", plan.n_points());
     let det = plan.run_deterministic()?;
     let runs = run_all_with(&plan, &bar.stage(0, 0))?;
@@ -123,6 +141,8 @@ pub fn pce(args: &StudyArgs, ui: Ui) -> Result<()> {
 /// stays in the report (its chart), not in the warnings. The bar's total
 /// grows as the study adds runs.
 fn pce_adaptive(config: &StudyConfig, args: &StudyArgs, ui: Ui) -> Result<()> {
+    let plan = adaptive_plan(config)?.recording(&[]);
+    budget(args.max_memory.as_deref())?.check(&adaptive_estimate(&plan))?;
     let bar = ui.bar("pce --adaptive", config.max_runs);
     let report = adaptive_study(config, &bar.stage(0, 0))?;
     drop(bar);
@@ -140,8 +160,10 @@ fn pce_adaptive(config: &StudyConfig, args: &StudyArgs, ui: Ui) -> Result<()> {
 pub fn mc(args: &McArgs, ui: Ui) -> Result<()> {
     let mut config = config_from(&args.study.uq, &args.study.model)?;
     config.runs = args.runs.unwrap_or(config.runs);
-    let plan = StudyPlan::new(config)?;
+    let budget = budget(args.study.max_memory.as_deref())?;
+    let plan = StudyPlan::new(config)?.recording(&[]);
     let n = plan.config().runs;
+    budget.check(&mc_estimate(&plan, n))?;
     let bar = ui.bar("mc", plan.n_points() + n);
     let det = plan.run_deterministic()?;
     let runs = run_all_with(&plan, &bar.stage(0, n))?;
@@ -179,11 +201,14 @@ pub fn fft(args: &FftArgs, ui: Ui) -> Result<()> {
     f.window = args.window.clone().unwrap_or(f.window.clone());
     f.peaks = args.peaks.unwrap_or(f.peaks);
     let fft: FftConfig = config.fft.clone();
+    let max_memory = args.study.max_memory.as_deref();
+    let series = Output::from_id(&fft.series).into_iter().collect::<Vec<_>>();
     let report = if !stochastic {
         let (model, options) = model_from(&args.study.model)?;
-        fft_report(&fft, &simulate(&model, &options)?, None)?
+        budget(max_memory)?.check(&run_estimate(&model.params, series.len()))?;
+        fft_report(&fft, &simulate_recording(&model, &options, &series)?, None)?
     } else {
-        let plan = StudyPlan::new(config)?;
+        let plan = plan_within(config, &series, max_memory)?;
         let bar = ui.bar("fft", plan.n_points());
         let det = plan.run_deterministic()?;
         let runs = run_all_with(&plan, &bar.stage(0, 0))?;

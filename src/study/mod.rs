@@ -11,6 +11,7 @@ pub mod chart_data;
 mod chart_text;
 mod config;
 mod fields;
+mod memory;
 mod monte_carlo;
 mod plan;
 mod presets;
@@ -30,6 +31,10 @@ pub use analysis::{
 };
 pub use chart_text::ChartTexts;
 pub use config::{FftConfig, StudyConfig, UncertainSpec};
+pub use memory::{
+    adaptive_estimate, mc_estimate, page_estimate, parse_size, pce_estimate, run_estimate, simulate_estimate,
+    size_text, MemoryBudget, MemoryEstimate, WASM_WORKER_BUDGET,
+};
 pub use monte_carlo::{
     compare_mc, mc_points, monte_carlo, monte_carlo_with, run_at, Comparison, McReport, MAX_RUNS,
 };

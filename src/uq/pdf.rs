@@ -279,6 +279,22 @@ trait ColumnSource: Sync {
     }
 }
 
+/// The values the surrogate's PDF pass holds at once besides its result:
+/// the cached basis matrix (or one block of it), the samples' ζ, and per
+/// worker one time chunk and the pooled range's two tails (1 % of the pooled
+/// values, kept by each), so that a study can count them before it starts
+/// (`study::memory`).
+pub fn working_values(samples: usize, basis_size: usize, dims: usize, t_len: usize, workers: usize) -> usize {
+    let n = samples.max(1);
+    let phi = if n * basis_size <= PHI_CACHE_ENTRIES {
+        n * basis_size
+    } else {
+        SAMPLE_BLOCK * basis_size
+    };
+    let tails = POOL_VALUES.min(n * t_len) / 100 + 2;
+    phi + n * dims + workers * (surrogate_chunk_values(n, basis_size) + tails)
+}
+
 /// Values per chunk of the surrogate's histogram pass. Without the cached
 /// basis every chunk re-evaluates it; larger chunks (16 MB) amortise that
 /// over more times.

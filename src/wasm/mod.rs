@@ -76,12 +76,17 @@ pub fn check_config(config: JsValue) -> JsResult<JsValue> {
 /// The plan of a config: an adaptive study's first design is its own
 /// (`study::adaptive_plan`: its integrator tolerance, its checks of
 /// target_error and max_runs), so the page runs what the CLI runs.
+/// A plan whose fit worker would need more than a worker's memory budget
+/// is refused by name here, before any run (docs/MODEL.md §15), instead of
+/// trapping with "unreachable" when an allocation fails.
 fn plan_of(cfg: &StudyConfig) -> Result<StudyPlan, Error> {
-    if cfg.adaptive {
-        study::adaptive_plan(cfg)
+    let plan = if cfg.adaptive {
+        study::adaptive_plan(cfg)?
     } else {
-        StudyPlan::new(cfg.clone())
-    }
+        StudyPlan::new(cfg.clone())?
+    };
+    study::MemoryBudget::wasm_worker().check(&study::page_estimate(&plan))?;
+    Ok(plan)
 }
 
 /// One study: the plan (same in every worker, deterministic), the

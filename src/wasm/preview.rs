@@ -16,7 +16,8 @@ use web_sys::HtmlCanvasElement;
 use super::{canvas_area, js_err, output_of, JsResult};
 use crate::charts::{self, series};
 use crate::error::{Error, Result};
-use crate::model::{simulate, ContactFactors, Model, Output, Params, SolverOptions};
+use crate::model::{simulate_recording, ContactFactors, Model, Output, Params, SolverOptions};
+use crate::study::{run_estimate, MemoryBudget};
 
 /// The model's parameters with `set` applied; a value that is not a finite
 /// number, or is outside its range, is refused naming the id.
@@ -88,7 +89,11 @@ pub fn run_preview(set: JsValue, output: &str) -> JsResult<Float64Array> {
     let out = output_of(output).map_err(js_err)?;
     let params = params_with(&set).map_err(js_err)?;
     let model = Model::new(params, ContactFactors::default()).map_err(js_err)?;
-    let tr = simulate(&model, &SolverOptions::default()).map_err(js_err)?;
+    let recorded = [out, Output::MuTotal];
+    MemoryBudget::wasm_worker()
+        .check(&run_estimate(&model.params, recorded.len()))
+        .map_err(js_err)?;
+    let tr = simulate_recording(&model, &SolverOptions::default(), &recorded).map_err(js_err)?;
     let run = PreviewRun {
         output: tr.get(out).to_vec(),
         mu_total: tr.get(Output::MuTotal).to_vec(),
