@@ -325,7 +325,8 @@ mod tests {
     fn sizes_read_as_people_write_them() {
         assert_eq!(size_text((9u64 << 30) as f64), "9.0 GiB");
         assert_eq!(size_text((512u64 << 20) as f64), "512 MiB");
-        assert_eq!(size_text(100.0), "100.0 B");
+        assert_eq!(size_text(100.0), "100 B");
+        assert_eq!(size_text(1536.0), "1.5 KiB");
     }
 
     #[test]
