@@ -11,10 +11,26 @@ use wheelrail::study::{mc_estimate, pce_estimate, MemoryBudget, StudyConfig, Stu
 const BIN: &str = env!("CARGO_BIN_EXE_wheelrail");
 const TIME: &str = "/usr/bin/time";
 
-fn scratch(name: &str) -> PathBuf {
+/// A temporary folder, removed when the test ends.
+struct Scratch(PathBuf);
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+fn scratch(name: &str) -> Scratch {
     let dir = std::env::temp_dir().join(format!("wheelrail-memory-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
-    dir
+    Scratch(dir)
 }
 
 /// Runs the binary under GNU time; returns its output and peak resident set (bytes).
@@ -73,15 +89,39 @@ fn strs(v: &[String]) -> Vec<&str> {
 #[test]
 fn the_estimate_is_within_a_factor_of_two_of_the_measured_peak() {
     let dir = scratch("estimate");
-    for (t_end, rate) in [(4.0, 5000.0), (4.0, 20000.0), (12.0, 20000.0)] {
-        let estimate = pce_estimate(&marr_plan(t_end, rate)).bytes;
-        let (out, peak) = run_measured(&strs(&pce_args(t_end, rate, &dir.join("r.json"))), &dir);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = dir.join("r.json");
+    let mut cases: Vec<(Vec<String>, f64)> = [(4.0, 5000.0), (4.0, 20000.0), (12.0, 20000.0)]
+        .iter()
+        .map(|&(t_end, rate)| {
+            (
+                pce_args(t_end, rate, &out),
+                pce_estimate(&marr_plan(t_end, rate)).bytes,
+            )
+        })
+        .collect();
+    // Monte Carlo: its direct runs and their matrices on top of the PCE study.
+    let mut mc: Vec<String> = vec![
+        "mc".into(),
+        "--preset".into(),
+        "marr".into(),
+        "--runs".into(),
+        "100".into(),
+    ];
+    mc.extend(set_args(1.0, 10000.0));
+    mc.extend(["--out".into(), out.display().to_string()]);
+    cases.push((mc, mc_estimate(&marr_plan(1.0, 10000.0), 100).bytes));
+    for (args, estimate) in cases {
+        let (status, peak) = run_measured(&strs(&args), &dir);
+        assert!(
+            status.status.success(),
+            "{}",
+            String::from_utf8_lossy(&status.stderr)
+        );
         let ratio = estimate / peak;
-        eprintln!("t_end {t_end}, sample_rate {rate}: estimate {estimate:.3e} B, peak {peak:.3e} B, ratio {ratio:.2}");
+        eprintln!("{args:?}: estimate {estimate:.3e} B, peak {peak:.3e} B, ratio {ratio:.2}");
         assert!(
             (0.5..=2.0).contains(&ratio),
-            "t_end {t_end}, sample_rate {rate}: estimate {estimate:.3e} B against a peak of {peak:.3e} B"
+            "{args:?}: estimate {estimate:.3e} B against a peak of {peak:.3e} B"
         );
     }
 }
