@@ -39,6 +39,23 @@ fn the_page_estimate_exceeds_a_worker_and_the_default_study_fits() {
     }
 }
 
+/// Every case the page offers fits a worker at its defaults, the paper's
+/// method and the adaptive study alike, `all` included (990 design runs).
+#[cfg(not(target_arch = "wasm32"))]
+#[test]
+fn every_preset_fits_a_worker_at_its_defaults() {
+    use wheelrail::study::{adaptive_plan, page_estimate, MemoryBudget, StudyConfig, StudyPlan, PRESETS};
+    let budget = MemoryBudget::wasm_worker();
+    for name in PRESETS.iter().map(|(n, _)| *n).chain(["all"]) {
+        let paper = StudyConfig::from_json(json!({"preset": name})).unwrap();
+        let adaptive = StudyConfig::from_json(json!({"preset": name, "adaptive": true})).unwrap();
+        for plan in [StudyPlan::new(paper).unwrap(), adaptive_plan(&adaptive).unwrap()] {
+            let e = page_estimate(&plan);
+            budget.check(&e).unwrap_or_else(|err| panic!("{name}: {err}"));
+        }
+    }
+}
+
 #[cfg(target_arch = "wasm32")]
 mod js {
     use super::*;
