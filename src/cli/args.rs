@@ -109,6 +109,10 @@ pub struct SimulateArgs {
     /// replaced, the link kept; a FIFO, a device or /dev/stdout is written in place; `-` is stdout).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// The most memory the command may take, e.g. 2G or 500M (default: 3/4 of
+    /// the memory available); a study estimated above it is refused before it runs.
+    #[arg(long, value_name = "SIZE")]
+    pub max_memory: Option<String>,
 }
 
 /// The uncertainty study options of `pce` (and of `mc` and `fft`).
@@ -184,6 +188,10 @@ pub struct StudyArgs {
     /// Also write the PDF over time as a long table t,bin_lo,bin_hi,density (pce and mc).
     #[arg(long, value_name = "FILE")]
     pub pdf_csv: Option<PathBuf>,
+    /// The most memory the command may take, e.g. 2G or 500M (default: 3/4 of
+    /// the memory available); a study estimated above it is refused before it runs.
+    #[arg(long, value_name = "SIZE")]
+    pub max_memory: Option<String>,
 }
 
 #[derive(Args)]
@@ -265,6 +273,10 @@ pub struct PlotArgs {
     /// The SVG file to write (a file's name must end in .svg; `-` is stdout; required).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// The most memory the command may take, e.g. 2G or 500M (default: 3/4 of
+    /// the memory available); a study estimated above it is refused before it runs.
+    #[arg(long, value_name = "SIZE")]
+    pub max_memory: Option<String>,
     #[command(flatten)]
     pub uq: UqArgs,
     #[command(flatten)]
