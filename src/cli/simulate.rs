@@ -21,7 +21,8 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
                 .iter()
                 .map(|&o| (o.id().to_string(), json!(traj.get(o))))
                 .collect();
-            json!({"t": traj.t, "series": series, "stats": traj.stats}).to_string()
+            json!({"t": traj.t, "series": series, "stats": traj.stats, "contact_lost": traj.contact_lost})
+                .to_string()
         }
         SeriesFormat::Csv => {
             let mut s = std::iter::once("t")

@@ -16,6 +16,7 @@
 use serde::Serialize;
 
 use super::select::{larger, smaller};
+use super::switching::{locate, Side};
 
 /// Relative and absolute error tolerances per step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -129,13 +130,51 @@ const MAX_STEPS: u64 = 20_000_000;
 /// sample in order. `observe` returns false to stop with
 /// [`Failure::Rejected`].
 pub fn integrate_dopri5<const N: usize>(
+    f: impl FnMut(f64, &[f64; N], &mut [f64; N]),
+    t0: f64,
+    y0: [f64; N],
+    samples: &[f64],
+    tol: Tolerances,
+    observe: impl FnMut(usize, f64, &[f64; N]) -> bool,
+) -> Result<SolverStats, Failure> {
+    let events = Events {
+        switch: |_: f64, _: &[f64; N]| 1.0,
+        switched: |_: f64, _: bool| {},
+    };
+    integrate_dopri5_with_events(f, events, t0, y0, samples, tol, observe)
+}
+
+/// The events of a run (`super::switching`): `switch(t, y)` a function
+/// whose sign says which smooth piece of f holds (for the model: the
+/// approach h_o), `switched(t, positive)` told the side the run leaves t0
+/// on (once known) and then each event's time and the sign after it.
+pub struct Events<G, S> {
+    pub switch: G,
+    pub switched: S,
+}
+
+/// An event is located to this fraction of the span.
+const EVENT_RESOLUTION: f64 = 1e-12;
+/// Retries of an event step whose own end is already past the crossing.
+const EVENT_RETRIES: u32 = 3;
+
+/// [`integrate_dopri5`] stepping to the events of `events`: a step that
+/// ends on the other sign of the switch is retried to end where its dense
+/// output crosses it (as Rodas5P does, `rosenbrock`).
+#[allow(clippy::too_many_arguments)]
+pub fn integrate_dopri5_with_events<const N: usize, G, S>(
     mut f: impl FnMut(f64, &[f64; N], &mut [f64; N]),
+    mut events: Events<G, S>,
     t0: f64,
     y0: [f64; N],
     samples: &[f64],
     tol: Tolerances,
     mut observe: impl FnMut(usize, f64, &[f64; N]) -> bool,
-) -> Result<SolverStats, Failure> {
+) -> Result<SolverStats, Failure>
+where
+    G: FnMut(f64, &[f64; N]) -> f64,
+    S: FnMut(f64, bool),
+{
     let Some(Start {
         mut stats,
         t_end,
@@ -157,6 +196,15 @@ pub fn integrate_dopri5<const N: usize>(
     // the controller runs every step and powf costs two of each).
     let mut ln_err_old = (1e-4f64).ln();
     let mut last_rejected = false;
+    let mut side = Side::of((events.switch)(t, &y));
+    if let Some(positive) = side.positive() {
+        (events.switched)(t, positive);
+    }
+    let event_step = EVENT_RESOLUTION * (t_end - t0);
+    // Tries left to end the current step at an event (0: not at one), and
+    // the end of the step that first crossed it.
+    let mut event_tries = 0;
+    let mut crossing_end = t0;
     while next < samples.len() {
         if stats.steps + stats.rejected >= MAX_STEPS {
             return Err(Failure::TooManySteps { t });
@@ -170,13 +218,47 @@ pub fn integrate_dopri5<const N: usize>(
         // err^(1/5 − 0.75β) with the previous error's β-weight (PI control).
         let ln_err = libm::log(larger(err, 1e-300));
         let fac11 = libm::exp((0.2 - BETA * 0.75) * ln_err);
+        let t_trial = if h >= t_end - t { t_end } else { t + h };
+        let g_end = if err <= 1.0 {
+            (events.switch)(t_trial, &stages.y_new)
+        } else {
+            0.0
+        };
+        let crossed = side.crossed_by(g_end);
+        let mut dense = None;
+        if crossed && event_tries != 1 && t_trial - t > event_step {
+            // An event inside the step: retry it to end just past the
+            // crossing on the dense output (see `rosenbrock`).
+            let span = t_trial - t;
+            let d = stages.dense(&y, &k1, h);
+            let g0 = (events.switch)(t, &y);
+            let theta = locate(
+                |th| (events.switch)(t + th * span, &d.at(th)),
+                g0,
+                g_end,
+                event_step / span,
+            );
+            if theta < 1.0 {
+                if event_tries == 0 {
+                    crossing_end = t_trial;
+                    event_tries = EVENT_RETRIES;
+                } else {
+                    event_tries -= 1;
+                }
+                stats.rejected += 1;
+                h = theta * span;
+                continue;
+            }
+            dense = Some(d);
+        }
         if err <= 1.0 {
             stats.steps += 1;
-            let t_new = if h >= t_end - t { t_end } else { t + h };
+            let at_event = event_tries > 0 || crossed;
+            let t_new = t_trial;
             // The continuous extension only for a step that holds a sample
             // (about one step in eight at the default tolerances).
             if samples[next] <= t_new {
-                let dense = stages.dense(&y, &k1, h);
+                let dense = dense.unwrap_or_else(|| stages.dense(&y, &k1, h));
                 while next < samples.len() && samples[next] <= t_new {
                     let theta = ((samples[next] - t) / h).clamp(0.0, 1.0);
                     if !observe(next, samples[next], &dense.at(theta)) {
@@ -193,7 +275,21 @@ pub fn integrate_dopri5<const N: usize>(
             if last_rejected {
                 h_new = smaller(h_new, h);
             }
-            ln_err_old = larger(ln_err, (1e-4f64).ln());
+            if at_event {
+                // The step ends at the event: the run is on the other piece,
+                // and the next step is at least the rest of the one that
+                // crossed it; the error history is the old piece's.
+                side.flip();
+                (events.switched)(t, side.positive().unwrap_or(true));
+                h_new = larger(h_new, crossing_end - t);
+                ln_err_old = (1e-4f64).ln();
+            } else {
+                if side.learn(g_end) {
+                    (events.switched)(t0, g_end > 0.0);
+                }
+                ln_err_old = larger(ln_err, (1e-4f64).ln());
+            }
+            event_tries = 0;
             last_rejected = false;
             h = h_new;
         } else {
@@ -206,6 +302,7 @@ pub fn integrate_dopri5<const N: usize>(
             };
             h /= shrink;
             last_rejected = true;
+            event_tries = 0;
         }
     }
     Ok(stats)

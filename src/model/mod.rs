@@ -34,6 +34,7 @@ pub mod rosenbrock;
 pub mod select;
 pub mod simulation;
 pub mod state;
+pub mod switching;
 pub mod system;
 pub mod twentieth_root;
 

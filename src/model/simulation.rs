@@ -5,12 +5,15 @@ use nalgebra::SMatrix;
 
 use super::contact::{evaluate, evaluate_under, Contact, Excitation, Normal};
 use super::equations::{accelerations, derivatives, derivatives_under, jacobian_under};
+use super::excitation::roughness_rate;
 use super::friction::{coefficient_of_friction, CofInputs};
-use super::integrator::{integrate_dopri5, Failure, Method, SolverStats, Tolerances};
+use super::integrator::{integrate_dopri5_with_events, Events, Failure, Method, SolverStats, Tolerances};
 use super::outputs::{Output, Sample};
 use super::rosenbrock::{integrate_rodas5p, Problem};
+use super::select::larger;
 use super::state::State;
 use super::state::DIM;
+use super::switching::negative_intervals;
 use super::system::Model;
 use crate::error::{Error, Result};
 
@@ -110,6 +113,10 @@ pub struct Trajectory {
     /// `series[o as usize][k]` is output `o` at `t[k]`.
     pub series: Vec<Vec<f64>>,
     pub stats: SolverStats,
+    /// The intervals [t_from, t_to] without contact (h_o ≤ 0), located as
+    /// events by the integrator (docs/MODEL.md §10); one still open at
+    /// T_end ends at T_end.
+    pub contact_lost: Vec<[f64; 2]>,
 }
 
 impl Trajectory {
@@ -165,7 +172,12 @@ impl Trajectory {
             jacobians: s[3] as u64,
             lu: s[4] as u64,
         };
-        Ok(Trajectory { t, series, stats })
+        Ok(Trajectory {
+            t,
+            series,
+            stats,
+            contact_lost: Vec::new(),
+        })
     }
 }
 
@@ -206,21 +218,47 @@ pub fn simulate(model: &Model, options: &SolverOptions) -> Result<Trajectory> {
         }
     };
     let x0 = p.initial_state();
+    let mut switches = Vec::new();
     let outcome = match options.method {
-        Method::Dopri5 => integrate_dopri5(
-            |time, x, dx| derivatives(model, time, &State(*x), dx),
-            0.0,
-            x0,
-            &t,
-            tol,
-            observe,
-        ),
-        Method::Rodas5p => integrate_rodas5p(&mut Equations::new(model), 0.0, x0, &t, tol, observe),
+        Method::Dopri5 => {
+            let events = Events {
+                switch: |time: f64, x: &[f64; DIM]| {
+                    approach(&State(*x), Excitation::at(model, time).roughness)
+                },
+                switched: |time: f64, in_contact: bool| switches.push((time, in_contact)),
+            };
+            integrate_dopri5_with_events(
+                |time, x, dx| derivatives(model, time, &State(*x), dx),
+                events,
+                0.0,
+                x0,
+                &t,
+                tol,
+                observe,
+            )
+        }
+        Method::Rodas5p => {
+            let mut equations = Equations::new(model);
+            let outcome = integrate_rodas5p(&mut equations, 0.0, x0, &t, tol, observe);
+            switches = equations.switches;
+            outcome
+        }
     };
     match outcome {
-        Ok(stats) => Ok(Trajectory { t, series, stats }),
+        Ok(stats) => Ok(Trajectory {
+            contact_lost: negative_intervals(&switches, *t.last().unwrap_or(&0.0)),
+            t,
+            series,
+            stats,
+        }),
         Err(failure) => Err(diverged(failure, bad_output)),
     }
+}
+
+/// The approach h_o = z_w − z_r + r (docs/MODEL.md §5): > 0 in contact;
+/// the switching function of contact loss and regain.
+fn approach(x: &State, roughness: f64) -> f64 {
+    x.z_w() - x.z_r() + roughness
 }
 
 /// The equations of motion as Rodas5P sees them: the right-hand side and
@@ -241,7 +279,21 @@ struct Equations<'a> {
     /// The instant (its bits) and the state of `contact`, f0's.
     contact_at: (u64, [f64; DIM]),
     contact: Contact,
+    /// The side at t = 0 and each contact event: (t, in contact after).
+    switches: Vec<(f64, bool)>,
+    /// The approach at which F_n is [`LIGHT_CONTACT`] of the static force.
+    light_approach: f64,
 }
+
+/// A normal force under this fraction of the static one is light contact
+/// (docs/MODEL.md §10, "Near loss of contact").
+pub const LIGHT_CONTACT: f64 = 0.05;
+
+/// **Decision (approach tolerance)**, docs/MODEL.md §10: Rodas5P's error
+/// norm also holds the approach h_o to this fraction of itself (of its
+/// value at light contact, where smaller): μ ~ F_n^(−½) follows h_o, and
+/// near loss of contact the displacements' atol is larger than h_o.
+const APPROACH_RTOL: f64 = 3e-4;
 
 impl<'a> Equations<'a> {
     fn new(model: &'a Model) -> Self {
@@ -251,6 +303,8 @@ impl<'a> Equations<'a> {
             excitation: Excitation::at(model, f64::NAN),
             contact_at: (f64::NAN.to_bits(), [f64::NAN; DIM]),
             contact: Contact::default(),
+            switches: Vec::new(),
+            light_approach: light_approach(model),
         }
     }
 
@@ -298,10 +352,24 @@ impl Problem<DIM> for Equations<'_> {
         accelerations(self.model, &State(*y), &self.contact, dy);
     }
 
-    /// In contact (h_o > 0) or not: Hertz's force has a kink at h_o = 0.
-    fn mode(&mut self, t: f64, y: &[f64; DIM]) -> u32 {
+    /// The approach h_o: in contact when > 0; Hertz's force has a kink at 0.
+    fn switch(&mut self, t: f64, y: &[f64; DIM]) -> f64 {
+        approach(&State(*y), self.excitation(t).roughness)
+    }
+
+    /// dh_o/dt = ż_w − ż_r + ṙ.
+    fn switch_rate(&mut self, t: f64, y: &[f64; DIM]) -> f64 {
         let x = State(*y);
-        u32::from(x.z_w() - x.z_r() + self.excitation(t).roughness > 0.0)
+        let p = &self.model.params;
+        x.dz_w() - x.dz_r() + roughness_rate(p.marr, self.model.derived.roughness_frequency, t)
+    }
+
+    fn switched(&mut self, t: f64, in_contact: bool) {
+        self.switches.push((t, in_contact));
+    }
+
+    fn switch_scale(&self, h_o: f64) -> f64 {
+        APPROACH_RTOL * larger(h_o.abs(), self.light_approach)
     }
 
     fn jacobian(
@@ -320,6 +388,14 @@ impl Problem<DIM> for Equations<'_> {
         let contact = self.contact;
         jacobian_under(self.model, &excitation, &contact, t, &State(*y), f0, jac, f_t)
     }
+}
+
+/// The approach where F_n = [`LIGHT_CONTACT`]·M_w·g on the initial radii
+/// (F_n ∝ h_o^{3/2}).
+fn light_approach(model: &Model) -> f64 {
+    let x0 = State(model.params.initial_state());
+    let h_static = evaluate(model, 0.0, &x0, Normal::Static).h_o;
+    h_static * libm::pow(LIGHT_CONTACT, 2.0 / 3.0)
 }
 
 fn physical(x: &State) -> bool {

@@ -34,14 +34,17 @@
 //! step-size control has RODAS's safety 0.9, the step at most six times
 //! larger or five times smaller than the one before, and a PI controller
 //! after an accepted step (see `SAFETY`). A step that crosses a
-//! kink of f (contact lost or regained) is retried shorter until the kink
-//! is located to [`MODE_RESOLUTION`] of the span ([`Problem::mode`]): the
-//! error estimate does not see a kink inside a step, and when contact
-//! returns μ jumps, so the time it returns decides the samples after it.
+//! kink of f (contact lost or regained, [`Problem::switch`]) is an event:
+//! the crossing is located on the step's dense output to
+//! [`EVENT_RESOLUTION`] of the span and the step retried to end there
+//! (`super::switching`): the error estimate does not see a kink inside a
+//! step, and when contact returns μ jumps, so the time it returns decides
+//! the samples after it.
 
 use nalgebra::SMatrix;
 
 use super::integrator::{start, Failure, Method, SolverStats, Start, Tolerances};
+use super::switching::{dip, locate, Side};
 
 mod stage_matrix;
 mod tableau;
@@ -75,13 +78,33 @@ pub trait Problem<const N: usize> {
     /// The default: atol for every component.
     const ATOL_SCALE: [f64; N] = [1.0; N];
 
-    /// Which smooth piece of f holds at (t, y) (for the model: contact or
-    /// not). A step that ends on another piece than it started is retried
-    /// shorter until it is below [`MODE_RESOLUTION`] of the span: the
+    /// A switching function whose sign says which smooth piece of f holds
+    /// at (t, y) (for the model: the approach h_o, > 0 in contact). A step
+    /// that ends on the other sign is an event: the sign change is located
+    /// on its dense output and the step retried to end there (the
     /// linearisation of one piece says nothing of the other, and the error
-    /// estimate does not see a kink inside a step. The default: one piece.
-    fn mode(&mut self, _t: f64, _y: &[f64; N]) -> u32 {
-        0
+    /// estimate does not see a kink inside a step). The default: one piece.
+    fn switch(&mut self, _t: f64, _y: &[f64; N]) -> f64 {
+        1.0
+    }
+
+    /// Told the side of [`Problem::switch`] the run leaves t0 on (once it
+    /// is known), then each event: its time and the sign after it.
+    fn switched(&mut self, _t: f64, _positive: bool) {}
+
+    /// dg/dt along the solution at (t, y), which tells a dip of g across
+    /// zero and back inside a step (`super::switching::dip`). The
+    /// default: 0 (no dips looked for).
+    fn switch_rate(&mut self, _t: f64, _y: &[f64; N]) -> f64 {
+        0.0
+    }
+
+    /// The error allowed in the switch's value g at a step's end, which
+    /// the step's error norm then holds like a component's (for the
+    /// model: the approach, which μ follows near loss of contact). The
+    /// default: infinite, no such term.
+    fn switch_scale(&self, _g: f64) -> f64 {
+        f64::INFINITY
     }
 
     /// Fills `jac` with ∂f/∂y and `f_t` with ∂f/∂t at (t, y), where `f0`
@@ -154,9 +177,11 @@ const FAC_SHRINK: f64 = 5.0;
 /// … and grows at most by this one.
 const FAC_GROW: f64 = 6.0;
 const MAX_STEPS: u64 = 2_000_000;
-/// Steps shorter than this fraction of the span may cross from one piece
-/// of f to another (see [`Problem::mode`]).
-pub const MODE_RESOLUTION: f64 = 1e-9;
+/// An event is located to this fraction of the span (see [`Problem::switch`]).
+pub const EVENT_RESOLUTION: f64 = 1e-12;
+/// Retries of an event step whose own end is already past the crossing
+/// (each locates it again on the shorter step's dense output).
+const EVENT_RETRIES: u32 = 3;
 /// LU failures in a row (each halves the step) before the run is given up.
 const MAX_SINGULAR: u32 = 60;
 
@@ -223,8 +248,15 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
     let mut root_acc = root_of(1e-2, tableau.order);
     let mut last_rejected = false;
     let mut singular = 0;
-    let mut mode = problem.mode(t, &y);
-    let mode_step = MODE_RESOLUTION * (t_end - t0);
+    let mut side = Side::of(problem.switch(t, &y));
+    if let Some(positive) = side.positive() {
+        problem.switched(t, positive);
+    }
+    let event_step = EVENT_RESOLUTION * (t_end - t0);
+    // Tries left to end the current step at an event (0: not at one), and
+    // the end of the step that first crossed it.
+    let mut event_tries = 0;
+    let mut crossing_end = t0;
     while next < samples.len() {
         if stats.steps + stats.rejected >= MAX_STEPS {
             return Err(Failure::TooManySteps { t });
@@ -257,25 +289,77 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
         let root = root_of(err, tableau.order);
         let mut fac = (root / SAFETY).clamp(1.0 / FAC_GROW, FAC_SHRINK);
         let t_trial = if h >= t_end - t { t_end } else { t + h };
-        let crossed = err <= 1.0 && h > mode_step && problem.mode(t_trial, &stages.y_new) != mode;
-        if crossed {
-            stats.rejected += 1;
-            h *= 0.5;
-            last_rejected = true;
-            continue;
+        let g_end = if err <= 1.0 {
+            problem.switch(t_trial, &stages.y_new)
+        } else {
+            0.0
+        };
+        let crossed = side.crossed_by(g_end);
+        let mut dense = None;
+        if err <= 1.0 && event_tries != 1 && t_trial - t > event_step && side.positive().is_some() {
+            // An event inside the step (its end on the other side, or a dip
+            // across and back that the ends' rates foretell): locate it on
+            // the dense output and retry the step to end just past it
+            // (again, at most EVENT_RETRIES times, if the shorter step is
+            // past it already).
+            let span = t_trial - t;
+            let g0 = problem.switch(t, &y);
+            let dipped = if crossed {
+                None
+            } else {
+                let m0 = problem.switch_rate(t, &y) * span;
+                dip(g0, m0, g_end, problem.switch_rate(t_trial, &stages.y_new) * span)
+            };
+            let theta = if crossed || dipped.is_some() {
+                let d = stages.dense(tableau, &y);
+                let mut g = |th: f64| problem.switch(t + th * span, &d.at(th));
+                let theta = match dipped {
+                    None => locate(&mut g, g0, g_end, event_step / span),
+                    Some(deepest) => {
+                        let g_deep = g(deepest);
+                        if side.crossed_by(g_deep) {
+                            let resolution = event_step / (span * deepest);
+                            deepest * locate(|s| g(s * deepest), g0, g_deep, resolution)
+                        } else {
+                            1.0
+                        }
+                    }
+                };
+                dense = Some(d);
+                theta
+            } else {
+                1.0
+            };
+            if theta < 1.0 {
+                if event_tries == 0 {
+                    crossing_end = t_trial;
+                    event_tries = EVENT_RETRIES;
+                } else {
+                    event_tries -= 1;
+                }
+                stats.rejected += 1;
+                h = theta * span;
+                continue;
+            }
         }
         if err <= 1.0 {
             stats.steps += 1;
-            if stats.steps > 1 {
+            let at_event = event_tries > 0 || crossed;
+            if at_event {
+                // A kink: the error history says nothing of the next piece.
+                root_acc = root_of(1e-2, tableau.order);
+            } else if stats.steps > 1 {
                 // The PI controller: h·(SAFETY/err^{1/k})·err_acc^{1/(2k)}
                 // (β1 = 1/k, β2 = 1/(2k), k = the order).
                 let pi = root / libm::sqrt(root_acc) / SAFETY;
                 fac = pi.clamp(1.0 / FAC_GROW, FAC_SHRINK);
             }
-            root_acc = root_of(larger(1e-2, err), tableau.order);
+            if !at_event {
+                root_acc = root_of(larger(1e-2, err), tableau.order);
+            }
             let t_new = t_trial;
             if samples[next] <= t_new {
-                let dense = stages.dense(tableau, &y);
+                let dense = dense.unwrap_or_else(|| stages.dense(tableau, &y));
                 while next < samples.len() && samples[next] <= t_new {
                     let theta = ((samples[next] - t) / h).clamp(0.0, 1.0);
                     if !observe(next, samples[next], &dense.at(theta)) {
@@ -286,13 +370,27 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
             }
             t = t_new;
             y = stages.y_new;
-            mode = problem.mode(t, &y);
+            if at_event {
+                // The step ends at the event (on either side of g = 0 by
+                // the located resolution): the run is on the other piece.
+                side.flip();
+                problem.switched(t, side.positive().unwrap_or(true));
+            } else if side.learn(g_end) {
+                problem.switched(t0, g_end > 0.0);
+            }
+            event_tries = 0;
             problem.rhs_at_step_start(t, &y, &mut f0);
             stats.rhs_evals += 1;
             fresh_jacobian = false;
             let mut h_new = h / fac;
             if last_rejected {
                 h_new = smaller(h_new, h);
+            }
+            if at_event {
+                // At least the rest of the step that crossed the event (its
+                // error was accepted); an event near a step's start would
+                // leave a step too short to grow back from in a few.
+                h_new = larger(h_new, crossing_end - t);
             }
             last_rejected = false;
             h = h_new;
@@ -301,6 +399,7 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
             // A non-finite error (the trial state overflowed) shrinks hard.
             h = if err.is_finite() { h / fac } else { h * 0.1 };
             last_rejected = true;
+            event_tries = 0;
         }
     }
     Ok(stats)
@@ -419,6 +518,15 @@ impl<const N: usize> Stages<N> {
             self.y_new[n] = stage[n] + last[n];
             let sc = tol.atol * P::ATOL_SCALE[n] + tol.rtol * larger(y[n].abs(), self.y_new[n].abs());
             let e = last[n] / sc;
+            sum += e * e;
+        }
+        // The switch's own error, against the problem's scale for it.
+        let t_new = t + h;
+        let g = problem.switch(t_new, &self.y_new);
+        let scale = problem.switch_scale(g);
+        if scale.is_finite() {
+            let before: [f64; N] = std::array::from_fn(|n| self.y_new[n] - last[n]);
+            let e = (g - problem.switch(t_new, &before)) / scale;
             sum += e * e;
         }
         let err = (sum / N as f64).sqrt();
