@@ -68,6 +68,7 @@ fn mu_heatmap<'a>(t: &'a [f64], det: &'a [f64], e: &'a [f64], density: &'a [Vec<
         style: Style::default(),
         cells_as_image: false,
         over_target: &[],
+        off_rail: &[],
     }
 }
 
@@ -171,6 +172,7 @@ fn heatmap_marks_the_times_above_the_target_along_its_top() {
     let over: Vec<bool> = t.iter().map(|&x| (1.0..1.5).contains(&x) || x > 3.5).collect();
     let chart = Heatmap {
         over_target: &over,
+        off_rail: &[],
         ..mu_heatmap(&t, &det, &e, &density)
     };
     let marked = render("heatmap_marked", W, H, |a| heatmap::draw(a, &chart)).unwrap();
@@ -182,6 +184,7 @@ fn heatmap_marks_the_times_above_the_target_along_its_top() {
     let short = vec![true; 3];
     let bad = Heatmap {
         over_target: &short,
+        off_rail: &[],
         ..mu_heatmap(&t, &det, &e, &density)
     };
     let err = render("heatmap_bad_marks", W, H, |a| heatmap::draw(a, &bad)).unwrap_err();
@@ -423,6 +426,7 @@ fn series_draws_deterministic_mean_and_band() {
         label: "z_r",
         unit: "m",
         reference: None,
+        off_rail: &[],
         style: Style::default(),
     };
     let svg = render("series", W, H, |a| series::draw(a, &chart)).unwrap();
@@ -454,6 +458,7 @@ fn series_draws_a_grey_reference_curve() {
         label: "z_r",
         unit: "m",
         reference: None,
+        off_rail: &[],
         style: Style::default(),
     };
     let grey = format!(
@@ -467,6 +472,7 @@ fn series_draws_a_grey_reference_curve() {
     assert!(!without.to_uppercase().contains(&grey));
     let with = SeriesChart {
         reference: Some((&t, &pinned)),
+        off_rail: &[],
         ..base
     };
     let svg = render("series_reference", W, H, |a| series::draw(a, &with)).unwrap();
@@ -478,6 +484,7 @@ fn series_draws_a_grey_reference_curve() {
     assert_ne!(svg, without);
     let short = SeriesChart {
         reference: Some((&t[..10], &pinned)),
+        off_rail: &[],
         ..base
     };
     assert!(series::draw(
@@ -584,6 +591,7 @@ fn degenerate_inputs_do_not_panic() {
         style: Style::default(),
         cells_as_image: false,
         over_target: &[],
+        off_rail: &[],
     };
     assert!(draw("d_hm_empty", &|a| heatmap::draw(a, &hm))
         .unwrap()
@@ -675,6 +683,7 @@ fn degenerate_inputs_do_not_panic() {
         label: "z",
         unit: "m",
         reference: None,
+        off_rail: &[],
         style: Style::default(),
     };
     draw("d_se_empty", &|a| series::draw(a, &se)).unwrap();

@@ -134,8 +134,9 @@ fn the_flat_trajectory_carries_the_method_and_its_counts() {
     let mut flat = simulate(&Model::paper_default(), &SolverOptions::DEFAULT)
         .unwrap()
         .to_flat();
-    *flat.last_mut().unwrap() = 7.0;
     let t = wheelrail::model::sample_times(4.0, 525.0);
+    // The method's index, the last of the stats.
+    flat[t.len() * Output::ALL.len() + Trajectory::FLAT_STATS - 1] = 7.0;
     assert_eq!(Trajectory::from_flat(t, &flat).unwrap_err().field, "trajectory");
 }
 

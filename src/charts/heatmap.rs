@@ -8,8 +8,9 @@ use plotters_backend::{BackendCoord, DrawingErrorKind};
 
 use super::colormap::viridis;
 use super::style::{
-    check_finite, check_len, clip_y, draw_message, err, padded, split_legend, style_mesh, tick_count, widest,
-    x_label_area, y_label_area, AxisFormat, LegendEntry, Mark, Style,
+    check_finite, check_intervals, check_len, clip_y, draw_intervals, draw_message, err, off_rail_entry,
+    padded, split_legend, style_mesh, tick_count, widest, x_label_area, y_label_area, AxisFormat,
+    LegendEntry, Mark, Style,
 };
 
 /// The deterministic curve's colour: viridis has no red, so a red line stands
@@ -50,7 +51,14 @@ pub struct Heatmap<'a> {
     /// An adaptive study's times whose stated error exceeds its target
     /// (T flags, or empty for none): a strip along the plot's top over them.
     pub over_target: &'a [bool],
+    /// The intervals [t_from, t_to] where the nominal run is off the rail
+    /// or nearly (F_n < 5 % of static; docs/MODEL.md §10): veiled in white
+    /// with a legend entry, so the PDF there is not read as friction levels.
+    pub off_rail: &'a [[f64; 2]],
 }
+
+/// The white veil over the off-the-rail times: the cells stay visible, paler.
+const OFF_RAIL_VEIL: f64 = 0.6;
 
 /// Draws the heatmap on `area`: one cell per (time, bin) coloured by its
 /// probability (viridis, brightest = most probable) with a colour bar, the
@@ -117,6 +125,10 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &Heatmap) 
             text: "stated error above the target".into(),
         });
     }
+    let shaded = chart.off_rail.iter().any(|&[a, b]| b > x_lo && a < x_hi);
+    if shaded {
+        legend.push(off_rail_entry(1.0 - OFF_RAIL_VEIL));
+    }
     legend.push(LegendEntry {
         mark: Mark::None,
         text: format!(
@@ -179,6 +191,16 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &Heatmap) 
         }
     }
     cells.finish()?;
+    if shaded {
+        draw_intervals(
+            plot,
+            chart.off_rail,
+            (x_lo, x_hi),
+            (y_lo, y_hi),
+            WHITE,
+            OFF_RAIL_VEIL,
+        )?;
+    }
 
     if let Some(det) = chart.deterministic {
         let points: Vec<(f64, f64)> = chart.t.iter().copied().zip(det.iter().copied()).collect();
@@ -351,6 +373,7 @@ fn validate(chart: &Heatmap, n_t: usize, n_bins: usize) -> Result<(), String> {
             ));
         }
     }
+    check_intervals("off_rail", chart.off_rail)?;
     if !chart.over_target.is_empty() {
         check_len("over_target", chart.over_target.len(), n_t)?;
     }

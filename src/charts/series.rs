@@ -6,9 +6,10 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::style::{
-    band_outline, check_finite, check_len, curve, draw_dashed, draw_linear_axes, draw_message, err, extent,
-    linear_chart, padded, split_legend, tick_count, y_area_for, AxisFormat, LegendEntry, LinearAxis, Mark,
-    Style, DETERMINISTIC, STOCHASTIC,
+    band_outline, check_finite, check_intervals, check_len, curve, draw_dashed, draw_intervals,
+    draw_linear_axes, draw_message, err, extent, linear_chart, off_rail_entry, padded, split_legend,
+    tick_count, y_area_for, AxisFormat, LegendEntry, LinearAxis, Mark, Style, DETERMINISTIC, OFF_RAIL,
+    STOCHASTIC,
 };
 
 /// The data of the time-series chart.
@@ -30,10 +31,16 @@ pub struct SeriesChart<'a> {
     /// A reference curve `(t, values)` drawn in grey beneath the rest (the
     /// preview's pinned run); its own times, clipped to the span of `t`.
     pub reference: Option<(&'a [f64], &'a [f64])>,
+    /// The intervals [t_from, t_to] where the wheel is off the rail or
+    /// nearly (F_n < 5 % of static; docs/MODEL.md §10), shaded with a
+    /// legend entry so μ there is not read as a friction level.
+    pub off_rail: &'a [[f64; 2]],
     pub style: Style,
 }
 
 const BAND_OPACITY: f64 = 0.22;
+/// The off-the-rail shade, beneath the curves.
+const OFF_RAIL_OPACITY: f64 = 0.45;
 /// The pinned reference: a light grey that reads as "before" under the coloured curves.
 pub const REFERENCE: RGBColor = RGBColor(0x9a, 0x9a, 0x9a);
 
@@ -56,6 +63,7 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SeriesCha
         check_finite("reference", rt)?;
         check_finite("reference", rv)?;
     }
+    check_intervals("off_rail", chart.off_rail)?;
     if chart.std.is_some_and(|s| s.iter().any(|&v| v < 0.0)) {
         return Err("std: a standard deviation cannot be negative".into());
     }
@@ -138,6 +146,13 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SeriesCha
             text: format!("{around} ± 1 std"),
         });
     }
+    let shaded = chart
+        .off_rail
+        .iter()
+        .any(|&[a, b]| b > x_range.0 && a < x_range.1);
+    if shaded {
+        legend.push(off_rail_entry(OFF_RAIL_OPACITY));
+    }
     let body = split_legend(area, &legend, style, y_area as i32, width as i32)?;
     let mut ctx = linear_chart(&body, style, y_area, x_range, y_range)?;
     draw_linear_axes(
@@ -157,6 +172,9 @@ pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, chart: &SeriesCha
 
     let plot = ctx.plotting_area();
     let t = chart.t;
+    if shaded {
+        draw_intervals(plot, chart.off_rail, x_range, y_range, OFF_RAIL, OFF_RAIL_OPACITY)?;
+    }
     if let Some((lo, hi)) = &band {
         let outline = band_outline(t, lo, hi);
         plot.draw(&Polygon::new(outline, STOCHASTIC.mix(BAND_OPACITY).filled()))

@@ -294,6 +294,60 @@ pub(crate) fn style_mesh<'a, 'b, X, Y, DB>(
     }
 }
 
+/// The shade over the times where the wheel is off the rail or nearly
+/// (F_n under 5 % of the static force, docs/MODEL.md §10): μ there is not a
+/// friction level.
+pub const OFF_RAIL: RGBColor = RGBColor(0xbd, 0xbd, 0xbd);
+/// Its legend text.
+pub const OFF_RAIL_LABEL: &str = "off or nearly off the rail (F_n < 5 % of static)";
+
+/// Its legend entry.
+pub(crate) fn off_rail_entry(opacity: f64) -> LegendEntry {
+    LegendEntry {
+        mark: Mark::Band {
+            color: OFF_RAIL,
+            opacity,
+        },
+        text: OFF_RAIL_LABEL.into(),
+    }
+}
+
+/// Shades each interval [t_from, t_to] (clipped to the x range) over the
+/// plot's whole height in `color` at `opacity`.
+pub(crate) fn draw_intervals<DB: DrawingBackend>(
+    plot: &DrawingArea<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    intervals: &[[f64; 2]],
+    (x_lo, x_hi): (f64, f64),
+    (y_lo, y_hi): (f64, f64),
+    color: RGBColor,
+    opacity: f64,
+) -> Result<(), String> {
+    for &[from, to] in intervals {
+        let (a, b) = (from.max(x_lo), to.min(x_hi));
+        if b > a {
+            plot.draw(&Rectangle::new(
+                [(a, y_hi), (b, y_lo)],
+                color.mix(opacity).filled(),
+            ))
+            .map_err(err)?;
+        }
+    }
+    Ok(())
+}
+
+/// Refuses intervals that are not finite or end before they start.
+pub(crate) fn check_intervals(field: &str, intervals: &[[f64; 2]]) -> Result<(), String> {
+    if intervals
+        .iter()
+        .any(|[a, b]| !(a.is_finite() && b.is_finite() && a <= b))
+    {
+        return Err(format!(
+            "{field}: an interval must be finite and end after it starts"
+        ));
+    }
+    Ok(())
+}
+
 /// How an entry of the legend row is marked.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Mark {

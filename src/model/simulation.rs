@@ -129,7 +129,8 @@ impl Trajectory {
 
     /// All series back to back in `Output::ALL` order, then the stats:
     /// steps, rejected, rhs_evals, jacobians, lu and the method's index in
-    /// `Method::ALL`: one buffer a web worker can transfer.
+    /// `Method::ALL`, then the intervals without contact as their count and
+    /// their ends: one buffer a web worker can transfer.
     pub fn to_flat(&self) -> Vec<f64> {
         let mut flat: Vec<f64> = self.series.iter().flatten().copied().collect();
         let s = &self.stats;
@@ -142,24 +143,63 @@ impl Trajectory {
             s.lu as f64,
             method as f64,
         ]);
+        flat.push(self.contact_lost.len() as f64);
+        flat.extend(self.contact_lost.iter().flatten());
         flat
+    }
+
+    /// The stretches of samples where the wheel is off the rail or nearly:
+    /// F_n under [`LIGHT_CONTACT`] of the static force (F_n at t = 0),
+    /// each [t_from, t_to] from its first such sample to the next sample
+    /// (to T_end for one still open), so a chart's shade covers the
+    /// segments drawn from them. Where μ is not a friction level
+    /// (docs/MODEL.md §10, "Near loss of contact").
+    pub fn off_rail(&self) -> Vec<[f64; 2]> {
+        let f_n = self.get(Output::FN);
+        let Some(&static_force) = f_n.first() else {
+            return Vec::new();
+        };
+        let floor = LIGHT_CONTACT * static_force;
+        let mut intervals = Vec::new();
+        let mut from = None;
+        for (k, (&t, &f)) in self.t.iter().zip(f_n).enumerate() {
+            match (f < floor, from) {
+                (true, None) => from = Some(k),
+                (false, Some(start)) => {
+                    intervals.push([self.t[start], t]);
+                    from = None;
+                }
+                _ => {}
+            }
+        }
+        if let (Some(start), Some(&end)) = (from, self.t.last()) {
+            intervals.push([self.t[start], end]);
+        }
+        intervals
     }
 
     /// The inverse of [`to_flat`](Self::to_flat) for sample times `t`.
     pub fn from_flat(t: Vec<f64>, flat: &[f64]) -> Result<Trajectory> {
         let n = t.len();
-        let expected = n * Output::ALL.len() + Self::FLAT_STATS;
-        if flat.len() != expected {
+        let head = n * Output::ALL.len() + Self::FLAT_STATS;
+        let count = flat.get(head).copied().unwrap_or(f64::NAN);
+        let expected = if count.is_finite() && count >= 0.0 && count.fract() == 0.0 {
+            head + 1 + 2 * count as usize
+        } else {
+            head + 1
+        };
+        if flat.len() != expected || !count.is_finite() {
             return Err(Error::new(
                 "trajectory",
                 format!("{} values, expected {expected} for {n} samples", flat.len()),
             ));
         }
+        let contact_lost = flat[head + 1..].chunks(2).map(|c| [c[0], c[1]]).collect();
         let series = flat[..n * Output::ALL.len()]
             .chunks(n)
             .map(<[f64]>::to_vec)
             .collect();
-        let s = &flat[n * Output::ALL.len()..];
+        let s = &flat[n * Output::ALL.len()..head];
         let method = Method::ALL
             .get(s[5] as usize)
             .copied()
@@ -176,7 +216,7 @@ impl Trajectory {
             t,
             series,
             stats,
-            contact_lost: Vec::new(),
+            contact_lost,
         })
     }
 }

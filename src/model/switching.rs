@@ -67,16 +67,13 @@ pub(crate) fn dip(g0: f64, m0: f64, g1: f64, m1: f64) -> Option<f64> {
             + (-2.0 * t3 + 3.0 * t2) * g1
             + (t3 - t2) * m1
     };
-    let roots = if a.abs() < 1e-300 {
-        [-c / b, f64::NAN]
-    } else {
-        let disc = b * b - 4.0 * a * c;
-        if disc < 0.0 {
-            return None;
-        }
-        let q = disc.sqrt();
-        [(-b - q) / (2.0 * a), (-b + q) / (2.0 * a)]
-    };
+    // The roots as q/a and c/q (no cancellation when a is tiny).
+    let disc = b * b - 4.0 * a * c;
+    if disc < 0.0 {
+        return None;
+    }
+    let q = -0.5 * (b + if b < 0.0 { -disc.sqrt() } else { disc.sqrt() });
+    let roots = [q / a, c / q];
     roots
         .into_iter()
         .filter(|th| *th > 0.0 && *th < 1.0)

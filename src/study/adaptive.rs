@@ -372,6 +372,8 @@ fn assemble(
     let runs = 1 + plan.n_points() + r.fresh_runs();
     let mut report = AdaptiveReport {
         pce: PceReport {
+            contact_lost: det.contact_lost.clone(),
+            off_rail: det.off_rail(),
             t: det.t.clone(),
             output: output.id().into(),
             unit: output.unit().into(),

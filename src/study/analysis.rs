@@ -64,6 +64,12 @@ pub struct PceReport<S = f64> {
     pub loo_error: Vec<f64>,
     pub pdf: PdfReport,
     pub collocation: CollocationReport,
+    /// The nominal run's intervals without contact, located as events
+    /// (docs/MODEL.md §10).
+    pub contact_lost: Vec<[f64; 2]>,
+    /// The nominal run's stretches off the rail or nearly (F_n < 5 % of
+    /// static): where the charts shade μ as not a friction level.
+    pub off_rail: Vec<[f64; 2]>,
 }
 
 /// Relative LOO error above which the page and the CLI warn.
@@ -185,6 +191,8 @@ fn report(
         samples_total,
     } = pdf(basis, &coef, &c.pdf_options())?;
     Ok(PceReport {
+        contact_lost: deterministic.contact_lost.clone(),
+        off_rail: deterministic.off_rail(),
         t: deterministic.t.clone(),
         output: output.id().into(),
         unit: output.unit().into(),

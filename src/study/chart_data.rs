@@ -115,6 +115,10 @@ pub struct ChartMeta {
     /// Every simulation an adaptive study used.
     #[serde(default)]
     pub runs: Option<usize>,
+    /// The nominal run's stretches off the rail or nearly (F_n < 5 % of
+    /// static), shaded on the time series and the heatmap.
+    #[serde(default)]
+    pub off_rail: Vec<[f64; 2]>,
 }
 
 /// Everything the heatmap, time series, spectrum, Sobol and LOO charts draw.
@@ -164,6 +168,7 @@ impl ChartData {
                 fft_stochastic: st.is_some(),
                 target_error: None,
                 runs: None,
+                off_rail: r.off_rail.clone(),
             },
             t: r.t.clone(),
             deterministic: r.deterministic.clone(),
@@ -203,6 +208,8 @@ impl ChartData {
             loo_error: r.loo_error.clone(),
             pdf: r.pdf.clone(),
             collocation: r.collocation.clone(),
+            contact_lost: r.contact_lost.clone(),
+            off_rail: r.off_rail.clone(),
         };
         let mut c = ChartData::from_reports(output, &pce, f);
         c.meta.target_error = Some(r.target_error);
@@ -348,6 +355,7 @@ impl ChartData {
                 style: style(dpr),
                 cells_as_image,
                 over_target: &self.over_target(),
+                off_rail: &self.meta.off_rail,
             },
         )
         .map_err(|m| Error::new("pdf-heatmap", m))
@@ -364,6 +372,7 @@ impl ChartData {
                 label: &self.meta.label,
                 unit: &self.meta.unit,
                 reference: None,
+                off_rail: &self.meta.off_rail,
                 style: style(dpr),
             },
         )

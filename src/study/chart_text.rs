@@ -144,7 +144,34 @@ impl ChartData {
                 self.meta.clipped, self.meta.samples
             );
         }
+        s += &self.off_rail_text("the nominal run is", "paled");
         s
+    }
+
+    /// The shaded stretches where the wheel is off the rail or nearly,
+    /// in words (empty without any): μ there is not a friction level.
+    fn off_rail_text(&self, who: &str, how: &str) -> String {
+        let off = &self.meta.off_rail;
+        if off.is_empty() {
+            return String::new();
+        }
+        let list: Vec<String> = off
+            .iter()
+            .take(4)
+            .map(|[a, b]| format!("{}–{} s", num(*a), num(*b)))
+            .collect();
+        let more = if off.len() > 4 {
+            format!(" and {} more", off.len() - 4)
+        } else {
+            String::new()
+        };
+        format!(
+            " {} time span{} where {who} off the rail or nearly (normal force under 5 % of the static one) {} {how}: {}{more}; values there, μ above all, are not friction levels.",
+            off.len(),
+            if off.len() == 1 { "" } else { "s" },
+            if off.len() == 1 { "is" } else { "are" },
+            list.join(", ")
+        )
     }
 
     fn series_text(&self) -> String {
@@ -163,11 +190,12 @@ impl ChartData {
             .fold(f64::NEG_INFINITY, f64::max);
         let det_last = self.deterministic.last().map_or("–".into(), |d| num(*d));
         format!(
-            "{label} over {}: the deterministic run, the stochastic mean and a band of one standard deviation. The deterministic run goes from {} to {}{u} and ends at {det_last}{u}. {}",
+            "{label} over {}: the deterministic run, the stochastic mean and a band of one standard deviation. The deterministic run goes from {} to {}{u} and ends at {det_last}{u}. {}{}",
             self.span(),
             num(lo),
             num(hi),
-            self.last_stats()
+            self.last_stats(),
+            self.off_rail_text("the wheel is", "shaded grey")
         )
     }
 

@@ -68,6 +68,12 @@ pub struct Summary {
     samples_total: usize,
     peaks_hz: Vec<f64>,
     parameters: Vec<String>,
+    /// The nominal run's intervals without contact and their count, and
+    /// its stretches off the rail or nearly (F_n < 5 % of static), which
+    /// the charts shade (docs/MODEL.md §10).
+    contact_lost: Vec<[f64; 2]>,
+    contact_lost_count: usize,
+    off_rail: Vec<[f64; 2]>,
 }
 
 pub struct Fitted {
@@ -123,6 +129,9 @@ impl Fitted {
             samples_total: report.pdf.samples,
             peaks_hz: fft.peaks.iter().map(|p| p.f).collect(),
             parameters: plan.parameter_ids(),
+            contact_lost: report.contact_lost.clone(),
+            contact_lost_count: report.contact_lost.len(),
+            off_rail: report.off_rail.clone(),
         };
         let charts = ChartData::from_reports(output, &report, &fft);
         Ok(Fitted {
@@ -235,6 +244,7 @@ impl Provisional {
                 style: charts::Style { scale: dpr },
                 cells_as_image: true, // the page's Canvas blits in one call
                 over_target: &[],
+                off_rail: &[],
             },
         )
         .map_err(|m| Error::new("pdf-heatmap", m))?;
@@ -309,6 +319,7 @@ pub fn only(output: Output, tr: Trajectory) -> Trajectory {
         t: tr.t,
         series,
         stats: tr.stats,
+        contact_lost: tr.contact_lost,
     }
 }
 

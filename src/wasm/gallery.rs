@@ -48,6 +48,7 @@ pub fn draw_output(
             label: &label,
             unit: o.unit(),
             reference: None,
+            off_rail: &[],
             style: charts::Style { scale: dpr },
         },
     )

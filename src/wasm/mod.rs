@@ -174,7 +174,7 @@ fn output_span(
     if !(n.is_finite()
         && n >= 1.0
         && n.fract() == 0.0
-        && len == 1 + n as usize * (1 + Output::ALL.len()) + Trajectory::FLAT_STATS)
+        && len > 1 + n as usize * (1 + Output::ALL.len()) + Trajectory::FLAT_STATS)
     {
         return Err(bad());
     }
@@ -613,6 +613,7 @@ fn decode_mc(output: Output, flat: &[f64]) -> Result<Trajectory, Error> {
             t: flat[1..=n].to_vec(),
             series,
             stats: Default::default(),
+            contact_lost: Vec::new(),
         });
     }
     decode("runs", flat)

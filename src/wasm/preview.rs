@@ -123,6 +123,7 @@ pub fn draw<DB: DrawingBackend>(
                 label: &label(o),
                 unit: o.unit(),
                 reference: pinned.zip(reference).map(|(p, r)| (p.t.as_slice(), r)),
+                off_rail: &[],
                 style,
             },
         )
