@@ -780,3 +780,57 @@ fn degenerate_inputs_do_not_panic() {
     let tiny = render("d_tiny", 20, 10, |a| heatmap::draw(a, &hm1));
     let _ = tiny;
 }
+
+/// The stretches off the rail or nearly: a grey shade with its legend entry
+/// on the time series, a white veil with the same entry on the heatmap;
+/// an interval that ends before it starts is refused by name.
+#[test]
+fn off_rail_stretches_are_shaded_with_a_legend_entry() {
+    let t = times();
+    let det = rail_displacement(&t, 1.0);
+    let off = [[0.5, 0.9], [3.5, 9.0]];
+    let chart = SeriesChart {
+        t: &t,
+        deterministic: &det,
+        mean: None,
+        std: None,
+        label: "z_r",
+        unit: "m",
+        reference: None,
+        off_rail: &off,
+        style: Style::default(),
+    };
+    let svg = render("series_off_rail", W, H, |a| series::draw(a, &chart)).unwrap();
+    assert!(
+        svg.contains(&wheelrail::charts::style::OFF_RAIL_LABEL.replace('<', "&lt;")),
+        "legend entry missing"
+    );
+    let grey = svg.matches("fill=\"#BDBDBD\"").count();
+    // Two shaded stretches and the legend's swatch.
+    assert!(grey >= 3, "{grey} grey rectangles");
+    let none = SeriesChart {
+        off_rail: &[],
+        ..chart
+    };
+    let svg = render("series_on_rail", W, H, |a| series::draw(a, &none)).unwrap();
+    assert!(!svg.contains(&wheelrail::charts::style::OFF_RAIL_LABEL.replace('<', "&lt;")));
+    let bad = SeriesChart {
+        off_rail: &[[1.0, 0.5]],
+        ..chart
+    };
+    let err = render("series_bad_off_rail", W, H, |a| series::draw(a, &bad)).unwrap_err();
+    assert!(err.contains("off_rail"), "{err}");
+
+    let e = edges(0.0, 0.5, 20);
+    let density: Vec<Vec<f64>> = t.iter().map(|_| vec![0.05; 20]).collect();
+    let mu: Vec<f64> = t.iter().map(|_| 0.2).collect();
+    let heatmap = Heatmap {
+        off_rail: &off,
+        ..mu_heatmap(&t, &mu, &e, &density)
+    };
+    let svg = render("heatmap_off_rail", W, H, |a| heatmap::draw(a, &heatmap)).unwrap();
+    assert!(
+        svg.contains(&wheelrail::charts::style::OFF_RAIL_LABEL.replace('<', "&lt;")),
+        "legend entry missing"
+    );
+}

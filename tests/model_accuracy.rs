@@ -85,4 +85,13 @@ fn the_default_run_loses_contact_once_in_its_first_20_ms() {
         (from - rf).abs() < 1e-5 && (to - rt).abs() < 1e-5,
         "{from} {to} vs {rf} {rt}"
     );
+    // The charts' shaded stretch (F_n under 5 % of static, at the samples)
+    // holds the located interval, to a sample on either side.
+    let period = 1.0 / model.params.sample_rate;
+    let off = run.off_rail();
+    assert!(
+        off.iter()
+            .any(|&[a, b]| a - period <= from && to <= b + period && b - a < to - from + 3.0 * period),
+        "{off:?} vs [{from}, {to}]"
+    );
 }
