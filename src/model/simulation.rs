@@ -27,7 +27,10 @@ pub struct SolverOptions {
 
 impl SolverOptions {
     /// The default method at its default tolerances, chosen by
-    /// measurement (`tests/model_integrator.rs` checks them):
+    /// measurement (`tests/model_accuracy.rs` checks them on a random draw
+    /// of 200 settings, docs/integrator.md; before contact loss was
+    /// located as an event and the approach held by the error norm, as
+    /// `tests/model_integrator.rs` still checks):
     /// against Dormand–Prince at rtol 1e-10 the default run and the 8
     /// paper quantities at ζ = ±1 (δ = 0.5) keep |Δμ_total| ≤ 2.4e-4 at
     /// every sample, and halving both tolerances moves μ_total by at most
