@@ -68,6 +68,7 @@ fn mu_heatmap<'a>(t: &'a [f64], det: &'a [f64], e: &'a [f64], density: &'a [Vec<
         style: Style::default(),
         cells_as_image: false,
         over_target: &[],
+        off_rail: &[],
     }
 }
 
@@ -171,6 +172,7 @@ fn heatmap_marks_the_times_above_the_target_along_its_top() {
     let over: Vec<bool> = t.iter().map(|&x| (1.0..1.5).contains(&x) || x > 3.5).collect();
     let chart = Heatmap {
         over_target: &over,
+        off_rail: &[],
         ..mu_heatmap(&t, &det, &e, &density)
     };
     let marked = render("heatmap_marked", W, H, |a| heatmap::draw(a, &chart)).unwrap();
@@ -182,6 +184,7 @@ fn heatmap_marks_the_times_above_the_target_along_its_top() {
     let short = vec![true; 3];
     let bad = Heatmap {
         over_target: &short,
+        off_rail: &[],
         ..mu_heatmap(&t, &det, &e, &density)
     };
     let err = render("heatmap_bad_marks", W, H, |a| heatmap::draw(a, &bad)).unwrap_err();
@@ -423,6 +426,7 @@ fn series_draws_deterministic_mean_and_band() {
         label: "z_r",
         unit: "m",
         reference: None,
+        off_rail: &[],
         style: Style::default(),
     };
     let svg = render("series", W, H, |a| series::draw(a, &chart)).unwrap();
@@ -454,6 +458,7 @@ fn series_draws_a_grey_reference_curve() {
         label: "z_r",
         unit: "m",
         reference: None,
+        off_rail: &[],
         style: Style::default(),
     };
     let grey = format!(
@@ -467,6 +472,7 @@ fn series_draws_a_grey_reference_curve() {
     assert!(!without.to_uppercase().contains(&grey));
     let with = SeriesChart {
         reference: Some((&t, &pinned)),
+        off_rail: &[],
         ..base
     };
     let svg = render("series_reference", W, H, |a| series::draw(a, &with)).unwrap();
@@ -478,6 +484,7 @@ fn series_draws_a_grey_reference_curve() {
     assert_ne!(svg, without);
     let short = SeriesChart {
         reference: Some((&t[..10], &pinned)),
+        off_rail: &[],
         ..base
     };
     assert!(series::draw(
@@ -584,6 +591,7 @@ fn degenerate_inputs_do_not_panic() {
         style: Style::default(),
         cells_as_image: false,
         over_target: &[],
+        off_rail: &[],
     };
     assert!(draw("d_hm_empty", &|a| heatmap::draw(a, &hm))
         .unwrap()
@@ -675,6 +683,7 @@ fn degenerate_inputs_do_not_panic() {
         label: "z",
         unit: "m",
         reference: None,
+        off_rail: &[],
         style: Style::default(),
     };
     draw("d_se_empty", &|a| series::draw(a, &se)).unwrap();
@@ -770,4 +779,58 @@ fn degenerate_inputs_do_not_panic() {
     // A drawing area too small for anything still returns.
     let tiny = render("d_tiny", 20, 10, |a| heatmap::draw(a, &hm1));
     let _ = tiny;
+}
+
+/// The stretches off the rail or nearly: a grey shade with its legend entry
+/// on the time series, a white veil with the same entry on the heatmap;
+/// an interval that ends before it starts is refused by name.
+#[test]
+fn off_rail_stretches_are_shaded_with_a_legend_entry() {
+    let t = times();
+    let det = rail_displacement(&t, 1.0);
+    let off = [[0.5, 0.9], [3.5, 9.0]];
+    let chart = SeriesChart {
+        t: &t,
+        deterministic: &det,
+        mean: None,
+        std: None,
+        label: "z_r",
+        unit: "m",
+        reference: None,
+        off_rail: &off,
+        style: Style::default(),
+    };
+    let svg = render("series_off_rail", W, H, |a| series::draw(a, &chart)).unwrap();
+    assert!(
+        svg.contains(&wheelrail::charts::style::OFF_RAIL_LABEL.replace('<', "&lt;")),
+        "legend entry missing"
+    );
+    let grey = svg.matches("fill=\"#BDBDBD\"").count();
+    // Two shaded stretches and the legend's swatch.
+    assert!(grey >= 3, "{grey} grey rectangles");
+    let none = SeriesChart {
+        off_rail: &[],
+        ..chart
+    };
+    let svg = render("series_on_rail", W, H, |a| series::draw(a, &none)).unwrap();
+    assert!(!svg.contains(&wheelrail::charts::style::OFF_RAIL_LABEL.replace('<', "&lt;")));
+    let bad = SeriesChart {
+        off_rail: &[[1.0, 0.5]],
+        ..chart
+    };
+    let err = render("series_bad_off_rail", W, H, |a| series::draw(a, &bad)).unwrap_err();
+    assert!(err.contains("off_rail"), "{err}");
+
+    let e = edges(0.0, 0.5, 20);
+    let density: Vec<Vec<f64>> = t.iter().map(|_| vec![0.05; 20]).collect();
+    let mu: Vec<f64> = t.iter().map(|_| 0.2).collect();
+    let heatmap = Heatmap {
+        off_rail: &off,
+        ..mu_heatmap(&t, &mu, &e, &density)
+    };
+    let svg = render("heatmap_off_rail", W, H, |a| heatmap::draw(a, &heatmap)).unwrap();
+    assert!(
+        svg.contains(&wheelrail::charts::style::OFF_RAIL_LABEL.replace('<', "&lt;")),
+        "legend entry missing"
+    );
 }

@@ -33,6 +33,8 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
 /// bytes stay those of the page's fixtures.
 #[derive(Serialize)]
 struct RunJson<'a> {
+    /// The located intervals without contact, [t_from, t_to] (docs/MODEL.md §10).
+    contact_lost: &'a [[f64; 2]],
     series: BTreeMap<&'static str, &'a [f64]>,
     stats: Value,
     t: &'a [f64],
@@ -42,6 +44,7 @@ struct RunJson<'a> {
 /// trajectory, never held as text.
 fn write_json(traj: &Trajectory, outputs: &[Output], w: &mut dyn Write) -> io::Result<()> {
     let run = RunJson {
+        contact_lost: &traj.contact_lost,
         series: outputs.iter().map(|&o| (o.id(), traj.get(o))).collect(),
         // Through a Value, so its keys are sorted as they were.
         stats: serde_json::to_value(traj.stats).map_err(io::Error::from)?,

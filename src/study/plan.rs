@@ -146,9 +146,16 @@ impl StudyPlan {
 
     /// The nominal run (every ζ = 0), drawn against the distribution.
     pub fn run_deterministic(&self) -> Result<Trajectory> {
-        self.simulate(
+        // The nominal run also keeps F_n: the charts mark where it is off
+        // or nearly off the rail (`Trajectory::off_rail`, docs/MODEL.md §10).
+        let mut kept = self.recorded.clone();
+        if !kept.contains(&Output::FN) {
+            kept.push(Output::FN);
+        }
+        simulate_recording(
             &Model::new(self.base.clone(), ContactFactors::default())?,
             &self.options,
+            &kept,
         )
     }
 }
