@@ -3,6 +3,7 @@
 mod args;
 mod bench;
 mod bench_adaptive;
+mod budget;
 mod examples;
 mod output;
 mod params;

@@ -8,7 +8,9 @@ use serde_json::Value;
 use std::collections::BTreeMap;
 use std::io::{self, Write};
 use wheelrail::error::{Error, Result};
-use wheelrail::model::{simulate_recording, ContactFactors, Method, Model, Output, Params, SolverOptions, Trajectory};
+use wheelrail::model::{
+    simulate_recording, ContactFactors, Method, Model, Output, Params, SolverOptions, Trajectory,
+};
 use wheelrail::study::simulate_estimate;
 
 pub fn run(args: &SimulateArgs) -> Result<()> {
@@ -19,7 +21,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let (model, options) = model_for(method, &args.model)?;
     let outputs = selected_outputs(&args.series)?;
     let out = Out::check("out", args.out.as_deref())?;
-    super::study::budget(args.max_memory.as_deref())?
+    super::budget::budget(args.max_memory.as_deref())?
         .check(&simulate_estimate(&model.params, outputs.len()))?;
     let traj = simulate_recording(&model, &options, &outputs)?;
     out.write(&|w| match args.format {

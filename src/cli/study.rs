@@ -2,6 +2,7 @@
 //! library does the rest.
 
 use super::args::{FftArgs, McArgs, ModelArgs, ReportFormat, StudyArgs, UqArgs};
+use super::budget::budget;
 use super::output::{write_all, Body, Out};
 use super::parse_assignment;
 use super::progress::{check_interrupted, Ui};
@@ -12,19 +13,10 @@ use wheelrail::error::{Error, Result};
 use wheelrail::model::simulate_recording;
 use wheelrail::model::Output;
 use wheelrail::study::{
-    adaptive_estimate, adaptive_plan, adaptive_study, analyse, fft_report, mc_estimate,
-    monte_carlo_with, parse_size, pce_estimate, run_all_with, run_estimate, write_adaptive_stats_csv,
-    write_fft_csv, write_heatmap_csv, write_mc_stats_csv, write_pce_stats_csv, FftConfig,
-    MemoryBudget, StudyConfig, StudyPlan, UncertainSpec, LOO_WARNING,
+    adaptive_estimate, adaptive_plan, adaptive_study, analyse, fft_report, mc_estimate, monte_carlo_with,
+    pce_estimate, run_all_with, run_estimate, write_adaptive_stats_csv, write_fft_csv, write_heatmap_csv,
+    write_mc_stats_csv, write_pce_stats_csv, FftConfig, StudyConfig, StudyPlan, UncertainSpec, LOO_WARNING,
 };
-
-/// The memory budget of a command: `--max-memory`, else the machine's share.
-pub fn budget(max_memory: Option<&str>) -> Result<MemoryBudget> {
-    match max_memory {
-        Some(text) => Ok(MemoryBudget::given(parse_size("max-memory", text)?)),
-        None => Ok(MemoryBudget::native_default()),
-    }
-}
 
 /// The plan of `config`, its runs keeping the output and `also` only,
 /// refused by name if its estimate exceeds the budget.
