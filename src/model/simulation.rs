@@ -27,27 +27,12 @@ pub struct SolverOptions {
 
 impl SolverOptions {
     /// The default method at its default tolerances, chosen by
-    /// measurement (`tests/model_accuracy.rs` checks them on a random draw
-    /// of 200 settings, docs/integrator.md; before contact loss was
-    /// located as an event and the approach held by the error norm, as
-    /// `tests/model_integrator.rs` still checks):
-    /// against Dormand–Prince at rtol 1e-10 the default run and the 8
-    /// paper quantities at ζ = ±1 (δ = 0.5) keep |Δμ_total| ≤ 2.4e-4 at
-    /// every sample, and halving both tolerances moves μ_total by at most
-    /// 2.7e-4 (the worst case both times: the sleeper distance halved, at
-    /// the sample just after the wheel regains contact, t = 13 ms). A
-    /// looser atol is what pays, but on the velocities: μ follows the
-    /// approach h_o ~ 1e-5 m, so rtol and the velocities' atol (ten times
-    /// the displacements', `Equations::ATOL_SCALE`) matter less than atol
-    /// on the displacements. Measured (`examples/tolerance_sweep.rs`, with
-    /// the velocities' atol ×10): 7e-7 takes 2 040 steps (4.0e-4 against
-    /// the reference, halving 3.3e-4); 5e-7 2 170 steps. Without the
-    /// scaling: 1e-6 2 830 steps, 3e-4/3e-7 3 160 steps (8.2e-4),
-    /// 1e-3/1e-5 1 810 steps but 2.0e-3, 1e-3/1e-6 2 460 steps and 2.7e-3.
-    /// Those figures are with RODAS's step control; with the PI controller
-    /// (`rosenbrock::SAFETY`) 5e-7 takes 2 228 steps and 253 rejections,
-    /// 5.3e-4 against the reference and 2.9e-4 under halving, while 6e-7
-    /// (2 137 steps) reaches 9.3e-4 and 7e-7 fails (3.1e-3).
+    /// measurement against Dormand–Prince at rtol 1e-10 (docs/integrator.md,
+    /// "Tolerances"; `tests/model_accuracy.rs` checks the criterion on a
+    /// random draw of 200 settings). The displacements' atol is the one that
+    /// matters: μ follows the approach h_o ~ 1e-5 m, so rtol and the
+    /// velocities' atol (ten times the displacements',
+    /// `Equations::ATOL_SCALE`) can be looser.
     pub const DEFAULT: SolverOptions = SolverOptions::RODAS5P;
 
     /// Rodas5P at its default tolerances (see [`DEFAULT`](Self::DEFAULT)).

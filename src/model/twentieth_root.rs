@@ -3,8 +3,8 @@
 //! which runs in every right-hand side.
 //!
 //! Written by hand rather than as libm's `exp(0.05·log θ)`: those two
-//! calls were 15 % of a simulation in wasm (`node --cpu-prof`; with the
-//! power stubbed out a marr run took 18.1 ms instead of 21.2). A fixed
+//! general calls were a large share of a simulation in wasm
+//! (docs/integrator.md, "Figures behind the code's choices"). A fixed
 //! exponent needs neither general routine: with x = 2^e·m, m ∈ [1, 2), and
 //! m = m₀(1 + u) where m₀ = 1 + j/64 holds the top six bits of m,
 //!

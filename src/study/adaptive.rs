@@ -139,11 +139,10 @@ pub fn adaptive_plan(config: &StudyConfig) -> Result<StudyPlan> {
     let mut design = config.clone();
     // The validation compares the surrogate with fresh runs, so the
     // integrator's own error enters its residuals and, through ε, every
-    // stated error. Measured on marr (docs/adaptive.md): at the default
-    // integrator's atol 1e-6 and at 1e-7 it needs a second round (274 runs,
-    // 4.5 s), at 5e-8 one round certifies it with margin (145 runs, largest
-    // stated error 0.039, 3.2 s): fewer, slower runs, less work, a truer
-    // picture. A tolerance the user sets is kept.
+    // stated error. A tighter atol costs each run more but certifies marr in
+    // one round instead of two (docs/adaptive.md, "The integrator's
+    // tolerance"): fewer runs, less work, a truer picture. A tolerance the
+    // user sets is kept.
     if design.atol.is_none() && design.rtol.is_none() {
         design.atol = Some(ADAPTIVE_ATOL);
     }

@@ -1,7 +1,7 @@
 //! Per-time statistics of the PDF over time, fast enough for ~2000 sample
-//! times × thousands of samples: in scalar code every instruction per value
-//! costs ~2 ms there, so the work per value is kept to one counting pass and
-//! one cheap gathering pass.
+//! times × thousands of samples, where every instruction per value counts:
+//! the work per value is kept to one counting pass and one cheap gathering
+//! pass.
 //!
 //! - [`ColumnStats`]: one time's histogram over [lo, hi] *and* its 5/50/95 %
 //!   quantiles. Values are counted into fine sub-buckets nested in the

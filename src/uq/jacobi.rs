@@ -186,11 +186,10 @@ impl Jacobi {
     /// `z` if the CDF at its neighbouring doubles brackets u, else the ζ
     /// bisection finds. statrs's Beta quantile loses its accuracy where an
     /// exponent below 0 piles the mass up within a few doubles of an end
-    /// (measured: u off by up to 1 %, e.g. α = 42.9, β = −0.885, u = 0.034;
-    /// never with both exponents ≥ 0), so such inputs are checked, at two
-    /// CDF evaluations each. The check allows statrs's ordinary error
-    /// (QUANTILE_SLACK in u): demanding the exact bracket sent 2079 of 5000
-    /// quantiles of α = β = −0.5 to bisection, 33 ms instead of 6.
+    /// (by up to 1 % in u; never with both exponents ≥ 0), so such inputs
+    /// are checked, at two CDF evaluations each. The check allows statrs's
+    /// ordinary error (QUANTILE_SLACK in u): demanding the exact bracket
+    /// would send many ordinary quantiles to the slow bisection.
     fn bracketed(&self, z: f64, u: f64) -> f64 {
         let brackets = |z: f64| {
             self.cdf(z.next_down().max(-1.0)) - QUANTILE_SLACK <= u

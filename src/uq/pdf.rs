@@ -43,8 +43,7 @@ const SAMPLE_BLOCK: usize = 1024;
 /// 2²⁰ is about 500 of the default 5000 samples at each of 2101 times: the
 /// range is a display choice, and a million values pin its 0.5 % tails to
 /// well under a bin, while the pass that finds them then costs a tenth of
-/// the histogram pass instead of as much again (measured in wasm: the marr
-/// fit 125 → 85 ms).
+/// the histogram pass instead of as much again.
 const POOL_VALUES: usize = 1 << 20;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -319,8 +318,7 @@ struct Surrogate<'a> {
     /// samples, and in this order the surrogate's values often come out
     /// sorted (a polynomial in ζ turns at most p − 1 times; for μ_total
     /// not at all at every time of the marr case, at 83 % of a_over_b's),
-    /// which `column_stats` then reads off without counting: a part of the
-    /// marr fit's PDF 38 → 18.5 ms in wasm.
+    /// which `column_stats` then reads off without counting.
     phi_by_zeta: Option<DMatrix<f64>>,
 }
 

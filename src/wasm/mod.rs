@@ -152,7 +152,7 @@ fn decode(field: &str, flat: &[f64]) -> Result<Trajectory, Error> {
 /// The sample times and one output of an encoded trajectory (a Float64Array
 /// from `Study.runPoint`), copied into wasm without the rest: the main
 /// thread notes only these for the provisional picture, and copying the
-/// whole run (41 outputs) into its memory cost it ~0.15 ms a run.
+/// whole run (41 outputs) into its memory would cost it time on every run.
 fn output_row(field: &str, flat: &Float64Array, output: Output) -> Result<(Vec<f64>, Vec<f64>), Error> {
     let len = flat.length() as usize;
     let first = (len > 0).then(|| flat.get_index(0));

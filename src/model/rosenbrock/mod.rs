@@ -28,9 +28,8 @@
 //!
 //! The Jacobian comes from the problem ([`Problem::jacobian`]), with
 //! ∂f/∂t, at the start of every step: these are not W-methods, and with a
-//! stale Jacobian their order and their error estimate degrade (measured:
-//! the Jacobian kept over every other step took the default run from
-//! 2 833 steps to 21 324, docs/integrator.md). The
+//! stale Jacobian their order and their error estimate degrade, and the
+//! run takes many times the steps (docs/integrator.md). The
 //! step-size control has RODAS's safety 0.9, the step at most six times
 //! larger or five times smaller than the one before, and a PI controller
 //! after an accepted step (see `SAFETY`). A step that crosses a

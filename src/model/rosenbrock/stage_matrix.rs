@@ -104,8 +104,7 @@ impl<const N: usize> StageMatrix<N> {
 /// false when a pivot is zero or not finite.
 /// nalgebra's `LU` does the same through generic column views, which for
 /// a 10×10 matrix factorised every step cost more than the arithmetic
-/// (measured natively, side by side with Dormand–Prince: the default run
-/// 0.73 → 0.63 of its time); the pivot order and the operations are fixed
+/// (docs/integrator.md); the pivot order and the operations are fixed
 /// (no `mul_add`), so the result is the same on every target.
 #[allow(clippy::needless_range_loop)]
 fn lu_in_place<const N: usize>(
