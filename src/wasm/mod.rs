@@ -155,17 +155,19 @@ fn decode(field: &str, flat: &[f64]) -> Result<Trajectory, Error> {
 /// whole run (41 outputs) into its memory would cost it time on every run.
 fn output_row(field: &str, flat: &Float64Array, output: Output) -> Result<(Vec<f64>, Vec<f64>), Error> {
     let len = flat.length() as usize;
-    let first = (len > 0).then(|| flat.get_index(0));
-    let (t, row) = output_span(field, first, len, output)?;
+    let at = |i: usize| (i < len).then(|| flat.get_index(i as u32));
+    let (t, row) = output_span(field, at, len, output)?;
     let copy = |r: std::ops::Range<usize>| flat.subarray(r.start as u32, r.end as u32).to_vec();
     Ok((copy(t), copy(row)))
 }
 
 /// Where the sample times and `output` lie in an encoded trajectory of
-/// `len` values whose first is `first` (see [`encode`]).
+/// `len` values, whose value at index i is `at(i)` (see [`encode`]): the
+/// header, the outputs, the stats and the intervals without contact must
+/// add up to `len` exactly.
 fn output_span(
     field: &str,
-    first: Option<f64>,
+    at: impl Fn(usize) -> Option<f64>,
     len: usize,
     output: Output,
 ) -> Result<(std::ops::Range<usize>, std::ops::Range<usize>), Error> {
@@ -175,15 +177,15 @@ fn output_span(
             "not a trajectory from Study.runPoint (wrong length or header)",
         )
     };
-    let n = first.ok_or_else(bad)?;
-    if !(n.is_finite()
-        && n >= 1.0
-        && n.fract() == 0.0
-        && len > 1 + n as usize * (1 + Output::ALL.len()) + Trajectory::FLAT_STATS)
-    {
+    let whole = |x: f64| x.is_finite() && x >= 0.0 && x.fract() == 0.0;
+    let n = at(0)
+        .filter(|&n| whole(n) && n >= 1.0 && (n as usize) < len)
+        .ok_or_else(bad)? as usize;
+    let head = 1 + n * (1 + Output::ALL.len()) + Trajectory::FLAT_STATS;
+    let intervals = at(head).filter(|&c| whole(c)).ok_or_else(bad)? as usize;
+    if len != head + 1 + 2 * intervals {
         return Err(bad());
     }
-    let n = n as usize;
     let at = 1 + n + n * output as usize;
     Ok((1..1 + n, at..at + n))
 }
