@@ -1,46 +1,23 @@
-// The simulator page: the view state (www/state.js) <-> controls (controls.js) <-> URL, the study
-// runner (runner.js: pool + fit worker), the charts (charts.js), the live preview (preview.js:
+// The simulator page's wiring: the view state (www/state.js) <-> controls (controls.js) <-> URL, a
+// study's run (run.js: its states and events, over runner.js's pool + fit worker) onto the page,
+// the charts (charts.js), the live preview (preview.js:
 // sliders rerun the deterministic model), the Monte Carlo check, the downloads (exports.js) and
 // window.wheelrail (api.js). Drawing stays on this thread, the one job
 // it keeps, since plotters-canvas measures text through the document.
-import { engine, engineModule, loadEngine, startWorkers } from './engine.js';
-import { $, el, fmt, fitCanvas, abortError, stopper, fieldOf } from './dom.js';
+import { engineModule, loadEngine, startWorkers } from './engine.js';
+import { $, el, fmt, abortError, stopper, fieldOf } from './dom.js';
 import { installApi } from './api.js';
 import { buildControls, readControls, writeControls, updateBasisInfo, matchPreset, setStatus, showError, clearError, readSet, writeSet, applyGroup, paramOf } from './controls.js';
 import { Previewer, drawPreview, stepsOf } from './preview.js';
 import { GROUPS, fromPosition, rangeOf } from './sliders.js';
-import { startStudy, fitSpread, nextJob } from './runner.js';
+import { fitSpread } from './runner.js';
+import { StudyRun } from './run.js';
 import { chartsOf, drawSimulator, drawChart, SIMULATOR_CANVASES } from './charts.js';
 import { download, setDownloads } from './exports.js';
-import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig, paperConfig, defaultPoints } from './state.js';
+import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig } from './state.js';
 import { embedChart } from './embed.js';
 import { describeCharts } from './chart-text.js';
 
-// The run's progress bar and status are updated at most this often (ms): 10 Hz reads as smooth.
-// The first update comes PROGRESS_MS after Run (the status already says what runs), none once
-// the simulations' ETA is under PROGRESS_MS, and the "Fitting" status only once the fit has
-// taken that long: a short study (marr, ~150 ms) then costs the page at most one frame between
-// Run and its charts, not four (each frame is ~10 ms of CPU on this thread, the compositor and
-// the display, taken from the workers' two cores).
-const PROGRESS_MS = 100;
-// The first provisional heatmap is drawn FIRST_PROVISIONAL_MS after Run unless the simulations'
-// ETA is under PROGRESS_MS (a user sees a first picture within ~150 ms of Run: the 70-run preset
-// draws it, marr's exact picture comes sooner), a later one only while the ETA exceeds
-// PROVISIONAL_MS (else the exact picture is moments away: a draw would only slow it); redraws follow at most every PROVISIONAL_MS, and at most every
-// PROVISIONAL_COST times the last draw's time: each costs this thread a draw (~10 ms for 16 runs,
-// ~30 ms for 70: the histogram of every run so far) and the page a frame, taken from the workers'
-// two cores (measured: 120 -> 250 ms took ~15 ms off the marr preset, ~30 ms off 70 runs; a CPU
-// profile of the 70-run preset then still found its provisional pictures 130 ms of this thread's
-// 160 ms a run). A trace found the first picture, drawn in the message handler of the first run,
-// the main thread's longest task of an adaptive study (~10 ms of CPU, 70 ms on a loaded machine).
-const PROVISIONAL_MS = 250;
-const PROVISIONAL_COST = 12;
-const FIRST_PROVISIONAL_MS = 100;
-const FIT_PICTURE_MS = 500;
-// In the load's first run the drawing code is cold (wasm compiled on its first call, baseline
-// code at first): a draw costs ~40-130 ms there, so the pacing leaves one early picture, drawn
-// while the simulations run, and the final charts then find the heatmap's code compiled (drawing
-// them measured 35 ms after such a picture, 164 ms without).
 let LOO_WARN = 0.05; // replaced by the engine's study::LOO_WARNING
 
 let presets = {}; // name -> [ids]
@@ -187,7 +164,7 @@ function wireEvents() {
     }
     // an adaptive study refined one output: another one is a study of its own (one still refining
     // gives way to it at once)
-    const refining = running && running.refining && running.refining();
+    const refining = running && running.refining === true;
     if (refining || (lastRun && !running && lastRun.summary && lastRun.summary.adaptive)) runState(readControls(state)).catch(() => {});
     else if (lastRun && !running) refitOutput($('output').value).catch(() => {});
   });
@@ -354,7 +331,7 @@ function cancel() {
 /** A drag (`preview`) or a new setting (`setting`) while an adaptive study refines: the refinement
  *  stops at once, and the best so far (or the paper's picture, if no fresh run had arrived) stays. */
 function stopRefining(reason) {
-  if (running && running.refining && running.refining()) running.cancel(reason);
+  if (running && running.refining === true) running.cancel(reason);
 }
 
 async function setState(partial) {
@@ -369,66 +346,55 @@ async function runState(s, { onFirst = null } = {}) {
   return runConfig(toConfig(st), { viewState: st, onFirst });
 }
 
-/** Runs one study; resolves to the summary of the page's interface or rejects with the engine's
- *  Error. The runner (runner.js) runs the simulations on the pool and the fit in the fit worker;
- *  this thread keeps each run's chosen output for the provisional heatmap, and draws. An adaptive
- *  study draws the paper's picture first (its summary goes to `onFirst`), then refines; the promise
- *  resolves once the refinement is over or stopped. Every summary says what its picture is
- *  (`picture`: 'paper' or 'adaptive') and its largest stated error (`pdf_error_max`, null for the
- *  paper's surrogate, which states none). */
+/** Runs one study (a StudyRun, www/run.js) and shows it; resolves to the summary of the page's
+ *  interface or rejects with the engine's Error. An adaptive study's first picture's summary goes
+ *  to `onFirst`. */
 async function runConfig(config, { fromApi = false, viewState = null, onFirst = null } = {}) {
-  if (running) (running.abort || running.cancel)(); // a newer run: the older stops at once
+  if (running) running.abort ? running.abort() : running.cancel(); // a newer run: the older stops at once
   clearError();
-  let study; // this thread's: checks the config, S, Q, cond, the provisional picture
-  try {
-    if (config === null || typeof config !== 'object' || Array.isArray(config)) throw new Error('config: expected an object with the pce options');
-    study = new engine.Study(config);
-  } catch (err) {
-    const e = err instanceof Error ? err : new Error(String(err));
-    showError(e.message, fieldOf(e.message));
-    setStatus('Not run: fix the highlighted setting.');
-    throw e;
-  }
-  // the view follows the run: the controls now, the URL when the run ends (see cleanUp)
-  state = viewState ? normalize(viewState) : normalize({ ...fromConfig(config, presets), embed: state.embed });
-  if (fromApi) writeControls(state, presets);
+  const run = new StudyRun({ pool, fitter, config, heatmap: $('pdf-heatmap') });
+  run.on('state', (d) => onRunState(run, d, { config, fromApi, viewState }));
+  run.on('progress', showProgress);
+  run.on('picture', showRunPicture);
+  run.on('summary', (d) => showRunSummary(d, onFirst));
+  run.on('error', showRunError);
+  return run.start();
+}
 
-  const gen = fitter.generation;
-  const t0 = performance.now();
-  const Q = study.nPoints;
-  const total = Q + 1;
-  const adaptive = config.adaptive === true;
-  // the first picture by the paper's method itself where the adaptive study's first design is the
-  // paper's (the same points; its runs at a tighter tolerance take ~1.7× as long): as fast as the
-  // paper's method alone, and the same numbers (runner.js, `paperFirst`)
-  const paperQ = () => config.points ?? defaultPoints(study.parameterIds().length, config.order ?? DEFAULTS.order, config.scheme ?? DEFAULTS.scheme);
-  const paperFirst = adaptive && Q === paperQ() ? { config: paperConfig(config), job: nextJob() } : null;
-  const job = nextJob(); // the study's own (the adaptive study's, when the paper's comes first)
-  let done = 0;
-  let firstCharts = null; // an adaptive study's first picture, shown while it refines
-  let firstSummary = null; // and its summary (wheelrail.firstRun's on the load)
-  let stoppedBy = null; // what stopped the refinement: 'cancel', 'preview' or 'setting'
-  let refineAt = null; // the last progress of the refinement
-  let freshDone = 0;
-  let recheckDone = 0; // the adaptive study's design runs after the paper's picture (paperFirst)
-  let checking = false; // a batch is in and being fed
-  let firstPicture = null;
-  let drawScheduled = false;
-  let progressAt = t0;
-  let provisionalAt = -Infinity;
-  let provisionalEvery = PROVISIONAL_MS; // grows with the draw's cost
-  let provisionalTimer = null;
-  let fittingTimer = null;
-  let over = false;
+/** A run's transition: at its start the view follows it (the controls now, the URL at its end). */
+function onRunState(run, d, { config, fromApi, viewState }) {
+  if (d.state === 'simulating') {
+    state = viewState ? normalize(viewState) : normalize({ ...fromConfig(config, presets), embed: state.embed });
+    if (fromApi) writeControls(state, presets);
+    running = run;
+    showRunStart(d);
+  }
+  if (!['done', 'cancelled', 'failed'].includes(d.state) || d.from === 'idle') return;
+  if (running === run) running = null;
+  // the URL is written once the runs are over: its browser-side cost would otherwise be taken
+  // from the simulations' cores at their start
+  syncUrl();
+  // a stopped or failed study leaves the last run's check and downloads (a failed draw has none)
+  if (d.state === 'done' || d.during === 'drawing' || running) return; // (a newer run or check has the page)
+  $('cancel').disabled = true;
+  if (lastRun) {
+    $('mc-run').disabled = false;
+    setDownloads(true);
+  }
+  if (d.state !== 'cancelled') return;
+  setStatus(d.status);
+  $('progress').value = 0;
+}
+
+/** The summary's boxes before a run's numbers are in. */
+function showRunStart({ S, Q, cond, adaptive }) {
   $('run').disabled = false;
   $('cancel').disabled = false;
   $('mc-run').disabled = true;
   setDownloads(false);
-  $('progress').max = total;
-  $('progress').value = 0;
-  $('sum-S').textContent = study.basisSize;
+  $('sum-S').textContent = S;
   $('sum-Q').textContent = Q;
-  $('sum-cond').textContent = fmt(study.cond);
+  $('sum-cond').textContent = fmt(cond);
   $('sum-loo').textContent = '…';
   $('sum-time').textContent = '…';
   $('sum-runs-box').hidden = !adaptive;
@@ -436,228 +402,51 @@ async function runConfig(config, { fromApi = false, viewState = null, onFirst = 
   $('sum-err').textContent = '…';
   $('quality').textContent = '';
   $('quality').className = 'quality';
-  setStatus(`Running ${total} simulations on ${pool.size} worker${pool.size > 1 ? 's' : ''}…`);
-  const heat = $('pdf-heatmap');
-  // `all`: every run is in and a provisional picture is on screen: complete it
-  const provisional = (all = false) => {
-    drawScheduled = false;
-    if (over || study.noted === 0) return;
-    const now = performance.now();
-    const skipBelow = firstPicture === null ? PROGRESS_MS : PROVISIONAL_MS;
-    if (!all && ((now - t0) / done) * (total - done) < skipBelow) return;
-    const note = study.drawProvisional(heat, fitCanvas(heat));
-    provisionalAt = performance.now();
-    provisionalEvery = Math.max(PROVISIONAL_MS, PROVISIONAL_COST * (provisionalAt - now));
-    if (firstPicture === null) firstPicture = provisionalAt - t0;
-    $('heatmap-note').textContent = `provisional: histogram of ${note} of ${total} runs so far`;
+}
+
+function showProgress({ value, max, status }) {
+  if (max !== undefined) $('progress').max = max;
+  if (value !== undefined) $('progress').value = value;
+  if (status !== undefined) setStatus(status);
+}
+
+/** A run's picture: the provisional heatmap's note, the paper's first picture, or the final one,
+ *  which becomes the page's last run (its data held by the fit worker's `job`). */
+function showRunPicture(d) {
+  if (d.kind === 'provisional') {
+    $('heatmap-note').textContent = `provisional: histogram of ${d.note} of ${d.total} runs so far`;
     $('heatmap-note').className = 'note provisional';
-  };
-  const handle = startStudy({
-    pool,
-    fitter,
-    config,
-    job,
-    Q,
-    paperFirst,
-    // keep the chosen output here (a copy); the runner hands the whole run to the fit worker
-    note: (task, flat) => (task.kind === 'det' ? study.noteDeterministic(flat) : study.notePoint(task.i, flat)),
-    onRun: () => {
-      done += 1;
-      // the picture before the progress text: drawing reads the canvas's size, which after a text
-      // change would force a layout first
-      const now = performance.now();
-      if (!drawScheduled && done < total) {
-        drawScheduled = true;
-        const wait = firstPicture === null ? t0 + FIRST_PROVISIONAL_MS - now : provisionalAt + provisionalEvery - now;
-        provisionalTimer = setTimeout(provisional, Math.max(0, wait));
-      }
-      // progress at most every PROGRESS_MS: each update costs the page a frame (layout, paint,
-      // commit), and the frames compete with the workers for the cores
-      // (none when the runs are about to end: the next picture is the fit's)
-      const eta = ((now - t0) / done) * (total - done);
-      if (now - progressAt >= PROGRESS_MS && eta >= PROGRESS_MS) {
-        progressAt = now;
-        $('progress').value = done;
-        setStatus(`${done} of ${total} simulations · ${((now - t0) / 1000).toFixed(1)} s · ETA ${(eta / 1000).toFixed(1)} s`);
-      }
-    },
-    onFitting: () => {
-      clearTimeout(provisionalTimer); // the picture after the runs is decided below
-      drawScheduled = true;
-      const fitting = () => {
-        $('progress').value = total;
-        setStatus(`Fitting the surrogate to ${total} runs…`);
-      };
-      fittingTimer = setTimeout(fitting, PROGRESS_MS);
-    },
-    // every run is in: once the fit's PDF parts are out on the pool (not before: their dispatch
-    // waits on this thread) a provisional picture on screen is completed with every run, if the
-    // fit is still under way FIT_PICTURE_MS later (a long fit: many samples; else the exact
-    // picture comes first, and the draw, ~30 ms for 70 runs, would only have slowed the parts)
-    onPartsOut: () => {
-      if (firstPicture !== null) provisionalTimer = setTimeout(() => provisional(true), FIT_PICTURE_MS);
-    },
-    // an adaptive study: the paper's picture now, then the refinement's progress
-    onFirstPicture: (reply, timing) => {
-      over = true; // no provisional picture after this one
-      clearTimeout(fittingTimer);
-      firstCharts = chartsOf(reply);
-      mine.shown = firstCharts;
-      const td = performance.now();
-      drawAll(firstCharts);
-      const drawn = performance.now();
-      if (firstPicture === null) firstPicture = drawn - t0;
-      firstSummary = { ...reply.summary, ...paperPicture(true), ...timed(timing, t0, drawn, drawn - td) };
-      showSummary(firstSummary);
-      $('progress').max = config.max_runs ?? state.max_runs;
-      $('progress').value = paperFirst ? 0 : total;
-      setStatus(
-        paperFirst
-          ? `refining: the paper's picture is drawn; the adaptive study's ${total} design runs follow, then fresh runs check it (target error ${config.target_error ?? state.target_error})`
-          : `refining: ${total} of ≤ ${config.max_runs ?? state.max_runs} runs, validating the surrogate (target error ${config.target_error ?? state.target_error})`,
-      );
-      if (onFirst) onFirst(firstSummary);
-    },
-    // after the paper's picture, the adaptive study's own design (the runs its loop starts from)
-    onRecheck: () => {
-      recheckDone += 1;
-      const now = performance.now();
-      if (now - progressAt < PROGRESS_MS && recheckDone < total) return;
-      progressAt = now;
-      $('progress').value = recheckDone;
-      setStatus(`refining: ${recheckDone} of ≤ ${config.max_runs ?? state.max_runs} runs, the adaptive study's design at its tighter integrator tolerance`);
-    },
-    onRefine: (p) => {
-      refineAt = p;
-      checking = false;
-      showRefining();
-    },
-    onFresh: (last) => {
-      freshDone += 1;
-      const now = performance.now();
-      // a batch's last run is always shown, and that it is being checked: the feed takes a while
-      checking = last;
-      if (last || now - progressAt >= PROGRESS_MS) {
-        progressAt = now;
-        showRefining();
-      }
-    },
-  });
-  // "refining: 320 of ≤ 1000 runs, error 0.07 → 0.05" (the error once a batch has stated one)
-  const showRefining = () => {
-    const p = refineAt;
-    if (!p) return;
-    const runs = total + freshDone; // the fed ones and those of the batch out
-    $('progress').max = p.max_runs;
-    $('progress').value = runs;
-    const err = p.rounds.length ? `error ${fmt(p.error)} → ${p.target_error}` : `validating the surrogate (target error ${p.target_error})`;
-    setStatus(`refining: ${runs} of ≤ ${p.max_runs} runs, ${err}${checking ? '; checking the batch' : ''}`);
-  };
-  const mine = {
-    // Cancel, or (while refining) a drag or a new setting: `reason` says which, for the status
-    cancel: (reason = 'cancel') => {
-      if (handle.refining && !stoppedBy) stoppedBy = reason;
-      handle.cancel();
-    },
-    abort: handle.abort,
-    refining: () => handle.refining,
-    shown: null, // the charts on screen while refining
-    job,
-  };
-  running = mine;
-  const cleanUp = () => {
-    over = true;
-    clearTimeout(provisionalTimer);
-    clearTimeout(fittingTimer);
-    if (running && running.job === job) running = null;
-    study.free();
-    // the URL is written once the runs are over: its browser-side cost would otherwise be taken
-    // from the simulations' cores at their start
-    syncUrl();
-  };
-  let result;
-  try {
-    result = await handle.promise;
-  } catch (err) {
-    cleanUp();
-    if (firstCharts) firstCharts.free();
-    // the paper's picture had been drawn: what the refinement's promise reports (wheelrail.firstRefined)
-    if (firstSummary) err.summary = { ...firstSummary, refining: false, cancelled: true };
-    if (running) throw err; // a newer run or check took over the page: leave its status alone
-    $('cancel').disabled = true;
-    if (lastRun) {
-      $('mc-run').disabled = false;
-      setDownloads(true);
-    }
-    if (err.name === 'AbortError') {
-      setStatus(`Cancelled after ${done} of ${total} simulations${done === total ? ' (during the fit)' : ''}.`);
-      $('progress').value = 0;
-    } else {
-      showError(err.message, fieldOf(err.message));
-      setStatus(done === total ? 'The fit failed.' : 'The run failed.');
-    }
-    throw err;
+    return;
   }
-  cleanUp();
+  if (d.kind === 'paper') return drawAll(d.charts);
   $('cancel').disabled = true;
-  const { reply, refined } = result;
-  // an adaptive study stopped before a fresh run arrived keeps the paper's picture, drawn already
-  const unrefined = adaptive && !refined;
-  let summary;
-  try {
-    const charts = refined ? chartsOf(refined) : firstCharts || chartsOf(reply);
-    if (firstCharts && charts !== firstCharts) firstCharts.free();
-    summary = refined ? { ...reply.summary, ...refined.summary, picture: 'adaptive', refining: false } : { ...reply.summary, ...paperPicture(false) };
-    if (unrefined) Object.assign(summary, { adaptive: true, complete: false, cancelled: true, runs: total + freshDone });
-    if (lastRun) lastRun.charts.free();
-    // the fit worker's study of the picture drawn (the paper's, if the refinement stopped before one)
-    const held = result.job;
-    lastRun = { job: held, gen, charts, config: unrefined && paperFirst ? paperFirst.config : config, summary: null };
-    fitter.call('keep', { job: held }).catch(() => {});
-    $('mc-plot').hidden = true;
-    $('mc-result').textContent = '';
-    const td = performance.now();
-    // a refinement stopped by a drag leaves the time series to the preview being dragged
-    if (!unrefined) drawAll(charts, { keepPreview: stoppedBy === 'preview' });
-    summary.draw_ms = unrefined ? firstSummary.draw_ms : performance.now() - td;
-    if (firstPicture === null) firstPicture = performance.now() - t0;
-  } catch (err) {
-    showError(err.message, fieldOf(err.message));
-    setStatus('Drawing the charts failed.');
-    throw err;
+  if (lastRun) lastRun.charts.free();
+  lastRun = { job: d.job, gen: d.generation, charts: d.charts, config: d.config, summary: null };
+  fitter.call('keep', { job: d.job }).catch(() => {});
+  $('mc-plot').hidden = true;
+  $('mc-result').textContent = '';
+  // a refinement stopped by a drag leaves the time series to the preview being dragged
+  if (d.draw) drawAll(d.charts, { keepPreview: d.stoppedBy === 'preview' });
+}
+
+function showRunSummary({ summary, first, status }, onFirst) {
+  if (first) {
+    showSummary(summary);
+    if (onFirst) onFirst(summary);
+    return;
   }
-  const elapsed = performance.now() - t0;
-  summary.elapsed_ms = elapsed;
-  summary.first_picture_ms = firstPicture;
-  // where the time went: all simulations in (wall clock), and one simulation's mean time in its worker
-  summary.simulations_ms = result.simulations_ms;
-  summary.run_mean_ms = result.run_ms.reduce((a, b) => a + b, 0) / result.run_ms.length;
-  summary.workers = pool.size;
-  summary.boot_runs = result.boot_runs; // simulations started by boot.js as the page loaded
   lastRun.summary = summary;
   showSummary(summary);
   showStale();
-  const why = { cancel: 'Cancelled while refining', preview: 'Refinement stopped by the preview', setting: 'Refinement stopped by a new setting' }[stoppedBy || 'cancel'];
-  if (!adaptive) $('progress').value = total; // (a short fit never showed its "Fitting" status)
-  if (!adaptive) setStatus(`Done: ${total} simulations and the fit in ${(elapsed / 1000).toFixed(2)} s.`);
-  else if (unrefined) setStatus(`${why}, before any fresh run: the paper's surrogate, which states no error.`);
-  else if (summary.complete) setStatus(`Done: adaptive study, ${summary.runs} simulations in ${(elapsed / 1000).toFixed(2)} s, largest stated error ${fmt(summary.pdf_error_max)}.`);
-  else setStatus(`${why}: the best so far, ${summary.runs} simulations, largest stated error ${fmt(summary.pdf_error_max)}.`);
+  setStatus(status);
   $('mc-run').disabled = false;
   setDownloads(true);
-  return summary;
 }
 
-/** What a summary of the paper's picture says of it: the paper's surrogate states no error of its
- *  PDF (`refining`: fresh runs are checking it now). */
-function paperPicture(refining) {
-  return { picture: 'paper', pdf_error_max: null, refining };
-}
-
-/** Where the time to the first picture went ({simulations_ms, run_ms, boot_runs} from the runner). */
-function timed({ simulations_ms, run_ms, boot_runs }, t0, drawn, draw_ms) {
-  const run_mean_ms = run_ms.reduce((a, b) => a + b, 0) / run_ms.length;
-  return { elapsed_ms: drawn - t0, first_picture_ms: drawn - t0, simulations_ms, run_mean_ms, workers: pool.size, boot_runs, draw_ms };
+function showRunError({ error, status, during }) {
+  if (during === 'run' && running) return; // a newer run or check has the page
+  showError(error.message, fieldOf(error.message));
+  setStatus(status);
 }
 
 function showSummary(s) {
