@@ -124,6 +124,12 @@ function syncUrlThrottled() {
 }
 
 function wireEvents() {
+  wireForm();
+  wireButtons();
+}
+
+/** The settings form: Run, the preset, a drag or a new setting, another output, a typed value. */
+function wireForm() {
   const form = $('controls');
   form.addEventListener('submit', (e) => {
     e.preventDefault();
@@ -134,7 +140,6 @@ function wireEvents() {
       target.scrollIntoView({ block: $('error').hidden ? 'start' : 'center' });
     }
   });
-  $('cancel').addEventListener('click', () => cancel());
   $('preset').addEventListener('change', () => {
     const ids = presets[$('preset').value];
     if (!ids) return;
@@ -176,6 +181,12 @@ function wireEvents() {
     else writeSet(readSet(state.set));
     requestPreview(readSet(state.set)).catch(() => {});
   });
+}
+
+/** The page's buttons (Cancel and Escape, Pin, the adaptive study's offer, Monte Carlo, the
+ *  downloads and the link) and the charts' resize. */
+function wireButtons() {
+  $('cancel').addEventListener('click', () => cancel());
   $('pin').addEventListener('click', () => togglePin().catch(() => {}));
   // the warning beside a picture without a stated error offers the adaptive study
   $('quality').addEventListener('click', (e) => {

@@ -76,7 +76,7 @@ if (bootStudy) {
 
 function firstConfig() {
   try {
-    // an adaptive study whose first picture is the paper's method's runs that one first (app.js)
+    // an adaptive study whose first picture is the paper's method's runs that one first (run.js)
     const s = normalize(fromQuery(location.search).partial);
     return paperFirst(s) ? paperConfig(toConfig(s)) : toConfig(s);
   } catch {

@@ -158,7 +158,7 @@ export function paperConfig(config) {
 }
 
 /** Whether an adaptive state's first design is the paper's (so that its first picture comes from the
- *  paper's method itself: app.js, runner.js's `paperFirst`): with fewer than four uncertain inputs,
+ *  paper's method itself: run.js, runner.js's `paperFirst`): with fewer than four uncertain inputs,
  *  or given points (from four on the adaptive study starts from the order-2 design, src/study/
  *  adaptive.rs SPARSE_FROM_DIMS). boot.js starts that study's runs as the page loads. */
 export function paperFirst(state) {
