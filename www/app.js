@@ -105,13 +105,13 @@ function syncUrl() {
   // an embedded single chart (embed.js) is the frame's layout, fixed at load: keep it in the URL
   const chart = state.embed && embedChart ? `&chart=${embedChart}` : '';
   const url = location.pathname + toQuery(state) + chart + location.hash;
-  // a replaceState costs the browser a navigation-entry update and a redraw of its own UI
-  // (~15 ms of CPU measured, mostly outside this thread), so an unchanged URL is left alone
+  // a replaceState costs the browser a navigation-entry update and a redraw of its own UI,
+  // so an unchanged URL is left alone
   if (url !== location.pathname + location.search + location.hash) history.replaceState(null, '', url);
 }
 
 // During a drag the URL follows at most every URL_EVERY_MS, the last value always: each
-// replaceState costs the browser ~15 ms of CPU, which on 2 cores the preview's worker needs.
+// replaceState costs the browser CPU that on 2 cores the preview's worker needs.
 const URL_EVERY_MS = 250;
 let urlSyncedAt = -Infinity;
 let urlTimer = 0;
@@ -460,6 +460,18 @@ function showRunError({ error, status, during }) {
   setStatus(status);
 }
 
+// How often the nominal run leaves the rail: there μ is no friction level (the charts shade it;
+// docs/MODEL.md §10, "Near loss of contact").
+function showContactLoss(s) {
+  const lost = s.contact_lost || [];
+  const ms = (t) => (t * 1000).toFixed(1);
+  $('sum-contact').textContent = lost.length ? `${lost.length}×` : 'never';
+  $('sum-contact').title = lost.length
+    ? `the nominal run is off the rail over ${lost.map(([a, b]) => `${ms(a)}–${ms(b)} ms`).join(', ')}; ` +
+      `${(s.off_rail || []).length} stretch(es) with F_n under 5 % of the static force are shaded in the charts`
+    : 'the nominal run keeps contact throughout';
+}
+
 function showSummary(s) {
   $('sum-S').textContent = s.S;
   $('sum-Q').textContent = s.Q;
@@ -467,6 +479,7 @@ function showSummary(s) {
   $('sum-loo').textContent = fmt(s.loo_max);
   $('sum-time').textContent = `${(s.elapsed_ms / 1000).toFixed(2)} s`;
   $('sum-runs-box').hidden = !s.adaptive;
+  showContactLoss(s);
   if (s.picture === 'adaptive') return showAdaptiveSummary(s);
   if (s.adaptive) $('sum-runs').textContent = s.runs ?? '…';
   // the largest stated error of the picture on screen: the paper's surrogate states none

@@ -2,8 +2,8 @@
 // view state's plain functions, so it runs as soon as it is fetched, while the page's other
 // modules still load. It holds what the load's first run waits for longest: the engine's compile,
 // the workers (started by the page's inline script as it is parsed, or here) and, on the
-// simulator, that run's simulations. Measured on two cores: workers started once the page's
-// modules had run were ready 250–450 ms into the load's first run; started by the inline script,
+// simulator, that run's simulations. Workers started once the page's modules had run would be
+// ready only well into the load's first run (docs/page-speed.md); started by the inline script,
 // their scripts load while the page does.
 // engine.js, pool.js and fit.js take what it holds (`compiled`, `bootWorker`, `bootStudy`);
 // workers started later (after a Cancel) are new ones.

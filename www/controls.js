@@ -99,7 +99,7 @@ export function readControls(state) {
 /** Writes a view state into the controls. `presets`: {name: [ids]}. */
 export function writeControls(s, presets) {
   // only what differs is written: each write of a form control's value makes Chrome's autofill
-  // agent re-scan the form (a forced layout, ~13 ms measured), and a run through the API writes
+  // agent re-scan the form (a forced layout), and a run through the API writes
   // the whole view state while the simulations are starting
   const put = (elem, key, v) => {
     if (elem[key] !== v) elem[key] = v;

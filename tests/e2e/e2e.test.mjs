@@ -2,6 +2,7 @@
 // Run: make web-test-e2e  (or, after make web-build: cd tests/e2e && node --test e2e.test.mjs)
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
+import fs from 'node:fs';
 import path from 'node:path';
 import { start, openPage, inkedPixels, CHART_IDS, artifacts } from './lib.mjs';
 
@@ -98,6 +99,24 @@ test('window.wheelrail.run resolves to the summary of docs/MODEL.md §15', async
   await assertChartsDrawn(page);
   const st = await page.evaluate(() => window.wheelrail.getState());
   assert.equal(st.preset, 'marr');
+  noErrors(page);
+  await page.close();
+});
+
+test('the summary counts where the nominal run loses contact, as the CLI locates it', async () => {
+  // the nominal run of marr is the default run, which `make web-fixtures` writes with the CLI
+  const fixture = path.resolve(path.dirname(new URL(import.meta.url).pathname), '../../target/web-fixtures/simulate.json');
+  const want = JSON.parse(fs.readFileSync(fixture, 'utf8')).contact_lost;
+  assert.ok(want.length >= 1, 'the default run loses contact at least once');
+  const page = await openPage(env.context, env.url + PAPER);
+  await ready(page);
+  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', adaptive: false }));
+  assert.deepEqual(s.contact_lost, want, 'the same located intervals as the CLI');
+  assert.equal(s.contact_lost_count, want.length);
+  assert.ok(s.off_rail.length >= 1, 'the stretches near loss of contact are there to shade');
+  const box = await page.evaluate(() => [document.getElementById('sum-contact').textContent, document.getElementById('sum-contact').title]);
+  assert.equal(box[0], `${want.length}×`);
+  assert.match(box[1], /off the rail over \d/);
   noErrors(page);
   await page.close();
 });
