@@ -408,8 +408,8 @@ test('a study that needs more memory than the page has is refused or named, neve
   const msg = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', adaptive: false, set: { t_end: 60, sample_rate: 20000 } }).then(() => 'resolved', (e) => `${e instanceof Error}:${e.message}`));
   assert.doesNotMatch(msg, /unreachable/);
   // the page's own name for it, or the engine's refusal (which names the settings and the memory)
-  assert.match(msg, /^true:(the study needs more memory than this browser gives a page: .* ran out of memory at [\d.]+ GB|.*(memory|GB))/, msg);
-  assert.match(await page.textContent('#error'), /memory|GB/);
+  assert.match(msg, /^true:(the study needs more memory than this browser gives a page: .* ran out of memory at [\d.]+ GB|.*(memory|GB|GiB))/, msg);
+  assert.match(await page.textContent('#error'), /memory|GB|GiB/);
   assert.doesNotMatch(await page.textContent('#error'), /unreachable/);
   const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', adaptive: false }));
   assert.equal(s.Q, 15);
