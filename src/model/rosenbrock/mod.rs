@@ -164,12 +164,9 @@ pub fn increment(v: f64) -> f64 {
 /// previous accepted step's error (at least 1e-2) and k the order. The
 /// error estimate is erratic in h (docs/integrator.md, "Rejected
 /// steps"); the integral part damps the growth after a small error that
-/// the next step does not repeat. Measured on the default run against
-/// RODAS's control (the standard proposal or Gustafsson's predictive one,
-/// whichever is smaller): 2 228 steps and 253 rejections instead of 2 165
-/// and 493 (2 481 LUs instead of 2 658, 19 597 right-hand sides instead
-/// of 20 773); at atol 5e-8 (the adaptive studies') 3 102 and 384 instead
-/// of 3 233 and 625. Hairer's β1 = 0.7/k, β2 = 0.4/k took 2 461 steps.
+/// the next step does not repeat. Against RODAS's own control it halves
+/// the rejected steps for a few more accepted ones (docs/integrator.md,
+/// "Figures behind the code's choices").
 const SAFETY: f64 = 0.9;
 /// The step shrinks at most by this factor …
 const FAC_SHRINK: f64 = 5.0;
