@@ -16,7 +16,7 @@
 use serde::Serialize;
 
 use super::select::{larger, smaller};
-use super::switching::{locate, Side};
+use super::switching::{locate, EventRetry, Side};
 
 /// Relative and absolute error tolerances per step.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -155,8 +155,6 @@ pub struct Events<G, S> {
 
 /// An event is located to this fraction of the span.
 const EVENT_RESOLUTION: f64 = 1e-12;
-/// Retries of an event step whose own end is already past the crossing.
-const EVENT_RETRIES: u32 = 3;
 
 /// [`integrate_dopri5`] stepping to the events of `events`: a step that
 /// ends on the other sign of the switch is retried to end where its dense
@@ -201,10 +199,7 @@ where
         (events.switched)(t, positive);
     }
     let event_step = EVENT_RESOLUTION * (t_end - t0);
-    // Tries left to end the current step at an event (0: not at one), and
-    // the end of the step that first crossed it.
-    let mut event_tries = 0;
-    let mut crossing_end = t0;
+    let mut retry = EventRetry::new(t0);
     while next < samples.len() {
         if stats.steps + stats.rejected >= MAX_STEPS {
             return Err(Failure::TooManySteps { t });
@@ -226,7 +221,7 @@ where
         };
         let crossed = side.crossed_by(g_end);
         let mut dense = None;
-        if crossed && event_tries != 1 && t_trial - t > event_step {
+        if crossed && retry.may_retry() && t_trial - t > event_step {
             // An event inside the step: retry it to end just past the
             // crossing on the dense output (see `rosenbrock`).
             let span = t_trial - t;
@@ -239,12 +234,7 @@ where
                 event_step / span,
             );
             if theta < 1.0 {
-                if event_tries == 0 {
-                    crossing_end = t_trial;
-                    event_tries = EVENT_RETRIES;
-                } else {
-                    event_tries -= 1;
-                }
+                retry.retry(t_trial);
                 stats.rejected += 1;
                 h = theta * span;
                 continue;
@@ -253,7 +243,7 @@ where
         }
         if err <= 1.0 {
             stats.steps += 1;
-            let at_event = event_tries > 0 || crossed;
+            let at_event = retry.pending() || crossed;
             let t_new = t_trial;
             // The continuous extension only for a step that holds a sample
             // (about one step in eight at the default tolerances).
@@ -281,7 +271,7 @@ where
                 // crossed it; the error history is the old piece's.
                 side.flip();
                 (events.switched)(t, side.positive().unwrap_or(true));
-                h_new = larger(h_new, crossing_end - t);
+                h_new = larger(h_new, retry.crossing_end() - t);
                 ln_err_old = (1e-4f64).ln();
             } else {
                 if side.learn(g_end) {
@@ -289,7 +279,7 @@ where
                 }
                 ln_err_old = larger(ln_err, (1e-4f64).ln());
             }
-            event_tries = 0;
+            retry.done();
             last_rejected = false;
             h = h_new;
         } else {
@@ -302,7 +292,7 @@ where
             };
             h /= shrink;
             last_rejected = true;
-            event_tries = 0;
+            retry.done();
         }
     }
     Ok(stats)

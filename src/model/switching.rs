@@ -6,6 +6,60 @@
 
 use super::select::smaller;
 
+/// Retries of a step that crossed an event, shared by both integrators: the
+/// first crossing sets `EVENT_RETRIES` tries to end a step at the event
+/// (a shorter step may still end past it) and remembers the end of the step
+/// that crossed it, so the step after the event can take at least the rest.
+pub(crate) struct EventRetry {
+    /// Tries left to end the current step at an event (0: not at one).
+    tries: u32,
+    /// The end of the step that first crossed the event.
+    crossing_end: f64,
+}
+
+/// Retries of an event step whose own end is already past the crossing.
+const EVENT_RETRIES: u32 = 3;
+
+impl EventRetry {
+    pub(crate) fn new(t0: f64) -> EventRetry {
+        EventRetry {
+            tries: 0,
+            crossing_end: t0,
+        }
+    }
+
+    /// Whether a step may still be retried to end at an event: not on the
+    /// last try, which is taken as it ends.
+    pub(crate) fn may_retry(&self) -> bool {
+        self.tries != 1
+    }
+
+    /// A step ending at `t_trial` is retried shorter to end at the event.
+    pub(crate) fn retry(&mut self, t_trial: f64) {
+        if self.tries == 0 {
+            self.crossing_end = t_trial;
+            self.tries = EVENT_RETRIES;
+        } else {
+            self.tries -= 1;
+        }
+    }
+
+    /// Whether the current step was shortened to end at an event.
+    pub(crate) fn pending(&self) -> bool {
+        self.tries > 0
+    }
+
+    /// The end of the step that first crossed the event.
+    pub(crate) fn crossing_end(&self) -> f64 {
+        self.crossing_end
+    }
+
+    /// A step was accepted or rejected: the next one starts afresh.
+    pub(crate) fn done(&mut self) {
+        self.tries = 0;
+    }
+}
+
 /// The side of g = 0 a run is on: `None` until g is nonzero (the model
 /// starts at h_o = 0 exactly, and the first step says which side it leaves
 /// on).

@@ -43,7 +43,7 @@
 use nalgebra::SMatrix;
 
 use super::integrator::{start, Failure, Method, SolverStats, Start, Tolerances};
-use super::switching::{dip, locate, Side};
+use super::switching::{dip, locate, EventRetry, Side};
 
 mod stage_matrix;
 mod tableau;
@@ -175,9 +175,6 @@ const FAC_GROW: f64 = 6.0;
 const MAX_STEPS: u64 = 2_000_000;
 /// An event is located to this fraction of the span (see [`Problem::switch`]).
 pub const EVENT_RESOLUTION: f64 = 1e-12;
-/// Retries of an event step whose own end is already past the crossing
-/// (each locates it again on the shorter step's dense output).
-const EVENT_RETRIES: u32 = 3;
 /// LU failures in a row (each halves the step) before the run is given up.
 const MAX_SINGULAR: u32 = 60;
 
@@ -249,10 +246,7 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
         problem.switched(t, positive);
     }
     let event_step = EVENT_RESOLUTION * (t_end - t0);
-    // Tries left to end the current step at an event (0: not at one), and
-    // the end of the step that first crossed it.
-    let mut event_tries = 0;
-    let mut crossing_end = t0;
+    let mut retry = EventRetry::new(t0);
     while next < samples.len() {
         if stats.steps + stats.rejected >= MAX_STEPS {
             return Err(Failure::TooManySteps { t });
@@ -292,12 +286,12 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
         };
         let crossed = side.crossed_by(g_end);
         let mut dense = None;
-        if err <= 1.0 && event_tries != 1 && t_trial - t > event_step && side.positive().is_some() {
+        if err <= 1.0 && retry.may_retry() && t_trial - t > event_step && side.positive().is_some() {
             // An event inside the step (its end on the other side, or a dip
             // across and back that the ends' rates foretell): locate it on
             // the dense output and retry the step to end just past it
-            // (again, at most EVENT_RETRIES times, if the shorter step is
-            // past it already).
+            // (again, a bounded number of times, `EventRetry`, if the
+            // shorter step is past it already).
             let span = t_trial - t;
             let g0 = problem.switch(t, &y);
             let dipped = if crossed {
@@ -327,12 +321,7 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
                 1.0
             };
             if theta < 1.0 {
-                if event_tries == 0 {
-                    crossing_end = t_trial;
-                    event_tries = EVENT_RETRIES;
-                } else {
-                    event_tries -= 1;
-                }
+                retry.retry(t_trial);
                 stats.rejected += 1;
                 h = theta * span;
                 continue;
@@ -340,7 +329,7 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
         }
         if err <= 1.0 {
             stats.steps += 1;
-            let at_event = event_tries > 0 || crossed;
+            let at_event = retry.pending() || crossed;
             if at_event {
                 // A kink: the error history says nothing of the next piece.
                 root_acc = root_of(1e-2, tableau.order);
@@ -374,7 +363,7 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
             } else if side.learn(g_end) {
                 problem.switched(t0, g_end > 0.0);
             }
-            event_tries = 0;
+            retry.done();
             problem.rhs_at_step_start(t, &y, &mut f0);
             stats.rhs_evals += 1;
             fresh_jacobian = false;
@@ -386,7 +375,7 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
                 // At least the rest of the step that crossed the event (its
                 // error was accepted); an event near a step's start would
                 // leave a step too short to grow back from in a few.
-                h_new = larger(h_new, crossing_end - t);
+                h_new = larger(h_new, retry.crossing_end() - t);
             }
             last_rejected = false;
             h = h_new;
@@ -395,7 +384,7 @@ pub fn integrate_rosenbrock<const N: usize, P: Problem<N>>(
             // A non-finite error (the trial state overflowed) shrinks hard.
             h = if err.is_finite() { h / fac } else { h * 0.1 };
             last_rejected = true;
-            event_tries = 0;
+            retry.done();
         }
     }
     Ok(stats)
