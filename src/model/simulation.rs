@@ -175,8 +175,19 @@ impl Trajectory {
 
     /// The inverse of [`to_flat`](Self::to_flat) for sample times `t`.
     pub fn from_flat(t: Vec<f64>, flat: &[f64]) -> Result<Trajectory> {
+        Self::from_flat_of(t, Output::ALL, flat)
+    }
+
+    /// The inverse of [`to_flat`](Self::to_flat) of a run that recorded
+    /// only `recorded` ([`simulate_recording`]); the other series stay empty.
+    pub fn from_flat_of(t: Vec<f64>, recorded: &[Output], flat: &[f64]) -> Result<Trajectory> {
         let n = t.len();
-        let head = n * Output::ALL.len() + Self::FLAT_STATS;
+        let kept: Vec<Output> = Output::ALL
+            .iter()
+            .copied()
+            .filter(|o| recorded.contains(o))
+            .collect();
+        let head = n * kept.len() + Self::FLAT_STATS;
         let count = flat.get(head).copied().unwrap_or(f64::NAN);
         let expected = if count.is_finite() && count >= 0.0 && count.fract() == 0.0 {
             head + 1 + 2 * count as usize
@@ -190,11 +201,11 @@ impl Trajectory {
             ));
         }
         let contact_lost = flat[head + 1..].chunks(2).map(|c| [c[0], c[1]]).collect();
-        let series = flat[..n * Output::ALL.len()]
-            .chunks(n)
-            .map(<[f64]>::to_vec)
-            .collect();
-        let s = &flat[n * Output::ALL.len()..head];
+        let mut series = vec![Vec::new(); Output::ALL.len()];
+        for (o, row) in kept.iter().zip(flat[..n * kept.len()].chunks(n.max(1))) {
+            series[*o as usize] = row.to_vec();
+        }
+        let s = &flat[n * kept.len()..head];
         let method = Method::ALL
             .get(s[5] as usize)
             .copied()

@@ -144,18 +144,24 @@ impl StudyPlan {
             .map_err(|e| at_point(e, i, zeta))
     }
 
-    /// The nominal run (every ζ = 0), drawn against the distribution.
-    pub fn run_deterministic(&self) -> Result<Trajectory> {
-        // The nominal run also keeps F_n: the charts mark where it is off
-        // or nearly off the rail (`Trajectory::off_rail`, docs/MODEL.md §10).
+    /// The outputs the nominal run keeps: the recorded ones and F_n, since
+    /// the charts mark where it is off or nearly off the rail
+    /// (`Trajectory::off_rail`, docs/MODEL.md §10).
+    pub fn deterministic_recorded(&self) -> Vec<Output> {
         let mut kept = self.recorded.clone();
         if !kept.contains(&Output::FN) {
             kept.push(Output::FN);
+            kept.sort();
         }
+        kept
+    }
+
+    /// The nominal run (every ζ = 0), drawn against the distribution.
+    pub fn run_deterministic(&self) -> Result<Trajectory> {
         simulate_recording(
             &Model::new(self.base.clone(), ContactFactors::default())?,
             &self.options,
-            &kept,
+            &self.deterministic_recorded(),
         )
     }
 }
