@@ -277,15 +277,18 @@ pub fn simulate_estimate(params: &Params, outputs: usize) -> MemoryEstimate {
 }
 
 /// The page's fit worker, the heaviest of its workers: it holds every run
-/// with every output (the output menu switches without a run), a run being
-/// decoded (two copies), the fit and the report; a pool worker holds one
-/// run and its encoded copies, far less. An adaptive study's loop keeps up
-/// to `max_runs` rows of the output there as well.
+/// with the plan's recorded outputs (all of them, so that the output menu
+/// switches without a run, unless [`page_plan`] narrowed them), the nominal
+/// run and a run being decoded (two copies), the fit and the report; a pool
+/// worker holds one run and its encoded copies, far less. An adaptive
+/// study's loop keeps up to `max_runs` rows of the output there as well.
+/// Its `what` says which form the plan has.
 pub fn page_estimate(plan: &StudyPlan) -> MemoryEstimate {
     let c = plan.config();
     let t = times(plan.base());
-    let (q, s, k) = (plan.n_points(), plan.basis_size(), Output::COUNT);
-    let held = (q + 3) as f64 * (k + 1) as f64 * F64;
+    let (q, s, k) = (plan.n_points(), plan.basis_size(), plan.recorded().len());
+    let nominal = plan.deterministic_recorded().len();
+    let held = (q * (k + 1) + 3 * (nominal + 1)) as f64 * F64;
     let fit = (2 * q + s) as f64 * F64;
     let refine = if c.adaptive {
         c.max_runs as f64 * 2.0 * F64
@@ -293,11 +296,31 @@ pub fn page_estimate(plan: &StudyPlan) -> MemoryEstimate {
         0.0
     };
     let per_time = held + fit + refine + report_per_time(c, plan.inputs().len()) + text_per_time(c, 0);
+    let form = if k < Output::COUNT {
+        " (only the study's output and the spectrum's series kept)"
+    } else {
+        ""
+    };
     MemoryEstimate {
         bytes: BASELINE + pdf_scratch(plan, 1.0) + t * per_time,
-        what: runs_text(t, q + 1, k),
+        what: format!("{}{form}", runs_text(t, q + 1, k)),
         remedy: "lower sample_rate or t_end".into(),
     }
+}
+
+/// The plan the page runs within `budget`: **Decision (the page's
+/// outputs)**, docs/MODEL.md §15: every output kept, so the output menu
+/// switches without a run, if that fits; else only the study's output and
+/// the spectrum chart's series (the nominal run also F_n); else refused by
+/// name with the estimate of that narrower form.
+pub fn page_plan(plan: StudyPlan, budget: &MemoryBudget) -> Result<StudyPlan> {
+    if budget.check(&page_estimate(&plan)).is_ok() {
+        return Ok(plan);
+    }
+    let series: Vec<Output> = Output::from_id(&plan.config().fft.series).into_iter().collect();
+    let narrow = plan.recording(&series);
+    budget.check(&page_estimate(&narrow))?;
+    Ok(narrow)
 }
 
 #[cfg(test)]

@@ -32,8 +32,8 @@ pub use analysis::{
 pub use chart_text::ChartTexts;
 pub use config::{FftConfig, StudyConfig, UncertainSpec};
 pub use memory::{
-    adaptive_estimate, mc_estimate, page_estimate, parse_size, pce_estimate, run_estimate, simulate_estimate,
-    size_text, MemoryBudget, MemoryEstimate, WASM_WORKER_BUDGET,
+    adaptive_estimate, mc_estimate, page_estimate, page_plan, parse_size, pce_estimate, run_estimate,
+    simulate_estimate, size_text, MemoryBudget, MemoryEstimate, WASM_WORKER_BUDGET,
 };
 pub use monte_carlo::{
     compare_mc, mc_points, monte_carlo, monte_carlo_with, run_at, Comparison, McReport, MAX_RUNS,

@@ -76,17 +76,18 @@ pub fn check_config(config: JsValue) -> JsResult<JsValue> {
 /// The plan of a config: an adaptive study's first design is its own
 /// (`study::adaptive_plan`: its integrator tolerance, its checks of
 /// target_error and max_runs), so the page runs what the CLI runs.
-/// A plan whose fit worker would need more than a worker's memory budget
-/// is refused by name here, before any run (docs/MODEL.md §15), instead of
-/// trapping with "unreachable" when an allocation fails.
+/// Its runs keep every output if the fit worker can hold them in a
+/// worker's memory budget, else only the study's output (`study::page_plan`,
+/// the same in every worker); a plan that does not fit even so is refused
+/// by name here, before any run (docs/MODEL.md §15), instead of trapping
+/// with "unreachable" when an allocation fails.
 fn plan_of(cfg: &StudyConfig) -> Result<StudyPlan, Error> {
     let plan = if cfg.adaptive {
         study::adaptive_plan(cfg)?
     } else {
         StudyPlan::new(cfg.clone())?
     };
-    study::MemoryBudget::wasm_worker().check(&study::page_estimate(&plan))?;
-    Ok(plan)
+    study::page_plan(plan, &study::MemoryBudget::wasm_worker())
 }
 
 /// One study: the plan (same in every worker, deterministic), the
@@ -123,7 +124,8 @@ fn output_of(id: &str) -> Result<Output, Error> {
     })
 }
 
-/// A trajectory as one Float64Array for postMessage: `[T, t_0..t_{T-1}, to_flat()...]`.
+/// A trajectory as one Float64Array for postMessage: `[T, t_0..t_{T-1}, to_flat()...]`,
+/// whose series are those the run recorded (the plan's, known to every worker).
 fn encode(tr: &Trajectory) -> Float64Array {
     let flat = tr.to_flat();
     let mut v = Vec::with_capacity(1 + tr.t.len() + flat.len());
@@ -133,7 +135,7 @@ fn encode(tr: &Trajectory) -> Float64Array {
     Float64Array::from(v.as_slice())
 }
 
-fn decode(field: &str, flat: &[f64]) -> Result<Trajectory, Error> {
+fn decode(field: &str, recorded: &[Output], flat: &[f64]) -> Result<Trajectory, Error> {
     let bad = || {
         Error::new(
             field,
@@ -146,27 +148,34 @@ fn decode(field: &str, flat: &[f64]) -> Result<Trajectory, Error> {
     }
     let n = n as usize;
     let t = flat[1..=n].to_vec();
-    Trajectory::from_flat(t, &flat[1 + n..]).map_err(|e| Error::new(field, e.to_string()))
+    Trajectory::from_flat_of(t, recorded, &flat[1 + n..]).map_err(|e| Error::new(field, e.to_string()))
 }
 
 /// The sample times and one output of an encoded trajectory (a Float64Array
 /// from `Study.runPoint`), copied into wasm without the rest: the main
 /// thread notes only these for the provisional picture, and copying the
 /// whole run (41 outputs) into its memory would cost it time on every run.
-fn output_row(field: &str, flat: &Float64Array, output: Output) -> Result<(Vec<f64>, Vec<f64>), Error> {
+fn output_row(
+    field: &str,
+    flat: &Float64Array,
+    recorded: &[Output],
+    output: Output,
+) -> Result<(Vec<f64>, Vec<f64>), Error> {
     let len = flat.length() as usize;
-    let first = (len > 0).then(|| flat.get_index(0));
-    let (t, row) = output_span(field, first, len, output)?;
+    let value = |i: usize| (i < len).then(|| flat.get_index(i as u32));
+    let (t, row) = output_span(field, &value, len, recorded, output)?;
     let copy = |r: std::ops::Range<usize>| flat.subarray(r.start as u32, r.end as u32).to_vec();
     Ok((copy(t), copy(row)))
 }
 
 /// Where the sample times and `output` lie in an encoded trajectory of
-/// `len` values whose first is `first` (see [`encode`]).
+/// `len` values (`value(i)` the i-th), of a run that recorded `recorded`
+/// (see [`encode`]): its length must be that of its header and counts.
 fn output_span(
     field: &str,
-    first: Option<f64>,
+    value: &dyn Fn(usize) -> Option<f64>,
     len: usize,
+    recorded: &[Output],
     output: Output,
 ) -> Result<(std::ops::Range<usize>, std::ops::Range<usize>), Error> {
     let bad = || {
@@ -175,16 +184,27 @@ fn output_span(
             "not a trajectory from Study.runPoint (wrong length or header)",
         )
     };
-    let n = first.ok_or_else(bad)?;
-    if !(n.is_finite()
-        && n >= 1.0
-        && n.fract() == 0.0
-        && len > 1 + n as usize * (1 + Output::ALL.len()) + Trajectory::FLAT_STATS)
-    {
+    let whole = |x: f64| x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x < len as f64;
+    let n = value(0).filter(|&n| whole(n) && n >= 1.0).ok_or_else(bad)? as usize;
+    let kept = Output::ALL.iter().filter(|o| recorded.contains(o)).count();
+    // after the series and the stats, the count of intervals without contact and their ends
+    let head = 1 + n * (1 + kept) + Trajectory::FLAT_STATS;
+    let lost = value(head).filter(|&c| whole(c)).ok_or_else(bad)? as usize;
+    if len != head + 1 + 2 * lost {
         return Err(bad());
     }
-    let n = n as usize;
-    let at = 1 + n + n * output as usize;
+    let before = Output::ALL
+        .iter()
+        .take_while(|o| **o != output)
+        .filter(|o| recorded.contains(o))
+        .count();
+    if !recorded.contains(&output) {
+        return Err(Error::new(
+            field,
+            format!("the run did not record {}", output.id()),
+        ));
+    }
+    let at = 1 + n + n * before;
     Ok((1..1 + n, at..at + n))
 }
 
@@ -275,7 +295,8 @@ impl Study {
 
     #[wasm_bindgen(js_name = addDeterministic)]
     pub fn add_deterministic(&mut self, flat: &[f64]) -> JsResult<()> {
-        self.deterministic = Some(decode("deterministic", flat).map_err(js_err)?);
+        let kept = self.plan.deterministic_recorded();
+        self.deterministic = Some(decode("deterministic", &kept, flat).map_err(js_err)?);
         Ok(())
     }
 
@@ -285,7 +306,7 @@ impl Study {
         if i >= q {
             return Err(js_err(Error::new("point", format!("{i} is out of range 0..{q}"))));
         }
-        self.points[i] = decode("point", flat).map_err(js_err)?;
+        self.points[i] = decode("point", self.plan.recorded(), flat).map_err(js_err)?;
         self.arrived[i] = true;
         Ok(())
     }
@@ -294,7 +315,8 @@ impl Study {
     /// heatmap (the main thread's `Study`; the fit worker gets the whole run).
     #[wasm_bindgen(js_name = noteDeterministic)]
     pub fn note_deterministic(&mut self, flat: &Float64Array) -> JsResult<()> {
-        let (t, row) = output_row("deterministic", flat, self.provisional.output()).map_err(js_err)?;
+        let kept = self.plan.deterministic_recorded();
+        let (t, row) = output_row("deterministic", flat, &kept, self.provisional.output()).map_err(js_err)?;
         self.provisional.set_deterministic(&t, &row);
         Ok(())
     }
@@ -302,7 +324,8 @@ impl Study {
     /// Keeps the chosen output of collocation run `i` for the provisional heatmap.
     #[wasm_bindgen(js_name = notePoint)]
     pub fn note_point(&mut self, i: usize, flat: &Float64Array) -> JsResult<()> {
-        let (t, row) = output_row("point", flat, self.provisional.output()).map_err(js_err)?;
+        let (t, row) =
+            output_row("point", flat, self.plan.recorded(), self.provisional.output()).map_err(js_err)?;
         self.provisional.add(i, &t, &row).map_err(js_err)
     }
 
@@ -329,7 +352,7 @@ impl Study {
 
     /// Fits again for another output of the same runs (no simulation).
     pub fn refit(&mut self, output: &str) -> JsResult<JsValue> {
-        let output = output_of(output).map_err(js_err)?;
+        let output = self.output_or_chosen(Some(output)).map_err(js_err)?;
         self.fit_with(output, None)
     }
 
@@ -384,7 +407,24 @@ impl Study {
     }
 
     fn output_or_chosen(&self, id: Option<&str>) -> Result<Output, Error> {
-        id.map_or(Ok(self.output), output_of)
+        self.kept(id.map_or(Ok(self.output), output_of)?)
+    }
+
+    /// `output`, if the runs kept it: a study too big for the page with
+    /// every output kept only its own (`study::page_plan`).
+    fn kept(&self, output: Output) -> Result<Output, Error> {
+        if self.plan.recorded().contains(&output) {
+            return Ok(output);
+        }
+        let kept: Vec<&str> = self.plan.recorded().iter().map(|o| o.id()).collect();
+        Err(Error::new(
+            "output",
+            format!(
+                "this study kept only {} to fit in the page's memory; run it again for {}",
+                kept.join(" and "),
+                output.id()
+            ),
+        ))
     }
 
     /// Every run, once all have arrived.
@@ -560,7 +600,7 @@ impl Study {
     }
     #[wasm_bindgen(js_name = addMonteCarlo)]
     pub fn add_monte_carlo(&mut self, k: usize, flat: &[f64]) -> JsResult<()> {
-        let tr = decode_mc(self.output, flat).map_err(js_err)?;
+        let tr = decode_mc(self.output, self.plan.recorded(), flat).map_err(js_err)?;
         let mc = self
             .mc
             .as_mut()
@@ -608,7 +648,7 @@ fn packed(meta: &str, data: &[f64]) -> JsResult<JsValue> {
 }
 
 /// A direct run from `runMonteCarlo` (whole) or `runMonteCarloSeries` (`output` only).
-fn decode_mc(output: Output, flat: &[f64]) -> Result<Trajectory, Error> {
+fn decode_mc(output: Output, recorded: &[Output], flat: &[f64]) -> Result<Trajectory, Error> {
     let n = flat.first().copied().unwrap_or(0.0);
     if n.is_finite() && n >= 1.0 && n.fract() == 0.0 && flat.len() == 1 + 2 * n as usize {
         let n = n as usize;
@@ -621,7 +661,7 @@ fn decode_mc(output: Output, flat: &[f64]) -> Result<Trajectory, Error> {
             contact_lost: Vec::new(),
         });
     }
-    decode("runs", flat)
+    decode("runs", recorded, flat)
 }
 
 /// The main thread's charts, drawn from the numbers a fit worker's
