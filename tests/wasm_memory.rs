@@ -174,6 +174,45 @@ mod js {
         check_config(js(&heavy())).expect("accepted");
     }
 
+    fn get(o: &JsValue, key: &str) -> JsValue {
+        js_sys::Reflect::get(o, &key.into()).expect("property")
+    }
+
+    /// A study that fits only narrowed runs through the boundary as the
+    /// page runs it: its runs cross with their recorded series alone, the
+    /// fit and a refit for a kept output work, and another output is
+    /// refused by name.
+    #[wasm_bindgen_test]
+    fn a_narrowed_study_runs_fits_and_names_an_output_it_did_not_keep() {
+        let cfg = json!({"preset": "marr", "adaptive": false, "set": {"t_end": 10, "sample_rate": 20000}});
+        let mut s = Study::new(js(&cfg)).expect("accepted narrowed");
+        let det = s.run_deterministic().unwrap();
+        s.note_deterministic(&det).unwrap();
+        let n = det.get_index(0) as usize;
+        assert!(
+            det.length() as usize >= 1 + 4 * n + 7,
+            "three series and the times"
+        );
+        assert!((det.length() as usize) < 1 + 5 * n, "no more");
+        s.add_deterministic(&det.to_vec()).unwrap();
+        for i in 0..s.n_points() {
+            let p = s.run_point(i).unwrap();
+            assert!((p.length() as usize) < 1 + 4 * n, "two series and the times");
+            s.note_point(i, &p).unwrap();
+            s.add_point(i, &p.to_vec()).unwrap();
+        }
+        let summary = s.fit().expect("fit");
+        assert_eq!(get(&summary, "output").as_string().unwrap(), "mu_total");
+        assert!(get(&summary, "mean_last").as_f64().unwrap().is_finite());
+        let m = message(s.refit("F_n").expect_err("not kept"));
+        assert_eq!(
+            m,
+            "output: this study kept only z_r and mu_total to fit in the page's memory; run it again for F_n"
+        );
+        let z = s.refit("z_r").expect("kept");
+        assert_eq!(get(&z, "output").as_string().unwrap(), "z_r");
+    }
+
     #[wasm_bindgen_test]
     fn a_heavier_page_study_is_refused_by_name() {
         for m in [
