@@ -389,12 +389,30 @@ test('a study that needs more memory than the page has is refused or named, neve
   const msg = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', adaptive: false, set: { t_end: 60, sample_rate: 20000 } }).then(() => 'resolved', (e) => `${e instanceof Error}:${e.message}`));
   assert.doesNotMatch(msg, /unreachable/);
   // the page's own name for it, or the engine's refusal (which names the settings and the memory)
-  assert.match(msg, /^true:(the study needs more memory than this browser gives a page: .* ran out of memory at [\d.]+ GB|.*(memory|GB))/, msg);
-  assert.match(await page.textContent('#error'), /memory|GB/);
+  assert.match(msg, /^true:(the study needs more memory than this browser gives a page: .* ran out of memory at [\d.]+ GB|.*(memory|GB|GiB))/, msg);
+  assert.match(await page.textContent('#error'), /memory|GB|GiB/);
   assert.doesNotMatch(await page.textContent('#error'), /unreachable/);
   const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', adaptive: false }));
   assert.equal(s.Q, 15);
   await assertChartsDrawn(page);
+  noErrors(page);
+  await page.close();
+});
+
+// A study too big for a worker with every output kept runs keeping only its own output (and the
+// spectrum's series); the output menu then names an output it did not keep instead of refitting.
+test('a study that fits only with its own output kept runs, and the menu names an output it did not keep', { timeout: 300000 }, async () => {
+  const page = await openPage(env.context, env.url + PAPER);
+  await ready(page);
+  await waitDone(page);
+  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', adaptive: false, set: { t_end: 10, sample_rate: 20000 } }));
+  assert.equal(s.output, 'mu_total');
+  assert.ok(Number.isFinite(s.mean_last));
+  await assertChartsDrawn(page);
+  await page.selectOption('#output', 'F_n');
+  await page.waitForFunction(() => /kept only/.test(document.getElementById('error').textContent), null, { timeout: 60000 });
+  assert.match(await page.textContent('#error'), /this study kept only z_r and mu_total to fit in the page's memory; run it again for F_n/);
+  assert.equal((await page.evaluate(() => window.wheelrail.getState())).output, 'mu_total', 'the charts still show mu_total');
   noErrors(page);
   await page.close();
 });
