@@ -418,6 +418,24 @@ test('a study that needs more memory than the page has is refused or named, neve
   await page.close();
 });
 
+// A study too big for a worker with every output kept runs keeping only its own output (and the
+// spectrum's series); the output menu then names an output it did not keep instead of refitting.
+test('a study that fits only with its own output kept runs, and the menu names an output it did not keep', { timeout: 300000 }, async () => {
+  const page = await openPage(env.context, env.url + PAPER);
+  await ready(page);
+  await waitDone(page);
+  const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', adaptive: false, set: { t_end: 10, sample_rate: 20000 } }));
+  assert.equal(s.output, 'mu_total');
+  assert.ok(Number.isFinite(s.mean_last));
+  await assertChartsDrawn(page);
+  await page.selectOption('#output', 'F_n');
+  await page.waitForFunction(() => /kept only/.test(document.getElementById('error').textContent), null, { timeout: 60000 });
+  assert.match(await page.textContent('#error'), /this study kept only z_r and mu_total to fit in the page's memory; run it again for F_n/);
+  assert.equal((await page.evaluate(() => window.wheelrail.getState())).output, 'mu_total', 'the charts still show mu_total');
+  noErrors(page);
+  await page.close();
+});
+
 // boot.js starts the load's first study on the pool's workers while the page's modules load; the
 // page's own first run takes those simulations instead of running them again, and must give what
 // a run from scratch gives. A link with a broken study runs nothing ahead and is still named.
