@@ -1,7 +1,9 @@
 //! Random study configurations, valid and invalid: each either yields
 //! finite statistics or is refused with an error naming a field; none panics.
+//! Cases come from a fixed seed; set WHEELRAIL_FRESH_PROPTEST=1 for new ones.
 
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use serde_json::{json, Value};
 use wheelrail::study::{analyse, run_all, StudyConfig, StudyPlan};
 
@@ -117,8 +119,18 @@ fn check(c: &Value) -> Result<bool, TestCaseError> {
     }
 }
 
+/// Cases from a fixed seed, so CI cannot flake; `WHEELRAIL_FRESH_PROPTEST=1`
+/// draws new ones (proptest prints a failing case's seed to replay it).
+fn seed() -> RngSeed {
+    if std::env::var_os("WHEELRAIL_FRESH_PROPTEST").is_some() {
+        RngSeed::Random
+    } else {
+        RngSeed::Fixed(21)
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, rng_seed: seed(), ..ProptestConfig::default() })]
     #[test]
     fn a_config_is_either_studied_or_refused_by_name(c in config()) {
         check(&c)?;

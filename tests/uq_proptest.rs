@@ -1,9 +1,11 @@
 //! Random (α, β, n, p, Q, scheme, seed, PDF options) configurations, valid
 //! or not, through the whole uq pipeline: each must give finite statistics
 //! or an Error naming a known field — never a panic, never a NaN.
+//! Cases come from a fixed seed; set WHEELRAIL_FRESH_PROPTEST=1 for new ones.
 
 use nalgebra::DMatrix;
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use wheelrail::error::Error;
 use wheelrail::uq::basis::PceBasis;
 use wheelrail::uq::compare::{ks_statistic, wasserstein1};
@@ -163,8 +165,18 @@ fn run(c: &Config) -> Result<(), Error> {
     Ok(())
 }
 
+/// Cases from a fixed seed, so CI cannot flake; `WHEELRAIL_FRESH_PROPTEST=1`
+/// draws new ones (proptest prints a failing case's seed to replay it).
+fn seed() -> RngSeed {
+    if std::env::var_os("WHEELRAIL_FRESH_PROPTEST").is_some() {
+        RngSeed::Random
+    } else {
+        RngSeed::Fixed(20)
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 256, rng_seed: seed(), ..ProptestConfig::default() })]
 
     #[test]
     fn any_configuration_gives_finite_results_or_names_a_field(c in config()) {
