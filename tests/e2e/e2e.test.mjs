@@ -259,7 +259,8 @@ test('the fit runs off the main thread: no long task while the surrogate is fitt
   await page.goto(env.url + PAPER);
   await ready(page);
   await waitDone(page);
-  // 100 000 samples per time: a fit of seconds, which used to freeze the page for as long
+  // 400 000 samples per time: a fit of about a second here (100 000 once took over 300 ms
+  // but now takes ~220), which used to freeze the page for as long
   const r = await page.evaluate(async () => {
     const t0 = performance.now();
     let ticks = 0;
@@ -271,7 +272,7 @@ test('the fit runs off the main thread: no long task while the surrogate is fitt
       last = now;
       ticks++;
     }, 20);
-    const s = await window.wheelrail.run({ preset: 'marr', samples: 100000, adaptive: false });
+    const s = await window.wheelrail.run({ preset: 'marr', samples: 400000, adaptive: false });
     clearInterval(timer);
     await new Promise((res) => setTimeout(res, 100));
     const lt = window.__longtasks.filter((e) => e.start >= t0);
