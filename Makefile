@@ -44,7 +44,7 @@ test:
 	  $(MAKE) --no-print-directory web-test WEB_CLI=$(TEST_CLI); fi
 	@bash scripts/phase.sh end
 
-# The native CLI's fixtures before the tests run: tests/wasm_engine.rs also
+# The native CLI's fixtures before the tests run: tests/wasm/engine.rs also
 # runs natively and reads them when present, so ones left by an older engine
 # would fail it.
 test-native:

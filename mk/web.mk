@@ -27,7 +27,7 @@ WEB_WASM_DIR  := target/wasm32-unknown-unknown/$(WEB_PROFILE)
 WEB_WASM      := $(WEB_WASM_DIR)/wheelrail.wasm
 WEB_WASM_OPT  := tests/e2e/node_modules/.bin/wasm-opt
 WEB_FIXTURES  := target/web-fixtures
-WEB_WASM_TESTS:= $(patsubst tests/%.rs,--test %,$(wildcard tests/wasm_*.rs))
+WEB_WASM_TESTS:= --test wasm
 # The model page (www/model.html) renders docs/MODEL.md with the browser builds of
 # marked and temml from the npm packages of the e2e tests (installed by web-tools,
 # pinned by tests/e2e/package-lock.json); all are copied into www/ (git-ignored).
@@ -86,7 +86,7 @@ web-serve: web-build
 WEB_CLI ?=
 WEB_CLI_CMD = $(if $(WEB_CLI),$(WEB_CLI),$(WEB_CARGO) run --release --quiet --)
 
-# The native CLI's answers, which the wasm tests must reproduce (tests/wasm_engine.rs).
+# The native CLI's answers, which the wasm tests must reproduce (tests/wasm/engine.rs).
 web-fixtures:
 	mkdir -p $(WEB_FIXTURES)
 	$(WEB_CLI_CMD) simulate --format json --out $(WEB_FIXTURES)/simulate.json

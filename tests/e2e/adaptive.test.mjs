@@ -2,7 +2,7 @@
 // the form's controls run the paper's picture first, then the refinement on the workers; the result
 // must equal the native CLI's (`pce --preset marr --adaptive --set t_end=1`, the fixture
 // target/web-fixtures/pce_marr_adaptive.json that `make web-fixtures` writes) within the tolerance
-// tests/wasm_adaptive.rs uses; Cancel while refining keeps the best so far; bad settings are named.
+// tests/wasm/adaptive.rs uses; Cancel while refining keeps the best so far; bad settings are named.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';

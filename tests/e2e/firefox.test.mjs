@@ -73,7 +73,7 @@ test('Firefox: the page loads and its own study draws every chart', T, async () 
 });
 
 // The paper's Beta(2, 2) marr preset agrees with native to the linear algebra's rounding (the
-// tolerance of tests/wasm_engine.rs); with uniform marr the whole pipeline is bit for bit.
+// tolerance of tests/wasm/engine.rs); with uniform marr the whole pipeline is bit for bit.
 const TOL_STATS = 1e-10;
 const relTo = (got, want, series) => Math.abs(got - want) / Math.max(...series.map(Math.abs));
 

@@ -4,7 +4,7 @@
 //! `make web-fixtures`: `pce --preset marr --adaptive --set t_end=1`).
 //!
 //! Every run, point and stated error follows from bit-identical model runs
-//! (see tests/wasm_engine.rs); the fits go through nalgebra's products,
+//! (see tests/wasm/engine.rs); the fits go through nalgebra's products,
 //! which natively use FMA kernels picked at run time and in wasm do not, so
 //! the statistics get the same relative tolerance as the marr preset there,
 //! and the stated errors a few sample counts (see below).
