@@ -51,6 +51,9 @@ export function serve({ root, port = 8080, host = '127.0.0.1', quiet = true } = 
         res.writeHead(200, {
           'content-type': MIME[path.extname(file).toLowerCase()] || 'application/octet-stream',
           'cache-control': 'no-cache',
+          // a docs page of another origin loads embed-loader.js as a module: that needs CORS (as
+          // GitHub Pages and most static hosts send it)
+          'access-control-allow-origin': '*',
         });
         res.end(body);
       });

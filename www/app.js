@@ -15,7 +15,7 @@ import { StudyRun } from './run.js';
 import { chartsOf, drawSimulator, drawChart, SIMULATOR_CANVASES } from './charts.js';
 import { download, setDownloads } from './exports.js';
 import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig } from './state.js';
-import { embedChart } from './embed.js';
+import { embedChart, embedRefusal, embedRuns, nominalOnly, drawNominal, tell, tellRunState } from './embed.js';
 import { describeCharts } from './chart-text.js';
 
 let LOO_WARN = 0.05; // replaced by the engine's study::LOO_WARNING
@@ -63,12 +63,15 @@ async function main() {
   state = normalize({ ...q.partial, ...(q.hasView ? q.partial : {}) });
   document.body.classList.toggle('embed', state.embed);
   writeControls(state, presets);
+  const refused = embedRefusal(state, presets); // an embed's link the page refuses (embed.js)
+  if (refused) refuse(refused);
   // the preview worker starts once the first run is over (or at the first preview asked before):
   // its start-up would take a core from the first run's simulations
   startPreviewer = () => (previewer ||= new Previewer(loaded.module, showPreview));
   Object.defineProperty(window.wheelrail, 'previewShown', { get: () => (preview.owner === 'preview' && preview.shown ? { set: clone(preview.shown.set), output: preview.shown.output, idle: !previewer || previewer.idle } : null) });
   Object.defineProperty(window.wheelrail, 'previewDraws', { get: () => preview.draws });
   Object.defineProperty(window.wheelrail, 'workerStartup', { get: () => pool.startup });
+  Object.defineProperty(window.wheelrail, 'poolWorkers', { get: () => ({ size: pool.size, live: pool.workers.length, computing: pool.computing }) });
   wireEvents();
   window.wheelrail.startup_ms = performance.now() - t0;
   window.wheelrail.interactive_at_ms = performance.now(); // since navigation start
@@ -82,7 +85,7 @@ async function main() {
   performance.mark('wheelrail-first-run-start');
   let shown;
   const firstShown = new Promise((resolve) => (shown = resolve));
-  const first = runState(state, { onFirst: shown });
+  const first = refused ? Promise.reject(new Error(refused)) : firstPicture(shown, loaded.info.outputs.map((o) => o.id));
   first.then(shown, () => shown(null)); // the paper's method alone: its end is its first picture
   window.wheelrail.firstRun = firstShown.then((s) => (s && performance.mark('wheelrail-first-run-end'), s));
   window.wheelrail.firstRefined = first.then(
@@ -92,6 +95,28 @@ async function main() {
   // the preview's worker once the load's study is over: its start-up would take a core from the
   // refinement (a drag before that starts it, and stops the refinement)
   first.finally(startPreviewer).catch(() => {});
+}
+
+/** The load's first picture: the study, or in an embed of a nominal-run chart that run alone; an
+ *  embed with lazy=1 waits for its parent's start, and a stop cancels it (embed.js). */
+function firstPicture(onFirst, outputIds) {
+  const nominal = () =>
+    drawNominal(pool, state, outputIds).then(
+      (s) => (setStatus('Done: the nominal run.'), s),
+      (err) => {
+        if (err.name === 'AbortError') setStatus('Stopped.');
+        else refuse(err.message);
+        throw err;
+      },
+    );
+  return embedRuns(nominalOnly ? nominal : () => runState(state, { onFirst }), () => (nominalOnly ? pool.cancel() : cancel()));
+}
+
+/** The page cannot show its link: the error, and (in an embed) the parent is told. */
+function refuse(message) {
+  showError(message, fieldOf(message));
+  setStatus('Not run: fix the highlighted setting.');
+  tell('wheelrail:error', { error: message });
 }
 
 /** wheelrail.run(config): a config that does not say `adaptive` runs the adaptive study, the page's
@@ -365,6 +390,8 @@ async function runConfig(config, { fromApi = false, viewState = null, onFirst = 
   clearError();
   const run = new StudyRun({ pool, fitter, config, heatmap: $('pdf-heatmap') });
   run.on('state', (d) => onRunState(run, d, { config, fromApi, viewState }));
+  run.on('state', (d) => tellRunState(run, d, pool.size));
+  run.on('error', ({ error }) => tell('wheelrail:error', { error: error.message }));
   run.on('progress', showProgress);
   run.on('picture', showRunPicture);
   run.on('summary', (d) => showRunSummary(d, onFirst));

@@ -12,9 +12,23 @@ import { fromQuery, normalize, toConfig, paperConfig, paperFirst } from './state
 
 // the workers the page's inline script started (index.html, gallery.html), if it did
 const inline = globalThis.wheelrailBoot || null;
+const query = new URLSearchParams(location.search);
 
-/** The pool's size: one simulation worker per core, 1..8. */
-export const POOL_SIZE = inline ? inline.size : Math.min(Math.max(navigator.hardwareConcurrency || 2, 1), 8);
+/** The pool's size: one simulation worker per core, 1..8, and at most `workers=N` of the link (an
+ *  embed among several takes one: embed-loader.js). The inline script reads it the same way. */
+export const POOL_SIZE = inline ? inline.size : Math.min(Math.max(navigator.hardwareConcurrency || 2, 1), 8, workersAsked(query) || 8);
+
+/** `workers=N` of a link: a whole number ≥ 1, else null (the page's default; embed.js names it). */
+export function workersAsked(q) {
+  const n = Number(q.get('workers'));
+  return q.has('workers') && Number.isInteger(n) && n >= 1 ? n : null;
+}
+
+/** `lazy=1`: an embed whose parent says when to compute (`wheelrail:start`, embed.js): nothing
+ *  runs before, so neither does the boot job below. */
+export const LAZY = query.get('lazy') === '1';
+/** An embed of a deterministic chart shows the nominal run alone (embed.js), not the study. */
+const NOMINAL_ONLY = query.has('embed') && query.get('embed') !== '0' && ['time-series', 'fft-plot'].includes(query.get('chart'));
 
 /** Compiles the engine; resolves to the WebAssembly.Module. */
 export async function compileEngine() {
@@ -64,7 +78,7 @@ export const BOOT_JOB = -1;
  *  one its link describes: its simulations (the nominal run and the design) start on the pool's
  *  workers here, each worker its share as pool.js deals them, so they run while the page's
  *  modules load; the pool hands them to the first run that asks for them (pool.js). */
-export const bootStudy = document.querySelector('script[data-first-run]') ? firstConfig() : null;
+export const bootStudy = document.querySelector('script[data-first-run]') && !LAZY && !NOMINAL_ONLY ? firstConfig() : null;
 if (bootStudy) {
   for (let k = 0; k < POOL_SIZE; k++) early.get(`wheelrail-${k}`).worker.postMessage({ job: BOOT_JOB, config: bootStudy, tasks: [{ kind: 'share', of: POOL_SIZE, at: k }] });
   // the module as soon as it is compiled, so the share starts then (the pool, created later by

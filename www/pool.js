@@ -28,12 +28,13 @@ export class Pool {
     this.workers = [];
     this.ahead = null; // boot.js's first run: {key, results: Map id -> {task, flat, ms}, claim}
     this.claimed = { job: null, tasks: 0 }; // the last run() that took boot.js's runs, and how many
-    if (bootStudy && this.size === POOL_SIZE) this.adoptBoot();
     this.readyPromise = this.spawn();
+    if (bootStudy && this.size === POOL_SIZE) this.adoptBoot();
   }
 
   /** Holds boot.js's first run (its workers are about to be taken): results wait for a claim. */
   adoptBoot() {
+    this.load.fill(1); // boot.js posted each worker its share
     const ahead = { key: JSON.stringify(bootStudy), results: new Map(), claim: null };
     this.ahead = ahead;
     this.jobs.set(BOOT_JOB, {
@@ -93,6 +94,7 @@ export class Pool {
 
   spawn() {
     this.workers = [];
+    this.load = Array(this.size).fill(0); // per worker: the job parts posted to it and not yet over
     this.startup = []; // per worker {created, script, module, ready}: ms since navigation start
     const readies = [];
     for (let k = 0; k < this.size; k++) {
@@ -121,7 +123,7 @@ export class Pool {
           else w.addEventListener('error', fail, { once: true });
         }),
       );
-      w.onmessage = (ev) => this.onMessage(ev.data);
+      w.onmessage = (ev) => this.onMessage(ev.data, k);
       this.module.then((module) => w.postMessage({ module }), () => w.postMessage({ module: undefined }));
       this.workers.push(w);
       retell();
@@ -151,6 +153,7 @@ export class Pool {
         if (!share[k].length) return;
         const transfer = share[k].flatMap((t) => Object.values(t).filter((v) => ArrayBuffer.isView(v)).map((v) => v.buffer));
         this.workers[w].postMessage({ job, config, tasks: share[k] }, transfer);
+        this.load[w] += 1;
       });
     });
   }
@@ -177,7 +180,14 @@ export class Pool {
     }
   }
 
-  onMessage(msg) {
+  /** How many workers are computing now (a job part posted and not over): what an embed tells its
+   *  parent and the embeds' e2e test counts. */
+  get computing() {
+    return this.load.filter((n) => n > 0).length;
+  }
+
+  onMessage(msg, k) {
+    if ((msg.done || msg.error) && msg.job !== undefined && this.load[k] > 0) this.load[k] -= 1;
     const cur = this.jobs.get(msg.job);
     if (!cur) {
       // a stale message from a cancelled or dropped job; if its engine trapped, the workers are
