@@ -93,8 +93,9 @@ async function main() {
     (err) => (err && err.summary) || null,
   );
   // the preview's worker once the load's study is over: its start-up would take a core from the
-  // refinement (a drag before that starts it, and stops the refinement)
-  first.finally(startPreviewer).catch(() => {});
+  // refinement (a drag before that starts it, and stops the refinement); an embed, which has no
+  // sliders unless its controls show, starts it only when a drag asks
+  if (!state.embed) first.finally(startPreviewer).catch(() => {});
 }
 
 /** The load's first picture: the study, or in an embed of a nominal-run chart that run alone; an

@@ -33,7 +33,7 @@ const TEXT = ['preset', 'scheme', 'output', 'fft', 'window', 'u', 'range', 'set'
 const LOADER = ['width', 'height', 'title'];
 const KNOWN = [...TEXT, ...INTEGERS, ...NUMBERS, ...Object.keys(CHOICES), ...LOADER];
 const NEAR = '300px 0px'; // how near the viewport an embed starts loading
-const BUDGET = Math.max(1, (navigator.hardwareConcurrency || 2) - 1);
+const BUDGET = Math.max(1, (globalThis.navigator?.hardwareConcurrency || 2) - 1);
 
 const isNumber = (s) => s.trim() !== '' && Number.isFinite(Number(s));
 const list = (s, each) => s.split(',').every((tok) => tok !== '' && each(tok.split(':')));
@@ -43,7 +43,7 @@ function wrongValue(key, v) {
   if (CHOICES[key] && !CHOICES[key].includes(v)) return `${key}: '${v}' is none of ${CHOICES[key].join(', ')}`;
   if (INTEGERS.includes(key) && !(/^\d+$/.test(v) && (key !== 'workers' || Number(v) >= 1))) return `${key}: '${v}' is not a whole number${key === 'workers' ? ' ≥ 1' : ''}`;
   if (NUMBERS.includes(key) && !isNumber(v)) return `${key}: '${v}' is not a number`;
-  if (key === 'u' && !list(v, (p) => p.length === 3 && p[0] && isNumber(p[1]) && isNumber(p[2]))) return `u: '${v}' is not a list of id:delta:alpha`;
+  if (key === 'u' && !list(v, (p) => p[0] && p.length <= 3 && p.slice(1).every(isNumber))) return `u: '${v}' is not a list of id:delta:alpha`;
   if (key === 'set' && !list(v, (p) => p.length === 2 && p[0] && isNumber(p[1]))) return `set: '${v}' is not a list of id:value`;
   if (key === 'range' && !(v.split(',').length === 2 && v.split(',').every(isNumber))) return `range: '${v}' is not lo,hi`;
   if (key === 'width' && !/^\d+(\.\d+)?(px|%|em|rem|vw|ch)?$/.test(v)) return `width: '${v}' is not a CSS length (e.g. 100%, 640px)`;
