@@ -32,7 +32,7 @@ const embedded = q.has('embed') && q.get('embed') !== '0';
 const wanted = q.get('chart');
 export const embedChart = embedded && EMBED_CHARTS.includes(wanted) ? wanted : null;
 const inFrame = window.parent !== window;
-const lazy = embedded && q.get('lazy') === '1';
+const lazy = embedded && inFrame && q.get('lazy') === '1'; // (opened on its own, it runs at once)
 /** The charts an embed draws from the nominal run alone. */
 const NOMINAL_CHARTS = ['time-series', 'fft-plot'];
 /** Whether this page is an embed of a chart of the nominal run alone (see above). */
