@@ -21,7 +21,7 @@
 //   simulation, drawn at once, no study.
 // Messages are accepted from the parent window only.
 import { engine } from './engine.js';
-import { fitCanvas } from './dom.js';
+import { fitCanvas, fmt } from './dom.js';
 import { toConfig } from './state.js';
 import { workersAsked } from './boot.js';
 
@@ -148,8 +148,21 @@ export async function drawNominal(pool, state, outputIds) {
   const t = flat.subarray(1, 1 + n);
   const v = flat.subarray(1 + n + n * at, 1 + 2 * n + n * at);
   const canvas = document.getElementById(embedChart);
-  if (embedChart === 'fft-plot') engine.drawOutputSpectrum(canvas, fitCanvas(canvas), output, t, v, config.fft.t0, config.fft.t1);
-  else engine.drawOutput(canvas, fitCanvas(canvas), output, t, v);
+  if (embedChart === 'fft-plot') {
+    const peaks = engine.drawOutputSpectrum(canvas, fitCanvas(canvas), output, t, v, config.fft.t0, config.fft.t1);
+    say(canvas, 'the nominal run', `Amplitude spectrum of the nominal run's ${output} over ${fmt(config.fft.t0)}–${fmt(config.fft.t1)} s (Hann window), peaks at ${peaks.map(([f]) => fmt(f, 3)).join(', ')} Hz`);
+  } else {
+    engine.drawOutput(canvas, fitCanvas(canvas), output, t, v);
+    const range = v.reduce(([lo, hi], x) => [Math.min(lo, x), Math.max(hi, x)], [Infinity, -Infinity]);
+    say(canvas, 'the nominal run', `The nominal run's ${output} over ${fmt(t[0])}–${fmt(t[n - 1])} s (every input at its nominal value), from ${fmt(range[0])} to ${fmt(range[1])}`);
+  }
   tell('wheelrail:drawn');
   return { nominal: true, elapsed_ms: performance.now() - t0 };
+}
+
+/** A nominal-run chart's note and text alternative (the page's own speak of the study's spread). */
+function say(canvas, note, label) {
+  const n = canvas.closest('figure').querySelector('.note');
+  if (n) n.textContent = note;
+  canvas.setAttribute('aria-label', label);
 }

@@ -80,6 +80,8 @@ test('the visible embeds draw and size themselves; the broken one shows its erro
     assert.equal(await frame.evaluate(() => window.wheelrail.poolWorkers.size), 1, 'one simulation worker each');
   }
   assert.equal(await (await (await frameOf(1)).frameElement()).getAttribute('title'), 'Friction coefficient of the nominal run');
+  // the nominal run alone, and its text alternative says so
+  assert.match(await (await frameOf(1)).getAttribute('#time-series', 'aria-label'), /^The nominal run's mu_total over 0–\S+ s .*, from \S+ to \S+$/);
   // below the fold: no iframe, so no page and no worker
   assert.equal(s.embeds[3].state, 'waiting');
   assert.equal(s.embeds[4].state, 'waiting');
