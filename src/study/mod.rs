@@ -8,6 +8,7 @@
 mod adaptive;
 mod analysis;
 pub mod chart_data;
+pub mod chart_svg;
 mod chart_text;
 mod config;
 mod fields;

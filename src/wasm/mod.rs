@@ -31,7 +31,7 @@ use web_sys::HtmlCanvasElement;
 
 use crate::error::Error;
 use crate::model::{Output, Trajectory};
-use crate::study::{self, StudyConfig, StudyPlan};
+use crate::study::{self, chart_svg, StudyConfig, StudyPlan};
 use crate::uq::pdf::PdfOverTime;
 
 use canvas::Canvas;
@@ -732,6 +732,16 @@ impl Charts {
         self.data
             .draw_loo(&canvas_area(canvas).map_err(js_err)?, dpr, threshold)
             .map_err(js_err)
+    }
+    /// One chart as an SVG document of `width` × `height` CSS pixels
+    /// (`chart`: the page's canvas id or `wheelrail plot --chart`'s name):
+    /// `study::chart_svg::svg`, so the same bytes `wheelrail plot` writes.
+    pub fn svg(&self, chart: &str, width: f64, height: f64) -> JsResult<String> {
+        let size = (
+            chart_svg::size("width", width).map_err(js_err)?,
+            chart_svg::size("height", height).map_err(js_err)?,
+        );
+        chart_svg::svg(&self.data, chart, size).map_err(js_err)
     }
     /// Each chart's text alternative (what it shows and its key numbers),
     /// `{"pdf-heatmap": "…", "time-series": "…", …}`, written from the same
