@@ -15,7 +15,7 @@ import { StudyRun } from './run.js';
 import { chartsOf, drawSimulator, drawChart, SIMULATOR_CANVASES } from './charts.js';
 import { download, setDownloads } from './exports.js';
 import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig } from './state.js';
-import { embedChart } from './embed.js';
+import { embedQuery } from './embed.js';
 import { describeCharts } from './chart-text.js';
 
 let LOO_WARN = 0.05; // replaced by the engine's study::LOO_WARNING
@@ -102,9 +102,9 @@ function withDefaultMode(config) {
 }
 
 function syncUrl() {
-  // an embedded single chart (embed.js) is the frame's layout, fixed at load: keep it in the URL
-  const chart = state.embed && embedChart ? `&chart=${embedChart}` : '';
-  const url = location.pathname + toQuery(state) + chart + location.hash;
+  // the embed's frame (embed.js: its chart, theme, controls) is fixed at load: keep it in the URL
+  const frame = embedQuery(state.embed);
+  const url = location.pathname + toQuery(state) + frame + location.hash;
   // a replaceState costs the browser a navigation-entry update and a redraw of its own UI,
   // so an unchanged URL is left alone
   if (url !== location.pathname + location.search + location.hash) history.replaceState(null, '', url);
@@ -196,7 +196,7 @@ function wireButtons() {
   });
   $('stale-run').addEventListener('click', () => $('controls').requestSubmit());
   $('mc-run').addEventListener('click', () => runMonteCarlo().catch(() => {}));
-  document.querySelectorAll('[data-download]').forEach((b) => b.addEventListener('click', () => downloadKind(b.dataset.download)));
+  document.querySelectorAll('[data-download]').forEach((b) => b.addEventListener('click', () => downloadKind(b.dataset.download, b.dataset.chart)));
   $('copy-link').addEventListener('click', async () => {
     try {
       await navigator.clipboard.writeText(location.href);
@@ -654,13 +654,14 @@ async function runMonteCarlo() {
 }
 
 // ---------------------------------------------------------------- downloads
-async function downloadKind(kind) {
+async function downloadKind(kind, chart) {
   if (!lastRun) return;
   const run = lastRun;
-  if (kind !== 'png' && !held(run)) return;
+  // the charts (PNG, SVG) are drawn from the chart data this thread holds; the rest asks the fit worker
+  if (kind !== 'png' && kind !== 'svg' && !held(run)) return;
   const canvases = Object.values(SIMULATOR_CANVASES).concat(run.charts.hasMonteCarlo && !$('mc-plot').hidden ? ['mc-plot'] : []);
   try {
-    await download(kind, { run, state, fitter, canvases });
+    await download(kind, { run, state, fitter, canvases, chart, looWarn: LOO_WARN });
   } catch (err) {
     showError(err.message);
   }
