@@ -95,6 +95,24 @@ test('each card downloads its chart as SVG: parsed, described, and the same as `
   assert.deepEqual(page.errors, []);
 });
 
+test('Charts (PNG) redraws each chart at twice the CSS size for print (on a 1× screen)', async () => {
+  const downloads = [];
+  const seen = new Promise((resolve) => page.on('download', function on(d) {
+    downloads.push(d);
+    if (downloads.length === 5) resolve(page.off('download', on));
+  }));
+  await page.click('[data-download=png]');
+  await seen;
+  for (const d of downloads) {
+    const id = d.suggestedFilename().match(/-([a-z]+-[a-z]+)\.png$/)[1];
+    const png = fs.readFileSync(await d.path());
+    // the IHDR chunk: width and height, big-endian, at bytes 16 and 20
+    const size = [png.readUInt32BE(16), png.readUInt32BE(20)];
+    const box = await page.evaluate((id) => [document.getElementById(id).clientWidth, document.getElementById(id).clientHeight], id);
+    assert.deepEqual(size, box.map((v) => 2 * v), `${id}: 2 px per CSS px`);
+  }
+});
+
 /** The serious and critical violations axe-core finds in the page as it is now. */
 async function violations(p) {
   await p.addScriptTag({ path: AXE });
@@ -130,10 +148,11 @@ test('the Embed dialog opens and closes by keyboard, focus back on its button, w
   assert.match(await page.textContent('#status'), /^Done/, 'Esc closed the dialog and did nothing else');
 });
 
-test('the copied iframe code, pasted into a blank page, shows the same study and chart and sizes itself', { timeout: 60000 }, async () => {
+test('the copied iframe code, pasted into a blank page, shows the same study and chart, its theme and controls, and sizes itself', { timeout: 60000 }, async () => {
   await page.click('#embed-open');
   await page.selectOption('#embed-chart', 'time-series');
   await page.selectOption('#embed-theme', 'dark');
+  await page.check('#embed-controls');
   // the clipboard as the page writes it (headless Chromium's own needs a permission prompt)
   await page.evaluate(() => (navigator.clipboard.writeText = async (text) => void (window.copied = text)));
   await page.click('#embed-copy-iframe');
@@ -152,6 +171,10 @@ test('the copied iframe code, pasted into a blank page, shows the same study and
   assert.equal(await frame.isVisible('#time-series'), true);
   assert.equal(await frame.isVisible('#pdf-heatmap'), false, 'that chart alone');
   assert.equal(await frame.evaluate(() => document.documentElement.dataset.theme), 'dark');
+  assert.equal(await frame.isVisible('#controls'), true, 'controls=1 shows the settings');
+  // the frame's parameters stay in the URL the run rewrote (a reload shows the same frame)
+  const search = new URLSearchParams(await frame.evaluate(() => location.search));
+  assert.deepEqual(['chart', 'theme', 'controls'].map((k) => search.get(k)), ['time-series', 'dark', '1']);
   // its script took the frame's posted height (the iframe's 420 px fitted to the chart)
   await host.waitForFunction(() => document.querySelector('iframe').style.height !== '');
   const fit = await frame.evaluate(() => Math.ceil(document.documentElement.getBoundingClientRect().height));
