@@ -162,3 +162,33 @@ fn each_svg_carries_its_text_alternative() {
     assert!(desc.starts_with("Amplitude spectrum of z_r"), "{desc}");
     assert!(desc.contains(" 40 Hz") || desc.contains(" 39."), "{desc}");
 }
+
+#[test]
+fn an_adaptive_study_file_is_drawn_by_the_papers_method_and_says_so() {
+    let dir = out_path("adaptive");
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("loo.svg");
+    let run = |state: &str| {
+        let config = dir.join("state.json");
+        std::fs::write(&config, state).unwrap();
+        let out = wheelrail(&[
+            "plot",
+            "--chart",
+            "loo",
+            "--config",
+            config.to_str().unwrap(),
+            "--out",
+            svg.to_str().unwrap(),
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    // the page's view state without "adaptive": false is the adaptive study
+    let page = r#"{"preset": "marr", "samples": 500, "set": {"t_end": 1}, "fft": {"t0": 0.2, "t1": 1}}"#;
+    assert!(run(page).contains("warning: plot draws the paper's method"));
+    let paper = r#"{"preset": "marr", "samples": 500, "set": {"t_end": 1}, "fft": {"t0": 0.2, "t1": 1}, "adaptive": false}"#;
+    assert!(
+        !run(paper).contains("warning"),
+        "no warning for the paper's method"
+    );
+}

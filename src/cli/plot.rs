@@ -37,6 +37,10 @@ pub fn run(args: &PlotArgs, ui: Ui) -> Result<()> {
         // The page's first picture: the paper's one-parameter case.
         config.preset = Some("marr".into());
     }
+    if config.adaptive {
+        // said, not refused: a study file is the adaptive study unless it says otherwise
+        eprintln!("warning: plot draws the paper's method (the surrogate of the design runs), not the adaptive study's refined picture, which only the page draws (its SVG download); give \"adaptive\": false in the study file to say so");
+    }
     let series = Output::from_id(&config.fft.series)
         .into_iter()
         .collect::<Vec<_>>();
