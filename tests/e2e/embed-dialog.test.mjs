@@ -145,7 +145,22 @@ test('the Embed dialog opens and closes by keyboard, focus back on its button, w
   await page.keyboard.press('Escape');
   await page.waitForFunction(() => !document.getElementById('embed-dialog').open);
   assert.equal(await page.evaluate(() => document.activeElement.id), 'embed-open', 'focus returns to the Embed button');
-  assert.match(await page.textContent('#status'), /^Done/, 'Esc closed the dialog and did nothing else');
+  // Esc in the dialog during a run closes the dialog alone: the page's Esc (cancel the run) is not
+  // reached. A run of 400 points (and the nominal one) lasts seconds; it is cancelled after, and the view restored.
+  const view = await page.evaluate(() => window.wheelrail.getState());
+  const long = page.evaluate(() => window.wheelrail.run({ preset: 'marr', samples: 1000, adaptive: false, points: 400 }).catch(() => null));
+  await page.waitForFunction(() => / of 401 simulations/.test(document.getElementById('status').textContent));
+  await page.focus('#embed-open');
+  await page.keyboard.press('Enter');
+  await page.waitForFunction(() => document.getElementById('embed-dialog').open);
+  await page.keyboard.press('Escape');
+  await page.waitForFunction(() => !document.getElementById('embed-dialog').open);
+  await page.waitForTimeout(300);
+  assert.match(await page.textContent('#status'), /^\d+ of 401 simulations/, 'the run goes on');
+  await page.evaluate(() => window.wheelrail.cancel());
+  await long;
+  await page.evaluate((s) => window.wheelrail.setState(s), view);
+  await waitDone(page);
 });
 
 test('the copied iframe code, pasted into a blank page, shows the same study and chart, its theme and controls, and sizes itself', { timeout: 60000 }, async () => {
