@@ -62,11 +62,13 @@ function titleOf(opts) {
  *  of that frame only (`event.source`), so another frame cannot resize it. */
 export function iframeCode(pageUrl, query, opts) {
   const src = `${pageUrl}?${query}&embed=1`;
-  const frame = `<iframe src="${attr(src)}" title="${attr(titleOf(opts))}" width="${opts.width}" height="${opts.height}" style="border:0" loading="lazy"></iframe>`;
+  // the script finds its frame by id: a docs tool may wrap the frame or the script in a paragraph
+  const id = `wheelrail-${opts.chart || 'charts'}-${Math.random().toString(36).slice(2, 7)}`;
+  const frame = `<iframe id="${id}" src="${attr(src)}" title="${attr(titleOf(opts))}" width="${opts.width}" height="${opts.height}" style="border:0" loading="lazy"></iframe>`;
   const script = [
     '<script>',
     '(() => {',
-    '  const frame = document.currentScript.previousElementSibling;',
+    `  const frame = document.getElementById('${id}');`,
     "  addEventListener('message', (e) => {",
     "    if (e.source !== frame.contentWindow || !e.data || e.data.type !== 'wheelrail:height') return;",
     "    if (Number.isFinite(e.data.height) && e.data.height > 0) frame.style.height = e.data.height + 'px';",
