@@ -165,7 +165,7 @@ test('the Embed dialog opens and closes by keyboard, focus back on its button, w
 
 test('the copied iframe code, pasted into a blank page, shows the same study and chart, its theme and controls, and sizes itself', { timeout: 60000 }, async () => {
   await page.click('#embed-open');
-  await page.selectOption('#embed-chart', 'time-series');
+  await page.selectOption('#embed-chart', 'pdf-heatmap');
   await page.selectOption('#embed-theme', 'dark');
   await page.check('#embed-controls');
   // the clipboard as the page writes it (headless Chromium's own needs a permission prompt)
@@ -182,14 +182,14 @@ test('the copied iframe code, pasted into a blank page, shows the same study and
   const got = await frame.evaluate(() => window.wheelrail.getState());
   assert.deepEqual({ ...got, embed: false }, want, 'the same view state');
   assert.equal(got.embed, true);
-  assert.equal(await textAlternative(frame, 'time-series'), await textAlternative(page, 'time-series'), 'the same chart, by its text alternative');
-  assert.equal(await frame.isVisible('#time-series'), true);
-  assert.equal(await frame.isVisible('#pdf-heatmap'), false, 'that chart alone');
+  assert.equal(await textAlternative(frame, 'pdf-heatmap'), await textAlternative(page, 'pdf-heatmap'), 'the same chart, by its text alternative');
+  assert.equal(await frame.isVisible('#pdf-heatmap'), true);
+  assert.equal(await frame.isVisible('#time-series'), false, 'that chart alone');
   assert.equal(await frame.evaluate(() => document.documentElement.dataset.theme), 'dark');
   assert.equal(await frame.isVisible('#controls'), true, 'controls=1 shows the settings');
   // the frame's parameters stay in the URL the run rewrote (a reload shows the same frame)
   const search = new URLSearchParams(await frame.evaluate(() => location.search));
-  assert.deepEqual(['chart', 'theme', 'controls'].map((k) => search.get(k)), ['time-series', 'dark', '1']);
+  assert.deepEqual(['chart', 'theme', 'controls'].map((k) => search.get(k)), ['pdf-heatmap', 'dark', '1']);
   // its script took the frame's posted height (the iframe's 420 px fitted to the chart)
   await host.waitForFunction(() => document.querySelector('iframe').style.height !== '');
   const fit = await frame.evaluate(() => Math.ceil(document.documentElement.getBoundingClientRect().height));
