@@ -50,6 +50,9 @@ pub enum Command {
     /// One of the page's charts as SVG (the same drawing code as the page).
     #[command(after_help = examples::PLOT)]
     Plot(PlotArgs),
+    /// Lessons (docs/lessons.md): check every claim against the model, or list them.
+    #[command(after_help = examples::LESSON)]
+    Lesson(LessonArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -281,4 +284,43 @@ pub struct PlotArgs {
     pub uq: UqArgs,
     #[command(flatten)]
     pub model: ModelArgs,
+}
+
+#[derive(Args)]
+pub struct LessonArgs {
+    #[command(subcommand)]
+    pub command: LessonCommand,
+}
+
+#[derive(Subcommand)]
+pub enum LessonCommand {
+    /// Measures every claim of the files; exit 1 if one does not hold, 2 if a file is malformed.
+    #[command(after_help = examples::LESSON_CHECK)]
+    Check(LessonCheckArgs),
+    /// The lessons' id, title, goals, level, minutes and file, as JSON.
+    #[command(after_help = examples::LESSON_LIST)]
+    List(LessonListArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum LessonFormat {
+    /// One line per claim, then a count.
+    Text,
+    Json,
+}
+
+#[derive(Args)]
+pub struct LessonCheckArgs {
+    /// Lesson files (Markdown), e.g. lessons/*.md.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: LessonFormat,
+}
+
+#[derive(Args)]
+pub struct LessonListArgs {
+    /// Lesson files (Markdown), e.g. lessons/*.md.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
 }

@@ -67,3 +67,21 @@ Examples:
   wheelrail plot --chart pdf --preset marr --out marr-pdf.svg
   wheelrail plot --chart sobol --preset marr+lateral --width 1200 --height 600 --out sobol.svg
   wheelrail plot --chart series --config study.json --out series.svg   # the page's study file";
+
+pub const LESSON: &str = "\
+Examples:
+  wheelrail lesson check lessons/*.md                  # every claim measured; exit 1 names a false one
+  wheelrail lesson list lessons/*.md";
+
+pub const LESSON_CHECK: &str = "\
+Examples:
+  wheelrail lesson check lessons/*.md
+  wheelrail lesson check lessons/02-wiggles.md --format json
+
+Each claim prints as FILE:LINE: ID: measured VALUE, expected EXPECTATION: holds.
+Exit 0: every claim holds; 1: some claim does not (each is named on stderr);
+2: a file is malformed, named as FILE:LINE: what is wrong (see docs/lessons.md).";
+
+pub const LESSON_LIST: &str = "\
+Examples:
+  wheelrail lesson list lessons/*.md                   # [{id, title, goals, level, minutes, file}]";

@@ -5,6 +5,7 @@ mod bench;
 mod bench_adaptive;
 mod budget;
 mod examples;
+mod lesson;
 mod output;
 mod params;
 mod plot;
@@ -33,6 +34,7 @@ pub fn run() -> i32 {
             | args::Command::Plot(_)
     ));
     let ui = progress::Ui::new(cli.quiet);
+
     let result = match cli.command {
         args::Command::Params(a) => params::run(&a),
         args::Command::Simulate(a) => simulate::run(&a),
@@ -44,6 +46,8 @@ pub fn run() -> i32 {
         args::Command::Config(a) => view::config(&a),
         args::Command::Completions(a) => completions(&a),
         args::Command::Plot(a) => plot::run(&a, ui),
+        // Its own exit codes: 1 for a claim that does not hold, 2 for a malformed file.
+        args::Command::Lesson(a) => return lesson::run(&a),
     };
     match result {
         Ok(()) => 0,
