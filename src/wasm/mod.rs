@@ -21,7 +21,7 @@ pub mod charts;
 mod config;
 mod data;
 mod gallery;
-mod lesson;
+pub mod lesson;
 pub mod preview;
 
 use js_sys::Float64Array;
