@@ -123,3 +123,45 @@ fn no_tracked_file_refers_outside_the_repository() {
         hits.join("\n")
     );
 }
+
+/// The rows of docs/lessons.md's kinds table, between its markers: the kinds it documents.
+fn documented_kinds(doc: &str) -> Vec<String> {
+    let begin = doc
+        .find("<!-- kinds:begin -->")
+        .expect("docs/lessons.md has a `<!-- kinds:begin -->` marker");
+    let end = doc
+        .find("<!-- kinds:end -->")
+        .expect("docs/lessons.md has a `<!-- kinds:end -->` marker");
+    doc[begin..end]
+        .lines()
+        .filter_map(|l| l.strip_prefix("| `"))
+        .filter_map(|l| l.split_once('`').map(|(kind, _)| kind.to_string()))
+        .collect()
+}
+
+#[test]
+fn lessons_doc_lists_exactly_the_engines_claim_kinds() {
+    let doc = read("docs/lessons.md");
+    let mut documented = documented_kinds(&doc);
+    documented.sort();
+    let mut known: Vec<String> = wheelrail::lesson::KINDS.iter().map(|k| k.to_string()).collect();
+    known.sort();
+    assert_eq!(
+        documented, known,
+        "docs/lessons.md's kinds table and the engine's kinds differ"
+    );
+}
+
+#[test]
+fn lessons_doc_examples_are_claims_the_engine_accepts() {
+    let doc = read("docs/lessons.md");
+    let mut kinds = std::collections::BTreeSet::new();
+    for block in doc.split("```claim\n").skip(1) {
+        let json = block.split("\n```").next().unwrap();
+        let value: serde_json::Value = serde_json::from_str(json).unwrap_or_else(|e| panic!("{e}: {json}"));
+        let claim = wheelrail::lesson::Claim::from_json(value, 1).unwrap_or_else(|e| panic!("{e}: {json}"));
+        kinds.insert(claim.kind());
+    }
+    let all: std::collections::BTreeSet<&str> = wheelrail::lesson::KINDS.into_iter().collect();
+    assert_eq!(kinds, all, "docs/lessons.md has an example of every kind");
+}
