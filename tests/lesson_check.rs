@@ -156,7 +156,7 @@ fn a_false_relation_exits_1() {
 fn malformed_files_exit_2_naming_the_line() {
     let text = fixture_text();
     let claim = block_line(&text, "mu-at-half");
-    let cases: [(&str, &str, &str, usize, &str); 9] = [
+    let cases: [(&str, &str, &str, usize, &str); 10] = [
         ("bad-json.md", "\"series\": \"mu_total\", \"at\": 0.5,", "\"series\": \"mu_total\" \"at\": 0.5,", claim + 3, "invalid JSON"),
         ("no-minutes.md", "minutes: 10\n", "", 10, "missing key 'minutes'"),
         ("bad-kind.md", "\"kind\": \"value\", \"setting\": { \"set\": { \"t_end\": 1 } },\n  \"series\": \"mu_total\", \"at\"", "\"kind\": \"valeu\", \"setting\": { \"set\": { \"t_end\": 1 } },\n  \"series\": \"mu_total\", \"at\"", claim, "'valeu' is not a claim kind"),
@@ -165,6 +165,7 @@ fn malformed_files_exit_2_naming_the_line() {
         ("bad-setting.md", "\"setting\": { \"set\": { \"t_end\": 1 } },\n  \"series\": \"mu_total\", \"at\"", "\"setting\": { \"set\": { \"t_end\": 100 } },\n  \"series\": \"mu_total\", \"at\"", claim, "t_end"),
         ("twice.md", "\"id\": \"mu-late-max\"", "\"id\": \"mu-at-half\"", block_line(&text, "mu-late-max"), "used twice"),
         ("no-notice.md", "## Notice\n", "## Noticed\n", line_of(&text, "## Explain"), "missing section '## Notice'"),
+        ("setup-window.md", ", \"t0\": 0.4, \"t1\": 1 } } }", " } } }", line_of(&text, "```setup"), "fft window [1.7, 4] s is not within the run [0, 1] s"),
         ("no-expectation.md", ", \"between\": [0, 1] }", " }", claim, "expect: missing"),
     ];
     for (name, from, to, line, what) in cases {

@@ -40,7 +40,8 @@ fn read_number(value: Value, line: usize, id: &str) -> LessonResult<()> {
 
 /// Checks a `setup` block (`id`, `label`, `state`) and returns its id. The
 /// state is read as the page reads it (the adaptive study unless it says
-/// `"adaptive": false`), and every setting the view state refuses is named.
+/// `"adaptive": false`, the paper's spectrum window 1.7–4 s unless it gives
+/// one), and every setting the view state or the parameters refuse is named.
 pub fn read_setup(value: Value, line: usize) -> LessonResult<String> {
     let mut f = Fields::new(value.clone(), line, &format!("setup '{}'", id_of(&value)))?;
     let id = f.required_string("id")?;
@@ -48,13 +49,16 @@ pub fn read_setup(value: Value, line: usize) -> LessonResult<String> {
     let state = f
         .take("state")
         .ok_or_else(|| f.error("state", "missing (a partial view state)"))?;
-    let page_adaptive = state.get("adaptive").cloned().unwrap_or(Value::Bool(true));
-    let mut with_default = state.clone();
-    if let Value::Object(m) = &mut with_default {
-        m.insert("adaptive".into(), page_adaptive);
+    let view = ViewState::from_json(state.clone()).map_err(|e| f.error("state", e))?;
+    let setting = Setting::from_json(Some(&state), Adaptive::AsGiven).map_err(|e| f.error("state", e))?;
+    let t_end = setting.params.t_end;
+    let (t0, t1) = (view.fft.t0, view.fft.t1);
+    if !(0.0 <= t0 && t0 < t1 && t1 <= t_end) {
+        return Err(f.error(
+            "state",
+            format!("fft window [{t0}, {t1}] s is not within the run [0, {t_end}] s: give fft.t0 and fft.t1"),
+        ));
     }
-    ViewState::from_json(state).map_err(|e| f.error("state", e))?;
-    Setting::from_json(Some(&with_default), Adaptive::AsGiven).map_err(|e| f.error("state", e))?;
     f.finish()?;
     Ok(id)
 }
