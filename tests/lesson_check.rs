@@ -442,3 +442,40 @@ fn parse_gives_the_meta_and_every_block_with_its_line() {
     assert_eq!(blocks[2]["json"]["state"]["set"]["train_speed"], 30);
     assert_eq!(v.as_object().unwrap().len(), 2, "meta and blocks only: {v}");
 }
+
+fn proptest_config(cases: u32) -> proptest::test_runner::Config {
+    use proptest::test_runner::RngSeed;
+    let fresh = std::env::var_os("WHEELRAIL_FRESH_PROPTEST").is_some();
+    proptest::test_runner::Config {
+        cases,
+        rng_seed: if fresh {
+            RngSeed::Random
+        } else {
+            RngSeed::Fixed(22)
+        },
+        failure_persistence: None,
+        ..Default::default()
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest_config(256))]
+
+    /// Any line of the fixture replaced by junk (fences, quotes, colons,
+    /// brackets, headings) is parsed or refused on a line of the file, never a panic.
+    #[test]
+    fn a_damaged_lesson_is_refused_on_one_of_its_lines(
+        at in 0usize..130,
+        junk in "[-`~#:\\[\\]{}\",' a-z0-9μ]{0,24}",
+    ) {
+        let text = fixture_text();
+        let mut lines: Vec<&str> = text.lines().collect();
+        let at = at % lines.len();
+        lines[at] = &junk;
+        let damaged = lines.join("\n");
+        if let Err(e) = parse_lesson(&damaged) {
+            proptest::prop_assert!(e.line >= 1 && e.line <= lines.len() + 1, "line {} of {}: {e}", e.line, lines.len());
+            proptest::prop_assert!(!e.message.is_empty());
+        }
+    }
+}
