@@ -479,3 +479,23 @@ proptest::proptest! {
         }
     }
 }
+
+#[test]
+fn the_lesson_commands_help_ends_with_examples() {
+    for args in [
+        &["lesson", "--help"][..],
+        &["lesson", "check", "--help"],
+        &["lesson", "list", "--help"],
+    ] {
+        let out = wheelrail(args);
+        let help = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success() && help.contains("Examples:"),
+            "{args:?}: {help}"
+        );
+        assert!(
+            help.contains(&format!("wheelrail {}", args[..args.len() - 1].join(" "))),
+            "{args:?}: {help}"
+        );
+    }
+}

@@ -73,58 +73,34 @@ struct LessonRow<'a> {
     claims: Vec<ClaimRow<'a>>,
 }
 
+/// A lesson's claims as measured: `(line, claim)` each.
+type Measured = Vec<(usize, Checked)>;
+
 fn check(args: &LessonCheckArgs) -> i32 {
     let Some(lessons) = parse_all(&args.files) else {
         return MALFORMED;
     };
     let text = matches!(args.format, LessonFormat::Text);
     let mut checker = Checker::new();
-    let (mut results, mut code) = (Vec::new(), 0);
-    for (file, lesson) in &lessons {
-        let mut checked = Vec::new();
-        for claim in &lesson.claims {
-            match checker.check(claim) {
-                Ok(c) => {
-                    if text {
-                        say(&format!("{file}:{}: {}: {}", claim.line, c.id, c.summary()));
-                    }
-                    code = code.max(if c.holds { 0 } else { FAILED });
-                    checked.push((claim.line, c));
-                }
-                Err(e) => {
-                    eprintln!("error: {file}:{}: {}", e.line, e.message);
-                    code = MALFORMED;
-                }
-            }
-        }
-        results.push((file, lesson, checked));
-    }
-    let all: Vec<(&String, usize, &Checked)> = results
+    let mut code = 0;
+    let results: Vec<Measured> = lessons
         .iter()
-        .flat_map(|(f, _, cs)| cs.iter().map(move |(l, c)| (*f, *l, c)))
+        .map(|(file, lesson)| measure(file, lesson, &mut checker, text, &mut code))
+        .collect();
+    let all: Vec<(&String, usize, &Checked)> = lessons
+        .iter()
+        .zip(&results)
+        .flat_map(|((f, _), cs)| cs.iter().map(move |(l, c)| (f, *l, c)))
         .collect();
     if text {
         let held = all.iter().filter(|(_, _, c)| c.holds).count();
+        let (n, files) = (all.len(), lessons.len());
         say(&format!(
-            "{} claims in {} files: {held} hold, {} do not",
-            all.len(),
-            lessons.len(),
-            all.len() - held
+            "{n} claims in {files} files: {held} hold, {} do not",
+            n - held
         ));
     } else {
-        let rows: Vec<LessonRow> = results
-            .iter()
-            .map(|(file, lesson, cs)| LessonRow {
-                file,
-                id: &lesson.meta.id,
-                title: &lesson.meta.title,
-                claims: cs
-                    .iter()
-                    .map(|(line, checked)| ClaimRow { line: *line, checked })
-                    .collect(),
-            })
-            .collect();
-        say(&serde_json::to_string(&rows).unwrap_or_default());
+        say(&json_report(&lessons, &results));
     }
     for (file, line, c) in all.iter().filter(|(_, _, c)| !c.holds) {
         eprintln!(
@@ -134,6 +110,45 @@ fn check(args: &LessonCheckArgs) -> i32 {
         );
     }
     code
+}
+
+/// Every claim of one lesson measured (printed at once as text); `code`
+/// rises to 1 for a claim that does not hold, 2 for one the engine refuses.
+fn measure(file: &str, lesson: &Lesson, checker: &mut Checker, text: bool, code: &mut i32) -> Measured {
+    let mut measured = Vec::new();
+    for claim in &lesson.claims {
+        match checker.check(claim) {
+            Ok(c) => {
+                if text {
+                    say(&format!("{file}:{}: {}: {}", claim.line, c.id, c.summary()));
+                }
+                *code = (*code).max(if c.holds { 0 } else { FAILED });
+                measured.push((claim.line, c));
+            }
+            Err(e) => {
+                eprintln!("error: {file}:{}: {}", e.line, e.message);
+                *code = MALFORMED;
+            }
+        }
+    }
+    measured
+}
+
+fn json_report(lessons: &[(String, Lesson)], results: &[Measured]) -> String {
+    let rows: Vec<LessonRow> = lessons
+        .iter()
+        .zip(results)
+        .map(|((file, lesson), cs)| LessonRow {
+            file,
+            id: &lesson.meta.id,
+            title: &lesson.meta.title,
+            claims: cs
+                .iter()
+                .map(|(line, checked)| ClaimRow { line: *line, checked })
+                .collect(),
+        })
+        .collect();
+    serde_json::to_string(&rows).unwrap_or_default()
 }
 
 #[derive(Serialize)]

@@ -14,7 +14,7 @@ use super::expectation::{number, Expectation, Order};
 use super::setting::Setting;
 use super::study_report::StudyReport;
 use crate::error::{Error, Result};
-use crate::model::{simulate, Trajectory};
+use crate::model::{simulate, Output, Trajectory};
 use crate::study::{fft_report, FftConfig};
 use serde::Serialize;
 use std::collections::HashMap;
@@ -99,34 +99,13 @@ impl Checker {
                 window,
                 band,
                 window_fn,
-            } => {
-                let fft = FftConfig {
-                    series: series.id().to_string(),
-                    t0: Some(window.0),
-                    t1: Some(window.1),
-                    window: window_fn.clone(),
-                    // Every peak: the band's largest may be far down the list.
-                    peaks: usize::MAX,
-                };
-                let report = fft_report(&fft, &*self.nominal(setting)?, None)?;
-                let in_band = |f: f64| band.is_none_or(|(lo, hi)| (lo..=hi).contains(&f));
-                return Ok(report.peaks.iter().map(|p| p.f).find(|&f| in_band(f)));
-            }
+            } => return self.peak(setting, *series, *window, *band, window_fn),
             Quantity::Value {
                 setting,
                 series,
                 span,
                 stat,
-            } => match stat {
-                Stat::Nominal => {
-                    let run = self.nominal(setting)?;
-                    reduce(&run.t, run.get(*series), *span)?
-                }
-                _ => {
-                    let study = self.study(setting)?;
-                    reduce(study.t(), study.statistic(*stat), *span)?
-                }
-            },
+            } => self.value(setting, *series, *span, *stat)?,
             Quantity::Sobol { setting, input, span } => {
                 let study = self.study(setting)?;
                 reduce(study.t(), &study.sobol_first(input)?, *span)?
@@ -140,6 +119,39 @@ impl Checker {
             }
         };
         finite(v).map(Some)
+    }
+
+    /// The largest peak (in `band`, if given) of the nominal run's spectrum,
+    /// as `wheelrail fft` finds it.
+    fn peak(
+        &mut self,
+        setting: &Setting,
+        series: Output,
+        window: (f64, f64),
+        band: Option<(f64, f64)>,
+        window_fn: &str,
+    ) -> Result<Option<f64>> {
+        let fft = FftConfig {
+            series: series.id().to_string(),
+            t0: Some(window.0),
+            t1: Some(window.1),
+            window: window_fn.to_string(),
+            // Every peak: the band's largest may be far down the list.
+            peaks: usize::MAX,
+        };
+        let report = fft_report(&fft, &*self.nominal(setting)?, None)?;
+        let in_band = |f: f64| band.is_none_or(|(lo, hi)| (lo..=hi).contains(&f));
+        Ok(report.peaks.iter().map(|p| p.f).find(|&f| in_band(f)))
+    }
+
+    /// The nominal run's series, or a statistic of the setting's study.
+    fn value(&mut self, setting: &Setting, series: Output, span: Span, stat: Stat) -> Result<f64> {
+        if stat == Stat::Nominal {
+            let run = self.nominal(setting)?;
+            return reduce(&run.t, run.get(series), span);
+        }
+        let study = self.study(setting)?;
+        reduce(study.t(), study.statistic(stat), span)
     }
 
     fn error_measure(&mut self, setting: &Setting, measure: ErrorMeasure) -> Result<f64> {
