@@ -1,7 +1,8 @@
 //! The lessons' exports: `lessonParse` (a lesson file's metadata and
 //! blocks, or an `Error` naming the line) and `lessonCheckClaim` (one claim
-//! measured, with the numbers of `wheelrail lesson check`, bit for bit:
-//! the same code, `crate::lesson`). The claim's studies run synchronously,
+//! measured by the same code as `wheelrail lesson check`, `crate::lesson`:
+//! bit for bit on the nominal run and the paper's study, to the fits'
+//! rounding on the adaptive one, see docs/lessons.md). The claim's studies run synchronously,
 //! so the page calls it in a worker; the worker keeps the runs and studies
 //! of its recent claims, so the claims of a lesson that share a setting
 //! share its run, as in the CLI.
