@@ -6,4 +6,5 @@
 mod adaptive;
 mod boundary;
 mod engine;
+mod lesson;
 mod memory;
