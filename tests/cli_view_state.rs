@@ -259,3 +259,44 @@ fn a_link_without_adaptive_0_is_adaptive_in_the_cli_too() {
         "pce --help says what a link means: {help}"
     );
 }
+
+/// A state or link naming a preset without its inputs (`{"preset": "sleeper_distance"}`,
+/// `?preset=sleeper_distance`) studies the preset's inputs in Rust and in state.js alike;
+/// it once studied the default marr under the preset's name.
+#[test]
+fn a_preset_named_without_its_inputs_studies_the_presets_inputs() {
+    use wheelrail::study::{preset, PRESETS, PRESET_ALL as ALL};
+    let names: Vec<&str> = PRESETS.iter().map(|(n, _)| *n).chain([ALL.0]).collect();
+    for name in &names {
+        let s = ViewState::from_json(serde_json::json!({ "preset": name })).unwrap();
+        let ids: Vec<&str> = s.uncertain.iter().map(|u| u.id.as_str()).collect();
+        assert_eq!(ids, preset(name).unwrap(), "{name}");
+        let link = ViewState::from_url(&format!("http://h/?preset={}", name.replace('+', "%2B"))).unwrap();
+        assert_eq!(link, s, "{name} as a link");
+    }
+    if Command::new("node").arg("--version").output().is_err() {
+        return;
+    }
+    let script = format!(
+        "import {{ normalize, fromQuery }} from '{}/www/state.js';
+         const names = {};
+         console.log(JSON.stringify(names.map((p) => [normalize({{ preset: p }}).uncertain.map((u) => u.id),
+           normalize(fromQuery('?preset=' + encodeURIComponent(p)).partial).uncertain.map((u) => u.id)])));",
+        env!("CARGO_MANIFEST_DIR"),
+        serde_json::to_string(&names).unwrap()
+    );
+    let out = Command::new("node")
+        .args(["--input-type=module", "-e", &script])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "node: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let js: Vec<(Vec<String>, Vec<String>)> = serde_json::from_slice(&out.stdout).unwrap();
+    for (name, (from_state, from_link)) in names.iter().zip(js) {
+        assert_eq!(from_state, preset(name).unwrap(), "state.js, {name}");
+        assert_eq!(from_link, preset(name).unwrap(), "state.js link, {name}");
+    }
+}

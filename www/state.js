@@ -37,6 +37,16 @@ export function clone(x) {
 
 const num = (s) => (s === null || s === undefined || s === '' ? null : Number(s));
 
+// The eight inputs of the preset `all`; every other preset's name is its ids joined by '+'
+// (src/study/presets.rs).
+const ALL_INPUTS = ['marr', 'a_over_b', 'a', 'b', 'lateral', 'track_stiffness', 'track_damping', 'sleeper_distance'];
+
+/** The ids a preset studies, for a state that names a preset without its inputs; else null. */
+function presetInputs(preset) {
+  if (!preset) return null;
+  return preset === 'all' ? ALL_INPUTS : preset.split('+');
+}
+
 /** Fill the missing fields of a (partial) state with the defaults; keeps unknown values as given
  *  so that the engine, not this file, decides what is valid (and names the field). */
 export function normalize(partial = {}) {
@@ -46,7 +56,7 @@ export function normalize(partial = {}) {
   s.set = { ...(partial.set || {}) };
   // absent (or null) is the default, as src/study/view_state.rs reads it
   s.adaptive = partial.adaptive === undefined || partial.adaptive === null ? d.adaptive : !!partial.adaptive;
-  s.uncertain = (partial.uncertain ?? d.uncertain).map((u) =>
+  s.uncertain = (partial.uncertain ?? presetInputs(partial.preset) ?? d.uncertain).map((u) =>
     typeof u === 'string' ? { id: u, delta: 0.5, alpha: 1 } : { id: u.id, delta: u.delta ?? 0.5, alpha: u.alpha ?? u.beta ?? 1 },
   );
   if (!('preset' in partial) && 'uncertain' in partial) s.preset = '';

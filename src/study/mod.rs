@@ -40,7 +40,7 @@ pub use monte_carlo::{
     compare_mc, mc_points, monte_carlo, monte_carlo_with, run_at, Comparison, McReport, MAX_RUNS,
 };
 pub use plan::{cancelled, run_all, run_all_with, StudyPlan};
-pub use presets::{preset, PRESETS};
+pub use presets::{preset, ALL as PRESET_ALL, PRESETS};
 pub use progress::{Progress, Silent};
 pub use spectrum::{fft_report, plan_fft, FftReport};
 pub use table::{describe, parameter_table, uncertain_table, Description, ParamRow, UncertainRow};

@@ -156,8 +156,9 @@ impl ViewState {
             ));
         }
         let state = ViewState {
-            preset,
             uncertain: match f.take("uncertain") {
+                // a preset named without its inputs studies the preset's inputs, not the default's
+                None if preset_given && !preset.is_empty() => preset_inputs(&preset),
                 None => d.uncertain,
                 Some(Value::Array(items)) => items
                     .into_iter()
@@ -180,6 +181,7 @@ impl ViewState {
             target_error: f.f64("target_error")?.unwrap_or(d.target_error),
             max_runs: f.usize("max_runs")?.unwrap_or(d.max_runs),
             embed: flag(&mut f, "embed")?.unwrap_or(d.embed),
+            preset,
         };
         f.finish()?;
         Ok(state)
@@ -297,6 +299,19 @@ impl ViewState {
     pub fn to_config(&self) -> Result<StudyConfig> {
         StudyConfig::from_json(self.to_config_json())
     }
+}
+
+/// A preset's inputs at the page's default spread and shape (a preset names ids only).
+fn preset_inputs(preset: &str) -> Vec<ViewInput> {
+    preset_ids(preset)
+        .unwrap_or_default()
+        .iter()
+        .map(|id| ViewInput {
+            id: (*id).to_string(),
+            delta: INPUT_DELTA,
+            alpha: INPUT_ALPHA,
+        })
+        .collect()
 }
 
 fn view_input(i: usize, item: Value) -> Result<ViewInput> {
