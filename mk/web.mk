@@ -1,8 +1,10 @@
 # Web page: the engine compiled to wasm, served from www/ (included by the Makefile).
 #   make web-tools   install the wasm target, wasm-bindgen-cli (= Cargo.lock), chromium, e2e node packages
 #   make web-build   cargo build the cdylib for wasm32 + wasm-bindgen (+ wasm-opt) into www/pkg (settings:
-#                    wasm-pack.toml); copies what the model page needs into www/ (web-model)
-#   make dist        the built page as static files in dist/ (every top-level www/ file, pkg/, vendor/)
+#                    wasm-pack.toml); copies what the model page needs into www/ (web-model) and
+#                    the lessons into www/lessons/ (web-lessons)
+#   make dist        the built page as static files in dist/ (every top-level www/ file, pkg/, vendor/,
+#                    lessons/)
 #   make web-serve   build, then serve www/ on http://127.0.0.1:$(PORT)/ (PORT=8080 by default)
 #   make web-test    wasm-bindgen tests on node (against native fixtures) + browser end-to-end tests (on dist/)
 #   make web-test-firefox  the Firefox smoke suite alone (web-test-e2e runs it with the others)
@@ -39,7 +41,7 @@ WEB_VENDORED  := $(WEB_NODE_MODULES)/marked/lib/marked.esm.js:marked.esm.js \
                  $(WEB_NODE_MODULES)/temml/dist/Temml.woff2:Temml.woff2
 DIST          ?= dist
 
-.PHONY: web-tools web-build web-model web-serve web-test web-test-wasm web-test-e2e web-fixtures web-measure web-compare dist
+.PHONY: web-tools web-build web-model web-lessons web-serve web-test web-test-wasm web-test-e2e web-fixtures web-measure web-compare dist
 
 web-tools:
 	bash scripts/install-web-tools.sh
@@ -52,6 +54,7 @@ ifeq ($(WEB_OPT),true)
 	$(WEB_WASM_OPT) $(WEB_OPT_FLAGS) -o $(WEB_OUT_DIR)/wheelrail_bg.wasm $(WEB_OUT_DIR)/wheelrail_bg.wasm
 endif
 	@$(MAKE) --no-print-directory web-model
+	@$(MAKE) --no-print-directory web-lessons
 	@echo "web-build: $(WEB_OUT_DIR)/wheelrail_bg.wasm $$(wc -c < $(WEB_OUT_DIR)/wheelrail_bg.wasm) bytes, $$(gzip -9c $(WEB_OUT_DIR)/wheelrail_bg.wasm | wc -c) gzipped"
 
 web-model:
@@ -64,16 +67,30 @@ web-model:
 	done
 	@echo "web-model: www/MODEL.md and $(WEB_VENDOR)/ ($$(ls $(WEB_VENDOR) | tr '\n' ' '))"
 
+# The lessons page (www/lessons.html) reads lessons/NN-id.md through www/lessons/index.json, the
+# files' names in order (git-ignored, like the copies).
+WEB_LESSONS   := www/lessons
+web-lessons:
+	rm -rf $(WEB_LESSONS)
+	@mkdir -p $(WEB_LESSONS)
+	@set -- $$(ls lessons/*.md 2>/dev/null | LC_ALL=C sort); \
+	  if [ $$# -gt 0 ]; then cp "$$@" $(WEB_LESSONS)/; fi; \
+	  printf '[' > $(WEB_LESSONS)/index.json; sep=''; \
+	  for f; do printf '%s"%s"' "$$sep" "$${f##*/}" >> $(WEB_LESSONS)/index.json; sep=', '; done; \
+	  printf ']\n' >> $(WEB_LESSONS)/index.json; \
+	  echo "web-lessons: $$# lessons into $(WEB_LESSONS)/"
+
 # The static site: every top-level file of www/ (the pages, their scripts, styles and
 # MODEL.md; any new top-level page, such as a gallery, comes along), the wasm and its
-# bindings, and the vendored renderers. Nothing else: no tests, no dotfiles, no maps.
+# bindings, the vendored renderers and the lessons. Nothing else: no tests, no dotfiles, no maps.
 dist: web-build
 	rm -rf $(DIST)
-	mkdir -p $(DIST)/pkg $(DIST)/vendor
+	mkdir -p $(DIST)/pkg $(DIST)/vendor $(DIST)/lessons
 	find www -maxdepth 1 -type f ! -name '.*' ! -name '*.map' -exec cp {} $(DIST)/ \;
 	find $(WEB_OUT_DIR) -type f ! -name '.*' ! -name '*.map' ! -name '*.d.ts' ! -name 'package.json' \
 	  -exec sh -c 'for f; do mkdir -p "$(DIST)/pkg/$$(dirname "$${f#$(WEB_OUT_DIR)/}")"; cp "$$f" "$(DIST)/pkg/$${f#$(WEB_OUT_DIR)/}"; done' sh {} +
 	cp $(WEB_VENDOR)/* $(DIST)/vendor/
+	cp $(WEB_LESSONS)/* $(DIST)/lessons/
 	@echo "dist: $$(find $(DIST) -type f | wc -l) files, $$(du -sk $(DIST) | cut -f1) KiB: copy it to any static host (README: Publishing the page)"
 
 web-serve: web-build

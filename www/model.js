@@ -1,65 +1,11 @@
 // The model page: docs/MODEL.md (copied into the site by the build) rendered
-// with marked, its TeX between $…$ / $$…$$ turned into MathML by temml (both
-// shipped with the page in vendor/, so it works offline; temml's minified
-// build is a classic script that model.html loads first), an anchor per
-// section (model.html#s12 is section 12, as the code's comments cite
-// `docs/MODEL.md §12`) and a table of contents.
-import { Marked } from './vendor/marked.esm.js';
+// by the shared renderer (markdown.js: marked, temml's MathML, an anchor per
+// section: model.html#s12 is section 12, as the code's comments cite
+// `docs/MODEL.md §12`), with a table of contents.
+import { render } from './markdown.js';
 
 const box = document.getElementById('model');
 const toc = document.getElementById('toc');
-
-const math = (tex, displayMode) => window.temml.renderToString(tex, { displayMode, throwOnError: false });
-
-/** $$…$$ on lines of their own: display math. */
-const blockMath = {
-  name: 'blockMath',
-  level: 'block',
-  start: (src) => src.match(/^\$\$/m)?.index,
-  tokenizer(src) {
-    const m = /^\$\$([\s\S]+?)\$\$[ \t]*(?:\n|$)/.exec(src);
-    if (m) return { type: 'blockMath', raw: m[0], text: m[1].trim() };
-    return undefined;
-  },
-  renderer: (token) => `<div class="math">${math(token.text, true)}</div>\n`,
-};
-
-/** $…$ within a line: inline math. */
-const inlineMath = {
-  name: 'inlineMath',
-  level: 'inline',
-  start: (src) => {
-    const i = src.indexOf('$');
-    return i < 0 ? undefined : i;
-  },
-  tokenizer(src) {
-    const m = /^\$([^$\n]+?)\$/.exec(src);
-    if (m) return { type: 'inlineMath', raw: m[0], text: m[1] };
-    return undefined;
-  },
-  renderer: (token) => math(token.text, false),
-};
-
-/** The anchor of a heading: "12. Polynomial chaos…" -> "s12", else a slug. */
-export function anchor(text) {
-  const m = text.match(/^(\d+(?:\.\d+)*)\.?\s/);
-  return m ? `s${m[1]}` : text.toLowerCase().replace(/[^a-z0-9]+/g, '-').replace(/^-|-$/g, '');
-}
-
-export function render(md) {
-  const marked = new Marked({ gfm: true });
-  marked.use({
-    extensions: [blockMath, inlineMath],
-    renderer: {
-      heading({ tokens, depth, text }) {
-        const id = anchor(text);
-        const label = text.replace(/[`*]/g, '');
-        return `<h${depth} id="${id}">${this.parser.parseInline(tokens)} <a class="anchor" href="#${id}" aria-label="Link to ${label.replace(/"/g, '&quot;')}">#</a></h${depth}>\n`;
-      },
-    },
-  });
-  return marked.parse(md);
-}
 
 /** Wide tables scroll inside their own box on a phone; the box is focusable so a keyboard can scroll it. */
 function wrapTables() {

@@ -29,15 +29,19 @@ function files(dir, base = dir) {
 test('dist/ holds every page of www/ and what it needs, nothing else', { skip: !isDist && 'not run on dist/ (make web-test-e2e sets WHEELRAIL_WWW=dist)' }, () => {
   const got = files(www).sort();
   const pages = fs.readdirSync(source).filter((f) => f.endsWith('.html'));
-  for (const p of pages.concat(['MODEL.md', 'pkg/wheelrail.js', 'pkg/wheelrail_bg.wasm', 'vendor/marked.esm.js', 'vendor/temml.min.js', 'vendor/temml.css'])) {
+  for (const p of pages.concat(['MODEL.md', 'pkg/wheelrail.js', 'pkg/wheelrail_bg.wasm', 'vendor/marked.esm.js', 'vendor/temml.min.js', 'vendor/temml.css', 'lessons/index.json'])) {
     assert.ok(got.includes(p), `dist/ has ${p}`);
   }
   assert.ok(pages.includes('index.html') && pages.includes('model.html'));
   for (const f of got) {
     assert.ok(!/(^|\/)\./.test(f), `no dotfile: ${f}`);
     assert.ok(!/\.(map|d\.ts|rs|test\.mjs)$/.test(f) && !f.startsWith('tests/'), `no source, map or test: ${f}`);
-    assert.ok(/^(pkg|vendor)\//.test(f) || !f.includes('/'), `only pkg/ and vendor/ below the top: ${f}`);
+    assert.ok(/^(pkg|vendor)\//.test(f) || /^lessons\/[^/]+\.(md|json)$/.test(f) || !f.includes('/'), `only pkg/, vendor/ and the lessons below the top: ${f}`);
   }
+  // the lessons: every file of lessons/, in its order, and nothing else
+  const lessons = fs.existsSync(path.resolve(here, '../../lessons')) ? fs.readdirSync(path.resolve(here, '../../lessons')).filter((f) => f.endsWith('.md')).sort() : [];
+  assert.deepEqual(JSON.parse(fs.readFileSync(path.join(www, 'lessons/index.json'), 'utf8')), lessons);
+  assert.deepEqual(got.filter((f) => f.startsWith('lessons/') && f.endsWith('.md')), lessons.map((f) => `lessons/${f}`));
   // every top-level file of dist/ is a top-level file of www/ (or generated there by the build)
   for (const f of got.filter((f) => !f.includes('/'))) assert.ok(fs.existsSync(path.join(source, f)), `${f} comes from www/`);
 });
