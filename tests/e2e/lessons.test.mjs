@@ -148,13 +148,11 @@ function holdsState(got, want) {
   }
 }
 
-test('a setup puts the embedded simulator in the stated state and runs it', async () => {
-  const page = await lessons(`?lesson=${FIXTURE_ID}`);
-  await commitAll(page);
+/** Runs the setups `which` of the lesson on show and checks the simulator's state after each. */
+async function runSetups(page, which) {
   const setups = await page.locator('.setup').all();
-  assert.equal(setups.length, 2);
-  // the first creates the simulator with its state in the link, the second sets the state through window.wheelrail
-  for (const [k, box] of setups.entries()) {
+  for (const k of which) {
+    const box = setups[k];
     await box.getByRole('button').click();
     await box.locator('.note', { hasText: /^Done: the simulator below shows/ }).waitFor({ timeout: 60000 });
     const want = await box.evaluate((b) => b.setup.state);
@@ -165,14 +163,32 @@ test('a setup puts the embedded simulator in the stated state and runs it', asyn
     assert.match(await frame.locator('#status').textContent(), /^Done/, `setup ${k}: the simulator ran it`);
   }
   assert.equal(await page.locator('iframe').count(), 1, 'one simulator for the lesson');
+}
+
+test('a setup puts the embedded simulator in the stated state and runs it', async () => {
+  const page = await lessons(`?lesson=${FIXTURE_ID}`);
+  await commitAll(page);
+  assert.equal(await page.locator('.setup').count(), 2);
+  // the first creates the simulator with its state in the link, the second sets the state through window.wheelrail
+  await runSetups(page, [0, 1]);
+  // a lesson of the site: its first setup
+  if (await page.evaluate(() => window.wheelrailLessons.lessons().some((l) => l.id === 'wiggles'))) {
+    await page.evaluate(() => window.wheelrailLessons.open('wiggles'));
+    await commitAll(page);
+    await runSetups(page, [0]);
+  }
   assert.deepEqual(page.errors, []);
   await page.close();
 });
 
 /** `wheelrail lesson check --format json FILE`: the CLI's claims of one lesson file. */
 function cliCheck(file) {
-  const cli = process.env.WHEELRAIL_CLI || path.join(ROOT, 'target/debug/wheelrail');
-  const r = spawnSync(cli, ['lesson', 'check', '--format', 'json', file], { cwd: ROOT, encoding: 'utf8' });
+  // WHEELRAIL_CLI: a built binary (make test passes its test build's), else a release build
+  const cli = process.env.WHEELRAIL_CLI;
+  const argv = ['lesson', 'check', '--format', 'json', file];
+  const r = cli
+    ? spawnSync(cli, argv, { cwd: ROOT, encoding: 'utf8' })
+    : spawnSync('cargo', ['run', '--release', '--quiet', '--', ...argv], { cwd: ROOT, encoding: 'utf8' });
   assert.ok(r.status === 0 || r.status === 1, `the CLI failed on ${file}: ${r.stderr}`);
   const [lesson] = JSON.parse(r.stdout);
   return lesson;
@@ -180,7 +196,10 @@ function cliCheck(file) {
 
 test('wheelrailLessons.check(id) gives the claims the CLI gives, the same numbers', async () => {
   const page = await lessons();
-  for (const [id, file] of [[FIXTURE_ID, FIXTURE]]) {
+  // the fixture and the site's two first lessons (deterministic runs only: cheap)
+  const site = ['01-first-run.md', '02-wiggles.md'].map((f) => path.join(ROOT, 'lessons', f)).filter((f) => fs.existsSync(f));
+  for (const file of [FIXTURE, ...site]) {
+    const id = file === FIXTURE ? FIXTURE_ID : path.basename(file, '.md').replace(/^\d+-/, '');
     const cli = cliCheck(file);
     assert.equal(cli.id, id);
     const got = await page.evaluate((id) => window.wheelrailLessons.check(id), id);
