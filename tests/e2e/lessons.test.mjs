@@ -243,36 +243,49 @@ test('the predictions and answers survive a reload, and Start over clears them',
   await page.close();
 });
 
-/** The serious and critical violations axe-core finds in the page as it is now. */
+/** The serious and critical violations axe-core finds in the page as it is now, light and dark. */
 async function violations(page) {
-  await page.addScriptTag({ path: AXE });
-  const all = await page.evaluate(async (tags) => {
-    const r = await window.axe.run(document, { runOnly: { type: 'tag', values: tags }, resultTypes: ['violations'] });
-    return r.violations.map((v) => ({ id: v.id, impact: v.impact, help: v.help, nodes: v.nodes.length, first: v.nodes.slice(0, 4).map((n) => n.target.join(' ')) }));
-  }, TAGS);
-  return all.filter((v) => v.impact === 'serious' || v.impact === 'critical');
+  if (!(await page.evaluate(() => !!window.axe))) await page.addScriptTag({ path: AXE });
+  const found = [];
+  for (const colorScheme of ['light', 'dark']) {
+    await page.emulateMedia({ colorScheme });
+    const all = await page.evaluate(async (tags) => {
+      const r = await window.axe.run(document, { runOnly: { type: 'tag', values: tags }, resultTypes: ['violations'] });
+      return r.violations.map((v) => ({ id: v.id, impact: v.impact, help: v.help, nodes: v.nodes.length, first: v.nodes.slice(0, 4).map((n) => n.target.join(' ')) }));
+    }, TAGS);
+    found.push(...all.filter((v) => v.impact === 'serious' || v.impact === 'critical').map((v) => ({ ...v, colorScheme })));
+  }
+  return found;
 }
 
-const report = (v) => v.map((x) => `${x.impact} ${x.id} (${x.nodes}×): ${x.help}; e.g. ${x.first.join(', ')}`).join('\n');
+const report = (v) => v.map((x) => `${x.colorScheme}: ${x.impact} ${x.id} (${x.nodes}×): ${x.help}; e.g. ${x.first.join(', ')}`).join('\n');
 
-for (const scheme of ['light', 'dark']) {
-  test(`the index and a lesson have no serious axe-core violation (WCAG 2 A/AA, ${scheme})`, async () => {
-    const page = await lessons();
-    await page.emulateMedia({ colorScheme: scheme });
-    let v = await violations(page);
-    assert.deepEqual(v, [], `the index:\n${report(v)}`);
-    await page.evaluate((id) => window.wheelrailLessons.open(id), FIXTURE_ID);
+test('the index and a lesson have no serious axe-core violation (WCAG 2 A/AA, light and dark)', async () => {
+  const page = await lessons();
+  let v = await violations(page);
+  assert.deepEqual(v, [], `the index:\n${report(v)}`);
+  // the lesson with everything on show: revealed, its claims checked, a check answered, the notes open
+  await page.evaluate((id) => window.wheelrailLessons.open(id), FIXTURE_ID);
+  await commitAll(page);
+  await page.fill('form.ask input', '12');
+  await page.click('form.ask button');
+  await page.locator('.claim.holds').first().waitFor({ timeout: 30000 });
+  await page.locator('form.ask.wrong').waitFor({ timeout: 30000 });
+  await page.evaluate(() => document.querySelectorAll('details').forEach((d) => (d.open = true)));
+  v = await violations(page);
+  assert.deepEqual(v, [], `the lesson:\n${report(v)}`);
+  // a lesson of the site, revealed (its math, its tables, its claims)
+  const site = await page.evaluate(() => window.wheelrailLessons.lessons().find((l) => l.id !== 'test-peaks'));
+  if (site) {
+    await page.evaluate((id) => window.wheelrailLessons.open(id), site.id);
     await commitAll(page);
-    await page.fill('form.ask input', '12');
-    await page.click('form.ask button');
-    await page.locator('.claim.holds').first().waitFor({ timeout: 30000 });
     await page.evaluate(() => document.querySelectorAll('details').forEach((d) => (d.open = true)));
     v = await violations(page);
-    assert.deepEqual(v, [], `the lesson:\n${report(v)}`);
-    assert.deepEqual(page.errors, []);
-    await page.close();
-  });
-}
+    assert.deepEqual(v, [], `${site.id}:\n${report(v)}`);
+  }
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
 
 test('printed, a lesson is its worksheet: the questions with room for answers, no controls', async () => {
   const page = await lessons(`?lesson=${FIXTURE_ID}`);
