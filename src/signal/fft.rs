@@ -1,6 +1,6 @@
 //! One-sided amplitude spectrum of a uniformly sampled series over a window.
 
-use rustfft::{num_complex::Complex, FftPlanner};
+use rustfft::{num_complex::Complex, FftPlannerScalar};
 use serde::{Deserialize, Serialize};
 
 use super::Window;
@@ -56,8 +56,11 @@ pub fn amplitude_spectrum(t: &[f64], x: &[f64], t0: f64, t1: f64, window: Window
         .collect();
 
     // One plan per call: the windows of all collocation trajectories have
-    // the same length, but planning is cheap next to simulating them.
-    FftPlanner::new().plan_fft_forward(n).process(&mut buffer);
+    // the same length, but planning is cheap next to simulating them. The
+    // scalar planner: rustfft's default picks AVX/SSE code at run time, whose
+    // other order of operations rounds differently from the wasm build's
+    // scalar code, and the page and the CLI must agree bit for bit.
+    FftPlannerScalar::new().plan_fft_forward(n).process(&mut buffer);
 
     let half = n / 2;
     let scale = 1.0 / (n as f64 * coherent_gain);
