@@ -46,7 +46,7 @@ test('dist/ holds every page of www/ and what it needs, nothing else', { skip: !
   for (const f of got.filter((f) => !f.includes('/'))) assert.ok(fs.existsSync(path.join(source, f)), `${f} comes from www/`);
 });
 
-test('the page and the model page load from dist/ without a failed request', { skip: !isDist && 'not run on dist/' }, async () => {
+test('the page, the model page and the lessons load from dist/ without a failed request', { skip: !isDist && 'not run on dist/' }, async () => {
   const page = await openPage(env.context);
   const failed = [];
   page.on('response', (r) => r.status() >= 400 && failed.push(`${r.status()} ${r.url()}`));
@@ -59,6 +59,11 @@ test('the page and the model page load from dist/ without a failed request', { s
   await page.goto(env.url + 'model.html#s9');
   await page.waitForFunction(() => document.body.dataset.model === 'shown');
   assert.ok((await page.locator('#model math').count()) > 20);
+  // the lessons: the index, every lesson file, the engine and the lessons' worker
+  await page.goto(env.url + 'lessons.html');
+  await page.evaluate(() => window.wheelrailLessons.ready);
+  const first = await page.evaluate(() => window.wheelrailLessons.lessons()[0]);
+  if (first) assert.equal((await page.evaluate((id) => window.wheelrailLessons.check(id), first.id)).length > 0, true);
   assert.deepEqual(failed, []);
   assert.deepEqual(page.errors, []);
   await page.close();
