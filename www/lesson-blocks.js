@@ -53,7 +53,7 @@ export function predictForm(p) {
     'form',
     { class: 'predict', 'data-id': p.id, novalidate: true },
     el('fieldset', {}, legend, ...inputs, answerSpace(2)),
-    el('div', { class: 'actions' }, el('button', { type: 'submit', class: 'primary', text: 'Commit' })),
+    el('div', { class: 'commit-bar' }, el('button', { type: 'submit', class: 'primary', text: 'Commit' })),
     el('p', { class: 'note', role: 'status' }),
     el('p', { class: 'model-answer', hidden: true, 'aria-live': 'polite' }),
   );

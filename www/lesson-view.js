@@ -8,7 +8,7 @@ import { el, formatValue, predictForm, predictionValue, setPredictionValue, setu
 import { loadWork, saveWork, clearWork } from './lesson-store.js';
 import { LessonSimulator } from './lesson-sim.js';
 
-const LEVELS = { introductory: 'Introductory', intermediate: 'Intermediate', advanced: 'Advanced' };
+export const LEVELS = { introductory: 'Introductory', intermediate: 'Intermediate', advanced: 'Advanced' };
 
 /** The top of the lesson: title, level and time, goals, prerequisites, the model's sections. */
 function header(meta, onStartOver) {
@@ -160,7 +160,7 @@ export class LessonView {
   showCommitted(form) {
     const p = form.prediction;
     form.querySelector('fieldset').disabled = true;
-    form.querySelector('.actions').hidden = true;
+    form.querySelector('.commit-bar').hidden = true;
     form.classList.add('committed');
     const unit = p.number && p.number.unit ? ` ${p.number.unit}` : '';
     form.querySelector('.note').textContent = `Committed: ${this.work.predictions[p.id]}${p.choices ? '' : unit}.`;

@@ -6,7 +6,7 @@
 import init, * as wasm from './pkg/wheelrail.js';
 import { loadLessons } from './lesson-source.js';
 import { ClaimChecker } from './lesson-checker.js';
-import { LessonView } from './lesson-view.js';
+import { LessonView, LEVELS } from './lesson-view.js';
 import { el } from './lesson-blocks.js';
 
 const main = document.getElementById('lessons');
@@ -44,7 +44,7 @@ function lessonCard(l) {
     'li',
     { class: 'lesson-card' },
     el('h2', {}, el('a', { href: `?lesson=${encodeURIComponent(m.id)}`, text: m.title })),
-    el('p', { class: 'facts', text: `${m.level} · about ${m.minutes} minutes` }),
+    el('p', { class: 'facts', text: `${LEVELS[m.level] || m.level} · about ${m.minutes} minutes` }),
     el('ul', { class: 'goals' }, ...m.goals.map((g) => el('li', { text: g }))),
   );
 }
