@@ -10,6 +10,7 @@ export class LessonSimulator {
   constructor(host) {
     this.host = host;
     this.frame = null;
+    this.full = null; // the link to the whole simulator page
     this.loading = null; // a promise of the frame's window.wheelrail, once ready
     this.onMessage = (ev) => {
       if (!this.frame || ev.source !== this.frame.contentWindow || !ev.data || ev.data.type !== 'wheelrail:height') return;
@@ -20,6 +21,7 @@ export class LessonSimulator {
   /** Puts the simulator in `state` and runs it; resolves to the run's summary. */
   async show(state) {
     const full = { ...normalize(state), embed: true };
+    this.link(full);
     if (!this.frame) return this.create(full);
     const api = await this.loading;
     return api.setState(full);
@@ -48,6 +50,21 @@ export class LessonSimulator {
     if (error && !error.hidden && error.textContent.trim()) return error.textContent.trim();
     const status = doc && doc.getElementById('status');
     return status ? status.textContent.trim() : 'the simulator did not run';
+  }
+
+  /** A link to the same state in the whole simulator page, with every control (until the embedded
+   *  one shows its controls, the way to try other settings). */
+  link(full) {
+    if (!this.full) {
+      this.full = document.createElement('a');
+      this.full.target = '_blank';
+      this.full.textContent = 'Open this in the whole simulator, with every control (a new tab)';
+      const p = document.createElement('p');
+      p.className = 'open-full';
+      p.append(this.full);
+      this.host.append(p);
+    }
+    this.full.href = `index.html${toQuery({ ...full, embed: false })}`;
   }
 
   /** The frame's window.wheelrail once it is ready. */

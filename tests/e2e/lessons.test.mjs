@@ -161,6 +161,11 @@ async function runSetups(page, which) {
     const frame = await (await iframe.elementHandle()).contentFrame();
     holdsState(await frame.evaluate(() => window.wheelrail.getState()), want);
     assert.match(await frame.locator('#status').textContent(), /^Done/, `setup ${k}: the simulator ran it`);
+    // and a link to the same state in the whole simulator page
+    const whole = await page.locator('.open-full a').getAttribute('href');
+    assert.match(whole, /^index\.html\?/);
+    assert.doesNotMatch(whole, /embed=/);
+    for (const [id, v] of Object.entries(want.set || {})) assert.ok(whole.includes(`${id}:${v}`), `${id}:${v} in ${whole}`);
   }
   assert.equal(await page.locator('iframe').count(), 1, 'one simulator for the lesson');
 }
