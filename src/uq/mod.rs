@@ -9,6 +9,7 @@ pub mod compare;
 pub mod design;
 pub mod fit;
 pub mod fresh_points;
+pub mod grid_bound;
 pub mod jacobi;
 pub mod ks_bound;
 pub mod multi_index;
