@@ -344,10 +344,7 @@ fn assemble(
     }
     let sampled: Vec<usize> = (0..t_len).filter(|&t| r.source[t] == Source::Sampling).collect();
     if !sampled.is_empty() {
-        // the direct runs shown: all, or with one input the last whole grid
-        // level's (`uq::grid_bound`), equal-probability cells
-        let shown = r.fresh.rows(0, r.direct_runs).into_owned();
-        let direct = shown.select_columns(&sampled);
+        let direct = r.fresh.select_columns(&sampled);
         place(&sampled, empirical_pdf(&direct, &opts)?);
         let n = direct.nrows() as f64;
         for (c, &t) in sampled.iter().enumerate() {
@@ -361,7 +358,7 @@ fn assemble(
             total: &mut total,
             interval: &mut interval,
         };
-        sobol.place(&r.fresh_points[..r.direct_runs], &direct, &sampled, config.seed)?;
+        sobol.place(&r.fresh_points, &direct, &sampled, config.seed)?;
     }
     let paper_coef = plan.collocation().fit(design_y)?;
     let pdf_method: Vec<&'static str> = r
@@ -417,7 +414,7 @@ fn assemble(
         sobol_first_interval: plan.parameter_ids().into_iter().zip(interval).collect(),
         notes: Vec::new(),
     };
-    report.notes = notes(&report, r.direct_runs, plan.solver_options().atol);
+    report.notes = notes(&report, r.fresh_runs(), plan.solver_options().atol);
     Ok(report)
 }
 

@@ -1,8 +1,6 @@
 //! Fresh input points for validation and direct sampling: the Halton
 //! sequence continued past a design, randomised by one seeded
-//! Cranley–Patterson shift per dimension; with one input, the nested grid
-//! of its quantiles instead (`grid_bound`), whose direct runs are certified
-//! by counting level crossings rather than by the DKW bound.
+//! Cranley–Patterson shift per dimension.
 //!
 //! Nested: the first k points of a longer request are the k points of a
 //! shorter one, so a study can ask for more and keep what it has. Each point
@@ -11,7 +9,6 @@
 //! the points are more evenly spread than independent ones.
 
 use super::design::{first_primes, radical_inverse};
-use super::grid_bound::grid_u;
 use super::jacobi::Jacobi;
 use rand::{RngCore, SeedableRng};
 use rand_pcg::Pcg64;
@@ -49,9 +46,6 @@ impl FreshPoints {
     }
 
     fn point(&self, i: usize) -> Vec<f64> {
-        if let [jacobi] = self.dims.as_slice() {
-            return vec![jacobi.inverse_cdf(grid_u(i))];
-        }
         let index = self.start + i as u64 + 1;
         self.dims
             .iter()

@@ -21,19 +21,10 @@
 //! It stops when every time is within the target or the budget is spent.
 //! The batch that brings the direct runs to what the target needs by
 //! themselves ([`sampling_runs`]) is cut to that many: it ends the loop.
-//!
-//! With one input the fresh runs are the nested grid of its quantiles
-//! (`grid_bound`) and every batch is the next level of it (3^j runs): each
-//! time's stated error is the grid's crossing bound, certain where the
-//! coarser level is resolved, and the picture is the last whole level's
-//! direct runs; no surrogate is validated (a grid is no random sample for
-//! the Clopper–Pearson share), and the loop stops when the next level would
-//! pass the budget.
 
 use super::basis::PceBasis;
 use super::fit::Collocation;
 use super::fresh_points::FreshPoints;
-use super::grid_bound::{grid_error, level_of};
 use super::jacobi::Jacobi;
 use super::ks_bound::{clopper_pearson_none, dkw, sampling_error, RISK};
 use super::multi_index::basis_size;
@@ -106,9 +97,6 @@ pub struct Refined {
     /// Whether the loop's runs were settled before each round's batch
     /// ([`Refiner::settled`]).
     pub settled: Vec<bool>,
-    /// The leading fresh runs behind a picture from direct runs: all of
-    /// them, or with one input the last whole grid level's.
-    pub direct_runs: usize,
 }
 
 impl Refined {
@@ -116,13 +104,7 @@ impl Refined {
     /// N samples or the direct runs.
     pub fn reported_values(&self, t: usize) -> Vec<f64> {
         match self.source[t] {
-            Source::Sampling => self
-                .fresh
-                .column(t)
-                .iter()
-                .take(self.direct_runs)
-                .copied()
-                .collect(),
+            Source::Sampling => self.fresh.column(t).iter().copied().collect(),
             Source::Surrogate(k) => {
                 let s = &self.surrogates[k];
                 let psi = s.basis.matrix(&self.sample_points);
@@ -168,22 +150,6 @@ pub fn sampling_runs(target: f64) -> usize {
         n += 1;
     }
     n
-}
-
-/// The first grid level (3^j runs) whose bound can reach `target` at all:
-/// a monotone response crosses each level once, and the two end half-cells
-/// count one each (`grid_bound`), so 3 / (2n) ≤ target; at least 9 runs.
-pub fn first_grid_level(target: f64) -> u32 {
-    (2..20u32)
-        .find(|&j| 3.0 / (2.0 * 3f64.powi(j as i32)) <= target)
-        .unwrap_or(20)
-}
-
-/// The grid level of `runs` leading fresh runs: the largest 3^j within them.
-fn whole_level(runs: usize) -> Option<u32> {
-    (0..40u32)
-        .rev()
-        .find(|&j| 3usize.checked_pow(j).is_some_and(|n| n <= runs))
 }
 
 /// Fresh runs of the batch after `done` of them: a whole batch `m`, within
@@ -262,8 +228,6 @@ pub struct Refiner {
     pending: Vec<usize>,
     /// A round was fed and the loop goes on: the next batch checks a richer surrogate.
     refit_due: bool,
-    /// One input: the fresh runs are grid levels (`grid_bound`).
-    grid: bool,
 }
 
 impl Refiner {
@@ -286,16 +250,14 @@ impl Refiner {
         let all_times: Vec<usize> = (0..t_len).collect();
         let first = first_surrogate(dims, opts.order, design, design_y)?;
         let mut surrogates = vec![first];
-        let grid = dims.len() == 1;
         // Beside the paper's, a richer sparse one from the same design, checked
         // by the same first batch: where the paper's misses a few times (a
         // sharp feature), it often holds without a second round.
         let richer = richer_order(dims.len(), opts.order, 2, design.len());
-        if richer > opts.order && !grid {
+        if richer > opts.order {
             surrogates.push(sparse_surrogate(dims, richer, design, design_y, &all_times)?);
         }
         Ok(Refiner {
-            grid,
             dims: dims.to_vec(),
             design: design.to_vec(),
             design_y: design_y.clone(),
@@ -325,9 +287,6 @@ impl Refiner {
         if self.pending.is_empty() || done >= self.opts.budget {
             return Ok(None);
         }
-        if self.grid {
-            return Ok(self.next_level().map(|n| (done, n - done)));
-        }
         if self.refit_due {
             self.refit_due = false;
             self.refit()?;
@@ -336,21 +295,6 @@ impl Refiner {
             done,
             batch_count(self.m, done, self.opts.budget, self.opts.target),
         )))
-    }
-
-    /// With one input, the runs of the next grid level (3^j in all), if it
-    /// fits in the budget: the first level that can reach the target, then
-    /// each next one. A batch cut short leaves the runs of a level unfinished;
-    /// the next batch completes it.
-    fn next_level(&self) -> Option<usize> {
-        let done = self.fresh_points.len();
-        let first = 3usize.pow(first_grid_level(self.opts.target));
-        let n = if done < first {
-            first
-        } else {
-            3 * 3usize.pow(whole_level(done).unwrap_or(0))
-        };
-        (n <= self.opts.budget).then_some(n)
     }
 
     /// Fresh points `start..start + count` (any caller computes the same).
@@ -383,11 +327,6 @@ impl Refiner {
     /// tolerance"). It stays so: the times left to sampling stay pending to
     /// the end, and the ones validated only get fewer.
     pub fn settled(&self) -> bool {
-        if self.grid {
-            // the grid's bound reads the steps between neighbours: its runs
-            // stay at the design's tolerance
-            return false;
-        }
         let left = self.pending.iter().filter(|&&t| self.hopeless[t] >= 2).count();
         let live = self.pending.len() - left;
         left > 0 && live as f64 <= LIVE_SHARE * self.best_err.len() as f64
@@ -395,9 +334,7 @@ impl Refiner {
 
     /// Whether the loop is over: every time within the target, or the budget spent.
     pub fn is_over(&self) -> bool {
-        self.pending.is_empty()
-            || self.fresh_points.len() >= self.opts.budget
-            || (self.grid && self.next_level().is_none())
+        self.pending.is_empty() || self.fresh_points.len() >= self.opts.budget
     }
 
     /// The largest stated error so far (1 before any round).
@@ -418,10 +355,6 @@ impl Refiner {
             ));
         }
         let pts = self.points(start, batch);
-        if self.grid {
-            self.feed_grid(y, pts);
-            return Ok(());
-        }
         let settled = self.settled();
         let mut round_best = vec![f64::INFINITY; t_len];
         for &k in &self.current {
@@ -460,36 +393,6 @@ impl Refiner {
         self.pending.retain(|&t| best[t] > target);
         self.refit_due = !self.pending.is_empty() && self.fresh_points.len() < self.opts.budget;
         Ok(())
-    }
-
-    /// One input: the batch's runs join the grid; where they complete a
-    /// level, every time states that level's crossing bound (the picture is
-    /// that level's runs, so an earlier level's smaller figure is not kept).
-    fn feed_grid(&mut self, y: &DMatrix<f64>, pts: Vec<Vec<f64>>) {
-        self.settled.push(false);
-        self.fresh = stack(&self.fresh, y);
-        self.fresh_points.extend(pts);
-        self.rounds.push(y.nrows());
-        if let Some(level) = level_of(self.fresh_points.len()) {
-            for t in 0..self.best_err.len() {
-                let col: Vec<f64> = self.fresh.column(t).iter().copied().collect();
-                self.best_err[t] = grid_error(&col, level);
-                self.source[t] = Source::Sampling;
-            }
-        }
-        let target = self.opts.target;
-        let best = &self.best_err;
-        self.pending = (0..best.len()).filter(|&t| best[t] > target).collect();
-    }
-
-    /// The leading fresh runs a picture from direct runs shows.
-    fn direct_runs(&self) -> usize {
-        let done = self.fresh_points.len();
-        if self.grid {
-            whole_level(done).map_or(0, |j| 3usize.pow(j))
-        } else {
-            done
-        }
     }
 
     /// Where some time still misses the target: a richer sparse surrogate
@@ -537,7 +440,6 @@ impl Refiner {
             sample_points: self.sample_points.clone(),
             rounds: self.rounds.clone(),
             settled: self.settled.clone(),
-            direct_runs: self.direct_runs(),
         }
     }
 
@@ -547,7 +449,6 @@ impl Refiner {
             return self.snapshot();
         }
         Refined {
-            direct_runs: self.direct_runs(),
             pdf_error: self.best_err.iter().map(|e| e.min(1.0)).collect(),
             surrogates: self.surrogates,
             source: self.source,
@@ -745,7 +646,6 @@ mod tests {
             };
         }
         let pdf_error = best_err.iter().map(|e| e.min(1.0)).collect();
-        let direct_runs = fresh_points.len();
         Ok(Refined {
             surrogates,
             source,
@@ -753,7 +653,6 @@ mod tests {
             fresh_points,
             fresh,
             sample_points,
-            direct_runs,
             rounds,
             settled,
         })
@@ -767,11 +666,9 @@ mod tests {
     }
 
     fn setup(budget: usize) -> (Vec<Jacobi>, Vec<Vec<f64>>, DMatrix<f64>, RefineOptions) {
-        // two inputs, the response reading the first: the loop of several
-        // inputs (one input's grid has its own tests below)
-        let dims = vec![Jacobi::new(1.0, 1.0).unwrap(), Jacobi::uniform()];
-        let design = collocation_points(Scheme::Hammersley, &dims, 30, 4, 0).unwrap();
-        let y = DMatrix::from_fn(30, TIMES, |i, k| response(design[i][0], k));
+        let dims = vec![Jacobi::new(1.0, 1.0).unwrap()];
+        let design = collocation_points(Scheme::Hammersley, &dims, 15, 4, 0).unwrap();
+        let y = DMatrix::from_fn(15, TIMES, |i, k| response(design[i][0], k));
         let opts = RefineOptions {
             target: 0.05,
             budget,
