@@ -13,6 +13,13 @@
 //! between them, and between the sample with its settled rounds' runs at
 //! ATOL (what the study shows, at the default) and the one all at the
 //! design's.
+//!
+//! `cargo run --release --example adaptive_check -- grid PRESET [LEVEL]`
+//! (one input): the model on the nested grid of the input's quantiles up to
+//! 3^LEVEL runs (default 7, 2187), and per pair of levels how many times
+//! the coarser is resolved by the finer (`uq::grid_bound::resolved`) and
+//! the crossing bound stated there (docs/adaptive.md, "One input: the
+//! direct runs on a grid").
 use serde_json::json;
 use std::time::Instant;
 use wheelrail::study::{
@@ -32,7 +39,11 @@ fn main() {
             args.get(1).map_or("sleeper_distance", String::as_str),
             args.get(2).and_then(|s| s.parse().ok()).unwrap_or(SAMPLING_ATOL),
         ),
-        _ => eprintln!("usage: adaptive_check ks PRESET [N] | tol PRESET [ATOL]"),
+        Some("grid") => grid(
+            args.get(1).map_or("sleeper_distance", String::as_str),
+            args.get(2).and_then(|s| s.parse().ok()).unwrap_or(7),
+        ),
+        _ => eprintln!("usage: adaptive_check ks PRESET [N] | tol PRESET [ATOL] | grid PRESET [LEVEL]"),
     }
 }
 
@@ -141,4 +152,60 @@ fn tol(name: &str, other: f64) {
     );
     println!("KS(all at the design's atol, all at {other:e}) over {t_len} times: median {m1:.4}, 95 % {q1:.4}, max {x1:.4}");
     println!("KS({tight} at the design's atol, the rest at {other:e}; all at the design's): median {m2:.4}, 95 % {q2:.4}, max {x2:.4}");
+}
+
+fn grid(name: &str, top: u32) {
+    use rayon::prelude::*;
+    use wheelrail::uq::grid_bound::{crossing_bound, grid_order, grid_u, resolved};
+    let config = StudyConfig::from_json(json!({"preset": name, "adaptive": true})).unwrap();
+    let plan = adaptive_plan(&config).unwrap();
+    let dims = plan.basis().dims().to_vec();
+    assert_eq!(dims.len(), 1, "grid: a preset with one uncertain input");
+    let output = plan.output();
+    let n = 3usize.pow(top);
+    // run k of the grid's sequence; level j is the first 3^j
+    let runs: Vec<Vec<f64>> = (0..n)
+        .into_par_iter()
+        .map(|k| {
+            run_at(&plan, &[dims[0].inverse_cdf(grid_u(k))])
+                .unwrap()
+                .get(output)
+                .to_vec()
+        })
+        .collect();
+    let t_len = runs[0].len();
+    let level = |j: u32, t: usize| -> Vec<f64> { grid_order(j).iter().map(|&k| runs[k][t]).collect() };
+    for j in 2..top {
+        let mut bounds = Vec::new();
+        let mut turns = Vec::new();
+        for t in 0..t_len {
+            let (c, f) = (level(j, t), level(j + 1, t));
+            turns.push(
+                f.windows(3)
+                    .filter(|w| (w[1] - w[0]) * (w[2] - w[1]) < 0.0)
+                    .count(),
+            );
+            if resolved(&c, &f) {
+                bounds.push(crossing_bound(&f));
+            }
+        }
+        bounds.sort_by(f64::total_cmp);
+        turns.sort_unstable();
+        let q = |p: f64| {
+            bounds
+                .get(((bounds.len().max(1) - 1) as f64 * p) as usize)
+                .copied()
+                .unwrap_or(f64::NAN)
+        };
+        println!(
+            "{name}: {} → {} runs: resolved at {} of {t_len} times, bound there median {:.4} max {:.4}; turns of the finer grid median {} max {}",
+            3usize.pow(j),
+            3usize.pow(j + 1),
+            bounds.len(),
+            q(0.5),
+            q(1.0),
+            turns[turns.len() / 2],
+            turns[turns.len() - 1]
+        );
+    }
 }
