@@ -125,8 +125,15 @@ fn all_eight_at_once_from_fewer_runs_than_basis_terms() {
         for id in &r.collocation.parameters {
             let interval = r.sobol_first_interval[id][k];
             match (r.sobol_first[id][k], r.sobol_total[id][k]) {
+                // From a surrogate: the PDF's (no legacy interval) or one
+                // whose validation Q² passes (its interval).
                 (Some(s1), Some(st)) => {
-                    assert!(r.pdf_method[k] == "surrogate" && interval.is_none());
+                    let source = r.sobol_source[k];
+                    assert!(source == "surrogate" || source == "surrogate_q2", "{source}");
+                    assert_eq!(interval.is_none(), source == "surrogate");
+                    if source == "surrogate_q2" {
+                        assert!(r.sobol_q2[k].unwrap() >= 0.9);
+                    }
                     assert!((0.0..=1.0).contains(&s1) && s1 <= st + 1e-12 && st <= 1.0 + 1e-12);
                     sum_first += s1;
                 }
@@ -134,6 +141,8 @@ fn all_eight_at_once_from_fewer_runs_than_basis_terms() {
                 (Some(s1), None) => {
                     let [lo, hi] = interval.expect("an interval");
                     assert_eq!(r.pdf_method[k], "sampling");
+                    assert_eq!(r.sobol_source[k], "given_data");
+                    assert!(r.sobol_note[k].is_some() && r.sobol_total_ci[id][k].is_none());
                     assert!(
                         0.0 <= lo && lo <= s1 && s1 <= hi && hi <= 1.0,
                         "{id} at {k}: {lo} {s1} {hi}"

@@ -53,7 +53,11 @@ fn g_truth() -> (Vec<f64>, Vec<f64>) {
 }
 
 fn uniform_points(d: usize, n: usize, seed: u64) -> Vec<Vec<f64>> {
-    b_points(&vec![Jacobi::uniform(); d], n, seed.wrapping_mul(0x9e37_79b9) ^ 0x5eed)
+    b_points(
+        &vec![Jacobi::uniform(); d],
+        n,
+        seed.wrapping_mul(0x9e37_79b9) ^ 0x5eed,
+    )
 }
 
 fn column(points: &[Vec<f64>], f: fn(&[f64]) -> f64) -> DMatrix<f64> {
@@ -81,21 +85,33 @@ fn check(
     for k in 0..first.len() {
         let (s1, st) = (first[k][0], total[k][0]);
         let ([l1, h1], [lt, ht]) = (first_ci[k][0], total_ci[k][0]);
-        assert!(0.0 <= l1 && l1 <= s1 && s1 <= h1 && h1 <= 1.0, "{name} S1_{k}: {l1} {s1} {h1}");
-        assert!(0.0 <= lt && lt <= st && st <= ht && ht <= 1.0, "{name} ST_{k}: {lt} {st} {ht}");
+        assert!(
+            0.0 <= l1 && l1 <= s1 && s1 <= h1 && h1 <= 1.0,
+            "{name} S1_{k}: {l1} {s1} {h1}"
+        );
+        assert!(
+            0.0 <= lt && lt <= st && st <= ht && ht <= 1.0,
+            "{name} ST_{k}: {lt} {st} {ht}"
+        );
         assert!(s1 <= st, "{name}: S1_{k} = {s1} > ST = {st}");
         held += usize::from(l1 <= truth.0[k] && truth.0[k] <= h1);
         held += usize::from(lt <= truth.1[k] && truth.1[k] <= ht);
         lo_sum += l1;
     }
-    assert!(lo_sum <= 1.0, "{name}: Σ S1 above 1 beyond its intervals ({lo_sum})");
+    assert!(
+        lo_sum <= 1.0,
+        "{name}: Σ S1 above 1 beyond its intervals ({lo_sum})"
+    );
     (held, 2 * first.len())
 }
 
 fn coverage(name: &str, counts: impl Iterator<Item = (usize, usize)>) {
     let (held, all) = counts.fold((0, 0), |(a, b), (c, d)| (a + c, b + d));
     eprintln!("{name}: {held} of {all} intervals hold the closed form");
-    assert!(held * 100 >= 90 * all, "{name}: {held} of {all} intervals hold the closed form");
+    assert!(
+        held * 100 >= 90 * all,
+        "{name}: {held} of {all} intervals hold the closed form"
+    );
 }
 
 #[test]
@@ -182,7 +198,14 @@ fn surrogate_intervals_cover_ishigami() {
         "ishigami surrogate",
         seeds().map(|seed| {
             let (_, s) = surrogate_case(3, 7, 400, seed, ishigami).expect("Q² passes at order 7");
-            check("ishigami surrogate", &s.first, &s.first_ci, &s.total, &s.total_ci, &truth)
+            check(
+                "ishigami surrogate",
+                &s.first,
+                &s.first_ci,
+                &s.total,
+                &s.total_ci,
+                &truth,
+            )
         }),
     );
 }
@@ -194,7 +217,14 @@ fn surrogate_intervals_cover_the_g_function() {
         "g surrogate",
         seeds().map(|seed| {
             let (_, s) = surrogate_case(4, 4, 400, seed, g_function).expect("Q² passes at order 4");
-            check("g surrogate", &s.first, &s.first_ci, &s.total, &s.total_ci, &truth)
+            check(
+                "g surrogate",
+                &s.first,
+                &s.first_ci,
+                &s.total,
+                &s.total_ci,
+                &truth,
+            )
         }),
     );
 }

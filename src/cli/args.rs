@@ -171,6 +171,11 @@ pub struct UqArgs {
     /// Adaptive: the budget, every simulation counted (default 1000).
     #[arg(long)]
     pub max_runs: Option<usize>,
+    /// Adaptive (pce only): where no validated surrogate gives the Sobol
+    /// indices, run a pick-freeze design for first-order and total indices
+    /// with the runs the budget (--max-runs) has left.
+    #[arg(long)]
+    pub sobol_total: bool,
 }
 
 #[derive(Args)]

@@ -13,9 +13,10 @@ use wheelrail::error::{Error, Result};
 use wheelrail::model::simulate_recording;
 use wheelrail::model::Output;
 use wheelrail::study::{
-    adaptive_estimate, adaptive_plan, adaptive_study, analyse, fft_report, mc_estimate, monte_carlo_with,
-    pce_estimate, run_all_with, run_estimate, write_adaptive_stats_csv, write_fft_csv, write_heatmap_csv,
-    write_mc_stats_csv, write_pce_stats_csv, FftConfig, StudyConfig, StudyPlan, UncertainSpec, LOO_WARNING,
+    adaptive_estimate, adaptive_plan, adaptive_study_with, analyse, fft_report, mc_estimate,
+    monte_carlo_with, pce_estimate, run_all_with, run_estimate, write_adaptive_stats_csv, write_fft_csv,
+    write_heatmap_csv, write_mc_stats_csv, write_pce_stats_csv, FftConfig, StudyConfig, StudyPlan,
+    UncertainSpec, LOO_WARNING,
 };
 
 /// The plan of `config`, its runs keeping the output and `also` only,
@@ -140,6 +141,12 @@ pub fn pce(args: &StudyArgs, ui: Ui) -> Result<()> {
     if config.adaptive {
         return pce_adaptive(&config, args, &outs, ui);
     }
+    if args.uq.sobol_total {
+        return Err(Error::new(
+            "sobol_total",
+            "--sobol-total needs --adaptive (the paper's method gives total indices from its surrogate)",
+        ));
+    }
     let plan = plan_within(config, &[], args.max_memory.as_deref())?;
     let bar = ui.bar("pce", plan.n_points());
     let det = plan.run_deterministic()?;
@@ -165,7 +172,7 @@ fn pce_adaptive(config: &StudyConfig, args: &StudyArgs, outs: &StudyOuts, ui: Ui
     let plan = adaptive_plan(config)?.recording(&[]);
     budget(args.max_memory.as_deref())?.check(&adaptive_estimate(&plan))?;
     let bar = ui.bar("pce --adaptive", config.max_runs);
-    let report = adaptive_study(config, &bar.stage(0, 0))?;
+    let report = adaptive_study_with(config, &bar.stage(0, 0), args.uq.sobol_total)?;
     drop(bar);
     for note in &report.notes {
         eprintln!("warning: {note}");

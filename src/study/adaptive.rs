@@ -14,15 +14,16 @@ use super::config::StudyConfig;
 use super::plan::StudyPlan;
 use super::presets::preset;
 use super::progress::Progress;
+use super::sobol_report::SobolParts;
 use crate::error::{Error, Result};
 use crate::model::{Output, SolverOptions, Trajectory};
-use crate::uq::basis::PceBasis;
 use crate::uq::fresh_points::FreshPoints;
 use crate::uq::multi_index::basis_size;
 use crate::uq::pdf::{empirical_pdf, surrogate_pdf, PdfOptions, PdfOverTime};
+use crate::uq::pick_freeze::{ab_points, b_points, pick_freeze_indices, rows_for_budget, MIN_ROWS};
 use crate::uq::refine::{refine, BatchInfo, RefineOptions, Refined, Source};
 use crate::uq::sobol_sampling::{first_order_given_data, MIN_RUNS};
-use crate::uq::statistics::{loo_error, sobol_indices};
+use crate::uq::statistics::loo_error;
 use nalgebra::DMatrix;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -39,11 +40,11 @@ pub const SPARSE_FROM_DIMS: usize = 4;
 /// places of the JSON), then the adaptive ones.
 #[derive(Debug, Clone, Serialize)]
 pub struct AdaptiveReport {
-    /// Sobol indices from the surrogate where it validates; where the PDF
-    /// comes from direct runs, first-order indices estimated from those runs
-    /// (exactly 1 with one uncertain input), total indices null ("not
-    /// available here"). `loo_error` is the paper's surrogate's on the design
-    /// (for the chart).
+    /// Sobol indices per time from the estimator `sobol_source` names
+    /// (`study::sobol_report`): a validated surrogate's, a pick-freeze
+    /// design's, or first-order only from the direct runs (total null);
+    /// exactly 1 with one uncertain input. `loo_error` is the paper's
+    /// surrogate's on the design (for the chart).
     #[serde(flatten)]
     pub pce: PceReport<Option<f64>>,
     /// Every simulation: nominal, design and fresh runs.
@@ -64,6 +65,24 @@ pub struct AdaptiveReport {
     /// from direct runs (`uq::sobol_sampling`); null where it comes from the
     /// surrogate, which states none.
     pub sobol_first_interval: BTreeMap<String, Vec<Option<[f64; 2]>>>,
+    /// The 95 % intervals [lo, hi] of `sobol_first` and `sobol_total` at
+    /// every time they have one (null where the index is null, or from a
+    /// surrogate not yet validated).
+    pub sobol_first_ci: BTreeMap<String, Vec<Option<[f64; 2]>>>,
+    pub sobol_total_ci: BTreeMap<String, Vec<Option<[f64; 2]>>>,
+    /// Per time, where the Sobol indices come from: `surrogate` (the PDF's),
+    /// `surrogate_q2` (a surrogate with validation Q² ≥ 0.9), `pick_freeze`,
+    /// `given_data` (first order only), `one_input`, `none`.
+    pub sobol_source: Vec<&'static str>,
+    /// Per time, the validation Q² of the surrogate the indices come from
+    /// (null where they come from no surrogate).
+    pub sobol_q2: Vec<Option<f64>>,
+    /// Per time, why an index is null there (null where none is).
+    pub sobol_note: Vec<Option<&'static str>>,
+    /// The runs of the pick-freeze design (`--sobol-total`), counted in `runs`.
+    pub sobol_runs: usize,
+    /// Pick-freeze estimates clipped to [0, 1] or to S1 ≤ ST.
+    pub sobol_clipped: usize,
     /// What is shown, in words (the CLI prints them as warnings).
     pub notes: Vec<String>,
 }
@@ -166,6 +185,17 @@ pub fn adaptive_plan(config: &StudyConfig) -> Result<StudyPlan> {
 /// The whole adaptive study of `config` (whose `adaptive` flag is not read).
 /// Its runs keep only the studied output.
 pub fn adaptive_study(config: &StudyConfig, progress: &dyn Progress) -> Result<AdaptiveReport> {
+    adaptive_study_with(config, progress, false)
+}
+
+/// [`adaptive_study`], and with `sobol_total` a pick-freeze design within
+/// the budget left for the times where no surrogate gives the indices
+/// (docs/adaptive.md, "Total Sobol indices").
+pub fn adaptive_study_with(
+    config: &StudyConfig,
+    progress: &dyn Progress,
+    sobol_total: bool,
+) -> Result<AdaptiveReport> {
     let plan = adaptive_plan(config)?.recording(&[]);
     let output = plan.output();
     let q0 = plan.n_points();
@@ -173,7 +203,7 @@ pub fn adaptive_study(config: &StudyConfig, progress: &dyn Progress) -> Result<A
     let det = plan.run_deterministic()?;
     progress.runs(done.fetch_add(1, Ordering::Relaxed) + 1, q0 + 1);
     let design_runs = run_parallel(q0, progress, &done, q0 + 1, |i| plan.run_point(i))?;
-    let design_y = rows(&design_runs, output);
+    let design_y = rows_of(&design_runs, output);
     drop(design_runs);
     let opts = refine_options(config, &plan);
     let dims = plan.basis().dims().to_vec();
@@ -183,10 +213,39 @@ pub fn adaptive_study(config: &StudyConfig, progress: &dyn Progress) -> Result<A
         let trajs = run_parallel(pts.len(), progress, &done, total, |i| {
             plan.simulate(&plan.model_at(&pts[i])?, &solver)
         })?;
-        Ok(rows(&trajs, output))
+        Ok(rows_of(&trajs, output))
     };
     let refined = refine(&dims, plan.points(), &design_y, &opts, &mut run_batch)?;
-    assemble(&plan, config, &det, &design_y, &refined, output)
+    let mut sobol = SobolParts::from_surrogates(&refined, q0, dims.len());
+    let uncovered = sobol.uncovered();
+    let left = config.max_runs.saturating_sub(1 + q0 + refined.fresh_runs());
+    let rows = rows_for_budget(left, dims.len()).min(refined.fresh_runs());
+    let mut sobol_runs = 0;
+    if sobol_total && dims.len() > 1 && !uncovered.is_empty() && rows >= MIN_ROWS {
+        // A: the first direct runs; B and the AB_k are run now, at the design's tolerance.
+        let a = &refined.fresh_points[..rows];
+        let mut pts = b_points(&dims, rows, config.seed);
+        pts.extend(ab_points(a, &pts));
+        let total = 1 + q0 + refined.fresh_runs() + pts.len();
+        let trajs = run_parallel(pts.len(), progress, &done, total, |i| {
+            plan.simulate(&plan.model_at(&pts[i])?, &plan.solver_options())
+        })?;
+        let y = rows_of(&trajs, output);
+        let pick = |m: &DMatrix<f64>, from: usize, n: usize| m.rows(from, n).select_columns(&uncovered);
+        let est = pick_freeze_indices(
+            &pick(&refined.fresh, 0, rows),
+            &pick(&y, 0, rows),
+            &pick(&y, rows, rows * dims.len()),
+            config.seed,
+        )?;
+        sobol.place_pick_freeze(&uncovered, &est);
+        sobol_runs = pts.len();
+    }
+    let mut report = assemble(&plan, config, &det, &design_y, &refined, output, sobol)?;
+    report.runs += sobol_runs;
+    report.sobol_runs = sobol_runs;
+    report.notes = notes(&report, refined.fresh_runs(), plan.solver_options().atol);
+    Ok(report)
 }
 
 /// What the loop needs of `config`, whose first design is `plan`'s
@@ -237,7 +296,8 @@ pub fn adaptive_report(
     refined: &Refined,
     output: Output,
 ) -> Result<AdaptiveReport> {
-    assemble(plan, config, det, design_y, refined, output)
+    let sobol = SobolParts::from_surrogates(refined, plan.n_points(), plan.basis().n_dims());
+    assemble(plan, config, det, design_y, refined, output, sobol)
 }
 
 /// Runs `count` simulations (natively in parallel), counting each in `done`.
@@ -268,7 +328,7 @@ fn run_parallel(
 }
 
 /// The runs × T matrix of one output.
-fn rows(runs: &[Trajectory], output: Output) -> DMatrix<f64> {
+fn rows_of(runs: &[Trajectory], output: Output) -> DMatrix<f64> {
     let t_len = runs.first().map_or(0, |r| r.t.len());
     DMatrix::from_fn(runs.len(), t_len, |i, k| runs[i].get(output)[k])
 }
@@ -288,6 +348,7 @@ fn assemble(
     design_y: &DMatrix<f64>,
     r: &Refined,
     output: Output,
+    mut sobol: SobolParts,
 ) -> Result<AdaptiveReport> {
     let t_len = design_y.ncols();
     let ids = plan.parameter_ids();
@@ -313,9 +374,6 @@ fn assemble(
     let mut std = vec![0.0; t_len];
     let mut density = vec![Vec::new(); t_len];
     let (mut p05, mut p50, mut p95) = (vec![0.0; t_len], vec![0.0; t_len], vec![0.0; t_len]);
-    let mut first: Vec<Vec<Option<f64>>> = vec![vec![None; t_len]; ids.len()];
-    let mut total: Vec<Vec<Option<f64>>> = vec![vec![None; t_len]; ids.len()];
-    let mut interval: Vec<Vec<Option<[f64; 2]>>> = vec![vec![None; t_len]; ids.len()];
     let (mut clipped, mut samples) = (0, 0);
     let mut pdf_edges = Vec::new();
     let mut place = |times: &[usize], pdf: PdfOverTime| {
@@ -338,9 +396,7 @@ fn assemble(
         }
         let coef = s.coef.select_columns(&times);
         place(&times, surrogate_pdf(&s.basis, &coef, &opts)?);
-        moments_and_sobol(
-            &s.basis, &coef, &times, &mut mean, &mut std, &mut first, &mut total,
-        );
+        moments(&coef, &times, &mut mean, &mut std);
     }
     let sampled: Vec<usize> = (0..t_len).filter(|&t| r.source[t] == Source::Sampling).collect();
     if !sampled.is_empty() {
@@ -353,12 +409,12 @@ fn assemble(
             mean[t] = m;
             std[t] = (col.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt();
         }
-        let mut sobol = SampledSobol {
-            first: &mut first,
-            total: &mut total,
-            interval: &mut interval,
-        };
-        sobol.place(&r.fresh_points, &direct, &sampled, config.seed)?;
+    }
+    // First-order indices from the direct runs where nothing else gives any.
+    let bare = sobol.uncovered();
+    if !bare.is_empty() && r.fresh_points.len() >= MIN_RUNS {
+        let est = first_order_given_data(&r.fresh_points, &r.fresh.select_columns(&bare), config.seed)?;
+        sobol.place_given_data(&bare, &est);
     }
     let paper_coef = plan.collocation().fit(design_y)?;
     let pdf_method: Vec<&'static str> = r
@@ -381,8 +437,8 @@ fn assemble(
             mean,
             std,
             quantiles: Quantiles { p05, p50, p95 },
-            sobol_first: ids.iter().cloned().zip(first).collect(),
-            sobol_total: ids.iter().cloned().zip(total).collect(),
+            sobol_first: ids.iter().cloned().zip(sobol.first.clone()).collect(),
+            sobol_total: ids.iter().cloned().zip(sobol.total.clone()).collect(),
             loo_error: loo_error(plan.collocation(), design_y, &paper_coef)?,
             pdf: PdfReport {
                 edges: pdf_edges,
@@ -411,83 +467,39 @@ fn assemble(
             .iter()
             .map(|&c| fresh_atol(config, c).unwrap_or(plan.solver_options().atol))
             .collect(),
-        sobol_first_interval: plan.parameter_ids().into_iter().zip(interval).collect(),
+        sobol_first_interval: plan
+            .parameter_ids()
+            .into_iter()
+            .zip(sobol.first_interval())
+            .collect(),
+        sobol_first_ci: plan
+            .parameter_ids()
+            .into_iter()
+            .zip(sobol.first_ci.clone())
+            .collect(),
+        sobol_total_ci: plan
+            .parameter_ids()
+            .into_iter()
+            .zip(sobol.total_ci.clone())
+            .collect(),
+        sobol_note: sobol.missing_reason(),
+        sobol_q2: sobol.q2.clone(),
+        sobol_source: std::mem::take(&mut sobol.source),
+        sobol_runs: 0,
+        sobol_clipped: sobol.clipped,
         notes: Vec::new(),
     };
     report.notes = notes(&report, r.fresh_runs(), plan.solver_options().atol);
     Ok(report)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn moments_and_sobol(
-    basis: &PceBasis,
-    coef: &DMatrix<f64>,
-    times: &[usize],
-    mean: &mut [f64],
-    std: &mut [f64],
-    first: &mut [Vec<Option<f64>>],
-    total: &mut [Vec<Option<f64>>],
-) {
+/// Mean and std of the times `times` from a surrogate's coefficients (their columns).
+fn moments(coef: &DMatrix<f64>, times: &[usize], mean: &mut [f64], std: &mut [f64]) {
     let m = crate::uq::statistics::mean(coef);
     let s = crate::uq::statistics::std(coef);
-    let (f, tt) = sobol_indices(basis, coef);
     for (c, &t) in times.iter().enumerate() {
         mean[t] = m[c];
         std[t] = s[c];
-        for k in 0..f.len() {
-            first[k][t] = Some(f[k][c]);
-            total[k][t] = Some(tt[k][c]);
-        }
-    }
-}
-
-/// The Sobol indices of the times shown from direct runs, `[dim][t]`.
-struct SampledSobol<'a> {
-    first: &'a mut [Vec<Option<f64>>],
-    total: &'a mut [Vec<Option<f64>>],
-    interval: &'a mut [Vec<Option<[f64; 2]>>],
-}
-
-impl SampledSobol<'_> {
-    /// With one uncertain input all the variance is its own: S1 = ST = 1
-    /// exactly (0 where the runs are constant to round-off, as the
-    /// surrogate's). With more, first-order indices from the runs
-    /// themselves, no run added; total indices stay null. Fewer runs than
-    /// an estimate needs leave them all null.
-    fn place(
-        &mut self,
-        points: &[Vec<f64>],
-        direct: &DMatrix<f64>,
-        times: &[usize],
-        seed: u64,
-    ) -> Result<()> {
-        if self.first.len() == 1 {
-            for (c, &t) in times.iter().enumerate() {
-                let col = direct.column(c);
-                let m = col.mean();
-                let var = col.iter().map(|v| (v - m) * (v - m)).sum::<f64>();
-                let s = if var <= 1e-24 * (m * m * col.len() as f64 + var) {
-                    0.0
-                } else {
-                    1.0
-                };
-                self.first[0][t] = Some(s);
-                self.total[0][t] = Some(s);
-                self.interval[0][t] = Some([s, s]);
-            }
-            return Ok(());
-        }
-        if points.len() < MIN_RUNS {
-            return Ok(());
-        }
-        let est = first_order_given_data(points, direct, seed)?;
-        for (k, first) in self.first.iter_mut().enumerate() {
-            for (c, &t) in times.iter().enumerate() {
-                first[t] = Some(est.first[k][c]);
-                self.interval[k][t] = Some([est.lo[k][c], est.hi[k][c]]);
-            }
-        }
-        Ok(())
     }
 }
 
@@ -528,6 +540,12 @@ pub fn notes(report: &AdaptiveReport, fresh_runs: usize, design_atol: f64) -> Ve
             span(t, &sampled, a, b)
         ));
     }
+    out.extend(super::sobol_report::sobol_notes(
+        t,
+        &report.sobol_source,
+        report.sobol_runs,
+        report.sobol_clipped,
+    ));
     let missed: Vec<usize> = (0..t.len())
         .filter(|&k| report.pdf_error[k] > report.target_error)
         .collect();
@@ -544,7 +562,7 @@ pub fn notes(report: &AdaptiveReport, fresh_runs: usize, design_atol: f64) -> Ve
 }
 
 /// "from 1.2 s to 4 s", or "at 40 of the times from 1.2 s to 4 s" when not all in between.
-fn span(t: &[f64], times: &[usize], a: usize, b: usize) -> String {
+pub(super) fn span(t: &[f64], times: &[usize], a: usize, b: usize) -> String {
     if times.len() == b - a + 1 {
         format!("from {} s to {} s", round(t[a]), round(t[b]))
     } else {

@@ -119,6 +119,9 @@ pub struct ChartMeta {
     /// static), shaded on the time series and the heatmap.
     #[serde(default)]
     pub off_rail: Vec<[f64; 2]>,
+    /// Why the Sobol chart's shaded times have no total index (adaptive).
+    #[serde(default)]
+    pub sobol_note: Option<String>,
 }
 
 /// Everything the heatmap, time series, spectrum, Sobol and LOO charts draw.
@@ -143,6 +146,14 @@ pub struct ChartData {
     pub fft_p95: Vec<f64>,
     /// An adaptive study's stated KS error per time (empty otherwise).
     pub pdf_error: Vec<f64>,
+    /// An adaptive study's 95 % intervals of the Sobol indices,
+    /// `[parameter][time]`, NaN where none (empty otherwise).
+    pub first_lo: Vec<Vec<f64>>,
+    pub first_hi: Vec<Vec<f64>>,
+    pub total_lo: Vec<Vec<f64>>,
+    pub total_hi: Vec<Vec<f64>>,
+    /// Per time 1 where the total index is not available (adaptive; empty otherwise).
+    pub total_missing: Vec<f64>,
 }
 
 impl ChartData {
@@ -169,6 +180,7 @@ impl ChartData {
                 target_error: None,
                 runs: None,
                 off_rail: r.off_rail.clone(),
+                sobol_note: None,
             },
             t: r.t.clone(),
             deterministic: r.deterministic.clone(),
@@ -185,6 +197,11 @@ impl ChartData {
             fft_p05: st.map(|s| s.p05.clone()).unwrap_or_default(),
             fft_p95: st.map(|s| s.p95.clone()).unwrap_or_default(),
             pdf_error: Vec::new(),
+            first_lo: Vec::new(),
+            first_hi: Vec::new(),
+            total_lo: Vec::new(),
+            total_hi: Vec::new(),
+            total_missing: Vec::new(),
         }
     }
 
@@ -215,6 +232,30 @@ impl ChartData {
         c.meta.target_error = Some(r.target_error);
         c.meta.runs = Some(r.runs);
         c.pdf_error = r.pdf_error.clone();
+        let end =
+            |by_id: &std::collections::BTreeMap<String, Vec<Option<[f64; 2]>>>, e: usize| -> Vec<Vec<f64>> {
+                c.meta
+                    .names
+                    .iter()
+                    .map(|n| {
+                        let row = by_id.get(n).map(Vec::as_slice).unwrap_or_default();
+                        (0..r.t.len())
+                            .map(|k| row.get(k).copied().flatten().map_or(f64::NAN, |i| i[e]))
+                            .collect()
+                    })
+                    .collect()
+            };
+        c.first_lo = end(&r.sobol_first_ci, 0);
+        c.first_hi = end(&r.sobol_first_ci, 1);
+        c.total_lo = end(&r.sobol_total_ci, 0);
+        c.total_hi = end(&r.sobol_total_ci, 1);
+        c.total_missing = (0..r.t.len())
+            .map(|k| f64::from(u8::from(r.sobol_note.get(k).copied().flatten().is_some())))
+            .collect();
+        if !c.total_missing.contains(&1.0) {
+            c.total_missing.clear();
+        }
+        c.meta.sobol_note = r.sobol_note.iter().flatten().next().map(|s| s.to_string());
         c
     }
 
@@ -255,6 +296,10 @@ impl ChartData {
         ] {
             w.vec(v);
         }
+        for rows in [&self.first_lo, &self.first_hi, &self.total_lo, &self.total_hi] {
+            w.rows(rows);
+        }
+        w.vec(&self.total_missing);
         (serde_json::to_string(&self.meta).unwrap_or_default(), w.0)
     }
 
@@ -278,6 +323,11 @@ impl ChartData {
             fft_p05: r.vec()?,
             fft_p95: r.vec()?,
             pdf_error: r.vec()?,
+            first_lo: r.rows()?,
+            first_hi: r.rows()?,
+            total_lo: r.rows()?,
+            total_hi: r.rows()?,
+            total_missing: r.vec()?,
         };
         r.end()?;
         let n = c.t.len();
@@ -325,6 +375,11 @@ impl ChartData {
             first: self.first.iter().map(|r| cut(r)).collect(),
             total: self.total.iter().map(|r| cut(r)).collect(),
             pdf_error: cut(&self.pdf_error),
+            first_lo: self.first_lo.iter().map(|r| cut(r)).collect(),
+            first_hi: self.first_hi.iter().map(|r| cut(r)).collect(),
+            total_lo: self.total_lo.iter().map(|r| cut(r)).collect(),
+            total_hi: self.total_hi.iter().map(|r| cut(r)).collect(),
+            total_missing: cut(&self.total_missing),
             ..self.clone()
         })
     }
@@ -400,7 +455,8 @@ impl ChartData {
     }
 
     pub fn draw_sobol<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, dpr: f64) -> Result<()> {
-        charts::sobol::draw(
+        let missing: Vec<bool> = self.total_missing.iter().map(|&m| m > 0.0).collect();
+        charts::sobol::draw_with(
             area,
             &charts::sobol::SobolChart {
                 t: &self.t,
@@ -408,6 +464,14 @@ impl ChartData {
                 first: &self.first,
                 total: &self.total,
                 style: style(dpr),
+            },
+            &charts::sobol::SobolIntervals {
+                first_lo: &self.first_lo,
+                first_hi: &self.first_hi,
+                total_lo: &self.total_lo,
+                total_hi: &self.total_hi,
+                missing_total: &missing,
+                missing_note: self.meta.sobol_note.as_deref(),
             },
         )
         .map_err(|m| Error::new("sobol-plot", m))

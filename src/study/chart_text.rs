@@ -251,6 +251,17 @@ impl ChartData {
                 self.t.get(k).map_or("–".into(), |t| num(*t))
             );
         }
+        if !self.first_lo.is_empty() {
+            s += " Bands and whiskers: 95 % intervals.";
+        }
+        let missing = self.total_missing.iter().filter(|&&m| m > 0.0).count();
+        if missing > 0 {
+            s += &format!(
+                " The total index is not available at {missing} of the {} times (shaded): {}.",
+                self.t.len(),
+                self.meta.sobol_note.as_deref().unwrap_or("no estimator applies")
+            );
+        }
         s
     }
 

@@ -16,6 +16,7 @@ mod monte_carlo;
 mod plan;
 mod presets;
 mod progress;
+mod sobol_report;
 mod spectrum;
 mod table;
 mod tables;
@@ -23,8 +24,8 @@ mod uncertain;
 mod view_state;
 
 pub use adaptive::{
-    adaptive_plan, adaptive_report, adaptive_study, check_adaptive, fresh_atol, refine_options, run_fresh,
-    run_fresh_at, AdaptiveReport, ADAPTIVE_ATOL, MAX_BUDGET, SAMPLING_ATOL,
+    adaptive_plan, adaptive_report, adaptive_study, adaptive_study_with, check_adaptive, fresh_atol,
+    refine_options, run_fresh, run_fresh_at, AdaptiveReport, ADAPTIVE_ATOL, MAX_BUDGET, SAMPLING_ATOL,
 };
 pub use analysis::{
     analyse, analyse_with_pdf, pdf_inputs, pdf_part, response_matrix, PceReport, PdfInputs, LOO_WARNING,

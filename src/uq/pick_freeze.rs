@@ -107,7 +107,12 @@ pub fn pick_freeze_indices(
             ),
         ));
     }
-    if y_a.iter().chain(y_b.iter()).chain(y_ab.iter()).any(|v| !v.is_finite()) {
+    if y_a
+        .iter()
+        .chain(y_b.iter())
+        .chain(y_ab.iter())
+        .any(|v| !v.is_finite())
+    {
         return Err(Error::new("output", "a response is not finite"));
     }
     let d = y_ab.nrows() / n;
