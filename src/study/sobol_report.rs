@@ -106,24 +106,42 @@ impl SobolParts {
     }
 
     /// With one input all the variance is its own: 1, or 0 where the
-    /// reported values are constant to round-off.
+    /// output is constant to round-off (the surrogate's coefficients where
+    /// the PDF is the surrogate's, named `surrogate` as before; else the
+    /// direct runs).
     fn one_input(&mut self, r: &Refined) {
-        for t in 0..self.source.len() {
-            let v = r.reported_values(t);
-            let n = v.len() as f64;
-            let m = v.iter().sum::<f64>() / n.max(1.0);
-            let var = v.iter().map(|x| (x - m) * (x - m)).sum::<f64>();
+        for (k, s) in r.surrogates.iter().enumerate() {
+            let times: Vec<usize> = (0..r.source.len())
+                .filter(|&t| r.source[t] == Source::Surrogate(k))
+                .collect();
+            if times.is_empty() {
+                continue;
+            }
+            let (f, _) = crate::uq::statistics::sobol_indices(&s.basis, &s.coef.select_columns(&times));
+            for (c, &t) in times.iter().enumerate() {
+                self.exact(t, f[0][c], "surrogate");
+            }
+        }
+        for t in (0..r.source.len()).filter(|&t| r.source[t] == Source::Sampling) {
+            let col = r.fresh.column(t);
+            let (n, m) = (col.len() as f64, col.mean());
+            let var = col.iter().map(|x| (x - m) * (x - m)).sum::<f64>();
             let s = if var <= 1e-24 * (m * m * n + var) {
                 0.0
             } else {
                 1.0
             };
-            self.first[0][t] = Some(s);
-            self.total[0][t] = Some(s);
-            self.first_ci[0][t] = Some([s, s]);
-            self.total_ci[0][t] = Some([s, s]);
-            self.source[t] = "one_input";
+            self.exact(t, s, "one_input");
         }
+    }
+
+    /// One input's exact index `s` at time `t`.
+    fn exact(&mut self, t: usize, s: f64, source: &'static str) {
+        self.first[0][t] = Some(s);
+        self.total[0][t] = Some(s);
+        self.first_ci[0][t] = Some([s, s]);
+        self.total_ci[0][t] = Some([s, s]);
+        self.source[t] = source;
     }
 
     /// The times no surrogate gives indices for.
