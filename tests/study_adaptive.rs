@@ -5,7 +5,9 @@ use serde_json::{json, Value};
 use std::collections::BTreeMap;
 use std::process::Command;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use wheelrail::study::{adaptive_study, analyse, run_all, Progress, Silent, StudyConfig, StudyPlan};
+use wheelrail::study::{
+    adaptive_study, adaptive_study_with, analyse, run_all, Progress, Silent, StudyConfig, StudyPlan,
+};
 use wheelrail::uq::refine::sampling_runs;
 
 fn config(v: Value) -> StudyConfig {
@@ -157,6 +159,46 @@ fn all_eight_at_once_from_fewer_runs_than_basis_terms() {
     }
     assert!(sampled > 0, "the test needs times shown from direct runs");
     assert!(r.pdf_error.iter().all(|e| (0.0..=1.0).contains(e)));
+}
+
+/// `--sobol-total` (the library's `adaptive_study_with`): a pick-freeze
+/// design within the budget the loop leaves, at the times no surrogate
+/// gives the indices; every index there with its interval, S1 ≤ ST.
+#[test]
+fn a_pick_freeze_design_gives_the_total_indices_no_surrogate_gives() {
+    let c = config(json!({"preset": "all", "set": {"t_end": 0.2}, "target_error": 0.2, "max_runs": 700}));
+    let r = adaptive_study_with(&c, &Silent, true).unwrap();
+    let plain = adaptive_study(&c, &Silent).unwrap();
+    let fresh: usize = r.rounds.iter().sum();
+    assert_eq!(r.runs, 1 + r.collocation.q + fresh + r.sobol_runs);
+    assert!(
+        r.runs <= 700 && r.sobol_runs > 0,
+        "{} runs, {} pick-freeze",
+        r.runs,
+        r.sobol_runs
+    );
+    let mut picked = 0;
+    for k in 0..r.t.len() {
+        // Where the plain study gives first order only, the design gives both.
+        let was = plain.sobol_source[k];
+        assert_eq!(
+            r.sobol_source[k],
+            if was == "given_data" { "pick_freeze" } else { was }
+        );
+        if r.sobol_source[k] != "pick_freeze" {
+            continue;
+        }
+        picked += 1;
+        for id in &r.collocation.parameters {
+            let (s1, st) = (r.sobol_first[id][k].unwrap(), r.sobol_total[id][k].unwrap());
+            let [l1, h1] = r.sobol_first_ci[id][k].unwrap();
+            let [lt, ht] = r.sobol_total_ci[id][k].unwrap();
+            assert!(0.0 <= l1 && l1 <= s1 && s1 <= h1 && h1 <= 1.0, "{id} at {k}");
+            assert!(0.0 <= lt && lt <= st && st <= ht && ht <= 1.0, "{id} at {k}");
+            assert!(s1 <= st, "{id} at {k}: {s1} > {st}");
+        }
+    }
+    assert!(picked > 0, "the test needs times no surrogate covers");
 }
 
 #[test]

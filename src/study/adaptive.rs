@@ -241,10 +241,18 @@ pub fn adaptive_study_with(
         sobol.place_pick_freeze(&uncovered, &est);
         sobol_runs = pts.len();
     }
+    let short = sobol_total && dims.len() > 1 && !uncovered.is_empty() && rows < MIN_ROWS;
     let mut report = assemble(&plan, config, &det, &design_y, &refined, output, sobol)?;
     report.runs += sobol_runs;
     report.sobol_runs = sobol_runs;
     report.notes = notes(&report, refined.fresh_runs(), plan.solver_options().atol);
+    if short {
+        report.notes.push(format!(
+            "--sobol-total: the budget leaves {left} runs, a pick-freeze design needs at least {} ({MIN_ROWS} rows of {} runs): raise --max-runs",
+            MIN_ROWS * (dims.len() + 1),
+            dims.len() + 1
+        ));
+    }
     Ok(report)
 }
 
