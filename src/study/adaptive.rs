@@ -548,8 +548,9 @@ pub fn notes(report: &AdaptiveReport, fresh_runs: usize, design_atol: f64) -> Ve
             span(t, &sampled, a, b)
         ));
     }
+    let span_of = |times: &[usize]| span(t, times, times[0], times[times.len() - 1]);
     out.extend(super::sobol_report::sobol_notes(
-        t,
+        &span_of,
         &report.sobol_source,
         report.sobol_runs,
         report.sobol_clipped,
@@ -570,7 +571,7 @@ pub fn notes(report: &AdaptiveReport, fresh_runs: usize, design_atol: f64) -> Ve
 }
 
 /// "from 1.2 s to 4 s", or "at 40 of the times from 1.2 s to 4 s" when not all in between.
-pub(super) fn span(t: &[f64], times: &[usize], a: usize, b: usize) -> String {
+fn span(t: &[f64], times: &[usize], a: usize, b: usize) -> String {
     if times.len() == b - a + 1 {
         format!("from {} s to {} s", round(t[a]), round(t[b]))
     } else {

@@ -223,15 +223,18 @@ fn candidate(r: &Refined, q0: usize, t: usize) -> Option<usize> {
 
 /// The notes on the Sobol indices: where the total indices are missing and
 /// why, where a pick-freeze design gave them, and what was clipped.
-pub fn sobol_notes(t: &[f64], source: &[&str], runs: usize, clipped: usize) -> Vec<String> {
+/// `span` names a set of times in words ("from 1.2 s to 4 s").
+pub fn sobol_notes(
+    span: &dyn Fn(&[usize]) -> String,
+    source: &[&str],
+    runs: usize,
+    clipped: usize,
+) -> Vec<String> {
     let at = |name: &str| -> Vec<usize> { (0..source.len()).filter(|&k| source[k] == name).collect() };
     let mut out = Vec::new();
     let mut say = |times: Vec<usize>, what: String| {
-        if let (Some(&a), Some(&b)) = (times.first(), times.last()) {
-            out.push(format!(
-                "the Sobol indices {} {what}",
-                super::adaptive::span(t, &times, a, b)
-            ));
+        if !times.is_empty() {
+            out.push(format!("the Sobol indices {} {what}", span(&times)));
         }
     };
     say(

@@ -27,8 +27,8 @@
 //! only about 63 % of the runs, which shifts its estimate more than its
 //! spread.
 //!
-//! Total indices need pick-freeze designs ((d + 2)·n runs) and are not
-//! estimated here: null in the report ("not available here").
+//! Total indices need a pick-freeze design (`pick_freeze`, (d + 1)·n more
+//! runs) or a validated surrogate (`sobol_total`); not estimated here.
 //!
 //! Why by hand: no crate computes given-data Sobol indices. The work is
 //! matrix products: per input and bin, the resamples' weights of its runs
