@@ -10,7 +10,7 @@ use plotters::prelude::*;
 use wheelrail::error::{Error, Result};
 use wheelrail::model::Output;
 use wheelrail::study::chart_data::ChartData;
-use wheelrail::study::{analyse, plan_fft, run_all_with, LOO_WARNING};
+use wheelrail::study::{adaptive_study_with, analyse, plan_fft, run_all_with, LOO_WARNING};
 
 /// The chart names of `--chart`, each with the title of the page's card.
 const CHARTS: [(&str, &str); 5] = [
@@ -66,7 +66,15 @@ pub fn run(args: &PlotArgs, ui: Ui) -> Result<()> {
     drop(bar);
     let report = analyse(&plan, &det, &runs, None)?;
     let fft = plan_fft(&plan, &det, &runs)?;
-    let data = ChartData::from_reports(output, &report, &fft);
+    // `--adaptive` given: the adaptive study's charts as the page draws
+    // them once refined (the spectrum stays the paper's design's, as there).
+    let data = if args.uq.adaptive {
+        let bar = ui.bar("plot --adaptive", plan.config().max_runs);
+        let adaptive = adaptive_study_with(plan.config(), &bar.stage(0, 0), args.uq.sobol_total)?;
+        ChartData::from_adaptive(output, &adaptive, &fft)
+    } else {
+        ChartData::from_reports(output, &report, &fft)
+    };
     let text = svg(&data, chart, (width, height))?;
     out.write(&|w| w.write_all(text.as_bytes()))
 }
