@@ -541,6 +541,48 @@ fn sobol_draws_a_line_per_parameter_and_legend() {
     assert!(svg.contains("Sobol index"));
 }
 
+/// With intervals: a band per first-order line, whiskers on the totals,
+/// the times without a total index shaded, the legend saying why; bad
+/// shapes refused by name.
+#[test]
+fn sobol_draws_intervals_and_marks_the_missing_totals() {
+    let t = times();
+    let (names, first, total) = sobol_data(&t);
+    let chart = SobolChart {
+        t: &t,
+        names: &names,
+        first: &first,
+        total: &total,
+        style: Style::default(),
+    };
+    let around = |rows: &[Vec<f64>], d: f64| -> Vec<Vec<f64>> {
+        rows.iter()
+            .map(|r| r.iter().map(|v| (v + d).clamp(0.0, 1.0)).collect())
+            .collect()
+    };
+    let (first_lo, first_hi) = (around(&first, -0.05), around(&first, 0.05));
+    let (total_lo, total_hi) = (around(&total, -0.05), around(&total, 0.05));
+    let missing: Vec<bool> = (0..t.len()).map(|k| k < t.len() / 4).collect();
+    let ci = sobol::SobolIntervals {
+        first_lo: &first_lo,
+        first_hi: &first_hi,
+        total_lo: &total_lo,
+        total_hi: &total_hi,
+        missing_total: &missing,
+        missing_note: Some("no total index: a reason"),
+    };
+    let plain = render("sobol", W, H, |a| sobol::draw(a, &chart)).unwrap();
+    let svg = render("sobol", W, H, |a| sobol::draw_with(a, &chart, &ci)).unwrap();
+    assert!(svg.contains("95 % interval") && svg.contains("no total index: a reason"));
+    assert!(svg.matches("<polygon").count() >= plain.matches("<polygon").count() + names.len());
+    let short = sobol::SobolIntervals {
+        first_lo: &first_lo[..1],
+        ..ci
+    };
+    let e = render("sobol", W, H, |a| sobol::draw_with(a, &chart, &short)).unwrap_err();
+    assert!(e.contains("first_lo"), "{e}");
+}
+
 #[test]
 fn loo_draws_threshold_and_shading() {
     let t = times();
