@@ -166,13 +166,13 @@ fn all_eight_at_once_from_fewer_runs_than_basis_terms() {
 /// gives the indices; every index there with its interval, S1 ≤ ST.
 #[test]
 fn a_pick_freeze_design_gives_the_total_indices_no_surrogate_gives() {
-    let c = config(json!({"preset": "all", "set": {"t_end": 0.2}, "target_error": 0.2, "max_runs": 700}));
+    let c = config(json!({"preset": "all", "set": {"t_end": 0.2}, "target_error": 0.13, "max_runs": 1300}));
     let r = adaptive_study_with(&c, &Silent, true).unwrap();
     let plain = adaptive_study(&c, &Silent).unwrap();
     let fresh: usize = r.rounds.iter().sum();
     assert_eq!(r.runs, 1 + r.collocation.q + fresh + r.sobol_runs);
     assert!(
-        r.runs <= 700 && r.sobol_runs > 0,
+        r.runs <= 1300 && r.sobol_runs > 0,
         "{} runs, {} pick-freeze",
         r.runs,
         r.sobol_runs

@@ -8,7 +8,7 @@ use nalgebra::DMatrix;
 use wheelrail::uq::basis::PceBasis;
 use wheelrail::uq::fit::Collocation;
 use wheelrail::uq::jacobi::Jacobi;
-use wheelrail::uq::pick_freeze::{ab_points, b_points, pick_freeze_indices, PickFreezeSobol};
+use wheelrail::uq::pick_freeze::{ab_points, b_points, pick_freeze_indices, PickFreezeSobol, MIN_ROWS};
 use wheelrail::uq::sobol_total::{surrogate_sobol, validate, Q2_MIN};
 
 /// The fixed seeds every coverage is counted over.
@@ -137,6 +137,14 @@ fn pick_freeze_intervals_cover_ishigami() {
             check("ishigami", &s.first, &s.first_ci, &s.total, &s.total_ci, &truth)
         }),
     );
+    // The fewest rows the study runs a design with.
+    coverage(
+        "ishigami, 100 rows",
+        seeds().map(|seed| {
+            let s = pick_freeze(3, MIN_ROWS, seed, ishigami);
+            check("ishigami", &s.first, &s.first_ci, &s.total, &s.total_ci, &truth)
+        }),
+    );
 }
 
 #[test]
@@ -149,12 +157,19 @@ fn pick_freeze_intervals_cover_the_g_function() {
             check("g", &s.first, &s.first_ci, &s.total, &s.total_ci, &truth)
         }),
     );
+    coverage(
+        "g, 100 rows",
+        seeds().map(|seed| {
+            let s = pick_freeze(4, MIN_ROWS, seed, g_function);
+            check("g", &s.first, &s.first_ci, &s.total, &s.total_ci, &truth)
+        }),
+    );
 }
 
 #[test]
 fn pick_freeze_refuses_mismatched_runs_and_is_deterministic() {
-    let y = DMatrix::from_element(20, 2, 1.0);
-    let e = pick_freeze_indices(&y, &y.rows(0, 10).into_owned(), &y, 1).unwrap_err();
+    let y = DMatrix::from_element(MIN_ROWS, 2, 1.0);
+    let e = pick_freeze_indices(&y, &y.rows(0, MIN_ROWS - 1).into_owned(), &y, 1).unwrap_err();
     assert_eq!(e.field, "runs");
     let mut bad = y.clone();
     bad[(3, 1)] = f64::NAN;

@@ -26,8 +26,9 @@ use rand_pcg::Pcg64;
 
 /// Bootstrap resamples behind each interval.
 pub const BOOTSTRAP: usize = 200;
-/// The fewest rows N an estimate is made from.
-pub const MIN_ROWS: usize = 10;
+/// The fewest rows N an estimate is made from: the bootstrap's coverage
+/// is checked from here on (tests/uq_sobol_total.rs), not below.
+pub const MIN_ROWS: usize = 100;
 
 /// Indices per input and time, `[dim][t]`, with their 95 % intervals.
 #[derive(Debug, Clone, PartialEq)]
