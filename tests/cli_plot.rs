@@ -164,31 +164,36 @@ fn each_svg_carries_its_text_alternative() {
 }
 
 #[test]
-fn an_adaptive_study_file_is_drawn_by_the_papers_method_and_says_so() {
+fn an_adaptive_study_file_is_drawn_as_the_adaptive_study_as_in_the_page() {
     let dir = out_path("adaptive");
     std::fs::create_dir_all(&dir).unwrap();
-    let svg = dir.join("loo.svg");
-    let run = |state: &str| {
-        let config = dir.join("state.json");
+    let run = |name: &str, state: &str, flags: &[&str]| {
+        let config = dir.join(format!("{name}.json"));
+        let svg = dir.join(format!("{name}.svg"));
         std::fs::write(&config, state).unwrap();
-        let out = wheelrail(&[
+        let mut args = vec![
             "plot",
             "--chart",
-            "loo",
+            "pdf",
             "--config",
             config.to_str().unwrap(),
             "--out",
             svg.to_str().unwrap(),
-        ]);
+        ];
+        args.extend_from_slice(flags);
+        let out = wheelrail(&args);
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        String::from_utf8_lossy(&out.stderr).into_owned()
+        std::fs::read_to_string(&svg).unwrap()
     };
+    let base = r#""preset": "marr", "samples": 500, "set": {"t_end": 1}, "fft": {"t0": 0.2, "t1": 1}"#;
     // the page's view state without "adaptive": false is the adaptive study
-    let page = r#"{"preset": "marr", "samples": 500, "set": {"t_end": 1}, "fft": {"t0": 0.2, "t1": 1}}"#;
-    assert!(run(page).contains("warning: plot draws the paper's method"));
-    let paper = r#"{"preset": "marr", "samples": 500, "set": {"t_end": 1}, "fft": {"t0": 0.2, "t1": 1}, "adaptive": false}"#;
-    assert!(
-        !run(paper).contains("warning"),
-        "no warning for the paper's method"
+    let page = run("page", &format!("{{{base}}}"), &[]);
+    let paper = run("paper", &format!(r#"{{{base}, "adaptive": false}}"#), &[]);
+    let flagged = run(
+        "flagged",
+        &format!(r#"{{{base}, "adaptive": false}}"#),
+        &["--adaptive"],
     );
+    assert_ne!(page, paper, "the adaptive study's picture is not the paper's");
+    assert_eq!(page, flagged, "a study file's adaptive study is --adaptive's");
 }

@@ -5,7 +5,9 @@ use serde_json::{json, Value};
 use std::collections::BTreeMap;
 use std::process::Command;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use wheelrail::study::{adaptive_study, analyse, run_all, Progress, Silent, StudyConfig, StudyPlan};
+use wheelrail::study::{
+    adaptive_study, adaptive_study_with, analyse, run_all, Progress, Silent, StudyConfig, StudyPlan,
+};
 use wheelrail::uq::refine::sampling_runs;
 
 fn config(v: Value) -> StudyConfig {
@@ -125,8 +127,15 @@ fn all_eight_at_once_from_fewer_runs_than_basis_terms() {
         for id in &r.collocation.parameters {
             let interval = r.sobol_first_interval[id][k];
             match (r.sobol_first[id][k], r.sobol_total[id][k]) {
+                // From a surrogate: the PDF's (no legacy interval) or one
+                // whose validation Q² passes (its interval).
                 (Some(s1), Some(st)) => {
-                    assert!(r.pdf_method[k] == "surrogate" && interval.is_none());
+                    let source = r.sobol_source[k];
+                    assert!(source == "surrogate" || source == "surrogate_q2", "{source}");
+                    assert_eq!(interval.is_none(), source == "surrogate");
+                    if source == "surrogate_q2" {
+                        assert!(r.sobol_q2[k].unwrap() >= 0.9);
+                    }
                     assert!((0.0..=1.0).contains(&s1) && s1 <= st + 1e-12 && st <= 1.0 + 1e-12);
                     sum_first += s1;
                 }
@@ -134,6 +143,8 @@ fn all_eight_at_once_from_fewer_runs_than_basis_terms() {
                 (Some(s1), None) => {
                     let [lo, hi] = interval.expect("an interval");
                     assert_eq!(r.pdf_method[k], "sampling");
+                    assert_eq!(r.sobol_source[k], "given_data");
+                    assert!(r.sobol_note[k].is_some() && r.sobol_total_ci[id][k].is_none());
                     assert!(
                         0.0 <= lo && lo <= s1 && s1 <= hi && hi <= 1.0,
                         "{id} at {k}: {lo} {s1} {hi}"
@@ -148,6 +159,46 @@ fn all_eight_at_once_from_fewer_runs_than_basis_terms() {
     }
     assert!(sampled > 0, "the test needs times shown from direct runs");
     assert!(r.pdf_error.iter().all(|e| (0.0..=1.0).contains(e)));
+}
+
+/// `--sobol-total` (the library's `adaptive_study_with`): a pick-freeze
+/// design within the budget the loop leaves, at the times no surrogate
+/// gives the indices; every index there with its interval, S1 ≤ ST.
+#[test]
+fn a_pick_freeze_design_gives_the_total_indices_no_surrogate_gives() {
+    let c = config(json!({"preset": "all", "set": {"t_end": 0.2}, "target_error": 0.13, "max_runs": 1300}));
+    let r = adaptive_study_with(&c, &Silent, true).unwrap();
+    let plain = adaptive_study(&c, &Silent).unwrap();
+    let fresh: usize = r.rounds.iter().sum();
+    assert_eq!(r.runs, 1 + r.collocation.q + fresh + r.sobol_runs);
+    assert!(
+        r.runs <= 1300 && r.sobol_runs > 0,
+        "{} runs, {} pick-freeze",
+        r.runs,
+        r.sobol_runs
+    );
+    let mut picked = 0;
+    for k in 0..r.t.len() {
+        // Where the plain study gives first order only, the design gives both.
+        let was = plain.sobol_source[k];
+        assert_eq!(
+            r.sobol_source[k],
+            if was == "given_data" { "pick_freeze" } else { was }
+        );
+        if r.sobol_source[k] != "pick_freeze" {
+            continue;
+        }
+        picked += 1;
+        for id in &r.collocation.parameters {
+            let (s1, st) = (r.sobol_first[id][k].unwrap(), r.sobol_total[id][k].unwrap());
+            let [l1, h1] = r.sobol_first_ci[id][k].unwrap();
+            let [lt, ht] = r.sobol_total_ci[id][k].unwrap();
+            assert!(0.0 <= l1 && l1 <= s1 && s1 <= h1 && h1 <= 1.0, "{id} at {k}");
+            assert!(0.0 <= lt && lt <= st && st <= ht && ht <= 1.0, "{id} at {k}");
+            assert!(s1 <= st, "{id} at {k}: {s1} > {st}");
+        }
+    }
+    assert!(picked > 0, "the test needs times no surrogate covers");
 }
 
 #[test]

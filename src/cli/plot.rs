@@ -10,7 +10,7 @@ use wheelrail::error::{Error, Result};
 use wheelrail::model::Output;
 use wheelrail::study::chart_data::ChartData;
 use wheelrail::study::chart_svg::{chart_name, default_height, size, svg, DEFAULT_WIDTH};
-use wheelrail::study::{analyse, plan_fft, run_all_with};
+use wheelrail::study::{adaptive_study_with, analyse, plan_fft, run_all_with};
 
 pub fn run(args: &PlotArgs, ui: Ui) -> Result<()> {
     let chart = chart_name(&args.chart)?;
@@ -37,10 +37,6 @@ pub fn run(args: &PlotArgs, ui: Ui) -> Result<()> {
         // The page's first picture: the paper's one-parameter case.
         config.preset = Some("marr".into());
     }
-    if config.adaptive {
-        // said, not refused: a study file is the adaptive study unless it says otherwise
-        eprintln!("warning: plot draws the paper's method (the surrogate of the design runs), not the adaptive study's refined picture, which only the page draws (its SVG download); give \"adaptive\": false in the study file to say so");
-    }
     let series = Output::from_id(&config.fft.series)
         .into_iter()
         .collect::<Vec<_>>();
@@ -54,7 +50,16 @@ pub fn run(args: &PlotArgs, ui: Ui) -> Result<()> {
     drop(bar);
     let report = analyse(&plan, &det, &runs, None)?;
     let fft = plan_fft(&plan, &det, &runs)?;
-    let data = ChartData::from_reports(output, &report, &fft);
+    // The adaptive study (`--adaptive`, or a study file without
+    // `"adaptive": false`, as the page reads it): its charts as the page draws
+    // them once refined (the spectrum stays the paper's design's, as there).
+    let data = if plan.config().adaptive {
+        let bar = ui.bar("plot --adaptive", plan.config().max_runs);
+        let adaptive = adaptive_study_with(plan.config(), &bar.stage(0, 0), args.uq.sobol_total)?;
+        ChartData::from_adaptive(output, &adaptive, &fft)
+    } else {
+        ChartData::from_reports(output, &report, &fft)
+    };
     let text = svg(&data, chart, (width, height))?;
     out.write(&|w| w.write_all(text.as_bytes()))
 }
