@@ -3,6 +3,7 @@
 #   make web-build   cargo build the cdylib for wasm32 + wasm-bindgen (+ wasm-opt) into www/pkg (settings:
 #                    wasm-pack.toml); copies what the model page needs into www/ (web-model)
 #   make dist        the built page as static files in dist/ (every top-level www/ file, pkg/, vendor/)
+#   make single      dist/wheelrail-offline.html: the site as one file that runs from file://, offline
 #   make web-serve   build, then serve www/ on http://127.0.0.1:$(PORT)/ (PORT=8080 by default)
 #   make web-test    wasm-bindgen tests on node (against native fixtures) + browser end-to-end tests (on dist/)
 #   make web-test-firefox  the Firefox smoke suite alone (web-test-e2e runs it with the others)
@@ -39,7 +40,7 @@ WEB_VENDORED  := $(WEB_NODE_MODULES)/marked/lib/marked.esm.js:marked.esm.js \
                  $(WEB_NODE_MODULES)/temml/dist/Temml.woff2:Temml.woff2
 DIST          ?= dist
 
-.PHONY: web-tools web-build web-model web-serve web-test web-test-wasm web-test-e2e web-fixtures web-measure web-compare dist
+.PHONY: web-tools web-build web-model web-serve web-test web-test-wasm web-test-e2e web-fixtures web-measure web-compare dist single
 
 web-tools:
 	bash scripts/install-web-tools.sh
@@ -76,6 +77,11 @@ dist: web-build
 	cp $(WEB_VENDOR)/* $(DIST)/vendor/
 	@echo "dist: $$(find $(DIST) -type f | wc -l) files, $$(du -sk $(DIST) | cut -f1) KiB: copy it to any static host (README: Publishing the page)"
 
+# The site as one HTML file for a classroom without a server: every page, script, worker, style,
+# the wasm and the docs inlined (esbuild bundles the modules); opened from disk it runs offline.
+single: dist
+	$(WEB_NODE) scripts/single.mjs $(DIST)
+
 web-serve: web-build
 	@echo "wheelrail: open http://127.0.0.1:$(PORT)/"
 	PORT=$(PORT) $(WEB_NODE) scripts/serve.mjs www
@@ -100,7 +106,7 @@ web-test-wasm: web-fixtures
 	  $(WEB_CARGO) test --release --target wasm32-unknown-unknown $(WEB_CARGO_ARGS) $(WEB_WASM_TESTS)
 
 # The browser tests run on dist/, the site as published, served by a plain static server.
-web-test-e2e: dist web-fixtures
+web-test-e2e: dist single web-fixtures
 	@bash scripts/phase.sh "browsers: the page's end-to-end tests"
 	cd tests/e2e && WHEELRAIL_WWW=$(abspath $(DIST)) WHEELRAIL_CLI="$(WEB_CLI)" $(WEB_NODE) --test --test-concurrency=1 *.test.mjs
 

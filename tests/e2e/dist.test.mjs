@@ -38,8 +38,9 @@ test('dist/ holds every page of www/ and what it needs, nothing else', { skip: !
     assert.ok(!/\.(map|d\.ts|rs|test\.mjs)$/.test(f) && !f.startsWith('tests/'), `no source, map or test: ${f}`);
     assert.ok(/^(pkg|vendor)\//.test(f) || !f.includes('/'), `only pkg/ and vendor/ below the top: ${f}`);
   }
-  // every top-level file of dist/ is a top-level file of www/ (or generated there by the build)
-  for (const f of got.filter((f) => !f.includes('/'))) assert.ok(fs.existsSync(path.join(source, f)), `${f} comes from www/`);
+  // every top-level file of dist/ is a top-level file of www/ (or generated there by the build),
+  // but the offline single file (make single)
+  for (const f of got.filter((f) => !f.includes('/') && f !== 'wheelrail-offline.html')) assert.ok(fs.existsSync(path.join(source, f)), `${f} comes from www/`);
 });
 
 test('the page and the model page load from dist/ without a failed request', { skip: !isDist && 'not run on dist/' }, async () => {

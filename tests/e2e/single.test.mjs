@@ -1,0 +1,147 @@
+// The offline single file (make single: dist/wheelrail-offline.html, scripts/single.mjs) opened
+// from file:// with the network off, in Chromium (playwright-core: an offline context, and every
+// request that is not file:, blob: or data: aborted) and in Firefox (firefox-esr: its network
+// sent to a closed port, firefox-lib.mjs): it runs studies with the native CLI's numbers
+// (target/web-fixtures, as the served page's suites), shows the model page, and moves between its
+// pages. And dist/'s own pages, opened from disk, say at once why they cannot run and name it.
+// Run: make web-test-e2e (builds dist and the single file), or after make single web-fixtures:
+//   cd tests/e2e && WHEELRAIL_WWW=$PWD/../../dist node --test single.test.mjs
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { pathToFileURL } from 'node:url';
+import { start, openPage, here, www } from './lib.mjs';
+import * as firefox from './firefox-lib.mjs';
+
+const SINGLE = path.join(www, 'wheelrail-offline.html');
+const single = pathToFileURL(SINGLE).href;
+const FIXTURES = path.resolve(here, '../../target/web-fixtures');
+const skip = !fs.existsSync(SINGLE) && `${SINGLE} is missing: run make single (WHEELRAIL_WWW=dist)`;
+
+function fixture(name) {
+  const file = path.join(FIXTURES, name);
+  assert.ok(fs.existsSync(file), `${file} is missing: run make web-fixtures`);
+  return JSON.parse(fs.readFileSync(file, 'utf8'));
+}
+
+// the tolerance of tests/wasm_engine.rs for the Beta(2, 2) preset (the linear algebra's rounding);
+// uniform marr is bit for bit (firefox.test.mjs)
+const TOL_STATS = 1e-10;
+const relTo = (got, want, series) => Math.abs(got - want) / Math.max(...series.map(Math.abs));
+const LOCAL = /^(file|blob|data|about):/;
+
+let env;
+before(async () => {
+  if (skip) return;
+  env = await start();
+  await env.context.setOffline(true);
+  await env.context.route('**', (route) => (LOCAL.test(route.request().url()) ? route.continue() : route.abort()));
+});
+after(async () => {
+  if (env) await env.close();
+});
+
+/** A Chromium page of the offline context that records every request that is not local. */
+async function offlinePage(url) {
+  const page = await openPage(env.context);
+  page.offsite = [];
+  page.on('request', (r) => LOCAL.test(r.url()) || page.offsite.push(r.url()));
+  if (url) await page.goto(url);
+  return page;
+}
+
+async function loaded(page) {
+  await page.waitForFunction(() => window.wheelrail && window.wheelrail.firstRun, null, { timeout: 60000 });
+  return page.evaluate(() => window.wheelrail.firstRun);
+}
+
+/** The marr preset's summary against the CLI's, and uniform marr's bit for bit. */
+async function assertCliNumbers(run) {
+  const fx = fixture('pce_marr.json');
+  const fu = fixture('pce_marr_uniform.json');
+  const s = await run({ preset: 'marr', adaptive: false });
+  assert.deepEqual([s.S, s.Q, s.output], [fx.collocation.S, fx.collocation.Q, fx.output]);
+  assert.ok(relTo(s.mean_last, fx.mean.at(-1), fx.mean) <= TOL_STATS, `mean at the last sample: ${s.mean_last} vs ${fx.mean.at(-1)}`);
+  assert.ok(relTo(s.std_last, fx.std.at(-1), fx.std) <= TOL_STATS, `std at the last sample: ${s.std_last} vs ${fx.std.at(-1)}`);
+  const u = await run({ uncertain: ['marr'], alpha: 0, beta: 0, adaptive: false });
+  assert.deepEqual([u.S, u.Q, u.cond, u.mean_last, u.std_last], [fu.collocation.S, fu.collocation.Q, fu.collocation.cond, fu.mean.at(-1), fu.std.at(-1)], 'uniform marr: bit for bit');
+}
+
+const T = { timeout: 120000, skip };
+
+test('Chromium: the single file from file://, offline, gives the CLI\'s numbers', T, async () => {
+  // a link's study (the paper's method on marr) is the load's own: it must draw from the file alone
+  const page = await offlinePage(`${single}?preset=marr&adaptive=0`);
+  const first = await loaded(page);
+  assert.ok(first && first.Q >= first.S && Number.isFinite(first.mean_last), JSON.stringify(first));
+  await assertCliNumbers((c) => page.evaluate((c) => window.wheelrail.run(c), c));
+  // an adaptive study (the fit worker's refinement and fresh runs) reaches the CLI's runs
+  const fa = fixture('pce_marr_adaptive.json');
+  const a = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', adaptive: true, set: { t_end: 1 } }));
+  assert.deepEqual([a.complete, a.runs], [true, fa.runs], 'the adaptive study: the CLI\'s runs');
+  // the preview's worker, started from its blob: as the others
+  const r = await page.evaluate(() => window.wheelrail.preview({ set: { train_speed: 30 } }));
+  assert.ok(r.steps > 100, JSON.stringify(r));
+  assert.equal(new URL(page.url()).protocol, 'file:');
+  assert.deepEqual(page.offsite, [], 'nothing but the file (and its blob: and data: URLs) is asked for');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('Chromium: the model page and the links between the pages work inside the single file', T, async () => {
+  const page = await offlinePage(`${single}?page=model#s9`);
+  await page.waitForFunction(() => document.body.dataset.model === 'shown', null, { timeout: 30000 });
+  assert.ok((await page.locator('#model math').count()) > 20, 'the math is rendered');
+  assert.ok(await page.evaluate(() => document.fonts.check('16px Temml')), 'the math font is inlined');
+  assert.ok(await page.evaluate(() => document.getElementById('s9').getBoundingClientRect().top < 100), 'the hash scrolled to §9');
+  // ← back to the simulator, then its link to the model description: each a page of the file
+  await page.click('text=back to the simulator');
+  await page.waitForFunction(() => window.wheelrail && window.wheelrail.ready, null, { timeout: 30000 });
+  assert.equal(page.url(), single);
+  const links = await page.evaluate(() => ({
+    model: document.getElementById('model-link').href,
+    s12: document.querySelector('a[href$="#s12"]').href,
+  }));
+  assert.deepEqual(links, { model: `${single}?page=model`, s12: `${single}?page=model#s12` });
+  await page.goto(`${single}?page=gallery`);
+  await page.waitForFunction(() => /^Ready/.test(document.getElementById('gallery-status').textContent), null, { timeout: 30000 });
+  const open = await page.evaluate(() => document.querySelector('a.open').href);
+  assert.ok(open.startsWith(`${single}?`) && !open.includes('page='), `a figure opens in the simulator of the file: ${open}`);
+  assert.deepEqual(page.offsite, []);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('dist/\'s pages opened from disk say at once why they cannot run and name the single file', T, async () => {
+  const pages = fs.readdirSync(www).filter((f) => f.endsWith('.html') && f !== 'wheelrail-offline.html');
+  assert.ok(pages.includes('index.html') && pages.includes('model.html'));
+  for (const p of pages) {
+    const page = await offlinePage(pathToFileURL(path.join(www, p)).href);
+    const notice = page.getByRole('alert').filter({ hasText: 'cannot run from a file' });
+    await notice.waitFor({ timeout: 10000 });
+    const link = await notice.locator('a').evaluate((a) => a.href);
+    assert.equal(link, single, `${p}: the notice links to the single file beside it`);
+    await page.close();
+  }
+});
+
+test('Firefox: the single file from file://, offline, gives the CLI\'s numbers and shows the model page', T, async () => {
+  const fx = await firefox.start();
+  try {
+    const page = await firefox.openPage(fx);
+    const offsite = [];
+    page.on('request', (r) => LOCAL.test(r.url()) || offsite.push(r.url()));
+    await page.goto(`${single}?preset=marr&adaptive=0`);
+    const first = await firefox.loaded(page);
+    assert.ok(first && Number.isFinite(first.mean_last), JSON.stringify(first));
+    await assertCliNumbers((c) => page.evaluate((c) => window.wheelrail.run(c), c));
+    await page.goto(`${single}?page=model#s9`);
+    await firefox.waitFor(page, 'the model page', () => document.body.dataset.model === 'shown');
+    assert.ok((await page.$$eval('#model math', (m) => m.length)) > 20);
+    assert.deepEqual(offsite, [], 'nothing but the file is asked for');
+    assert.deepEqual(page.errors, []);
+  } finally {
+    await fx.close();
+  }
+});
