@@ -116,7 +116,8 @@
     Object.defineProperty(pageLocation, key, {
       enumerable: true,
       get() {
-        if (key === 'search') return route.search;
+        // the top window's from its address (history and the back button change it)
+        if (key === 'search') return own ? routeOf(location.href, route.page).search : route.search;
         if (key === 'hash') return own ? location.hash : route.hash;
         return locationOf()[key];
       },
