@@ -25,11 +25,12 @@
   const INDEX = 'index.html';
   const nameOf = (page) => page.replace(/\.html$/, '');
 
+  /** A query's parameters but page=, as written (the page's links keep their own spelling). */
+  const withoutPage = (search) => (search || '').replace(/^\?/, '').split('&').filter((p) => p && !/^page(=|$)/.test(p)).join('&');
+
   /** A URL in this file for a page of the site: {page, search (the page's own query), hash}. */
   function singleHref({ page, search, hash }) {
-    const q = new URLSearchParams(search);
-    q.delete('page');
-    const rest = q.toString();
+    const rest = withoutPage(search);
     const query = page === INDEX ? rest : `page=${nameOf(page)}${rest ? `&${rest}` : ''}`;
     return `${FILE}${query ? `?${query}` : ''}${hash || ''}`;
   }
@@ -38,12 +39,11 @@
    *  file (`from`: the page a URL of this file without page= stays on), else null. */
   function routeOf(u, from) {
     const url = new URL(u, currentHref());
-    const q = new URLSearchParams(url.search);
     if (url.href.replace(/[?#].*$/, '') === FILE) {
-      const named = q.get('page');
-      q.delete('page');
+      const named = new URLSearchParams(url.search).get('page');
       const page = named ? `${named}.html` : from;
-      return data.pages[page] === undefined ? null : { page, search: q.toString() ? `?${q}` : '', hash: url.hash };
+      const rest = withoutPage(url.search);
+      return data.pages[page] === undefined ? null : { page, search: rest ? `?${rest}` : '', hash: url.hash };
     }
     if (!url.href.startsWith(BASE)) return null;
     const rel = url.href.slice(BASE.length).replace(/[?#].*$/, '') || INDEX;

@@ -70,6 +70,31 @@ async function assertCliNumbers(run) {
 
 const T = { timeout: 120000, skip };
 
+// Firefox first: its content processes take a while to go after it closes, while Chromium's tests run
+test('Firefox: the single file from file://, offline, gives the CLI\'s numbers and shows the model page; dist/ says why it cannot', T, async () => {
+  const fx = await firefox.start();
+  try {
+    const page = await firefox.openPage(fx);
+    const offsite = [];
+    page.on('request', (r) => LOCAL.test(r.url()) || offsite.push(r.url()));
+    await page.goto(`${single}?preset=marr&adaptive=0`);
+    const first = await firefox.loaded(page);
+    assert.ok(first && Number.isFinite(first.mean_last), JSON.stringify(first));
+    await assertCliNumbers((c) => page.evaluate((c) => window.wheelrail.run(c), c));
+    await page.goto(`${single}?page=model#s9`);
+    await firefox.waitFor(page, 'the model page', () => document.body.dataset.model === 'shown');
+    assert.ok((await page.$$eval('#model math', (m) => m.length)) > 20);
+    assert.deepEqual(offsite, [], 'nothing but the file is asked for');
+    assert.deepEqual(page.errors, []);
+    // dist/'s simulator from disk: Firefox runs its modules there, but not its fetch: the notice says why
+    await page.goto(pathToFileURL(path.join(www, 'index.html')).href);
+    await firefox.waitFor(page, 'the file:// notice', () => !!document.getElementById('file-notice'));
+    assert.equal(await page.$eval('#file-notice[role=alert] a', (a) => a.href), single);
+  } finally {
+    await fx.close();
+  }
+});
+
 test('Chromium: the single file from file://, offline, gives the CLI\'s numbers', T, async () => {
   // a link's study (the paper's method on marr) is the load's own: it must draw from the file alone
   const page = await offlinePage(`${single}?preset=marr&adaptive=0`);
@@ -123,25 +148,5 @@ test('dist/\'s pages opened from disk say at once why they cannot run and name t
     const link = await notice.locator('a').evaluate((a) => a.href);
     assert.equal(link, single, `${p}: the notice links to the single file beside it`);
     await page.close();
-  }
-});
-
-test('Firefox: the single file from file://, offline, gives the CLI\'s numbers and shows the model page', T, async () => {
-  const fx = await firefox.start();
-  try {
-    const page = await firefox.openPage(fx);
-    const offsite = [];
-    page.on('request', (r) => LOCAL.test(r.url()) || offsite.push(r.url()));
-    await page.goto(`${single}?preset=marr&adaptive=0`);
-    const first = await firefox.loaded(page);
-    assert.ok(first && Number.isFinite(first.mean_last), JSON.stringify(first));
-    await assertCliNumbers((c) => page.evaluate((c) => window.wheelrail.run(c), c));
-    await page.goto(`${single}?page=model#s9`);
-    await firefox.waitFor(page, 'the model page', () => document.body.dataset.model === 'shown');
-    assert.ok((await page.$$eval('#model math', (m) => m.length)) > 20);
-    assert.deepEqual(offsite, [], 'nothing but the file is asked for');
-    assert.deepEqual(page.errors, []);
-  } finally {
-    await fx.close();
   }
 });
