@@ -56,13 +56,18 @@
     return own ? location.href : singleHref(route);
   }
 
-  /** A site file (path relative to the site's root) inlined in this file: a Response, or null. */
+  /** A site file (path relative to the site's root) inlined in this file: a Response, or null.
+   *  A binary one is gzipped base64: the bytes are gunzipped as the page reads them (a wasm
+   *  compiles from the stream). */
   const bytes = new Map();
   function siteFile(rel) {
     const f = data.files[rel];
     if (!f) return null;
-    if (f.base64 !== undefined && !bytes.has(rel)) bytes.set(rel, Uint8Array.from(atob(f.base64), (c) => c.charCodeAt(0)));
-    return new Response(f.base64 !== undefined ? bytes.get(rel) : f.text, { status: 200, headers: { 'content-type': f.type } });
+    const headers = { 'content-type': f.type };
+    if (f.base64 === undefined) return new Response(f.text, { status: 200, headers });
+    if (!bytes.has(rel)) bytes.set(rel, Uint8Array.from(atob(f.base64), (c) => c.charCodeAt(0)));
+    const body = f.gzip ? new Blob([bytes.get(rel)]).stream().pipeThrough(new DecompressionStream('gzip')) : bytes.get(rel);
+    return new Response(body, { status: 200, headers });
   }
   const relOf = (u) => {
     const href = new URL(u, currentHref()).href.replace(/[?#].*$/, '');

@@ -7,7 +7,7 @@
 // (a real module linker: import order, live bindings and `export *` as the browser does them,
 // which a hand-written concatenation would get wrong); each worker (*worker.js) is bundled the
 // same way and started from a blob: URL; the site's other files (the wasm, MODEL.md, the
-// lessons) are inlined as text or base64 and served to the page's fetch().
+// lessons) are inlined as text, or gzipped and base64, and served to the page's fetch().
 // scripts/single-shim.js, inlined after the data, picks the page from `?page=NAME`, writes it
 // into the document and stands in for the server (fetch, Worker, links, iframes).
 //
@@ -19,6 +19,7 @@
 //   node scripts/single.mjs [DIST] [OUT]   (defaults: dist, DIST/wheelrail-offline.html)
 import fs from 'node:fs';
 import path from 'node:path';
+import zlib from 'node:zlib';
 import { createRequire } from 'node:module';
 import { fileURLToPath } from 'node:url';
 
@@ -134,7 +135,9 @@ function siteFiles(dist) {
     const ext = path.extname(rel).slice(1).toLowerCase();
     if (['html', 'js', 'mjs', 'css', 'map', 'woff2'].includes(ext)) continue;
     const buf = fs.readFileSync(path.join(dist, rel));
-    files[rel] = TEXT_TYPES[ext] ? { type: TEXT_TYPES[ext], text: buf.toString('utf8') } : { type: BINARY_TYPES[ext] || 'application/octet-stream', base64: buf.toString('base64') };
+    // a binary file gzipped before base64: the wasm is a third of its base64 size so, and a gzipped
+    // single file compresses its base64 less well than the bytes (the shim gunzips it as it reads)
+    files[rel] = TEXT_TYPES[ext] ? { type: TEXT_TYPES[ext], text: buf.toString('utf8') } : { type: BINARY_TYPES[ext] || 'application/octet-stream', gzip: true, base64: zlib.gzipSync(buf, { level: 9 }).toString('base64') };
   }
   return files;
 }

@@ -8,6 +8,7 @@
 //   cd tests/e2e && WHEELRAIL_WWW=$PWD/../../dist node --test single.test.mjs
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
+import crypto from 'node:crypto';
 import fs from 'node:fs';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -56,11 +57,11 @@ async function loaded(page) {
   return page.evaluate(() => window.wheelrail.firstRun);
 }
 
-/** The marr preset's summary against the CLI's, and uniform marr's bit for bit. */
-async function assertCliNumbers(run) {
+/** The load's own study (the link's: the marr preset, the paper's method) against the CLI's, and
+ *  uniform marr's (run by `run`) bit for bit. */
+async function assertCliNumbers(s, run) {
   const fx = fixture('pce_marr.json');
   const fu = fixture('pce_marr_uniform.json');
-  const s = await run({ preset: 'marr', adaptive: false });
   assert.deepEqual([s.S, s.Q, s.output], [fx.collocation.S, fx.collocation.Q, fx.output]);
   assert.ok(relTo(s.mean_last, fx.mean.at(-1), fx.mean) <= TOL_STATS, `mean at the last sample: ${s.mean_last} vs ${fx.mean.at(-1)}`);
   assert.ok(relTo(s.std_last, fx.std.at(-1), fx.std) <= TOL_STATS, `std at the last sample: ${s.std_last} vs ${fx.std.at(-1)}`);
@@ -80,7 +81,7 @@ test('Firefox: the single file from file://, offline, gives the CLI\'s numbers a
     await page.goto(`${single}?preset=marr&adaptive=0`);
     const first = await firefox.loaded(page);
     assert.ok(first && Number.isFinite(first.mean_last), JSON.stringify(first));
-    await assertCliNumbers((c) => page.evaluate((c) => window.wheelrail.run(c), c));
+    await assertCliNumbers(first, (c) => page.evaluate((c) => window.wheelrail.run(c), c));
     await page.goto(`${single}?page=model#s9`);
     await firefox.waitFor(page, 'the model page', () => document.body.dataset.model === 'shown');
     assert.ok((await page.$$eval('#model math', (m) => m.length)) > 20);
@@ -100,7 +101,13 @@ test('Chromium: the single file from file://, offline, gives the CLI\'s numbers'
   const page = await offlinePage(`${single}?preset=marr&adaptive=0`);
   const first = await loaded(page);
   assert.ok(first && first.Q >= first.S && Number.isFinite(first.mean_last), JSON.stringify(first));
-  await assertCliNumbers((c) => page.evaluate((c) => window.wheelrail.run(c), c));
+  // the engine it runs is dist/'s wasm, byte for byte (the file holds it gzipped)
+  const sha = await page.evaluate(async () => {
+    const buf = await (await fetch('pkg/wheelrail_bg.wasm')).arrayBuffer();
+    return [...new Uint8Array(await crypto.subtle.digest('SHA-256', buf))].map((b) => b.toString(16).padStart(2, '0')).join('');
+  });
+  assert.equal(sha, crypto.createHash('sha256').update(fs.readFileSync(path.join(www, 'pkg/wheelrail_bg.wasm'))).digest('hex'));
+  await assertCliNumbers(first, (c) => page.evaluate((c) => window.wheelrail.run(c), c));
   // an adaptive study (the fit worker's refinement and fresh runs) reaches the CLI's runs
   const fa = fixture('pce_marr_adaptive.json');
   const a = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', adaptive: true, set: { t_end: 1 } }));
