@@ -11,9 +11,12 @@ import assert from 'node:assert/strict';
 import crypto from 'node:crypto';
 import fs from 'node:fs';
 import path from 'node:path';
+import os from 'node:os';
+import { spawnSync } from 'node:child_process';
 import { pathToFileURL } from 'node:url';
 import { start, openPage, here, www } from './lib.mjs';
 import * as firefox from './firefox-lib.mjs';
+import { buildSingle } from '../../scripts/single.mjs';
 
 const SINGLE = path.join(www, 'wheelrail-offline.html');
 const single = pathToFileURL(SINGLE).href;
@@ -155,5 +158,79 @@ test('dist/\'s pages opened from disk say at once why they cannot run and name t
     const link = await notice.locator('a').evaluate((a) => a.href);
     assert.equal(link, single, `${p}: the notice links to the single file beside it`);
     await page.close();
+  }
+});
+
+// The lessons (once dist/ has them): the file's own index lists and opens each; a copy of the file
+// built with the cheap fixture lesson of lessons.test.mjs added runs that lesson's setup in its
+// embedded simulator (an iframe of the file) and checks its claims in the worker, with the CLI's
+// numbers (`wheelrail lesson check`, $WHEELRAIL_CLI).
+const ROOT = path.resolve(here, '../..');
+const FIXTURE_FILE = '99-test-peaks.md';
+const FIXTURE = path.join(here, 'fixtures/lessons', FIXTURE_FILE);
+const hasLessons = fs.existsSync(path.join(www, 'lessons.html'));
+const TL = { ...T, skip: skip || (!hasLessons && 'dist/ has no lessons.html') };
+
+/** The single file of a copy of dist/ whose lessons end with the fixture lesson. */
+async function singleWithFixture() {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'wheelrail-single-'));
+  fs.cpSync(www, dir, { recursive: true });
+  fs.copyFileSync(FIXTURE, path.join(dir, 'lessons', FIXTURE_FILE));
+  const index = path.join(dir, 'lessons/index.json');
+  fs.writeFileSync(index, JSON.stringify([...JSON.parse(fs.readFileSync(index, 'utf8')), FIXTURE_FILE]));
+  const { out } = await buildSingle(dir);
+  return { url: pathToFileURL(out).href, remove: () => fs.rmSync(dir, { recursive: true, force: true }) };
+}
+
+function cliCheck(file) {
+  const cli = process.env.WHEELRAIL_CLI || path.join(ROOT, 'target/debug/wheelrail');
+  const r = spawnSync(cli, ['lesson', 'check', '--format', 'json', file], { cwd: ROOT, encoding: 'utf8' });
+  assert.ok(r.status === 0 || r.status === 1, `the CLI failed on ${file}: ${r.stderr}`);
+  return JSON.parse(r.stdout)[0];
+}
+
+test('Chromium: the lessons inside the single file: each opens; a lesson\'s setup and claims run, with the CLI\'s numbers', TL, async () => {
+  const page = await offlinePage(`${single}?page=lessons`);
+  await page.waitForFunction(() => window.wheelrailLessons, null, { timeout: 30000 });
+  await page.evaluate(() => window.wheelrailLessons.ready);
+  const all = await page.evaluate(() => window.wheelrailLessons.lessons());
+  const site = fs.readdirSync(path.join(ROOT, 'lessons')).filter((f) => f.endsWith('.md'));
+  assert.equal(all.length, site.length, `every lesson of lessons/: ${all.map((l) => l.id)}`);
+  for (const l of all) {
+    await page.evaluate((id) => window.wheelrailLessons.open(id), l.id);
+    assert.equal(await page.locator('#lesson-title').textContent(), l.title);
+  }
+  // a lesson's link to the model page points into the file
+  const model = await page.locator('.model-links a').first().evaluate((a) => a.href);
+  assert.match(model, new RegExp(`^${single.replace(/[.?]/g, '\\$&')}\\?page=model#s\\d+$`));
+  await page.close();
+
+  const copy = await singleWithFixture();
+  try {
+    const p = await offlinePage(`${copy.url}?page=lessons&lesson=test-peaks`);
+    await p.waitForFunction(() => window.wheelrailLessons, null, { timeout: 30000 });
+    await p.evaluate(() => window.wheelrailLessons.ready);
+    for (const form of await p.locator('form.predict').all()) {
+      if (await form.locator('input[type=radio]').count()) await form.locator('input[type=radio]').first().check();
+      else await form.locator('input[type=number]').fill('1');
+      await form.getByRole('button', { name: 'Commit' }).click();
+    }
+    const box = p.locator('.setup').first();
+    await box.getByRole('button').click();
+    await box.locator('.note', { hasText: /^Done: the simulator below shows/ }).waitFor({ timeout: 60000 });
+    const want = await box.evaluate((b) => b.setup.state);
+    const frame = await (await p.locator('iframe.simulator-frame').elementHandle()).contentFrame();
+    const got = await frame.evaluate(() => window.wheelrail.getState());
+    for (const [k, v] of Object.entries(want.set || {})) assert.equal(got.set[k], v, `the simulator's ${k}`);
+    assert.match(await frame.locator('#status').textContent(), /^Done/, 'the embedded simulator ran the setup');
+    const cli = cliCheck(FIXTURE);
+    const claims = await p.evaluate(() => window.wheelrailLessons.check('test-peaks'));
+    assert.deepEqual(claims.map((c) => [c.id, c.value, c.holds]), cli.claims.map((c) => [c.id, c.value, c.holds]), 'the CLI\'s values, bit for bit');
+    assert.ok(claims.every((c) => c.holds));
+    assert.deepEqual(p.offsite, []);
+    assert.deepEqual(p.errors, []);
+    await p.close();
+  } finally {
+    copy.remove();
   }
 });
