@@ -190,7 +190,8 @@
     const rel = r ? null : relOf(href);
     if (r) a.setAttribute('href', singleHref(r));
     else if (rel !== null && data.files[rel] && !data.files[rel].base64) {
-      a.setAttribute('href', blobOf(`file:${rel}`, () => data.files[rel].text, `${data.files[rel].type}; charset=utf-8`));
+      // as plain text, which a browser shows (it would download text/markdown)
+      a.setAttribute('href', blobOf(`file:${rel}`, () => data.files[rel].text, 'text/plain; charset=utf-8'));
     }
   }
   // iframes of a page of the site: its page, as an iframe of this file's window
