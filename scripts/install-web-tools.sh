@@ -7,8 +7,9 @@
 #   - Debian's chromium and firefox-esr (for the e2e tests; never a downloaded browser;
 #     WEB_TOOLS_NO_BROWSER=1 skips them)
 #   - the e2e node packages via npm ci: playwright-core (chromium) and puppeteer-core
-#     (firefox-esr), neither downloading a browser, and binaryen@132, whose wasm-opt
-#     the build runs (wasm-pack.toml [wasm-opt])
+#     (firefox-esr), neither downloading a browser, binaryen@132, whose wasm-opt
+#     the build runs (wasm-pack.toml [wasm-opt]), and esbuild, which bundles the
+#     offline single file (make single, scripts/single.mjs)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 log() { echo "install-web-tools: $*"; }
