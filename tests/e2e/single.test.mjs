@@ -22,6 +22,11 @@ const SINGLE = path.join(www, 'wheelrail-offline.html');
 const single = pathToFileURL(SINGLE).href;
 const FIXTURES = path.resolve(here, '../../target/web-fixtures');
 const skip = !fs.existsSync(SINGLE) && `${SINGLE} is missing: run make single (WHEELRAIL_WWW=dist)`;
+const ROOT = path.resolve(here, '../..');
+// the lessons: the fixture of lessons.test.mjs (cheap claims: three short deterministic runs)
+const FIXTURE_FILE = '99-test-peaks.md';
+const FIXTURE = path.join(here, 'fixtures/lessons', FIXTURE_FILE);
+const hasLessons = fs.existsSync(path.join(www, 'lessons.html'));
 
 function fixture(name) {
   const file = path.join(FIXTURES, name);
@@ -75,7 +80,7 @@ async function assertCliNumbers(s, run) {
 const T = { timeout: 120000, skip };
 
 // Firefox first: its content processes take a while to go after it closes, while Chromium's tests run
-test('Firefox: the single file from file://, offline, gives the CLI\'s numbers and shows the model page; dist/ says why it cannot', T, async () => {
+test('Firefox: the single file from file://, offline, gives the CLI\'s numbers, shows the model page, runs a lesson; dist/ says why it cannot', T, async () => {
   const fx = await firefox.start();
   try {
     const page = await firefox.openPage(fx);
@@ -90,6 +95,11 @@ test('Firefox: the single file from file://, offline, gives the CLI\'s numbers a
     assert.ok((await page.$$eval('#model math', (m) => m.length)) > 20);
     assert.deepEqual(offsite, [], 'nothing but the file is asked for');
     assert.deepEqual(page.errors, []);
+    if (hasLessons) {
+      await page.goto((await singleWithFixture()).url);
+      await firefox.waitFor(page, 'the lessons', () => !!window.wheelrailLessons);
+      assertLesson(await page.evaluate(doLesson));
+    }
     // dist/'s simulator from disk: Firefox runs its modules there, but not its fetch: the notice says why
     await page.goto(pathToFileURL(path.join(www, 'index.html')).href);
     await firefox.waitFor(page, 'the file:// notice', () => !!document.getElementById('file-notice'));
@@ -165,28 +175,71 @@ test('dist/\'s pages opened from disk say at once why they cannot run and name t
 // built with the cheap fixture lesson of lessons.test.mjs added runs that lesson's setup in its
 // embedded simulator (an iframe of the file) and checks its claims in the worker, with the CLI's
 // numbers (`wheelrail lesson check`, $WHEELRAIL_CLI).
-const ROOT = path.resolve(here, '../..');
-const FIXTURE_FILE = '99-test-peaks.md';
-const FIXTURE = path.join(here, 'fixtures/lessons', FIXTURE_FILE);
-const hasLessons = fs.existsSync(path.join(www, 'lessons.html'));
 const TL = { ...T, skip: skip || (!hasLessons && 'dist/ has no lessons.html') };
 
-/** The single file of a copy of dist/ whose lessons end with the fixture lesson. */
-async function singleWithFixture() {
-  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'wheelrail-single-'));
-  fs.cpSync(www, dir, { recursive: true });
-  fs.copyFileSync(FIXTURE, path.join(dir, 'lessons', FIXTURE_FILE));
-  const index = path.join(dir, 'lessons/index.json');
-  fs.writeFileSync(index, JSON.stringify([...JSON.parse(fs.readFileSync(index, 'utf8')), FIXTURE_FILE]));
-  const { out } = await buildSingle(dir);
-  return { url: pathToFileURL(out).href, remove: () => fs.rmSync(dir, { recursive: true, force: true }) };
+/** The single file of a copy of dist/ whose lessons end with the fixture lesson (built once). */
+let fixtureCopy = null;
+function singleWithFixture() {
+  fixtureCopy ||= (async () => {
+    const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'wheelrail-single-'));
+    fs.cpSync(www, dir, { recursive: true });
+    fs.copyFileSync(FIXTURE, path.join(dir, 'lessons', FIXTURE_FILE));
+    const index = path.join(dir, 'lessons/index.json');
+    fs.writeFileSync(index, JSON.stringify([...JSON.parse(fs.readFileSync(index, 'utf8')), FIXTURE_FILE]));
+    const { out } = await buildSingle(dir);
+    return { dir, url: `${pathToFileURL(out).href}?page=lessons&lesson=test-peaks` };
+  })();
+  return fixtureCopy;
 }
+after(async () => {
+  if (fixtureCopy) fs.rmSync((await fixtureCopy).dir, { recursive: true, force: true });
+});
 
 function cliCheck(file) {
   const cli = process.env.WHEELRAIL_CLI || path.join(ROOT, 'target/debug/wheelrail');
   const r = spawnSync(cli, ['lesson', 'check', '--format', 'json', file], { cwd: ROOT, encoding: 'utf8' });
   assert.ok(r.status === 0 || r.status === 1, `the CLI failed on ${file}: ${r.stderr}`);
   return JSON.parse(r.stdout)[0];
+}
+
+/** In the lesson's page (either browser): commits every prediction, runs the first setup in the
+ *  embedded simulator and checks the claims; returns what the test compares. */
+async function doLesson() {
+  const wait = async (ok, what) => {
+    for (const t0 = performance.now(); !ok(); await new Promise((r) => setTimeout(r, 50))) {
+      if (performance.now() - t0 > 60000) throw new Error(`waited a minute for ${what}`);
+    }
+  };
+  await window.wheelrailLessons.ready;
+  for (const form of document.querySelectorAll('form.predict')) {
+    const radio = form.querySelector('input[type=radio]');
+    if (radio) radio.click();
+    else {
+      const n = form.querySelector('input[type=number]');
+      n.value = '1';
+      n.dispatchEvent(new Event('input', { bubbles: true }));
+    }
+    form.querySelector('button[type=submit]').click();
+  }
+  await wait(() => !document.getElementById('reveal').hidden, 'the reveal');
+  const box = document.querySelector('.setup');
+  box.querySelector('button').click();
+  await wait(() => [...box.querySelectorAll('.note')].some((n) => /^Done: the simulator below shows/.test(n.textContent)), 'the setup to run');
+  const frame = document.querySelector('iframe.simulator-frame');
+  return {
+    want: box.setup.state,
+    got: await frame.contentWindow.wheelrail.getState(),
+    status: frame.contentDocument.getElementById('status').textContent,
+    claims: (await window.wheelrailLessons.check('test-peaks')).map((c) => [c.id, c.value, c.holds]),
+  };
+}
+
+function assertLesson(r) {
+  for (const [k, v] of Object.entries(r.want.set || {})) assert.equal(r.got.set[k], v, `the embedded simulator's ${k}`);
+  assert.match(r.status, /^Done/, 'the embedded simulator ran the setup');
+  const cli = cliCheck(FIXTURE);
+  assert.deepEqual(r.claims, cli.claims.map((c) => [c.id, c.value, c.holds]), 'the claims: the CLI\'s values, bit for bit');
+  assert.ok(r.claims.length > 0 && r.claims.every((c) => c[2]), 'every claim holds');
 }
 
 test('Chromium: the lessons inside the single file: each opens; a lesson\'s setup and claims run, with the CLI\'s numbers', TL, async () => {
@@ -205,32 +258,10 @@ test('Chromium: the lessons inside the single file: each opens; a lesson\'s setu
   assert.match(model, new RegExp(`^${single.replace(/[.?]/g, '\\$&')}\\?page=model#s\\d+$`));
   await page.close();
 
-  const copy = await singleWithFixture();
-  try {
-    const p = await offlinePage(`${copy.url}?page=lessons&lesson=test-peaks`);
-    await p.waitForFunction(() => window.wheelrailLessons, null, { timeout: 30000 });
-    await p.evaluate(() => window.wheelrailLessons.ready);
-    for (const form of await p.locator('form.predict').all()) {
-      if (await form.locator('input[type=radio]').count()) await form.locator('input[type=radio]').first().check();
-      else await form.locator('input[type=number]').fill('1');
-      await form.getByRole('button', { name: 'Commit' }).click();
-    }
-    const box = p.locator('.setup').first();
-    await box.getByRole('button').click();
-    await box.locator('.note', { hasText: /^Done: the simulator below shows/ }).waitFor({ timeout: 60000 });
-    const want = await box.evaluate((b) => b.setup.state);
-    const frame = await (await p.locator('iframe.simulator-frame').elementHandle()).contentFrame();
-    const got = await frame.evaluate(() => window.wheelrail.getState());
-    for (const [k, v] of Object.entries(want.set || {})) assert.equal(got.set[k], v, `the simulator's ${k}`);
-    assert.match(await frame.locator('#status').textContent(), /^Done/, 'the embedded simulator ran the setup');
-    const cli = cliCheck(FIXTURE);
-    const claims = await p.evaluate(() => window.wheelrailLessons.check('test-peaks'));
-    assert.deepEqual(claims.map((c) => [c.id, c.value, c.holds]), cli.claims.map((c) => [c.id, c.value, c.holds]), 'the CLI\'s values, bit for bit');
-    assert.ok(claims.every((c) => c.holds));
-    assert.deepEqual(p.offsite, []);
-    assert.deepEqual(p.errors, []);
-    await p.close();
-  } finally {
-    copy.remove();
-  }
+  const p = await offlinePage((await singleWithFixture()).url);
+  await p.waitForFunction(() => window.wheelrailLessons, null, { timeout: 30000 });
+  assertLesson(await p.evaluate(doLesson));
+  assert.deepEqual(p.offsite, []);
+  assert.deepEqual(p.errors, []);
+  await p.close();
 });
