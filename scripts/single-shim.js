@@ -241,5 +241,6 @@
     location: pageLocation,
     history: pageHistory,
   };
-  document.write(data.pages[route.page]);
+  // the page, its shared styles and classic scripts (kept once in the file) in their places
+  document.write(data.pages[route.page].split(data.assetMark).map((part, k) => (k % 2 ? data.assets[part] : part)).join(''));
 })();

@@ -27,6 +27,8 @@ const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 const esbuild = createRequire(path.join(root, 'tests/e2e/package.json'))('esbuild');
 
 export const SINGLE = 'wheelrail-offline.html';
+// marks a shared asset's place in a page's HTML (scripts/single-shim.js writes the asset there)
+const ASSET_MARK = '@@wheelrail-single@@';
 const TEXT_TYPES = { md: 'text/markdown', json: 'application/json', txt: 'text/plain', csv: 'text/csv' };
 const BINARY_TYPES = { wasm: 'application/wasm', woff2: 'font/woff2', png: 'image/png', svg: 'image/svg+xml' };
 
@@ -94,8 +96,14 @@ function inlineCss(dist, rel) {
 }
 
 /** A page's HTML for the single file: stylesheets and classic scripts inlined, its modules one
- *  bundle at the end of the body (modules run after the parse, as deferred scripts do). */
-async function pageHtml(dist, page) {
+ *  bundle at the end of the body (modules run after the parse, as deferred scripts do). A
+ *  stylesheet's or a classic script's text is kept once in `assets` (the pages share style.css,
+ *  temml and its font), the page holding a mark the shim replaces with it. */
+async function pageHtml(dist, page, assets) {
+  const shared = (rel, text) => {
+    assets[rel] ??= text();
+    return `${ASSET_MARK}${rel}${ASSET_MARK}`;
+  };
   let html = fs.readFileSync(path.join(dist, page), 'utf8');
   const modules = [];
   const deferred = [];
@@ -104,7 +112,7 @@ async function pageHtml(dist, page) {
     const a = attrsOf(tag);
     if (a.rel === 'modulepreload' || a.rel === 'preload') return '';
     if (a.rel !== 'stylesheet') return tag;
-    return `<style${a.media ? ` media="${a.media}"` : ''}>\n${inlineCss(dist, a.href)}</style>\n`;
+    return `<style${a.media ? ` media="${a.media}"` : ''}>\n${shared(a.href, () => inlineCss(dist, a.href))}</style>\n`;
   });
   html = html.replace(/<script\b([^>]*)\bsrc="([^"]+)"([^>]*)><\/script>\n?/g, (tag, pre, src) => {
     const a = attrsOf(tag);
@@ -113,7 +121,7 @@ async function pageHtml(dist, page) {
       for (const [k, v] of Object.entries(a)) if (k.startsWith('data-')) moduleAttrs[k] = v;
       return '';
     }
-    const inline = `<script>\n${scriptSafe(fs.readFileSync(path.join(dist, src), 'utf8'))}\n</script>\n`;
+    const inline = `<script>\n${shared(src, () => scriptSafe(fs.readFileSync(path.join(dist, src), 'utf8')))}\n</script>\n`;
     if (!('defer' in a)) return inline;
     deferred.push(inline);
     return '';
@@ -147,11 +155,12 @@ export async function buildSingle(dist, out = path.join(dist, SINGLE)) {
   const top = fs.readdirSync(dist).filter((f) => fs.statSync(path.join(dist, f)).isFile());
   const pageNames = top.filter((f) => f.endsWith('.html') && f !== SINGLE).sort((a, b) => (a === 'index.html' ? -1 : b === 'index.html' ? 1 : a.localeCompare(b)));
   const pages = {};
-  for (const p of pageNames) pages[p] = await pageHtml(dist, p);
+  const assets = {};
+  for (const p of pageNames) pages[p] = await pageHtml(dist, p, assets);
   const workers = {};
   for (const w of top.filter((f) => /(^|-)worker\.js$/.test(f))) workers[w] = (await bundle(dist, [w], w)).replace(/^"use strict";\n/, '');
   const shim = fs.readFileSync(path.join(root, 'scripts/single-shim.js'), 'utf8');
-  const data = { pages, workers, files: siteFiles(dist), shim };
+  const data = { pages, assets, assetMark: ASSET_MARK, workers, files: siteFiles(dist), shim };
   // JSON in a data block: `<` escaped, so nothing in it ends the element
   const json = JSON.stringify(data).replace(/</g, '\\u003c');
   const html =
