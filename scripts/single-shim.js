@@ -2,7 +2,8 @@
 // after the file's data). Browsers refuse module scripts, module workers and fetch on file://, so
 // the single file carries every page of the site as HTML whose scripts are classic bundles
 // (esbuild), and this script stands in for what a server gives:
-//   - the page: `?page=NAME` picks a page of the site (none: the simulator); its HTML is written
+//   - the page: `?page=NAME` picks a page of the site (none: the simulator); its HTML, with the
+//     styles and classic scripts it shares with other pages put back at their marks, is written
 //     into this document as it is parsed (document.write), so its inline scripts run in order;
 //   - fetch() of a site file (docs, lessons, the wasm) answers from the inlined text or bytes;
 //   - new Worker('worker.js', …) starts the inlined worker bundle from a blob: URL;
