@@ -2,8 +2,9 @@
 // from file:// with the network off, in Chromium (playwright-core: an offline context, and every
 // request that is not file:, blob: or data: aborted) and in Firefox (firefox-esr: its network
 // sent to a closed port, firefox-lib.mjs): it runs studies with the native CLI's numbers
-// (target/web-fixtures, as the served page's suites), shows the model page, and moves between its
-// pages. And dist/'s own pages, opened from disk, say at once why they cannot run and name it.
+// (target/web-fixtures, as the served page's suites), shows the model page, moves between its
+// pages, and runs a lesson's setup and claims with `wheelrail lesson check`'s values. And dist/'s
+// own pages, opened from disk, say at once why they cannot run and name it.
 // Run: make web-test-e2e (builds dist and the single file), or after make single web-fixtures:
 //   cd tests/e2e && WHEELRAIL_WWW=$PWD/../../dist node --test single.test.mjs
 import { test, before, after } from 'node:test';
