@@ -156,7 +156,7 @@ fn a_false_relation_exits_1() {
 fn malformed_files_exit_2_naming_the_line() {
     let text = fixture_text();
     let claim = block_line(&text, "mu-at-half");
-    let cases: [(&str, &str, &str, usize, &str); 9] = [
+    let cases: [(&str, &str, &str, usize, &str); 10] = [
         ("bad-json.md", "\"series\": \"mu_total\", \"at\": 0.5,", "\"series\": \"mu_total\" \"at\": 0.5,", claim + 3, "invalid JSON"),
         ("no-minutes.md", "minutes: 10\n", "", 10, "missing key 'minutes'"),
         ("bad-kind.md", "\"kind\": \"value\", \"setting\": { \"set\": { \"t_end\": 1 } },\n  \"series\": \"mu_total\", \"at\"", "\"kind\": \"valeu\", \"setting\": { \"set\": { \"t_end\": 1 } },\n  \"series\": \"mu_total\", \"at\"", claim, "'valeu' is not a claim kind"),
@@ -165,6 +165,7 @@ fn malformed_files_exit_2_naming_the_line() {
         ("bad-setting.md", "\"setting\": { \"set\": { \"t_end\": 1 } },\n  \"series\": \"mu_total\", \"at\"", "\"setting\": { \"set\": { \"t_end\": 100 } },\n  \"series\": \"mu_total\", \"at\"", claim, "t_end"),
         ("twice.md", "\"id\": \"mu-late-max\"", "\"id\": \"mu-at-half\"", block_line(&text, "mu-late-max"), "used twice"),
         ("no-notice.md", "## Notice\n", "## Noticed\n", line_of(&text, "## Explain"), "missing section '## Notice'"),
+        ("setup-window.md", ", \"t0\": 0.4, \"t1\": 1 } } }", " } } }", line_of(&text, "```setup"), "fft window [1.7, 4] s is not within the run [0, 1] s"),
         ("no-expectation.md", ", \"between\": [0, 1] }", " }", claim, "expect: missing"),
     ];
     for (name, from, to, line, what) in cases {
@@ -440,4 +441,61 @@ fn parse_gives_the_meta_and_every_block_with_its_line() {
     assert_eq!(blocks[2]["line"], line_of(&text, "```setup"));
     assert_eq!(blocks[2]["json"]["state"]["set"]["train_speed"], 30);
     assert_eq!(v.as_object().unwrap().len(), 2, "meta and blocks only: {v}");
+}
+
+fn proptest_config(cases: u32) -> proptest::test_runner::Config {
+    use proptest::test_runner::RngSeed;
+    let fresh = std::env::var_os("WHEELRAIL_FRESH_PROPTEST").is_some();
+    proptest::test_runner::Config {
+        cases,
+        rng_seed: if fresh {
+            RngSeed::Random
+        } else {
+            RngSeed::Fixed(22)
+        },
+        failure_persistence: None,
+        ..Default::default()
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest_config(256))]
+
+    /// Any line of the fixture replaced by junk (fences, quotes, colons,
+    /// brackets, headings) is parsed or refused on a line of the file, never a panic.
+    #[test]
+    fn a_damaged_lesson_is_refused_on_one_of_its_lines(
+        at in 0usize..130,
+        junk in "[-`~#:\\[\\]{}\",' a-z0-9μ]{0,24}",
+    ) {
+        let text = fixture_text();
+        let mut lines: Vec<&str> = text.lines().collect();
+        let at = at % lines.len();
+        lines[at] = &junk;
+        let damaged = lines.join("\n");
+        if let Err(e) = parse_lesson(&damaged) {
+            proptest::prop_assert!(e.line >= 1 && e.line <= lines.len() + 1, "line {} of {}: {e}", e.line, lines.len());
+            proptest::prop_assert!(!e.message.is_empty());
+        }
+    }
+}
+
+#[test]
+fn the_lesson_commands_help_ends_with_examples() {
+    for args in [
+        &["lesson", "--help"][..],
+        &["lesson", "check", "--help"],
+        &["lesson", "list", "--help"],
+    ] {
+        let out = wheelrail(args);
+        let help = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success() && help.contains("Examples:"),
+            "{args:?}: {help}"
+        );
+        assert!(
+            help.contains(&format!("wheelrail {}", args[..args.len() - 1].join(" "))),
+            "{args:?}: {help}"
+        );
+    }
 }

@@ -161,6 +161,11 @@ async function runSetups(page, which) {
     const frame = await (await iframe.elementHandle()).contentFrame();
     holdsState(await frame.evaluate(() => window.wheelrail.getState()), want);
     assert.match(await frame.locator('#status').textContent(), /^Done/, `setup ${k}: the simulator ran it`);
+    // and a link to the same state in the whole simulator page
+    const whole = await page.locator('.open-full a').getAttribute('href');
+    assert.match(whole, /^index\.html\?/);
+    assert.doesNotMatch(whole, /embed=/);
+    for (const [id, v] of Object.entries(want.set || {})) assert.ok(whole.includes(`${id}:${v}`), `${id}:${v} in ${whole}`);
   }
   assert.equal(await page.locator('iframe').count(), 1, 'one simulator for the lesson');
 }
@@ -196,7 +201,9 @@ function cliCheck(file) {
 
 test('wheelrailLessons.check(id) gives the claims the CLI gives, the same numbers', async () => {
   const page = await lessons();
-  // the fixture and the site's two first lessons (deterministic runs only: cheap)
+  // the fixture and the site's two first lessons: claims on deterministic runs, cheap, and the
+  // same bits in wasm as natively (a study's fit is the same only to its linear algebra's
+  // rounding, ~1e-11 relative: tests/wasm_lesson.rs)
   const site = ['01-first-run.md', '02-wiggles.md'].map((f) => path.join(ROOT, 'lessons', f)).filter((f) => fs.existsSync(f));
   for (const file of [FIXTURE, ...site]) {
     const id = file === FIXTURE ? FIXTURE_ID : path.basename(file, '.md').replace(/^\d+-/, '');
