@@ -42,8 +42,9 @@ test('dist/ holds every page of www/ and what it needs, nothing else', { skip: !
   const lessons = fs.existsSync(path.resolve(here, '../../lessons')) ? fs.readdirSync(path.resolve(here, '../../lessons')).filter((f) => f.endsWith('.md')).sort() : [];
   assert.deepEqual(JSON.parse(fs.readFileSync(path.join(www, 'lessons/index.json'), 'utf8')), lessons);
   assert.deepEqual(got.filter((f) => f.startsWith('lessons/') && f.endsWith('.md')), lessons.map((f) => `lessons/${f}`));
-  // every top-level file of dist/ is a top-level file of www/ (or generated there by the build)
-  for (const f of got.filter((f) => !f.includes('/'))) assert.ok(fs.existsSync(path.join(source, f)), `${f} comes from www/`);
+  // every top-level file of dist/ is a top-level file of www/ (or generated there by the build),
+  // but the offline single file (make single)
+  for (const f of got.filter((f) => !f.includes('/') && f !== 'wheelrail-offline.html')) assert.ok(fs.existsSync(path.join(source, f)), `${f} comes from www/`);
 });
 
 test('the page, the model page and the lessons load from dist/ without a failed request', { skip: !isDist && 'not run on dist/' }, async () => {
