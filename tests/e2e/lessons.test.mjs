@@ -154,7 +154,14 @@ async function runSetups(page, which) {
   for (const k of which) {
     const box = setups[k];
     await box.getByRole('button').click();
-    await box.locator('.note', { hasText: /^Done: the simulator below shows/ }).waitFor({ timeout: 60000 });
+    // the note ends in Done or in what went wrong; on a timeout, say what the lesson and the simulator showed
+    const ended = box.locator('.note', { hasText: /^(Done: the simulator below shows|The simulator could not be set up)/ });
+    await ended.waitFor({ timeout: 60000 }).catch(async (err) => {
+      const frame = page.frameLocator('iframe.simulator-frame');
+      const status = await frame.locator('#status').textContent({ timeout: 1000 }).catch(() => '(no status)');
+      throw new Error(`setup ${k}: ${err.message}; the note: ${await box.locator('.note').textContent()}; the simulator: ${status}`);
+    });
+    assert.match(await ended.textContent(), /^Done/, `setup ${k}`);
     const want = await box.evaluate((b) => b.setup.state);
     const iframe = page.locator('iframe.simulator-frame');
     assert.match(await iframe.getAttribute('src'), /^index\.html\?.*&embed=1&controls=1$/, 'the simulator: the page embedded, with its controls');
