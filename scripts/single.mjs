@@ -143,8 +143,8 @@ function siteFiles(dist) {
     const ext = path.extname(rel).slice(1).toLowerCase();
     if (['html', 'js', 'mjs', 'css', 'map', 'woff2'].includes(ext)) continue;
     const buf = fs.readFileSync(path.join(dist, rel));
-    // a binary file gzipped before base64: the wasm is a third of its base64 size so, and a gzipped
-    // single file compresses its base64 less well than the bytes (the shim gunzips it as it reads)
+    // a binary file gzipped before base64: base64 of gzip is far smaller than base64 of the bytes,
+    // which gzip compresses poorly (the shim gunzips it as it reads; README "Offline" has the sizes)
     files[rel] = TEXT_TYPES[ext] ? { type: TEXT_TYPES[ext], text: buf.toString('utf8') } : { type: BINARY_TYPES[ext] || 'application/octet-stream', gzip: true, base64: zlib.gzipSync(buf, { level: 9 }).toString('base64') };
   }
   return files;

@@ -126,8 +126,8 @@ fn the_estimate_is_within_a_factor_of_two_of_the_measured_peak() {
     }
 }
 
-/// The three-input case at the longest and finest setting (which grew to
-/// 24 GB before it had a bound): refused by name under a 2G budget, at
+/// The three-input case at the longest and finest setting (far beyond any
+/// machine's memory): refused by name under a 2G budget, at
 /// once: the process never grows past what a refusal needs.
 #[test]
 fn a_heavy_setting_is_refused_by_name_before_any_run() {

@@ -162,20 +162,7 @@ pub fn grid_error(h: &[f64], level: u32) -> f64 {
 mod tests {
     use super::*;
     use crate::uq::jacobi::Jacobi;
-
-    /// sup |F̂ − F| of `values` (equal weights) against the closed form `cdf`.
-    fn ks_to(values: &[f64], cdf: impl Fn(f64) -> f64) -> f64 {
-        let mut v = values.to_vec();
-        v.sort_by(f64::total_cmp);
-        let n = v.len() as f64;
-        v.iter()
-            .enumerate()
-            .map(|(i, &x)| {
-                let f = cdf(x);
-                ((i + 1) as f64 / n - f).max(f - i as f64 / n)
-            })
-            .fold(0.0, f64::max)
-    }
+    use crate::uq::test_support::ks_to;
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     fn the_grid_is_nested_and_its_levels_are_midpoints() {

@@ -18,7 +18,7 @@
 //! the work is a few matrix products (resample weights × per-row terms).
 
 use super::jacobi::Jacobi;
-use super::sobol_sampling::Z_95;
+use super::sobol_sampling::{resample_weights, Z_95};
 use crate::error::{Error, Result};
 use nalgebra::DMatrix;
 use rand::{RngCore, SeedableRng};
@@ -117,7 +117,7 @@ pub fn pick_freeze_indices(
         return Err(Error::new("output", "a response is not finite"));
     }
     let d = y_ab.nrows() / n;
-    let w = resample_weights(n, seed);
+    let w = resample_weights(n, BOOTSTRAP, seed ^ 0x7066_5f62_6f6f_7473);
     let nf = n as f64;
     // Centred per time on the mean of A ∪ B, so that a large offset does not
     // cancel in the products.
@@ -190,20 +190,4 @@ fn clip(first: Est, total: Est) -> (Est, Est, usize) {
     moved += usize::from(s1 != f.0);
     let f = (s1, [f.1[0].min(s1), f.1[1].min(t.1[1]).max(s1)]);
     (f, t, moved)
-}
-
-/// Row multiplicities (R × N, R = 1 + [`BOOTSTRAP`]): row 0 the data (all 1),
-/// then one row per resample with replacement.
-fn resample_weights(n: usize, seed: u64) -> DMatrix<f64> {
-    let mut rng = Pcg64::seed_from_u64(seed ^ 0x7066_5f62_6f6f_7473);
-    let mut w = DMatrix::zeros(1 + BOOTSTRAP, n);
-    w.row_mut(0).fill(1.0);
-    for r in 1..=BOOTSTRAP {
-        for _ in 0..n {
-            // Lemire's multiply-shift: the same index on every platform.
-            let i = ((u128::from(rng.next_u64()) * n as u128) >> 64) as usize;
-            w[(r, i)] += 1.0;
-        }
-    }
-    w
 }

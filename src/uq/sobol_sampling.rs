@@ -83,7 +83,7 @@ pub fn first_order_given_data(points: &[Vec<f64>], y: &DMatrix<f64>, seed: u64) 
     if y.iter().any(|v| !v.is_finite()) {
         return Err(Error::new("output", "a response is not finite"));
     }
-    let weights = resample_weights(n, seed);
+    let weights = resample_weights(n, BOOTSTRAP, seed ^ 0x736f_626f_6c5f_6264);
     // Centred on each time's mean: the sums of squares then do not cancel
     // for an output with a large offset (F_n ~ 1e5 N).
     let mut yc = y.clone();
@@ -151,14 +151,15 @@ fn input_bins(points: &[Vec<f64>], k: usize, bins: usize) -> Vec<Vec<usize>> {
     out
 }
 
-/// The multiplicity of every run (R × n, R = 1 + [`BOOTSTRAP`]): row 0 the
-/// data (all 1), then one row per resample with replacement.
-fn resample_weights(n: usize, seed: u64) -> DMatrix<f64> {
-    // A stream of its own, apart from the design's, the fresh points' and the PDF's.
-    let mut rng = Pcg64::seed_from_u64(seed ^ 0x736f_626f_6c5f_6264);
-    let mut w = DMatrix::zeros(1 + BOOTSTRAP, n);
+/// The multiplicity of every run (R × n, R = 1 + `resamples`): row 0 the
+/// data (all 1), then one row per resample with replacement, drawn from the
+/// stream `seed` (each caller salts its own, apart from the design's, the
+/// fresh points' and the PDF's). Also the pick-freeze design's bootstrap.
+pub(super) fn resample_weights(n: usize, resamples: usize, seed: u64) -> DMatrix<f64> {
+    let mut rng = Pcg64::seed_from_u64(seed);
+    let mut w = DMatrix::zeros(1 + resamples, n);
     w.row_mut(0).fill(1.0);
-    for r in 1..=BOOTSTRAP {
+    for r in 1..=resamples {
         for _ in 0..n {
             // Lemire's multiply-shift from a u64: the same index on every
             // platform (a usize range would sample differently on wasm32).

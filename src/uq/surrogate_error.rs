@@ -190,20 +190,7 @@ impl SampleReach {
 mod tests {
     use super::*;
     use crate::uq::surrogate::Surrogate;
-
-    /// sup |F̂ − F| of `values` against the closed-form CDF `cdf`.
-    fn ks_to(values: &[f64], cdf: impl Fn(f64) -> f64) -> f64 {
-        let mut v = values.to_vec();
-        v.sort_by(f64::total_cmp);
-        let n = v.len() as f64;
-        v.iter()
-            .enumerate()
-            .map(|(i, &x)| {
-                let f = cdf(x);
-                ((i + 1) as f64 / n - f).max(f - i as f64 / n)
-            })
-            .fold(0.0, f64::max)
-    }
+    use crate::uq::test_support::ks_to;
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     fn one_input_samples_are_within_degree_over_2n_of_the_surrogates_distribution() {

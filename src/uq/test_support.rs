@@ -27,3 +27,17 @@ pub(crate) fn lcg(n: usize, seed: u64) -> Vec<f64> {
         })
         .collect()
 }
+
+/// sup |F̂ − F| of `values` (equal weights) against the closed-form CDF `cdf`.
+pub(crate) fn ks_to(values: &[f64], cdf: impl Fn(f64) -> f64) -> f64 {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len() as f64;
+    v.iter()
+        .enumerate()
+        .map(|(i, &x)| {
+            let f = cdf(x);
+            ((i + 1) as f64 / n - f).max(f - i as f64 / n)
+        })
+        .fold(0.0, f64::max)
+}

@@ -259,8 +259,8 @@ test('the fit runs off the main thread: no long task while the surrogate is fitt
   await page.goto(env.url + PAPER);
   await ready(page);
   await waitDone(page);
-  // 400 000 samples per time: a fit of about a second here (100 000 once took over 300 ms
-  // but now takes ~220), which used to freeze the page for as long
+  // 400 000 samples per time: a fit long enough that a main thread blocked by it would show
+  // long tasks (docs/page-speed.md has its time)
   const r = await page.evaluate(async () => {
     const t0 = performance.now();
     let ticks = 0;

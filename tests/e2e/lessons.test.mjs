@@ -210,7 +210,7 @@ test('wheelrailLessons.check(id) gives the claims the CLI gives, the same number
   const page = await lessons();
   // the fixture and the site's two first lessons: claims on deterministic runs, cheap, and the
   // same bits in wasm as natively (a study's fit is the same only to its linear algebra's
-  // rounding, ~1e-11 relative: tests/wasm_lesson.rs)
+  // rounding: docs/lessons.md)
   const site = ['01-first-run.md', '02-wiggles.md'].map((f) => path.join(ROOT, 'lessons', f)).filter((f) => fs.existsSync(f));
   for (const file of [FIXTURE, ...site]) {
     const id = file === FIXTURE ? FIXTURE_ID : path.basename(file, '.md').replace(/^\d+-/, '');

@@ -35,7 +35,7 @@ function fixture(name) {
   return JSON.parse(fs.readFileSync(file, 'utf8'));
 }
 
-// the tolerance of tests/wasm_engine.rs for the Beta(2, 2) preset (the linear algebra's rounding);
+// the tolerance of tests/wasm/engine.rs for the Beta(2, 2) preset (the linear algebra's rounding);
 // uniform marr is bit for bit (firefox.test.mjs)
 const TOL_STATS = 1e-10;
 const relTo = (got, want, series) => Math.abs(got - want) / Math.max(...series.map(Math.abs));

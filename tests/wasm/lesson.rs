@@ -3,7 +3,7 @@
 //! run's samples of fixture `simulate`), and an `error` claim's adaptive
 //! study with the same runs and, to the fits' rounding, the same stated
 //! error as fixture `pce_marr_adaptive` (`make web-fixtures` writes both
-//! with the native CLI; tests/wasm_engine.rs and tests/wasm_adaptive.rs say
+//! with the native CLI; tests/wasm/engine.rs and tests/wasm/adaptive.rs say
 //! why the model is bit-identical and the fits are not quite). On wasm the
 //! export itself is called; natively the library function it wraps.
 
@@ -111,7 +111,7 @@ fn an_error_claim_runs_the_native_adaptive_study() {
         .iter()
         .filter_map(Value::as_f64)
         .fold(f64::NEG_INFINITY, f64::max);
-    // Three surrogate-sample counts, as tests/wasm_adaptive.rs allows.
+    // Three surrogate-sample counts, as tests/wasm/adaptive.rs allows.
     assert!(
         (stated["value"].as_f64().unwrap() - native).abs() <= 3e-4,
         "{stated} vs {native}"

@@ -21,8 +21,8 @@ pub fn working_values(samples: usize, basis_size: usize, dims: usize, t_len: usi
 }
 
 /// Values per chunk of the surrogate's histogram pass. Without the cached
-/// basis every chunk re-evaluates it; larger chunks (16 MB) amortise that
-/// over more times.
+/// basis every chunk re-evaluates it; chunks eight times larger amortise
+/// that over more times.
 pub(super) fn surrogate_chunk_values(n: usize, s: usize) -> usize {
     if n * s <= PHI_CACHE_ENTRIES {
         CHUNK_VALUES
@@ -42,9 +42,9 @@ pub(super) struct Surrogate<'a> {
     /// With one input: `phi`'s rows in ascending ζ, for whole columns. The
     /// histogram and the quantiles do not depend on the order of the
     /// samples, and in this order the surrogate's values often come out
-    /// sorted (a polynomial in ζ turns at most p − 1 times; for μ_total
-    /// not at all at every time of the marr case, at 83 % of a_over_b's),
-    /// which `column_stats` then reads off without counting.
+    /// sorted (a polynomial in ζ turns at most p − 1 times, and a
+    /// monotone response's not at all), which `column_stats` then reads
+    /// off without counting.
     pub(super) phi_by_zeta: Option<DMatrix<f64>>,
 }
 
