@@ -28,13 +28,14 @@ export class Pool {
     this.workers = [];
     this.ahead = null; // boot.js's first run: {key, results: Map id -> {task, flat, ms}, claim}
     this.claimed = { job: null, tasks: 0 }; // the last run() that took boot.js's runs, and how many
-    this.readyPromise = this.spawn();
+    // the boot job first: spawn() retells the messages its workers sent before the pool took
+    // them, and the boot job's results among them must find the job (else they read as stale)
     if (bootStudy && this.size === POOL_SIZE) this.adoptBoot();
+    this.readyPromise = this.spawn(this.ahead ? 1 : 0);
   }
 
   /** Holds boot.js's first run (its workers are about to be taken): results wait for a claim. */
   adoptBoot() {
-    this.load.fill(1); // boot.js posted each worker its share
     const ahead = { key: JSON.stringify(bootStudy), results: new Map(), claim: null };
     this.ahead = ahead;
     this.jobs.set(BOOT_JOB, {
@@ -92,9 +93,10 @@ export class Pool {
     };
   }
 
-  spawn() {
+  /** `load`: the job parts each worker already holds (1: boot.js posted each its share). */
+  spawn(load = 0) {
     this.workers = [];
-    this.load = Array(this.size).fill(0); // per worker: the job parts posted to it and not yet over
+    this.load = Array(this.size).fill(load); // per worker: the job parts posted to it and not yet over
     this.startup = []; // per worker {created, script, module, ready}: ms since navigation start
     const readies = [];
     for (let k = 0; k < this.size; k++) {
