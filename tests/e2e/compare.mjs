@@ -12,6 +12,10 @@
 // of `?preset=marr&u=marr:0.5:1`, each in a fresh browser context (empty caches: a first visit),
 // timing the first picture (wheelrail.firstRun: with the adaptive default, the paper's picture
 // before the refinement) and navigation start -> its end (the mark wheelrail-first-run-end).
+//   THROTTLE=4 FIRST=1 node tests/e2e/compare.mjs OLD NEW   the same with Chromium's CPU throttling
+// (CDP Emulation.setCPUThrottlingRate, set on each page before its goto): a slow laptop's main thread.
+// FIRST also gives cpu_ms, the CPU the browser (every process of it, from /proc) spent from the
+// goto to the first picture: the work itself, which moves less with the machine's load than the wall clock.
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -31,6 +35,7 @@ const adaptive = !!process.env.ADAPTIVE;
 // that read `adaptive: false` as its default)
 const config = adaptive ? { preset, adaptive: true } : { preset, adaptive: false };
 const rounds = Number(process.env.ROUNDS || 9);
+const throttle = Number(process.env.THROTTLE || 1);
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 if (process.env.FIRST) {
   await compareFirstRuns();
@@ -69,6 +74,32 @@ try {
   fs.rmSync(dir, { recursive: true, force: true });
 }
 
+/** CPU seconds by process (pid -> s) of this script's descendants: the browser and its processes. */
+function browserCpu() {
+  const stat = new Map();
+  for (const pid of fs.readdirSync('/proc').filter((p) => /^\d+$/.test(p))) {
+    try {
+      const s = fs.readFileSync(`/proc/${pid}/stat`, 'utf8');
+      const f = s.slice(s.lastIndexOf(')') + 2).split(' ');
+      stat.set(pid, { ppid: f[1], cpu: (Number(f[11]) + Number(f[12])) / 100 }); // USER_HZ ticks
+    } catch {
+      // the process ended meanwhile
+    }
+  }
+  const mine = new Set([String(process.pid)]);
+  for (let grew = true; grew; ) {
+    grew = false;
+    for (const [pid, s] of stat) if (!mine.has(pid) && mine.has(s.ppid)) (mine.add(pid), (grew = true));
+  }
+  mine.delete(String(process.pid));
+  return new Map([...mine].map((pid) => [pid, stat.get(pid).cpu]));
+}
+
+/** CPU ms spent since `before` (a browserCpu()) by the processes alive now. */
+function cpuSince(before) {
+  return [...browserCpu()].reduce((a, [pid, cpu]) => a + (cpu - (before.get(pid) || 0)) * 1000, 0);
+}
+
 /** The load's first run of each build, alternating, each load a fresh context (a first visit). */
 async function compareFirstRuns() {
   const browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ARGS });
@@ -81,23 +112,24 @@ async function compareFirstRuns() {
       for (let i = 0; i < roots.length; i++) {
         const context = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
         const page = await context.newPage();
+        if (throttle > 1) await (await context.newCDPSession(page)).send('Emulation.setCPUThrottlingRate', { rate: throttle });
+        const cpu0 = browserCpu();
         await page.goto(servers[i].url + '?preset=marr&u=marr:0.5:1');
         await page.waitForFunction(() => window.wheelrail && window.wheelrail.firstRun, null, { timeout: 60000, polling: 50 });
-        loads[i].push(
-          await page.evaluate(async () => {
-            const s = await window.wheelrail.firstRun;
-            return { done_ms: performance.getEntriesByName('wheelrail-first-run-end')[0].startTime, ready_ms: window.wheelrail.interactive_at_ms, elapsed_ms: s.elapsed_ms };
-          }),
-        );
+        const load = await page.evaluate(async () => {
+          const s = await window.wheelrail.firstRun;
+          return { done_ms: performance.getEntriesByName('wheelrail-first-run-end')[0].startTime, ready_ms: window.wheelrail.interactive_at_ms, elapsed_ms: s.elapsed_ms };
+        });
+        loads[i].push({ ...load, cpu_ms: cpuSince(cpu0) });
         await context.close();
       }
     }
-    console.log(`the load's first run (marr), ${rounds} alternating first visits per build (medians; load average ${os.loadavg().map((x) => x.toFixed(2)).join(' ')})`);
-    for (const f of ['elapsed_ms', 'ready_ms', 'done_ms']) {
+    console.log(`the load's first run (marr), ${rounds} alternating first visits per build${throttle > 1 ? `, CPU throttled ${throttle}×` : ''} (medians; load average ${os.loadavg().map((x) => x.toFixed(2)).join(' ')})`);
+    for (const f of ['elapsed_ms', 'ready_ms', 'done_ms', 'cpu_ms']) {
       const [a, b] = loads.map((l) => median(l.map((x) => x[f])));
       console.log(`  ${f.padEnd(15)} ${a.toFixed(0).padStart(8)} -> ${b.toFixed(0).padStart(8)}   (× ${(b / a).toFixed(3)})`);
     }
-    loads.forEach((l, i) => console.log(`  ${i ? 'new' : 'old'} ${roots[i]}: first run ${l.map((x) => x.elapsed_ms.toFixed(0)).join(' ')}`));
+    loads.forEach((l, i) => console.log(`  ${i ? 'new' : 'old'} ${roots[i]}: ready ${l.map((x) => x.ready_ms.toFixed(0)).join(' ')}; drawn ${l.map((x) => x.done_ms.toFixed(0)).join(' ')}`));
   } finally {
     await browser.close();
     for (const s of servers) await s.close();
