@@ -1,7 +1,7 @@
 // Drawing a finished study's charts: the numbers come from the fit worker (Study.chartData()),
 // the drawing (plotters in Rust) happens on this thread, into whichever canvases a page has.
 import { engine } from './engine.js';
-import { fitCanvas } from './dom.js';
+import { canvasBox, fitCanvas } from './dom.js';
 
 /** The fit worker's {summary, charts: {meta, data}} as a Charts object to draw from (free() it when done). */
 export function chartsOf(reply) {
@@ -18,9 +18,10 @@ const DRAW = {
   mc: (c, canvas, dpr) => c.drawMonteCarlo(canvas, dpr),
 };
 
-/** Draws one chart of `charts` (kind: heatmap, series, fft, sobol, loo, mc) into `canvas`, sized to its box. */
-export function drawChart(charts, kind, canvas, looWarn = 0.05) {
-  DRAW[kind](charts, canvas, fitCanvas(canvas), looWarn);
+/** Draws one chart of `charts` (kind: heatmap, series, fft, sobol, loo, mc) into `canvas`, sized to
+ *  its box (or to `box`, its canvasBox() read before). */
+export function drawChart(charts, kind, canvas, looWarn = 0.05, box = canvasBox(canvas)) {
+  DRAW[kind](charts, canvas, fitCanvas(canvas, box), looWarn);
 }
 
 /** The simulator's canvases, by chart kind. */
@@ -28,8 +29,11 @@ export const SIMULATOR_CANVASES = { heatmap: 'pdf-heatmap', series: 'time-series
 
 /** Draws every chart of the simulator; `skip` names kinds another view owns for now (the preview's series). */
 export function drawSimulator(charts, looWarn, { skip = [], mc = false } = {}) {
-  for (const [kind, id] of Object.entries(SIMULATOR_CANVASES)) {
-    if (!skip.includes(kind)) drawChart(charts, kind, document.getElementById(id), looWarn);
-  }
-  if (mc && charts.hasMonteCarlo) drawChart(charts, 'mc', document.getElementById('mc-plot'));
+  const drawn = Object.entries(SIMULATOR_CANVASES).filter(([kind]) => !skip.includes(kind));
+  if (mc && charts.hasMonteCarlo) drawn.push(['mc', 'mc-plot']);
+  const canvases = drawn.map(([, id]) => document.getElementById(id));
+  // every box read before any canvas is resized: one layout for all, not one per chart (a resize
+  // makes the next read lay the page out again)
+  const boxes = canvases.map(canvasBox);
+  drawn.forEach(([kind], k) => drawChart(charts, kind, canvases[k], looWarn, boxes[k]));
 }

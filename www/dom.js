@@ -21,11 +21,17 @@ export function fmt(x, digits = 4) {
   return a !== 0 && (a < 1e-3 || a >= 1e5) ? x.toExponential(2) : Number(x.toPrecision(digits)).toString();
 }
 
-/** Sizes a canvas's bitmap to its CSS box × devicePixelRatio (crisp on high-DPI screens); returns the ratio. */
-export function fitCanvas(canvas) {
+/** A canvas's CSS box × devicePixelRatio: the bitmap size fitCanvas gives it. Reading it lays the
+ *  page out if something changed since: read every canvas's box before resizing any. */
+export function canvasBox(canvas) {
   const dpr = window.devicePixelRatio || 1;
-  const w = Math.max(1, Math.round(canvas.clientWidth * dpr));
-  const h = Math.max(1, Math.round(canvas.clientHeight * dpr));
+  return { dpr, w: Math.max(1, Math.round(canvas.clientWidth * dpr)), h: Math.max(1, Math.round(canvas.clientHeight * dpr)) };
+}
+
+/** Sizes a canvas's bitmap to its CSS box × devicePixelRatio (crisp on high-DPI screens), or to
+ *  `box` (its canvasBox(), read before); returns the ratio. */
+export function fitCanvas(canvas, box = canvasBox(canvas)) {
+  const { dpr, w, h } = box;
   if (canvas.width !== w) canvas.width = w;
   if (canvas.height !== h) canvas.height = h;
   return dpr;
