@@ -84,6 +84,7 @@ web-lessons:
 # The static site: every top-level file of www/ (the pages, their scripts, styles and
 # MODEL.md; any new top-level page, such as a gallery, comes along), the wasm and its
 # bindings, the vendored renderers and the lessons. Nothing else: no tests, no dotfiles, no maps.
+# The simulator's scripts are then bundled in place (scripts/bundle.mjs: fewer fetches on a first visit).
 dist: web-build
 	rm -rf $(DIST)
 	mkdir -p $(DIST)/pkg $(DIST)/vendor $(DIST)/lessons
@@ -92,6 +93,7 @@ dist: web-build
 	  -exec sh -c 'for f; do mkdir -p "$(DIST)/pkg/$$(dirname "$${f#$(WEB_OUT_DIR)/}")"; cp "$$f" "$(DIST)/pkg/$${f#$(WEB_OUT_DIR)/}"; done' sh {} +
 	cp $(WEB_VENDOR)/* $(DIST)/vendor/
 	cp $(WEB_LESSONS)/* $(DIST)/lessons/
+	$(WEB_NODE) scripts/bundle.mjs $(DIST)
 	@echo "dist: $$(find $(DIST) -type f | wc -l) files, $$(du -sk $(DIST) | cut -f1) KiB: copy it to any static host (README: Publishing the page)"
 
 # The site as one HTML file for a classroom without a server: every page, script, worker, style,

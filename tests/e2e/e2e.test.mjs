@@ -372,10 +372,11 @@ test('an engine failure in the fit worker is reported, and the next run gets a f
   const fs = await import('node:fs');
   const { www } = await import('./lib.mjs');
   const page = await openPage(env.context);
-  // a fit worker whose first fit traps, as a panic in the engine would
+  // a fit worker whose first fit traps, as a panic in the engine would (dist/'s is bundled: its
+  // quotes are esbuild's)
   const src = fs.readFileSync(path.join(www, 'fit-worker.js'), 'utf8').replace(
-    "  'pdf-inputs'({ job, output, parts }) {",
-    "  'pdf-inputs'({ job, output, parts }) {\n    if (!self.__trapped) { self.__trapped = true; throw new WebAssembly.RuntimeError('unreachable'); }",
+    /(['"])pdf-inputs\1\(\{ job, output, parts \}\) \{/,
+    (head) => `${head}\n    if (!self.__trapped) { self.__trapped = true; throw new WebAssembly.RuntimeError('unreachable'); }`,
   );
   assert.ok(src.includes('__trapped'), 'patched the fit worker');
   let served = 0; // the first fit worker gets the patched script, its replacement the real one
