@@ -69,3 +69,21 @@ test('the page, the model page and the lessons load from dist/ without a failed 
   assert.deepEqual(page.errors, []);
   await page.close();
 });
+
+// scripts/bundle.mjs: the simulator's scripts are bundles, so its first picture waits on a few
+// fetches (its page's modules, boot.js, and a worker's script each), none of them a module those
+// bundle; the pool's and the fit worker's scripts carry the engine's glue.
+test("the simulator's first picture fetches its bundles, not the modules inside them", { skip: !isDist && 'not run on dist/' }, async () => {
+  const page = await openPage(env.context);
+  const scripts = [];
+  env.context.on('request', (r) => /\.js$/.test(new URL(r.url()).pathname) && scripts.push(new URL(r.url()).pathname.slice(1)));
+  await page.goto(env.url + '?preset=marr&u=marr:0.5:1');
+  await page.waitForFunction(() => window.wheelrail && window.wheelrail.firstRun, null, { timeout: 60000 });
+  const first = await page.evaluate(() => window.wheelrail.firstRun);
+  assert.equal(first.picture, 'paper');
+  const bundled = ['pkg/wheelrail.js', 'trap.js', 'engine.js', 'pool.js', 'fit.js', 'run.js', 'runner.js', 'controls.js', 'charts.js', 'dom.js'];
+  assert.deepEqual(scripts.filter((s) => bundled.includes(s)), [], `fetched: ${scripts.join(', ')}`);
+  for (const s of ['boot.js', 'app.js', 'worker.js', 'fit-worker.js']) assert.ok(scripts.includes(s), `fetched ${s}: ${scripts.join(', ')}`);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
