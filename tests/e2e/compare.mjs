@@ -15,7 +15,9 @@
 //   THROTTLE=4 FIRST=1 node tests/e2e/compare.mjs OLD NEW   the same with Chromium's CPU throttling
 // (CDP Emulation.setCPUThrottlingRate, set on each page before its goto): a slow laptop's main thread.
 // FIRST also gives cpu_ms, the CPU the browser (every process of it, from /proc) spent from the
-// goto to the first picture: the work itself, which moves less with the machine's load than the wall clock.
+// goto to the first picture: the work itself, which moves less with the machine's load than the wall
+// clock; main_cpu_ms the page's main thread's CPU until then (CDP Performance.getMetrics' ThreadTime),
+// layout_ms and script_ms the time its tasks spent in style and layout, and in scripts.
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -112,7 +114,9 @@ async function compareFirstRuns() {
       for (let i = 0; i < roots.length; i++) {
         const context = await browser.newContext({ viewport: { width: 1400, height: 1000 } });
         const page = await context.newPage();
-        if (throttle > 1) await (await context.newCDPSession(page)).send('Emulation.setCPUThrottlingRate', { rate: throttle });
+        const cdp = await context.newCDPSession(page);
+        if (throttle > 1) await cdp.send('Emulation.setCPUThrottlingRate', { rate: throttle });
+        await cdp.send('Performance.enable');
         const cpu0 = browserCpu();
         await page.goto(servers[i].url + '?preset=marr&u=marr:0.5:1');
         await page.waitForFunction(() => window.wheelrail && window.wheelrail.firstRun, null, { timeout: 60000, polling: 50 });
@@ -120,12 +124,15 @@ async function compareFirstRuns() {
           const s = await window.wheelrail.firstRun;
           return { done_ms: performance.getEntriesByName('wheelrail-first-run-end')[0].startTime, ready_ms: window.wheelrail.interactive_at_ms, elapsed_ms: s.elapsed_ms };
         });
-        loads[i].push({ ...load, cpu_ms: cpuSince(cpu0) });
+        const cpu_ms = cpuSince(cpu0);
+        const m = Object.fromEntries((await cdp.send('Performance.getMetrics')).metrics.map((x) => [x.name, x.value]));
+        // the page's main thread: its CPU, and the time its tasks spent in style and layout
+        loads[i].push({ ...load, cpu_ms, main_cpu_ms: m.ThreadTime * 1000, layout_ms: (m.LayoutDuration + m.RecalcStyleDuration) * 1000, script_ms: m.ScriptDuration * 1000 });
         await context.close();
       }
     }
     console.log(`the load's first run (marr), ${rounds} alternating first visits per build${throttle > 1 ? `, CPU throttled ${throttle}×` : ''} (medians; load average ${os.loadavg().map((x) => x.toFixed(2)).join(' ')})`);
-    for (const f of ['elapsed_ms', 'ready_ms', 'done_ms', 'cpu_ms']) {
+    for (const f of ['elapsed_ms', 'ready_ms', 'done_ms', 'cpu_ms', 'main_cpu_ms', 'layout_ms', 'script_ms']) {
       const [a, b] = loads.map((l) => median(l.map((x) => x[f])));
       console.log(`  ${f.padEnd(15)} ${a.toFixed(0).padStart(8)} -> ${b.toFixed(0).padStart(8)}   (× ${(b / a).toFixed(3)})`);
     }

@@ -1,5 +1,6 @@
 // Where the page's first run after load goes, thread by thread (measured, not asserted):
 //   node tests/e2e/trace-load.mjs       (after make web-build; URL='?preset=…' to change the view)
+//   THROTTLE=4 node tests/e2e/trace-load.mjs   with Chromium's CPU throttling (a slow laptop)
 // Records a Chromium trace from navigation to the end of the run the page starts by itself
 // (wheelrail.firstRun), writes it to tests/e2e/artifacts/trace-load.json, and prints each
 // thread's busy time from navigation to wheelrail.ready and from there to the first run's end,
@@ -18,6 +19,7 @@ try {
   // would be (SETTLE_MS=0 to see it)
   await new Promise((r) => setTimeout(r, Number(process.env.SETTLE_MS ?? 4000)));
   const cdp = await env.context.newCDPSession(page);
+  if (Number(process.env.THROTTLE) > 1) await cdp.send('Emulation.setCPUThrottlingRate', { rate: Number(process.env.THROTTLE) });
   const events = [];
   cdp.on('Tracing.dataCollected', (e) => events.push(...e.value));
   const complete = new Promise((resolve) => cdp.once('Tracing.tracingComplete', resolve));
