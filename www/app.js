@@ -232,7 +232,12 @@ function wireButtons() {
     }
   });
   let timer = null;
-  new ResizeObserver(() => {
+  let width = null;
+  new ResizeObserver(([entry]) => {
+    // the charts follow the column's width (a canvas's height is its aspect ratio's): a taller
+    // column (a longer note, the summary's warning after a picture) redraws nothing
+    if (entry.contentRect.width === width) return;
+    width = entry.contentRect.width;
     clearTimeout(timer);
     timer = setTimeout(redraw, 150);
   }).observe($('charts'));
