@@ -10,8 +10,8 @@
 //   a worker then fetches one script before it can run, instead of three in two round trips.
 // The other pages (gallery, lessons, model) and the other workers keep the unbundled modules,
 // which stay in dist/ beside the bundles; index.html's modulepreloads of modules now inside
-// app.js go (each would be a fetch for nothing). `import.meta.url` of a bundled file is kept as that
-// file's own URL in the site, so what it resolves (the wasm) is where it was.
+// app.js go (each would be a fetch for nothing). `import.meta.url` of a bundled file is kept
+// as that file's own URL in the site, so what it resolves (the wasm) is where it was.
 //   node scripts/bundle.mjs [DIST]   (default: dist)
 import fs from 'node:fs';
 import path from 'node:path';
