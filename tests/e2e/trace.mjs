@@ -17,7 +17,7 @@ import { start, openPage, artifacts } from './lib.mjs';
 
 const preset = process.env.PRESET || 'marr';
 const runs = Number(process.env.RUNS || 3);
-const config = process.env.ADAPTIVE ? { preset, adaptive: true } : { preset };
+const config = process.env.ADAPTIVE ? { preset, adaptive: true } : { preset, adaptive: false }; // the page's default is adaptive
 const env = await start();
 try {
   const page = await openPage(env.context);
