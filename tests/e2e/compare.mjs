@@ -60,7 +60,9 @@ try {
   console.log(`${preset}${adaptive ? ' adaptive' : ''}, ${rounds} alternating runs per build (medians; load average ${os.loadavg().map((x) => x.toFixed(2)).join(' ')})`);
   for (const f of fields) {
     const [a, b] = med.map((m) => m[f]);
-    console.log(`  ${f.padEnd(15)} ${a.toFixed(1).padStart(8)} -> ${b.toFixed(1).padStart(8)}   (× ${(b / a).toFixed(3)})`);
+    // the minimum too: on a loaded machine the run least disturbed by the other processes
+    const [p, q] = runs.map((r) => Math.min(...r.map((s) => s[f])));
+    console.log(`  ${f.padEnd(15)} ${a.toFixed(1).padStart(8)} -> ${b.toFixed(1).padStart(8)}   (× ${(b / a).toFixed(3)})   min ${p.toFixed(1)} -> ${q.toFixed(1)} (× ${(q / p).toFixed(3)})`);
   }
   runs.forEach((r, i) => console.log(`  ${i ? 'new' : 'old'} ${roots[i]}: ${r.map((s) => s.elapsed_ms.toFixed(0)).join(' ')}`));
 } finally {
