@@ -4,7 +4,8 @@
 use serde_json::json;
 use wheelrail::model::Output;
 use wheelrail::study::{
-    analyse, analyse_with_pdf, pdf_inputs, pdf_part, run_all, StudyConfig, StudyPlan, PRESETS,
+    analyse, analyse_before_pdf, analyse_with_pdf, pdf_inputs, pdf_part, run_all, StudyConfig, StudyPlan,
+    PRESETS,
 };
 use wheelrail::uq::pdf::PdfOverTime;
 
@@ -189,11 +190,16 @@ fn the_pdf_in_parts_joins_to_the_whole_analysis() {
             })
             .collect();
         let joined = PdfOverTime::join(parts).unwrap();
+        // the page's fit worker: the statistics while the parts are computed, then the PDF
+        let before = analyse_before_pdf(&plan, &det, &runs, output).unwrap();
+        let prepared = before.finish(joined.clone()).unwrap();
         let split = analyse_with_pdf(&plan, &det, &runs, output, joined).unwrap();
-        assert_eq!(
-            serde_json::to_string(&split).unwrap(),
-            serde_json::to_string(&whole).unwrap()
-        );
+        for report in [&split, &prepared] {
+            assert_eq!(
+                serde_json::to_string(report).unwrap(),
+                serde_json::to_string(&whole).unwrap()
+            );
+        }
     }
     // A PDF of the wrong length is refused by name.
     let short = pdf_part(
@@ -207,9 +213,11 @@ fn the_pdf_in_parts_joins_to_the_whole_analysis() {
     )
     .unwrap();
     assert_eq!(
-        analyse_with_pdf(&plan, &det, &runs, None, short)
+        analyse_with_pdf(&plan, &det, &runs, None, short.clone())
             .unwrap_err()
             .field,
         "pdf"
     );
+    let before = analyse_before_pdf(&plan, &det, &runs, None).unwrap();
+    assert_eq!(before.finish(short).unwrap_err().field, "pdf");
 }

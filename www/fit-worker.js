@@ -26,7 +26,7 @@ const ready = moduleGiven.then((module) => init(module ? { module_or_path: modul
 let engine = null; // the instance's exports (its memory), once instantiated
 ready.then((e) => (engine = e), () => {});
 // what a request does, for a named error
-const STEP = { begin: 'planning the study', det: 'keeping the runs', point: 'keeping the runs', fresh: 'keeping the runs', 'pdf-inputs': 'the fit', finish: 'the fit', 'refine-begin': 'the refinement', 'refine-next': 'the refinement', 'refine-feed': 'the refinement', 'refine-finish': 'the refinement', 'mc-start': 'the Monte Carlo check', mc: 'the Monte Carlo check', 'mc-finish': 'the Monte Carlo check', export: 'an export' };
+const STEP = { begin: 'planning the study', det: 'keeping the runs', point: 'keeping the runs', fresh: 'keeping the runs', 'pdf-inputs': 'the fit', prepare: 'the fit', finish: 'the fit', 'refine-begin': 'the refinement', 'refine-next': 'the refinement', 'refine-feed': 'the refinement', 'refine-finish': 'the refinement', 'mc-start': 'the Monte Carlo check', mc: 'the Monte Carlo check', 'mc-finish': 'the Monte Carlo check', export: 'an export' };
 const studies = new Map(); // job -> Study
 
 function get(job) {
@@ -55,6 +55,10 @@ const ops = {
   'pdf-inputs'({ job, output, parts }) {
     const inputs = get(job).pdfInputs(output, parts);
     return { value: inputs, transfer: [inputs.coef.buffer] };
+  },
+  // what the fit is besides its PDF, while the pool's workers compute the PDF's parts
+  prepare({ job, output }) {
+    get(job).prepareFit(output);
   },
   finish({ job, output, parts }) {
     const s = get(job);

@@ -147,7 +147,11 @@ async function redesign({ pool, fitter, config, job, Q, stop, soft, fail, runMs,
 export async function fitSpread({ pool, fitter, job, config, output, stop, onPoolJob = () => {} }) {
   const t0 = performance.now();
   const race = (p) => Promise.race([p, stop.promise]);
-  const { rows, lo, hi, blocks, coef } = await race(fitter.call('pdf-inputs', { job, output, parts: pool.size }));
+  const inputs = fitter.call('pdf-inputs', { job, output, parts: pool.size });
+  // the fit's statistics, Sobol indices, LOO error and spectra, in the fit worker while the pool
+  // computes the PDF (its failure is the finish's to report: the finish then computes them itself)
+  fitter.call('prepare', { job, output }).catch(() => {});
+  const { rows, lo, hi, blocks, coef } = await race(inputs);
   const t1 = performance.now();
   const tasks = blocks.map(([first, count], i) => ({ kind: 'pdf', i, rows, lo, hi, coef: coef.slice(first * rows, (first + count) * rows) }));
   const parts = new Array(tasks.length);

@@ -110,14 +110,19 @@ pub fn analyse_with_pdf(
     output: Option<&str>,
     pdf: PdfOverTime,
 ) -> Result<PceReport> {
-    let t_len = deterministic.t.len();
+    check_pdf_times(deterministic.t.len(), &pdf)?;
+    report(plan, deterministic, runs, output, |_, _, _| Ok(pdf))
+}
+
+/// A PDF joined from parts covers every time of the runs.
+fn check_pdf_times(t_len: usize, pdf: &PdfOverTime) -> Result<()> {
     if pdf.density.len() != t_len || pdf.p50.len() != t_len {
         return Err(Error::new(
             "pdf",
             format!("{} times in the PDF, {t_len} in the runs", pdf.density.len()),
         ));
     }
-    report(plan, deterministic, runs, output, |_, _, _| Ok(pdf))
+    Ok(())
 }
 
 /// What the parts of the PDF of `output` need: the coefficients (S × T),
@@ -182,44 +187,99 @@ fn report(
     pdf: impl FnOnce(&PceBasis, &DMatrix<f64>, &PdfOptions) -> Result<PdfOverTime>,
 ) -> Result<PceReport> {
     let (output, y, coef) = fit(plan, runs, output)?;
+    let pdf = pdf(plan.basis(), &coef, &plan.config().pdf_options())?;
+    Ok(statistics(plan, deterministic, output, &y, &coef)?.with_pdf(pdf))
+}
+
+/// A fit's report before its PDF: every statistic but the PDF and its
+/// quantiles, which [`Unfinished::finish`] adds. The page computes it
+/// while the pool's workers compute the PDF's parts.
+#[derive(Debug, Clone)]
+pub struct Unfinished(PceReport);
+
+/// [`analyse_with_pdf`] in two steps: this one before the PDF is known.
+pub fn analyse_before_pdf(
+    plan: &StudyPlan,
+    deterministic: &Trajectory,
+    runs: &[Trajectory],
+    output: Option<&str>,
+) -> Result<Unfinished> {
+    let (output, y, coef) = fit(plan, runs, output)?;
+    statistics(plan, deterministic, output, &y, &coef)
+}
+
+impl Unfinished {
+    /// The whole report, with the PDF over time (from the parts, joined);
+    /// the same as [`analyse_with_pdf`]'s.
+    pub fn finish(self, pdf: PdfOverTime) -> Result<PceReport> {
+        check_pdf_times(self.0.t.len(), &pdf)?;
+        Ok(self.with_pdf(pdf))
+    }
+
+    fn with_pdf(self, pdf: PdfOverTime) -> PceReport {
+        let PdfOverTime {
+            edges,
+            density,
+            clipped,
+            p05,
+            p50,
+            p95,
+            samples_total,
+        } = pdf;
+        PceReport {
+            quantiles: Quantiles { p05, p50, p95 },
+            pdf: PdfReport {
+                edges,
+                density,
+                clipped,
+                samples: samples_total,
+            },
+            ..self.0
+        }
+    }
+}
+
+/// Moments, Sobol indices and the LOO error of a fit (its PDF left empty).
+fn statistics(
+    plan: &StudyPlan,
+    deterministic: &Trajectory,
+    output: Output,
+    y: &DMatrix<f64>,
+    coef: &DMatrix<f64>,
+) -> Result<Unfinished> {
     let colloc = plan.collocation();
     let basis = plan.basis();
     let ids = plan.parameter_ids();
     let per_param = |rows: Vec<Vec<f64>>| ids.iter().cloned().zip(rows).collect::<BTreeMap<_, _>>();
     let c = plan.config();
-    let PdfOverTime {
-        edges,
-        density,
-        clipped,
-        p05,
-        p50,
-        p95,
-        samples_total,
-    } = pdf(basis, &coef, &c.pdf_options())?;
     if !deterministic.recorded(output) {
         return Err(Error::new(
             "output",
             format!("the nominal run did not record {}", output.id()),
         ));
     }
-    Ok(PceReport {
+    Ok(Unfinished(PceReport {
         contact_lost: deterministic.contact_lost.clone(),
         off_rail: deterministic.off_rail(),
         t: deterministic.t.clone(),
         output: output.id().into(),
         unit: output.unit().into(),
         deterministic: deterministic.get(output).to_vec(),
-        mean: mean(&coef),
-        std: std(&coef),
-        quantiles: Quantiles { p05, p50, p95 },
-        sobol_first: per_param(sobol_first(basis, &coef)),
-        sobol_total: per_param(sobol_total(basis, &coef)),
-        loo_error: loo_error(colloc, &y, &coef)?,
+        mean: mean(coef),
+        std: std(coef),
+        quantiles: Quantiles {
+            p05: Vec::new(),
+            p50: Vec::new(),
+            p95: Vec::new(),
+        },
+        sobol_first: per_param(sobol_first(basis, coef)),
+        sobol_total: per_param(sobol_total(basis, coef)),
+        loo_error: loo_error(colloc, y, coef)?,
         pdf: PdfReport {
-            edges,
-            density,
-            clipped,
-            samples: samples_total,
+            edges: Vec::new(),
+            density: Vec::new(),
+            clipped: 0,
+            samples: 0,
         },
         collocation: CollocationReport {
             s: plan.basis_size(),
@@ -230,5 +290,5 @@ fn report(
             parameters: ids.clone(),
             points: plan.points().to_vec(),
         },
-    })
+    }))
 }

@@ -29,7 +29,8 @@ pub use adaptive::{
     refine_options, run_fresh, run_fresh_at, AdaptiveReport, ADAPTIVE_ATOL, MAX_BUDGET, SAMPLING_ATOL,
 };
 pub use analysis::{
-    analyse, analyse_with_pdf, pdf_inputs, pdf_part, response_matrix, PceReport, PdfInputs, LOO_WARNING,
+    analyse, analyse_before_pdf, analyse_with_pdf, pdf_inputs, pdf_part, response_matrix, PceReport,
+    PdfInputs, Unfinished, LOO_WARNING,
 };
 pub use chart_text::ChartTexts;
 pub use config::{FftConfig, StudyConfig, UncertainSpec};

@@ -101,6 +101,18 @@ impl Fitted {
             Some(pdf) => study::analyse_with_pdf(plan, det, runs, Some(output.id()), pdf)?,
         };
         let fft = study::plan_fft(plan, det, runs)?;
+        Ok(Fitted::from_report(plan, config, output, report, fft))
+    }
+
+    /// The fit from its report and the runs' spectra (computed before, see
+    /// [`Unfinished`]).
+    pub fn from_report(
+        plan: &StudyPlan,
+        config: &StudyConfig,
+        output: Output,
+        report: PceReport,
+        fft: FftReport,
+    ) -> Fitted {
         let (loo_max, loo_max_t) = report
             .loo_error
             .iter()
@@ -134,13 +146,13 @@ impl Fitted {
             off_rail: report.off_rail.clone(),
         };
         let charts = ChartData::from_reports(output, &report, &fft);
-        Ok(Fitted {
+        Fitted {
             report,
             fft,
             summary,
             output,
             charts,
-        })
+        }
     }
 
     /// The statistics download: the same table as `wheelrail pce --format csv`.

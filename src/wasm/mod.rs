@@ -104,6 +104,9 @@ pub struct Study {
     points: Vec<Trajectory>,
     arrived: Vec<bool>,
     fitted: Option<Fitted>,
+    /// A fit's statistics and spectra before its PDF (`prepareFit`), for
+    /// `finishFit` of the same output.
+    unfinished: Option<(Output, study::Unfinished, study::FftReport)>,
     mc: Option<McData>,
     /// The Monte Carlo ζ of `config.runs` samples (workers), computed once.
     mc_points: Option<Vec<Vec<f64>>>,
@@ -242,6 +245,7 @@ impl Study {
             points: vec![Trajectory::default(); q],
             arrived: vec![false; q],
             fitted: None,
+            unfinished: None,
             mc: None,
             mc_points: None,
             provisional,
@@ -298,6 +302,7 @@ impl Study {
     pub fn add_deterministic(&mut self, flat: &[f64]) -> JsResult<()> {
         let kept = self.plan.deterministic_recorded();
         self.deterministic = Some(decode("deterministic", &kept, flat).map_err(js_err)?);
+        self.unfinished = None;
         Ok(())
     }
 
@@ -309,6 +314,7 @@ impl Study {
         }
         self.points[i] = decode("point", self.plan.recorded(), flat).map_err(js_err)?;
         self.arrived[i] = true;
+        self.unfinished = None;
         Ok(())
     }
 
@@ -398,13 +404,36 @@ impl Study {
         Ok(Float64Array::from(data::pack_pdf_part(&part).as_slice()))
     }
 
+    /// The fit of `output` but its PDF (the statistics, Sobol indices, LOO
+    /// error and spectra), while the pool's workers compute the PDF's parts:
+    /// `finishFit` of the same output then only adds the PDF.
+    #[wasm_bindgen(js_name = prepareFit)]
+    pub fn prepare_fit(&mut self, output: Option<String>) -> JsResult<()> {
+        self.unfinished = None;
+        let output = self.output_or_chosen(output.as_deref()).map_err(js_err)?;
+        let det = self.nominal()?;
+        let trajs = self.all_runs()?;
+        let unfinished =
+            study::analyse_before_pdf(&self.plan, det, trajs, Some(output.id())).map_err(js_err)?;
+        let fft = study::plan_fft(&self.plan, det, trajs).map_err(js_err)?;
+        self.unfinished = Some((output, unfinished, fft));
+        Ok(())
+    }
+
     /// The fit of `output` with its PDF from `pdfPart`s (back to back, in
     /// time order): the same summary as `fit`/`refit`, the same result.
     #[wasm_bindgen(js_name = finishFit)]
     pub fn finish_fit(&mut self, output: Option<String>, parts: &[f64]) -> JsResult<JsValue> {
         let output = self.output_or_chosen(output.as_deref()).map_err(js_err)?;
         let pdf = data::unpack_pdf_parts(parts).map_err(js_err)?;
-        self.fit_with(output, Some(pdf))
+        match self.unfinished.take() {
+            Some((o, unfinished, fft)) if o == output => {
+                let report = unfinished.finish(pdf).map_err(js_err)?;
+                let fitted = Fitted::from_report(&self.plan, &self.config, output, report, fft);
+                self.keep_fit(output, fitted)
+            }
+            _ => self.fit_with(output, Some(pdf)),
+        }
     }
 
     fn output_or_chosen(&self, id: Option<&str>) -> Result<Output, Error> {
@@ -440,15 +469,25 @@ impl Study {
         Ok(&self.points)
     }
 
-    fn fit_with(&mut self, output: Output, pdf: Option<PdfOverTime>) -> JsResult<JsValue> {
-        let det = self.deterministic.as_ref().ok_or_else(|| {
+    fn nominal(&self) -> JsResult<&Trajectory> {
+        self.deterministic.as_ref().ok_or_else(|| {
             js_err(Error::new(
                 "deterministic",
                 "the deterministic run has not arrived",
             ))
-        })?;
+        })
+    }
+
+    fn fit_with(&mut self, output: Output, pdf: Option<PdfOverTime>) -> JsResult<JsValue> {
+        let det = self.nominal()?;
         let trajs = self.all_runs()?;
         let fitted = Fitted::new(&self.plan, &self.config, output, det, trajs, pdf).map_err(js_err)?;
+        self.keep_fit(output, fitted)
+    }
+
+    /// `fitted` becomes the study's fit (charts, exports); returns its summary.
+    fn keep_fit(&mut self, output: Output, fitted: Fitted) -> JsResult<JsValue> {
+        self.unfinished = None;
         let summary = fitted.summary.clone();
         self.output = output;
         self.config.output = output.id().to_string();

@@ -240,9 +240,11 @@ mod js_only {
         let worker = Study::new(js_sys::JSON::parse(r#"{"preset": "marr"}"#).unwrap()).expect("marr");
         for output in [None, Some("F_n".to_string())] {
             let mut one = marr_fitted();
-            if let Some(o) = &output {
-                one.refit(o).unwrap();
-            }
+            let summary = |v: JsValue| js_sys::JSON::stringify(&v).unwrap();
+            let expected = summary(match &output {
+                Some(o) => one.refit(o).unwrap(),
+                None => one.fit().unwrap(),
+            });
             let inputs = spread.pdf_inputs(output.clone(), 2).unwrap();
             let rows = get(&inputs, "rows").as_f64().unwrap() as usize;
             let (lo, hi) = (
@@ -259,15 +261,28 @@ mod js_only {
                     .unwrap();
                 parts.extend(part.to_vec());
             }
-            spread.finish_fit(output.clone(), &parts).unwrap();
             let json = |s: &Study| js_sys::JSON::stringify(&s.report().unwrap()).unwrap();
-            assert_eq!(json(&spread), json(&one), "{output:?}");
             let data = |s: &Study| js_sys::Float64Array::from(get(&s.chart_data().unwrap(), "data")).to_vec();
-            assert_eq!(data(&spread), data(&one));
-            if output.is_none() {
-                assert_eq!(json(&spread), json(&whole));
+            // as the fit worker does it, prepareFit while the parts are computed, and without it
+            for prepared in [true, false] {
+                if prepared {
+                    spread.prepare_fit(output.clone()).unwrap();
+                }
+                let s = summary(spread.finish_fit(output.clone(), &parts).unwrap());
+                assert_eq!(json(&spread), json(&one), "{output:?}, prepared {prepared}");
+                assert_eq!(data(&spread), data(&one));
+                assert_eq!(s, expected);
+                if output.is_none() {
+                    assert_eq!(json(&spread), json(&whole));
+                }
             }
+            // prepared for another output: the finish computes its own statistics
+            let other = if output.is_none() { "F_n" } else { "mu_total" };
+            spread.prepare_fit(Some(other.into())).unwrap();
+            spread.finish_fit(output.clone(), &parts).unwrap();
+            assert_eq!(json(&spread), json(&one), "{output:?} after another's prepareFit");
         }
+        assert!(message(spread.prepare_fit(Some("nothing".into())).err().unwrap()).starts_with("output"));
         assert!(message(spread.finish_fit(None, &[1.0, 2.0]).err().unwrap()).starts_with("pdf"));
         assert!(message(spread.finish_fit(None, &[]).err().unwrap()).starts_with("pdf"));
         assert!(
