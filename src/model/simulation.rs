@@ -128,19 +128,26 @@ impl Trajectory {
     /// their ends: one buffer a web worker can transfer.
     pub fn to_flat(&self) -> Vec<f64> {
         let mut flat: Vec<f64> = self.series.iter().flatten().copied().collect();
+        flat.extend(self.flat_tail());
+        flat
+    }
+
+    /// What follows the series in [`to_flat`](Self::to_flat): the solver's
+    /// stats, then the count of intervals without contact and their ends.
+    pub fn flat_tail(&self) -> Vec<f64> {
         let s = &self.stats;
         let method = Method::ALL.iter().position(|&m| m == s.method).unwrap_or(0);
-        flat.extend([
+        let mut tail = vec![
             s.steps as f64,
             s.rejected as f64,
             s.rhs_evals as f64,
             s.jacobians as f64,
             s.lu as f64,
             method as f64,
-        ]);
-        flat.push(self.contact_lost.len() as f64);
-        flat.extend(self.contact_lost.iter().flatten());
-        flat
+        ];
+        tail.push(self.contact_lost.len() as f64);
+        tail.extend(self.contact_lost.iter().flatten());
+        tail
     }
 
     /// The stretches of samples where the wheel is off the rail or nearly:

@@ -130,13 +130,24 @@ fn output_of(id: &str) -> Result<Output, Error> {
 
 /// A trajectory as one Float64Array for postMessage: `[T, t_0..t_{T-1}, to_flat()...]`,
 /// whose series are those the run recorded (the plan's, known to every worker).
+/// `[n, t…, to_flat…]`, written piece by piece into one Float64Array: no
+/// copy of the whole run in wasm memory on its way out (~700 KB a run).
 fn encode(tr: &Trajectory) -> Float64Array {
-    let flat = tr.to_flat();
-    let mut v = Vec::with_capacity(1 + tr.t.len() + flat.len());
-    v.push(tr.t.len() as f64);
-    v.extend_from_slice(&tr.t);
-    v.extend_from_slice(&flat);
-    Float64Array::from(v.as_slice())
+    let tail = tr.flat_tail();
+    let n = tr.t.len() as f64;
+    let pieces = [std::slice::from_ref(&n), &tr.t]
+        .into_iter()
+        .chain(tr.series.iter().map(Vec::as_slice))
+        .chain([tail.as_slice()]);
+    let len: usize = pieces.clone().map(<[f64]>::len).sum();
+    let out = Float64Array::new_with_length(len as u32);
+    let mut at = 0u32;
+    for piece in pieces {
+        let end = at + piece.len() as u32;
+        out.subarray(at, end).copy_from(piece);
+        at = end;
+    }
+    out
 }
 
 fn decode(field: &str, recorded: &[Output], flat: &[f64]) -> Result<Trajectory, Error> {
