@@ -247,7 +247,8 @@ function drawAll(charts, { keepPreview = false } = {}) {
   const skip = keepPreview && preview.owner === 'preview' ? ['series'] : [];
   if (!skip.length) {
     preview.owner = 'study';
-    $('series-note').textContent = 'deterministic, mean ± std';
+    const note = 'deterministic, mean ± std';
+    if ($('series-note').textContent !== note) $('series-note').textContent = note;
   }
   drawSimulator(charts, LOO_WARN, { mc: !$('mc-plot').hidden, skip });
   describeCharts(charts, LOO_WARN);
@@ -458,14 +459,19 @@ function showRunPicture(d) {
     return;
   }
   if (d.kind === 'paper') return drawAll(d.charts);
-  $('cancel').disabled = true;
   if (lastRun) lastRun.charts.free();
   lastRun = { job: d.job, gen: d.generation, charts: d.charts, config: d.config, summary: null };
   fitter.call('keep', { job: d.job }).catch(() => {});
-  $('mc-plot').hidden = true;
-  $('mc-result').textContent = '';
-  // a refinement stopped by a drag leaves the time series to the preview being dragged
-  if (d.draw) drawAll(d.charts, { keepPreview: d.stoppedBy === 'preview' });
+  // the page's writes after the drawing, which reads each canvas's size (a write first would force
+  // a layout), and only where they change something
+  try {
+    // a refinement stopped by a drag leaves the time series to the preview being dragged
+    if (d.draw) drawAll(d.charts, { keepPreview: d.stoppedBy === 'preview' });
+  } finally {
+    $('cancel').disabled = true;
+    if (!$('mc-plot').hidden) $('mc-plot').hidden = true;
+    if ($('mc-result').textContent) $('mc-result').textContent = '';
+  }
 }
 
 function showRunSummary({ summary, first, status }, onFirst) {

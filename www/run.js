@@ -159,8 +159,7 @@ export class StudyRun {
     this.firstCharts = null; // an adaptive study's first picture, shown while it refines
     this.firstSummary = null; // and its summary
     const { total } = this;
-    this.to('simulating', { S: study.basisSize, Q, cond: study.cond, adaptive: this.adaptive });
-    this.emit('progress', { value: 0, max: total, status: `Running ${total} simulations on ${pool.size} worker${pool.size > 1 ? 's' : ''}…` });
+    // the runs are posted first: the listeners' DOM work below would otherwise delay them
     this.handle = startStudy({
       pool,
       fitter: this.fitter,
@@ -178,6 +177,13 @@ export class StudyRun {
       onRefine: (p) => this.onRefine(p),
       onFresh: (last) => this.onFresh(last),
     });
+    try {
+      this.to('simulating', { S: study.basisSize, Q, cond: study.cond, adaptive: this.adaptive });
+      this.emit('progress', { value: 0, max: total, status: `Running ${total} simulations on ${pool.size} worker${pool.size > 1 ? 's' : ''}…` });
+    } catch (err) {
+      this.handle.abort(); // a listener's throw is the run's: its runs stop
+      throw err;
+    }
   }
 
   /** A simulation is in: maybe a provisional picture, maybe the progress. */
