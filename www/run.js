@@ -24,10 +24,12 @@ import { startStudy, nextJob } from './runner.js';
 import { chartsOf } from './charts.js';
 import { DEFAULTS, paperConfig, defaultPoints } from './state.js';
 
-// The progress bar and status are updated at most this often (ms), none once the simulations'
-// ETA is under it, and the "Fitting" status only once the fit has taken that long: each update
-// costs the page a frame, which competes with the workers for the cores.
+// The progress bar and status are updated first PROGRESS_MS after Run, then at most every
+// PROGRESS_EVERY_MS, none once the simulations' ETA is under PROGRESS_MS, and the "Fitting" status
+// only once the fit has taken PROGRESS_MS: each update costs the page a frame, which competes with
+// the workers for the cores (docs/page-speed.md).
 const PROGRESS_MS = 100;
+const PROGRESS_EVERY_MS = 250;
 // The first provisional heatmap comes FIRST_PROVISIONAL_MS after Run unless the runs are about to
 // end; later ones only while the ETA exceeds PROVISIONAL_MS (else the exact picture is moments
 // away), at most every PROVISIONAL_MS and every PROVISIONAL_COST times the last draw's time: each
@@ -155,7 +157,7 @@ export class StudyRun {
     this.paperFirst = this.adaptive && Q === paperQ() ? { config: paperConfig(config), job: nextJob() } : null;
     this.job = nextJob(); // the study's own (the adaptive study's, when the paper's comes first)
     this.pacing = { done: 0, freshDone: 0, recheckDone: 0, checking: false, refineAt: null, firstPicture: null };
-    Object.assign(this.pacing, { scheduled: false, progressAt: this.t0, provisionalAt: -Infinity, every: PROVISIONAL_MS, timer: null, fittingTimer: null, over: false });
+    Object.assign(this.pacing, { scheduled: false, progressAt: this.t0, updates: 0, provisionalAt: -Infinity, every: PROVISIONAL_MS, timer: null, fittingTimer: null, over: false });
     this.firstCharts = null; // an adaptive study's first picture, shown while it refines
     this.firstSummary = null; // and its summary
     const { total } = this;
@@ -201,10 +203,21 @@ export class StudyRun {
     }
     // none when the runs are about to end: the next picture is the fit's
     const eta = ((now - t0) / p.done) * (total - p.done);
-    if (now - p.progressAt >= PROGRESS_MS && eta >= PROGRESS_MS) {
-      p.progressAt = now;
+    if (this.progressDue(now) && eta >= PROGRESS_MS) {
+      this.progressed(now);
       this.emit('progress', { value: p.done, status: `${p.done} of ${total} simulations · ${((now - t0) / 1000).toFixed(1)} s · ETA ${(eta / 1000).toFixed(1)} s` });
     }
+  }
+
+  /** Whether a progress update is due at `now`: the first PROGRESS_MS after Run, then every PROGRESS_EVERY_MS. */
+  progressDue(now) {
+    const p = this.pacing;
+    return now - p.progressAt >= (p.updates ? PROGRESS_EVERY_MS : PROGRESS_MS);
+  }
+
+  progressed(now) {
+    this.pacing.progressAt = now;
+    this.pacing.updates += 1;
   }
 
   /** The provisional heatmap of the runs so far (`all`: every run is in, complete the one on screen). */
@@ -275,8 +288,8 @@ export class StudyRun {
     const p = this.pacing;
     p.recheckDone += 1;
     const now = performance.now();
-    if (now - p.progressAt < PROGRESS_MS && p.recheckDone < this.total) return;
-    p.progressAt = now;
+    if (!this.progressDue(now) && p.recheckDone < this.total) return;
+    this.progressed(now);
     this.emit('progress', { value: p.recheckDone, status: `refining: ${p.recheckDone} of ≤ ${this.maxRuns} runs, the adaptive study's design at its tighter integrator tolerance` });
   }
 
@@ -293,8 +306,8 @@ export class StudyRun {
     p.freshDone += 1;
     const now = performance.now();
     p.checking = last;
-    if (last || now - p.progressAt >= PROGRESS_MS) {
-      p.progressAt = now;
+    if (last || this.progressDue(now)) {
+      this.progressed(now);
       this.showRefining();
     }
   }
