@@ -8,10 +8,18 @@
 //! `fillRect` per cell, each behind a CSS colour string that the browser
 //! parses again (thousands per draw, and the page redraws the heatmap as
 //! runs arrive). Text is measured with the canvas too (see
-//! `estimate_text_size`). Everything else is delegated.
+//! `estimate_text_size`), and drawn as plotters-canvas draws it but with
+//! the context's font, baseline and alignment set only when they change
+//! (a chart draws a hundred labels or so in a few fonts; each set is a
+//! call into the browser, the font a string it decodes). Everything else
+//! is delegated.
 
+use std::cell::RefCell;
+
+use plotters_backend::text_anchor::{HPos, VPos};
 use plotters_backend::{
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend, DrawingErrorKind,
+    FontTransform,
 };
 use plotters_canvas::CanvasBackend;
 use wasm_bindgen::{Clamped, JsCast};
@@ -20,6 +28,15 @@ use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
 pub struct Canvas {
     inner: CanvasBackend,
     context: CanvasRenderingContext2d,
+    /// The context's text settings as last set here (None: not yet).
+    text: RefCell<TextState>,
+}
+
+#[derive(Debug, Clone, Default)]
+struct TextState {
+    font: Option<String>,
+    baseline: Option<&'static str>,
+    align: Option<&'static str>,
 }
 
 impl Canvas {
@@ -28,7 +45,31 @@ impl Canvas {
     pub fn new(canvas: HtmlCanvasElement) -> Option<Self> {
         let context = canvas.get_context("2d").ok()??.dyn_into().ok()?;
         let inner = CanvasBackend::with_canvas_object(canvas)?;
-        Some(Canvas { inner, context })
+        Some(Canvas {
+            inner,
+            context,
+            text: RefCell::default(),
+        })
+    }
+
+    fn set_font(&self, font: String) {
+        let mut state = self.text.borrow_mut();
+        if state.font.as_deref() != Some(font.as_str()) {
+            self.context.set_font(&font);
+            state.font = Some(font);
+        }
+    }
+
+    fn set_anchor(&self, baseline: &'static str, align: &'static str) {
+        let mut state = self.text.borrow_mut();
+        if state.baseline != Some(baseline) {
+            self.context.set_text_baseline(baseline);
+            state.baseline = Some(baseline);
+        }
+        if state.align != Some(align) {
+            self.context.set_text_align(align);
+            state.align = Some(align);
+        }
     }
 }
 
@@ -127,8 +168,50 @@ impl DrawingBackend for Canvas {
         lift(self.inner.draw_circle(center, radius, style, fill))
     }
 
+    /// plotters-canvas's `draw_text`, the same calls but for the settings
+    /// already in place.
     fn draw_text<S: BackendTextStyle>(&mut self, text: &str, style: &S, pos: BackendCoord) -> Drawn {
-        lift(self.inner.draw_text(text, style, pos))
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        let degree = match style.transform() {
+            FontTransform::None => 0.0,
+            FontTransform::Rotate90 => 90.0,
+            FontTransform::Rotate180 => 180.0,
+            FontTransform::Rotate270 => 270.0,
+        } / 180.0
+            * std::f64::consts::PI;
+        let (mut x, mut y) = (f64::from(pos.0), f64::from(pos.1));
+        // restore() brings back the settings of save(): so does the record of them
+        let saved = (degree != 0.0).then(|| self.text.borrow().clone());
+        if saved.is_some() {
+            self.context.save();
+            self.context.translate(x, y).map_err(js_error)?;
+            self.context.rotate(degree).map_err(js_error)?;
+            (x, y) = (0.0, 0.0);
+        }
+        let baseline = match style.anchor().v_pos {
+            VPos::Top => "top",
+            VPos::Center => "middle",
+            VPos::Bottom => "bottom",
+        };
+        let align = match style.anchor().h_pos {
+            HPos::Left => "start",
+            HPos::Right => "end",
+            HPos::Center => "center",
+        };
+        self.set_anchor(baseline, align);
+        let (r, g, b) = color.rgb;
+        self.context
+            .set_fill_style_str(&format!("rgba({},{},{},{})", r, g, b, color.alpha));
+        self.set_font(css_font(style));
+        self.context.fill_text(text, x, y).map_err(js_error)?;
+        if let Some(saved) = saved {
+            self.context.restore();
+            *self.text.borrow_mut() = saved;
+        }
+        Ok(())
     }
 
     /// The text's unrotated box, as plotters' default gives it (its web
@@ -138,7 +221,7 @@ impl DrawingBackend for Canvas {
     /// per chart, which cost more than the drawing itself. Height: the
     /// font's ascent + descent, what a span's line box holds.
     fn estimate_text_size<S: BackendTextStyle>(&self, text: &str, style: &S) -> Drawn<(u32, u32)> {
-        self.context.set_font(&css_font(style));
+        self.set_font(css_font(style));
         let m = self.context.measure_text(text).map_err(js_error)?;
         let h = m.font_bounding_box_ascent() + m.font_bounding_box_descent();
         Ok((m.width().round().max(0.0) as u32, h.round().max(0.0) as u32))
