@@ -1,14 +1,17 @@
 //! Total (and first-order) Sobol indices with intervals, against closed
 //! forms: Ishigami's function and Sobol's g-function. Both estimators
 //! (`uq::pick_freeze`, `uq::sobol_total`) at the fixed seeds 1..=20: at
-//! least 90 % of the intervals hold the closed form, and the invariants
-//! 0 ≤ S ≤ 1, S1 ≤ ST, Σ S1 ≤ 1 (within its interval) hold at every seed.
+//! least 90 % of the intervals hold the closed form (each index's at ≥ 80 %
+//! of the seeds), and the invariants 0 ≤ S ≤ 1, S1 ≤ ST, Σ S1 ≤ 1 hold at
+//! every seed.
 
 use nalgebra::DMatrix;
 use wheelrail::uq::basis::PceBasis;
 use wheelrail::uq::fit::Collocation;
 use wheelrail::uq::jacobi::Jacobi;
-use wheelrail::uq::pick_freeze::{ab_points, b_points, pick_freeze_indices, PickFreezeSobol, MIN_ROWS};
+use wheelrail::uq::pick_freeze::{
+    ab_points, b_point, b_points, pick_freeze_indices, PickFreezeSobol, MIN_ROWS,
+};
 use wheelrail::uq::sobol_total::{surrogate_sobol, validate, Q2_MIN};
 
 /// The fixed seeds every coverage is counted over.
@@ -71,7 +74,8 @@ fn pick_freeze(d: usize, n: usize, seed: u64, f: fn(&[f64]) -> f64) -> PickFreez
     pick_freeze_indices(&column(&a, f), &column(&b, f), &column(&ab, f), seed).unwrap()
 }
 
-/// Counts the intervals that hold the truth; asserts the invariants.
+/// Which intervals hold the truth (S1 of each input, then ST of each);
+/// asserts the invariants.
 fn check(
     name: &str,
     first: &[Vec<f64>],
@@ -79,9 +83,10 @@ fn check(
     total: &[Vec<f64>],
     total_ci: &[Vec<[f64; 2]>],
     truth: &(Vec<f64>, Vec<f64>),
-) -> (usize, usize) {
-    let mut held = 0;
-    let mut lo_sum = 0.0;
+) -> Vec<bool> {
+    let d = first.len();
+    let mut held = vec![false; 2 * d];
+    let (mut lo_sum, mut sum) = (0.0, 0.0);
     for k in 0..first.len() {
         let (s1, st) = (first[k][0], total[k][0]);
         let ([l1, h1], [lt, ht]) = (first_ci[k][0], total_ci[k][0]);
@@ -94,24 +99,39 @@ fn check(
             "{name} ST_{k}: {lt} {st} {ht}"
         );
         assert!(s1 <= st, "{name}: S1_{k} = {s1} > ST = {st}");
-        held += usize::from(l1 <= truth.0[k] && truth.0[k] <= h1);
-        held += usize::from(lt <= truth.1[k] && truth.1[k] <= ht);
+        held[k] = l1 <= truth.0[k] && truth.0[k] <= h1;
+        held[d + k] = lt <= truth.1[k] && truth.1[k] <= ht;
         lo_sum += l1;
+        sum += s1;
     }
+    assert!(sum <= 1.0 + 1e-12, "{name}: Σ S1 = {sum} > 1");
     assert!(
         lo_sum <= 1.0,
         "{name}: Σ S1 above 1 beyond its intervals ({lo_sum})"
     );
-    (held, 2 * first.len())
+    held
 }
 
-fn coverage(name: &str, counts: impl Iterator<Item = (usize, usize)>) {
-    let (held, all) = counts.fold((0, 0), |(a, b), (c, d)| (a + c, b + d));
-    eprintln!("{name}: {held} of {all} intervals hold the closed form");
+/// At least 90 % of all the intervals over the seeds hold the closed form,
+/// and each index's at ≥ 80 % of the seeds (16 of 20): the bootstrap's
+/// intervals of a small total index are narrower than its spread over the
+/// seeds (the g-function's ST of a = 4.5 at N = 1000 holds at 16 of 20).
+fn coverage(name: &str, seeds_held: impl Iterator<Item = Vec<bool>>) {
+    let runs: Vec<Vec<bool>> = seeds_held.collect();
+    let (n, per) = (runs.len(), runs[0].len());
+    let each: Vec<usize> = (0..per).map(|i| runs.iter().filter(|h| h[i]).count()).collect();
+    let (held, all) = (each.iter().sum::<usize>(), n * per);
+    eprintln!("{name}: {held} of {all} intervals hold the closed form; per index (S1…, ST…) {each:?} of {n}");
     assert!(
         held * 100 >= 90 * all,
         "{name}: {held} of {all} intervals hold the closed form"
     );
+    for (i, &h) in each.iter().enumerate() {
+        assert!(
+            h * 10 >= 8 * n,
+            "{name}: index {i}'s interval holds at {h} of {n} seeds"
+        );
+    }
 }
 
 #[test]
@@ -164,6 +184,20 @@ fn pick_freeze_intervals_cover_the_g_function() {
             check("g", &s.first, &s.first_ci, &s.total, &s.total_ci, &truth)
         }),
     );
+}
+
+/// Any worker computes B point i alone, as the whole B gives it.
+#[test]
+fn one_b_point_is_the_whole_designs() {
+    let dims = vec![
+        Jacobi::uniform(),
+        Jacobi::new(2.0, 0.5).unwrap(),
+        Jacobi::uniform(),
+    ];
+    let all = b_points(&dims, 50, 7);
+    for i in [0, 1, 17, 49] {
+        assert_eq!(b_point(&dims, i, 7), all[i]);
+    }
 }
 
 #[test]

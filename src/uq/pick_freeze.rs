@@ -11,7 +11,8 @@
 //! The intervals are a seeded bootstrap over the N rows (a row's A, B and
 //! AB_k runs resampled together): the estimate ± z·(the resamples' standard
 //! deviation). Every index is then clipped to [0, 1] and S1 to at most ST
-//! (the estimators do not enforce either); [`PickFreezeSobol::clipped`]
+//! (the estimators do not enforce either), and the first-order estimates of
+//! a time scaled down where they sum above 1; [`PickFreezeSobol::clipped`]
 //! counts the values moved, which the report states.
 //!
 //! Why by hand: no crate computes Sobol indices over many outputs at once;
@@ -37,7 +38,7 @@ pub struct PickFreezeSobol {
     pub first_ci: Vec<Vec<[f64; 2]>>,
     pub total: Vec<Vec<f64>>,
     pub total_ci: Vec<Vec<[f64; 2]>>,
-    /// Estimates moved by the clipping to [0, 1] or to S1 ≤ ST.
+    /// Estimates moved by the clipping to [0, 1], to S1 ≤ ST or to Σ S1 ≤ 1.
     pub clipped: usize,
 }
 
@@ -56,16 +57,31 @@ pub fn rows_for_budget(runs: usize, d: usize) -> usize {
 /// (a stream of their own, apart from the design's, the fresh points' and
 /// the PDF's).
 pub fn b_points(dims: &[Jacobi], rows: usize, seed: u64) -> Vec<Vec<f64>> {
-    let mut rng = Pcg64::seed_from_u64(seed ^ 0x7069_636b_5f66_7265);
+    let mut rng = b_stream(seed);
+    (0..rows).map(|_| b_row(dims, &mut rng)).collect()
+}
+
+/// B point `i` alone, as [`b_points`] gives it (the stream's draws before
+/// it skipped), so that any worker can run any point of the design.
+pub fn b_point(dims: &[Jacobi], i: usize, seed: u64) -> Vec<f64> {
+    let mut rng = b_stream(seed);
+    for _ in 0..i * dims.len() {
+        rng.next_u64();
+    }
+    b_row(dims, &mut rng)
+}
+
+fn b_stream(seed: u64) -> Pcg64 {
+    Pcg64::seed_from_u64(seed ^ 0x7069_636b_5f66_7265)
+}
+
+/// The next row of the B stream: one draw per input, through its inverse CDF.
+fn b_row(dims: &[Jacobi], rng: &mut Pcg64) -> Vec<f64> {
     let tiny = 1.0 / (1u64 << 53) as f64;
-    (0..rows)
-        .map(|_| {
-            dims.iter()
-                .map(|j| {
-                    let u = (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
-                    j.inverse_cdf(u.clamp(tiny, 1.0 - tiny))
-                })
-                .collect()
+    dims.iter()
+        .map(|j| {
+            let u = (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+            j.inverse_cdf(u.clamp(tiny, 1.0 - tiny))
         })
         .collect()
 }
@@ -166,7 +182,29 @@ pub fn pick_freeze_indices(
             out.total_ci[k][t] = tt.1;
         }
     }
+    for t in 0..t_len {
+        out.clipped += cap_first_sum(&mut out, t);
+    }
     Ok(out)
+}
+
+/// Σ_k S1_k ≤ 1 at time `t` (the first-order parts of the variance are
+/// disjoint; the estimator does not enforce it): first-order estimates
+/// whose sum exceeds 1 are scaled down to sum to 1, which keeps S1 ≤ ST, and
+/// each interval still holds its estimate. Returns the estimates moved.
+fn cap_first_sum(out: &mut PickFreezeSobol, t: usize) -> usize {
+    let sum: f64 = out.first.iter().map(|row| row[t]).sum();
+    if sum <= 1.0 {
+        return 0;
+    }
+    let mut moved = 0;
+    for k in 0..out.first.len() {
+        let s = out.first[k][t] / sum;
+        moved += usize::from(s != out.first[k][t]);
+        out.first[k][t] = s;
+        out.first_ci[k][t][0] = out.first_ci[k][t][0].min(s);
+    }
+    moved
 }
 
 /// (estimate, [estimate ± z·sd]) from the data's value (first) and the resamples'.
