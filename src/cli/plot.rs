@@ -5,12 +5,12 @@
 use super::args::PlotArgs;
 use super::output::Out;
 use super::progress::Ui;
-use super::study::{config_from, plan_within};
+use super::study::{config_from, plan_within, refuse_paper_sobol_total};
 use wheelrail::error::{Error, Result};
 use wheelrail::model::Output;
 use wheelrail::study::chart_data::ChartData;
 use wheelrail::study::chart_svg::{chart_name, default_height, size, svg, DEFAULT_WIDTH};
-use wheelrail::study::{adaptive_study_with, analyse, plan_fft, run_all_with};
+use wheelrail::study::{adaptive_study, analyse, plan_fft, run_all_with};
 
 pub fn run(args: &PlotArgs, ui: Ui) -> Result<()> {
     let chart = chart_name(&args.chart)?;
@@ -33,6 +33,7 @@ pub fn run(args: &PlotArgs, ui: Ui) -> Result<()> {
         ));
     }
     let mut config = config_from(&args.uq, &args.model)?;
+    refuse_paper_sobol_total(&config)?;
     if config.preset.is_none() && config.uncertain.is_empty() {
         // The page's first picture: the paper's one-parameter case.
         config.preset = Some("marr".into());
@@ -55,7 +56,7 @@ pub fn run(args: &PlotArgs, ui: Ui) -> Result<()> {
     // them once refined (the spectrum stays the paper's design's, as there).
     let data = if plan.config().adaptive {
         let bar = ui.bar("plot --adaptive", plan.config().max_runs);
-        let adaptive = adaptive_study_with(plan.config(), &bar.stage(0, 0), args.uq.sobol_total)?;
+        let adaptive = adaptive_study(plan.config(), &bar.stage(0, 0))?;
         ChartData::from_adaptive(output, &adaptive, &fft)
     } else {
         ChartData::from_reports(output, &report, &fft)

@@ -13,10 +13,9 @@ use wheelrail::error::{Error, Result};
 use wheelrail::model::simulate_recording;
 use wheelrail::model::Output;
 use wheelrail::study::{
-    adaptive_estimate, adaptive_plan, adaptive_study_with, analyse, fft_report, mc_estimate,
-    monte_carlo_with, pce_estimate, run_all_with, run_estimate, write_adaptive_stats_csv, write_fft_csv,
-    write_heatmap_csv, write_mc_stats_csv, write_pce_stats_csv, FftConfig, StudyConfig, StudyPlan,
-    UncertainSpec, LOO_WARNING,
+    adaptive_estimate, adaptive_plan, adaptive_study, analyse, fft_report, mc_estimate, monte_carlo_with,
+    pce_estimate, run_all_with, run_estimate, write_adaptive_stats_csv, write_fft_csv, write_heatmap_csv,
+    write_mc_stats_csv, write_pce_stats_csv, FftConfig, StudyConfig, StudyPlan, UncertainSpec, LOO_WARNING,
 };
 
 /// The plan of `config`, its runs keeping the output and `also` only,
@@ -86,7 +85,32 @@ fn with_flags(mut c: StudyConfig, uq: &UqArgs, model: &ModelArgs) -> Result<Stud
     c.adaptive |= uq.adaptive;
     c.target_error = uq.target_error.unwrap_or(c.target_error);
     c.max_runs = uq.max_runs.unwrap_or(c.max_runs);
+    c.sobol_total |= uq.sobol_total;
     Ok(c)
+}
+
+/// `--sobol-total` where it would do nothing (`mc`, `fft`): refused by name
+/// rather than ignored.
+fn refuse_sobol_total(uq: &UqArgs, command: &str) -> Result<()> {
+    if uq.sobol_total {
+        return Err(Error::new(
+            "sobol_total",
+            format!("--sobol-total does nothing in `{command}`: it is for `pce --adaptive` (and `plot --adaptive`)"),
+        ));
+    }
+    Ok(())
+}
+
+/// `--sobol-total` without `--adaptive`: the paper's method gives the total
+/// indices from its surrogate, and runs no design for them.
+pub fn refuse_paper_sobol_total(config: &StudyConfig) -> Result<()> {
+    if config.sobol_total && !config.adaptive {
+        return Err(Error::new(
+            "sobol_total",
+            "--sobol-total needs --adaptive (the paper's method gives total indices from its surrogate)",
+        ));
+    }
+    Ok(())
 }
 
 /// Streams a report as JSON into `w`.
@@ -141,12 +165,7 @@ pub fn pce(args: &StudyArgs, ui: Ui) -> Result<()> {
     if config.adaptive {
         return pce_adaptive(&config, args, &outs, ui);
     }
-    if args.uq.sobol_total {
-        return Err(Error::new(
-            "sobol_total",
-            "--sobol-total needs --adaptive (the paper's method gives total indices from its surrogate)",
-        ));
-    }
+    refuse_paper_sobol_total(&config)?;
     let plan = plan_within(config, &[], args.max_memory.as_deref())?;
     let bar = ui.bar("pce", plan.n_points());
     let det = plan.run_deterministic()?;
@@ -172,7 +191,7 @@ fn pce_adaptive(config: &StudyConfig, args: &StudyArgs, outs: &StudyOuts, ui: Ui
     let plan = adaptive_plan(config)?.recording(&[]);
     budget(args.max_memory.as_deref())?.check(&adaptive_estimate(&plan))?;
     let bar = ui.bar("pce --adaptive", config.max_runs);
-    let report = adaptive_study_with(config, &bar.stage(0, 0), args.uq.sobol_total)?;
+    let report = adaptive_study(config, &bar.stage(0, 0))?;
     drop(bar);
     for note in &report.notes {
         eprintln!("warning: {note}");
@@ -189,6 +208,7 @@ fn pce_adaptive(config: &StudyConfig, args: &StudyArgs, outs: &StudyOuts, ui: Ui
 }
 
 pub fn mc(args: &McArgs, ui: Ui) -> Result<()> {
+    refuse_sobol_total(&args.study.uq, "mc")?;
     let mut config = config_from(&args.study.uq, &args.study.model)?;
     config.runs = args.runs.unwrap_or(config.runs);
     let outs = StudyOuts::check(&args.study)?;
@@ -216,6 +236,7 @@ pub fn mc(args: &McArgs, ui: Ui) -> Result<()> {
 }
 
 pub fn fft(args: &FftArgs, ui: Ui) -> Result<()> {
+    refuse_sobol_total(&args.study.uq, "fft")?;
     if args.study.pdf_csv.is_some() {
         return Err(Error::new(
             "pdf-csv",

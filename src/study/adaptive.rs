@@ -14,13 +14,13 @@ use super::config::StudyConfig;
 use super::plan::StudyPlan;
 use super::presets::preset;
 use super::progress::Progress;
+use super::sobol_design::{run_design_point, SobolDesign};
 use super::sobol_report::SobolParts;
 use crate::error::{Error, Result};
 use crate::model::{Output, SolverOptions, Trajectory};
 use crate::uq::fresh_points::FreshPoints;
 use crate::uq::multi_index::basis_size;
 use crate::uq::pdf::{empirical_pdf, surrogate_pdf, PdfOptions, PdfOverTime};
-use crate::uq::pick_freeze::{ab_points, b_points, pick_freeze_indices, rows_for_budget, MIN_ROWS};
 use crate::uq::refine::{refine, BatchInfo, RefineOptions, Refined, Source};
 use crate::uq::sobol_sampling::{first_order_given_data, MIN_RUNS};
 use crate::uq::statistics::loo_error;
@@ -81,7 +81,7 @@ pub struct AdaptiveReport {
     pub sobol_note: Vec<Option<&'static str>>,
     /// The runs of the pick-freeze design (`--sobol-total`), counted in `runs`.
     pub sobol_runs: usize,
-    /// Pick-freeze estimates clipped to [0, 1] or to S1 ≤ ST.
+    /// Pick-freeze estimates clipped to [0, 1], to S1 ≤ ST or to ΣS1 ≤ 1.
     pub sobol_clipped: usize,
     /// What is shown, in words (the CLI prints them as warnings).
     pub notes: Vec<String>,
@@ -182,20 +182,25 @@ pub fn adaptive_plan(config: &StudyConfig) -> Result<StudyPlan> {
     Ok(plan)
 }
 
-/// The whole adaptive study of `config` (whose `adaptive` flag is not read).
-/// Its runs keep only the studied output.
+/// The whole adaptive study of `config` (whose `adaptive` flag is not read),
+/// with the pick-freeze design of `sobol_total` if it is set. Its runs keep
+/// only the studied output.
 pub fn adaptive_study(config: &StudyConfig, progress: &dyn Progress) -> Result<AdaptiveReport> {
-    adaptive_study_with(config, progress, false)
+    adaptive_study_with(config, progress, config.sobol_total)
 }
 
 /// [`adaptive_study`], and with `sobol_total` a pick-freeze design within
 /// the budget left for the times where no surrogate gives the indices
-/// (docs/adaptive.md, "Total Sobol indices").
+/// (docs/adaptive.md, "Total Sobol indices"; `study::sobol_design`).
 pub fn adaptive_study_with(
     config: &StudyConfig,
     progress: &dyn Progress,
     sobol_total: bool,
 ) -> Result<AdaptiveReport> {
+    let config = &StudyConfig {
+        sobol_total,
+        ..config.clone()
+    };
     let plan = adaptive_plan(config)?.recording(&[]);
     let output = plan.output();
     let q0 = plan.n_points();
@@ -216,44 +221,27 @@ pub fn adaptive_study_with(
         Ok(rows_of(&trajs, output))
     };
     let refined = refine(&dims, plan.points(), &design_y, &opts, &mut run_batch)?;
-    let mut sobol = SobolParts::from_surrogates(&refined, q0, dims.len());
-    let uncovered = sobol.uncovered();
-    let left = config.max_runs.saturating_sub(1 + q0 + refined.fresh_runs());
-    let rows = rows_for_budget(left, dims.len()).min(refined.fresh_runs());
-    let mut sobol_runs = 0;
-    if sobol_total && dims.len() > 1 && !uncovered.is_empty() && rows >= MIN_ROWS {
-        // A: the first direct runs; B and the AB_k are run now, at the design's tolerance.
-        let a = &refined.fresh_points[..rows];
-        let mut pts = b_points(&dims, rows, config.seed);
-        pts.extend(ab_points(a, &pts));
-        let total = 1 + q0 + refined.fresh_runs() + pts.len();
-        let trajs = run_parallel(pts.len(), progress, &done, total, |i| {
-            plan.simulate(&plan.model_at(&pts[i])?, &plan.solver_options())
-        })?;
-        let y = rows_of(&trajs, output);
-        let pick = |m: &DMatrix<f64>, from: usize, n: usize| m.rows(from, n).select_columns(&uncovered);
-        let est = pick_freeze_indices(
-            &pick(&refined.fresh, 0, rows),
-            &pick(&y, 0, rows),
-            &pick(&y, rows, rows * dims.len()),
-            config.seed,
-        )?;
-        sobol.place_pick_freeze(&uncovered, &est);
-        sobol_runs = pts.len();
+    let design = sobol_design(&plan, config, &refined);
+    let rows = design.rows();
+    let y = match design.runs() {
+        0 => None,
+        n => {
+            let total = 1 + q0 + refined.fresh_runs() + n;
+            let trajs = run_parallel(n, progress, &done, total, |j| run_design_point(&plan, rows, j))?;
+            Some(rows_of(&trajs, output))
+        }
+    };
+    adaptive_report_with(&plan, config, &det, &design_y, &refined, output, y.as_ref())
+}
+
+/// The pick-freeze design `config` asks for after the loop's `refined`
+/// result (`SobolDesign::Off` unless `sobol_total`).
+pub fn sobol_design(plan: &StudyPlan, config: &StudyConfig, refined: &Refined) -> SobolDesign {
+    if !config.sobol_total {
+        return SobolDesign::Off;
     }
-    let short = sobol_total && dims.len() > 1 && !uncovered.is_empty() && rows < MIN_ROWS;
-    let mut report = assemble(&plan, config, &det, &design_y, &refined, output, sobol)?;
-    report.runs += sobol_runs;
-    report.sobol_runs = sobol_runs;
-    report.notes = notes(&report, refined.fresh_runs(), plan.solver_options().atol);
-    if short {
-        report.notes.push(format!(
-            "--sobol-total: the budget leaves {left} runs, a pick-freeze design needs at least {} ({MIN_ROWS} rows of {} runs): raise --max-runs",
-            MIN_ROWS * (dims.len() + 1),
-            dims.len() + 1
-        ));
-    }
-    Ok(report)
+    let sobol = SobolParts::from_surrogates(refined, plan.n_points(), plan.basis().n_dims());
+    SobolDesign::new(config, plan.n_points(), refined, &sobol)
 }
 
 /// What the loop needs of `config`, whose first design is `plan`'s
@@ -304,8 +292,40 @@ pub fn adaptive_report(
     refined: &Refined,
     output: Output,
 ) -> Result<AdaptiveReport> {
-    let sobol = SobolParts::from_surrogates(refined, plan.n_points(), plan.basis().n_dims());
-    assemble(plan, config, det, design_y, refined, output, sobol)
+    adaptive_report_with(plan, config, det, design_y, refined, output, None)
+}
+
+/// [`adaptive_report`] with the runs of the pick-freeze design
+/// [`sobol_design`] names (`pick`: `design.runs()` × T, in
+/// `sobol_design::design_point` order), if they were made.
+pub fn adaptive_report_with(
+    plan: &StudyPlan,
+    config: &StudyConfig,
+    det: &Trajectory,
+    design_y: &DMatrix<f64>,
+    refined: &Refined,
+    output: Output,
+    pick: Option<&DMatrix<f64>>,
+) -> Result<AdaptiveReport> {
+    let mut sobol = SobolParts::from_surrogates(refined, plan.n_points(), plan.basis().n_dims());
+    let design = SobolDesign::new(config, plan.n_points(), refined, &sobol);
+    let mut sobol_runs = 0;
+    if let Some(y) = pick.filter(|_| design.runs() > 0) {
+        design.place(refined, y, config.seed, &mut sobol)?;
+        sobol_runs = design.runs();
+    }
+    let mut report = assemble(plan, config, det, design_y, refined, output, sobol)?;
+    report.runs += sobol_runs;
+    report.sobol_runs = sobol_runs;
+    report.notes = notes(&report, refined.fresh_runs(), plan.solver_options().atol);
+    report.notes.extend(design.short_note());
+    if design.runs() > 0 && sobol_runs == 0 {
+        report.notes.push(format!(
+            "the pick-freeze design of {} runs for the total Sobol indices was stopped before its runs were in",
+            design.runs()
+        ));
+    }
+    Ok(report)
 }
 
 /// Runs `count` simulations (natively in parallel), counting each in `done`.

@@ -112,6 +112,10 @@ pub struct StudyConfig {
     pub target_error: f64,
     /// Budget of the adaptive study: every simulation, the design's included.
     pub max_runs: usize,
+    /// The adaptive study's total Sobol indices from a pick-freeze design,
+    /// within `max_runs`, where no surrogate gives them (`--sobol-total`,
+    /// docs/adaptive.md "Total Sobol indices").
+    pub sobol_total: bool,
 }
 
 impl Default for StudyConfig {
@@ -139,6 +143,7 @@ impl Default for StudyConfig {
             adaptive: false,
             target_error: 0.05,
             max_runs: 1000,
+            sobol_total: false,
         }
     }
 }
@@ -182,6 +187,7 @@ impl StudyConfig {
             adaptive: flag(&mut f, "adaptive")?.unwrap_or(d.adaptive),
             target_error: f.f64("target_error")?.unwrap_or(d.target_error),
             max_runs: f.usize("max_runs")?.unwrap_or(d.max_runs),
+            sobol_total: flag(&mut f, "sobol_total")?.unwrap_or(d.sobol_total),
         };
         f.finish()?;
         Ok(config)
@@ -317,9 +323,15 @@ mod tests {
         );
         let a =
             StudyConfig::from_json(json!({"adaptive": true, "target_error": 0.1, "max_runs": 300})).unwrap();
-        assert!(a.adaptive && a.target_error == 0.1 && a.max_runs == 300);
+        assert!(a.adaptive && a.target_error == 0.1 && a.max_runs == 300 && !a.sobol_total);
+        assert!(
+            StudyConfig::from_json(json!({"sobol_total": true}))
+                .unwrap()
+                .sobol_total
+        );
         for (k, v) in [
             ("adaptive", json!("yes")),
+            ("sobol_total", json!(1)),
             ("target_error", json!("x")),
             ("max_runs", json!(-1)),
         ] {

@@ -17,6 +17,7 @@ mod monte_carlo;
 mod plan;
 mod presets;
 mod progress;
+mod sobol_design;
 mod sobol_report;
 mod spectrum;
 mod table;
@@ -25,8 +26,9 @@ mod uncertain;
 mod view_state;
 
 pub use adaptive::{
-    adaptive_plan, adaptive_report, adaptive_study, adaptive_study_with, check_adaptive, fresh_atol,
-    refine_options, run_fresh, run_fresh_at, AdaptiveReport, ADAPTIVE_ATOL, MAX_BUDGET, SAMPLING_ATOL,
+    adaptive_plan, adaptive_report, adaptive_report_with, adaptive_study, adaptive_study_with,
+    check_adaptive, fresh_atol, refine_options, run_fresh, run_fresh_at, sobol_design, AdaptiveReport,
+    ADAPTIVE_ATOL, MAX_BUDGET, SAMPLING_ATOL,
 };
 pub use analysis::{
     analyse, analyse_with_pdf, pdf_inputs, pdf_part, response_matrix, PceReport, PdfInputs, LOO_WARNING,
@@ -43,6 +45,7 @@ pub use monte_carlo::{
 pub use plan::{cancelled, run_all, run_all_with, StudyPlan};
 pub use presets::{preset, ALL as PRESET_ALL, PRESETS};
 pub use progress::{Progress, Silent};
+pub use sobol_design::{design_point, run_design_point, SobolDesign};
 pub use spectrum::{fft_report, plan_fft, FftReport};
 pub use table::{describe, parameter_table, uncertain_table, Description, ParamRow, UncertainRow};
 pub use tables::{

@@ -244,7 +244,7 @@ pub fn sobol_notes(
     say(at("none"), "are not available: too few direct runs".into());
     say(
         at("pick_freeze"),
-        format!("come from a pick-freeze design of {runs} runs (bootstrap intervals; {clipped} estimates clipped to [0, 1] or to S1 ≤ ST)"),
+        format!("come from a pick-freeze design of {runs} runs (bootstrap intervals; {clipped} estimates clipped to [0, 1], to S1 ≤ ST or to ΣS1 ≤ 1)"),
     );
     out
 }
