@@ -122,6 +122,10 @@ pub struct ChartMeta {
     /// Why the Sobol chart's shaded times have no total index (adaptive).
     #[serde(default)]
     pub sobol_note: Option<String>,
+    /// Where an adaptive study's Sobol indices come from: each estimator
+    /// (`sobol_source`) with its count of times, in the order of the times.
+    #[serde(default)]
+    pub sobol_sources: Vec<(String, usize)>,
 }
 
 /// Everything the heatmap, time series, spectrum, Sobol and LOO charts draw.
@@ -181,6 +185,7 @@ impl ChartData {
                 runs: None,
                 off_rail: r.off_rail.clone(),
                 sobol_note: None,
+                sobol_sources: Vec::new(),
             },
             t: r.t.clone(),
             deterministic: r.deterministic.clone(),
@@ -255,7 +260,15 @@ impl ChartData {
         if !c.total_missing.contains(&1.0) {
             c.total_missing.clear();
         }
-        c.meta.sobol_note = r.sobol_note.iter().flatten().next().map(|s| s.to_string());
+        // every distinct reason, in the order of the times (one legend entry)
+        let mut notes: Vec<&str> = Vec::new();
+        for &n in r.sobol_note.iter().flatten() {
+            if !notes.contains(&n) {
+                notes.push(n);
+            }
+        }
+        c.meta.sobol_note = (!notes.is_empty()).then(|| notes.join("; "));
+        c.meta.sobol_sources = count_in_order(&r.sobol_source);
         c
     }
 
@@ -673,4 +686,16 @@ fn draw_mc<DB: DrawingBackend>(
         .map_err(e)?;
     area.present().map_err(e)?;
     Ok(())
+}
+
+/// Each distinct value with its count, in the order of first appearance.
+fn count_in_order(values: &[&str]) -> Vec<(String, usize)> {
+    let mut out: Vec<(String, usize)> = Vec::new();
+    for &v in values {
+        match out.iter_mut().find(|(k, _)| k == v) {
+            Some((_, n)) => *n += 1,
+            None => out.push((v.to_string(), 1)),
+        }
+    }
+    out
 }

@@ -251,6 +251,15 @@ impl ChartData {
                 self.t.get(k).map_or("–".into(), |t| num(*t))
             );
         }
+        if !self.meta.sobol_sources.is_empty() {
+            let from: Vec<String> = self
+                .meta
+                .sobol_sources
+                .iter()
+                .map(|(k, n)| format!("{} at {n} of the {} times", source_words(k), self.t.len()))
+                .collect();
+            s += &format!(" The indices come from {}.", from.join(", "));
+        }
         if !self.first_lo.is_empty() {
             s += " Bands and whiskers: 95 % intervals.";
         }
@@ -285,6 +294,19 @@ impl ChartData {
             num(threshold),
             num(share)
         )
+    }
+}
+
+/// An adaptive report's `sobol_source`, in words.
+fn source_words(source: &str) -> &str {
+    match source {
+        "surrogate" => "the PDF's surrogate (first and total)",
+        "surrogate_q2" => "a surrogate with validation Q² ≥ 0.9 (first and total)",
+        "pick_freeze" => "a pick-freeze design (first and total)",
+        "given_data" => "the direct runs (first order only)",
+        "one_input" => "the one input (exactly 1)",
+        "none" => "no estimator",
+        other => other,
     }
 }
 
