@@ -75,11 +75,12 @@ fn state() -> impl Strategy<Value = ViewState> {
         number(),
         0usize..100_000,
         any::<bool>(),
+        any::<bool>(),
     );
     (study, view).prop_map(
         |(
             (preset, uncertain, order, points, scheme, seed, bins, samples, range),
-            (output, (series, t0, t1, window), set, adaptive, target_error, max_runs, embed),
+            (output, (series, t0, t1, window), set, adaptive, target_error, max_runs, sobol_total, embed),
         )| ViewState {
             preset,
             uncertain,
@@ -101,6 +102,7 @@ fn state() -> impl Strategy<Value = ViewState> {
             adaptive,
             target_error,
             max_runs,
+            sobol_total,
             embed,
         },
     )
@@ -113,6 +115,7 @@ fn as_carried(mut s: ViewState) -> ViewState {
         let d = ViewState::default();
         s.target_error = d.target_error;
         s.max_runs = d.max_runs;
+        s.sobol_total = d.sobol_total;
     }
     s
 }

@@ -92,6 +92,7 @@ export function readControls(state) {
     // an empty field is the default; anything else goes to the engine, which names a bad one
     target_error: n('target-error') ?? DEFAULTS.target_error,
     max_runs: n('max-runs') ?? DEFAULTS.max_runs,
+    sobol_total: $('sobol-total').checked,
     embed: state.embed,
   });
 }
@@ -134,6 +135,7 @@ export function writeControls(s, presets) {
   put($('adaptive'), 'checked', !!s.adaptive);
   setv('target-error', s.target_error);
   setv('max-runs', s.max_runs);
+  put($('sobol-total'), 'checked', !!s.sobol_total);
   updateBasisInfo();
 }
 
@@ -234,7 +236,7 @@ export function clearError() {
 /** The control an engine error's field names (the first setting at fault). */
 export function controlFor(field) {
   const f = String(field).replace(/^(fft|config)\./, '');
-  const direct = { order: 'order', points: 'points', scheme: 'scheme', seed: 'seed', bins: 'bins', samples: 'samples', range: 'range-lo', output: 'output', series: 'fft-series', t0: 't0', t1: 't1', window: 'window', preset: 'preset', uncertain: 'uncertain', adaptive: 'adaptive', target_error: 'target-error', max_runs: 'max-runs' };
+  const direct = { order: 'order', points: 'points', scheme: 'scheme', seed: 'seed', bins: 'bins', samples: 'samples', range: 'range-lo', output: 'output', series: 'fft-series', t0: 't0', t1: 't1', window: 'window', preset: 'preset', uncertain: 'uncertain', adaptive: 'adaptive', target_error: 'target-error', max_runs: 'max-runs', sobol_total: 'sobol-total' };
   if (direct[f]) return $(direct[f]);
   const set = f.match(/^set\.([A-Za-z0-9_]+)$/);
   if (set && $(`v-${set[1]}`)) return $(`v-${set[1]}`);

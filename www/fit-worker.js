@@ -26,7 +26,7 @@ const ready = moduleGiven.then((module) => init(module ? { module_or_path: modul
 let engine = null; // the instance's exports (its memory), once instantiated
 ready.then((e) => (engine = e), () => {});
 // what a request does, for a named error
-const STEP = { begin: 'planning the study', det: 'keeping the runs', point: 'keeping the runs', fresh: 'keeping the runs', 'pdf-inputs': 'the fit', finish: 'the fit', 'refine-begin': 'the refinement', 'refine-next': 'the refinement', 'refine-feed': 'the refinement', 'refine-finish': 'the refinement', 'mc-start': 'the Monte Carlo check', mc: 'the Monte Carlo check', 'mc-finish': 'the Monte Carlo check', export: 'an export' };
+const STEP = { begin: 'planning the study', det: 'keeping the runs', point: 'keeping the runs', fresh: 'keeping the runs', 'pdf-inputs': 'the fit', finish: 'the fit', 'refine-begin': 'the refinement', 'refine-next': 'the refinement', 'refine-feed': 'the refinement', 'refine-finish': 'the refinement', 'sobol-design': 'the pick-freeze design', sobol: 'keeping the runs', 'mc-start': 'the Monte Carlo check', mc: 'the Monte Carlo check', 'mc-finish': 'the Monte Carlo check', export: 'an export' };
 const studies = new Map(); // job -> Study
 
 function get(job) {
@@ -75,6 +75,13 @@ const ops = {
   },
   'refine-feed'({ job }) {
     return { value: get(job).refineFeed() };
+  },
+  // its pick-freeze design for the total Sobol indices (sobol-runs.js), after the loop
+  'sobol-design'({ job }) {
+    return { value: get(job).sobolDesign() };
+  },
+  sobol({ job, k, flat }) {
+    get(job).sobolAdd(k, flat);
   },
   'refine-finish'({ job }) {
     const s = get(job);

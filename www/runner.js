@@ -3,6 +3,7 @@
 // on, transferred, to the fit worker, which fits the surrogate; the PDF, the bulk of a fit, is
 // spread back over the pool by blocks of times (fitSpread). The caller draws.
 import { abortError, stopper } from './dom.js';
+import { runSobolDesign } from './sobol-runs.js';
 
 let jobs = 0; // run ids shared with the fit worker, unique per page
 
@@ -182,7 +183,7 @@ export async function refineStudy({ pool, fitter, job, config, Q = null, stop, s
   const fail = (err) => stop.stop(err);
   // where the time went: the fit worker's steps and the batches' runs, in ms; the runs run ahead
   // and how many of them a batch took
-  const ms = { begin_ms: 0, next_ms: 0, runs_ms: 0, feed_ms: 0, ahead_runs: 0, ahead_used: 0 };
+  const ms = { begin_ms: 0, next_ms: 0, runs_ms: 0, feed_ms: 0, ahead_runs: 0, ahead_used: 0, sobol_ms: 0 };
   const timed = async (key, p) => {
     const t0 = performance.now();
     const v = await race(p);
@@ -219,6 +220,8 @@ export async function refineStudy({ pool, fitter, job, config, Q = null, stop, s
       p = await timed('feed_ms', fitter.call('refine-feed', { job }));
       onRefine(p);
     }
+    // the total Sobol indices asked for: the pick-freeze design after the loop (sobol-runs.js)
+    if (config.sobol_total) await timed('sobol_ms', runSobolDesign({ pool, fitter, job, config, race, fail, onRun: () => onFresh(false), runMs, onPoolJob }));
   } catch (err) {
     if (err.name !== 'AbortError' || !soft.stopped) throw err;
   } finally {

@@ -4,13 +4,15 @@
 // URL (query string), e.g.
 //   ?preset=marr&u=marr:0.5:1&order=4&scheme=hammersley&seed=1&bins=10&samples=5000
 //    &output=mu_total&fft=z_r&t0=1.7&t1=4&window=hann[&points=30][&range=0,1]
-//    [&set=train_speed:30,marr:4e-05][&target_error=0.02][&max_runs=2000][&adaptive=0][&embed=1]
+//    [&set=train_speed:30,marr:4e-05][&target_error=0.02][&max_runs=2000][&sobol_total=1][&adaptive=0][&embed=1]
 // u = uncertain parameters, comma separated, each id:delta:alpha (alpha = beta).
 // set = model parameters away from their defaults, comma separated, each id:value (sorted by id).
 // The adaptive study is the default (the picture on screen states its error): adaptive=0 asks for
 // the paper's method alone; target_error and max_runs are carried only when adaptive is on and
 // they differ from their defaults, so a default link stays short. (Links written before the
 // default changed carry adaptive=1&target_error=…&max_runs=…, which read as they did.)
+// sobol_total=1: the adaptive study's total Sobol indices from a pick-freeze design within max_runs
+// (the box; off when absent, so older links read as they did).
 
 export const DEFAULTS = Object.freeze({
   preset: 'marr',
@@ -28,6 +30,7 @@ export const DEFAULTS = Object.freeze({
   adaptive: true,
   target_error: 0.05,
   max_runs: 1000,
+  sobol_total: false,
   embed: false,
 });
 
@@ -56,6 +59,7 @@ export function normalize(partial = {}) {
   s.set = { ...(partial.set || {}) };
   // absent (or null) is the default, as src/study/view_state.rs reads it
   s.adaptive = partial.adaptive === undefined || partial.adaptive === null ? d.adaptive : !!partial.adaptive;
+  s.sobol_total = partial.sobol_total === undefined || partial.sobol_total === null ? d.sobol_total : !!partial.sobol_total;
   s.uncertain = (partial.uncertain ?? presetInputs(partial.preset) ?? d.uncertain).map((u) =>
     typeof u === 'string' ? { id: u, delta: 0.5, alpha: 1 } : { id: u.id, delta: u.delta ?? 0.5, alpha: u.alpha ?? u.beta ?? 1 },
   );
@@ -87,6 +91,7 @@ export function toQuery(state) {
   if (s.adaptive) {
     if (s.target_error !== DEFAULTS.target_error) q.set('target_error', s.target_error);
     if (s.max_runs !== DEFAULTS.max_runs) q.set('max_runs', s.max_runs);
+    if (s.sobol_total) q.set('sobol_total', '1');
   } else q.set('adaptive', '0');
   if (s.embed) q.set('embed', '1');
   return '?' + q.toString().replace(/%2C/gi, ',').replace(/%3A/gi, ':');
@@ -95,7 +100,7 @@ export function toQuery(state) {
 /** Parse a query string; returns null when it carries no view state. */
 export function fromQuery(search) {
   const q = new URLSearchParams(search);
-  const keys = ['preset', 'u', 'order', 'points', 'scheme', 'seed', 'bins', 'samples', 'range', 'output', 'fft', 't0', 't1', 'window', 'set', 'adaptive', 'target_error', 'max_runs'];
+  const keys = ['preset', 'u', 'order', 'points', 'scheme', 'seed', 'bins', 'samples', 'range', 'output', 'fft', 't0', 't1', 'window', 'set', 'adaptive', 'target_error', 'max_runs', 'sobol_total'];
   const has = keys.some((k) => q.has(k));
   const p = {};
   if (q.has('embed')) p.embed = q.get('embed') !== '0';
@@ -132,6 +137,7 @@ export function fromQuery(search) {
     }
   }
   if (q.has('adaptive')) p.adaptive = q.get('adaptive') !== '0';
+  if (q.has('sobol_total')) p.sobol_total = q.get('sobol_total') !== '0';
   for (const k of ['target_error', 'max_runs']) if (q.has(k)) p[k] = num(q.get(k));
   return { partial: p, hasView: true };
 }
@@ -156,6 +162,7 @@ export function toConfig(state) {
     c.adaptive = true;
     c.target_error = s.target_error;
     c.max_runs = s.max_runs;
+    if (s.sobol_total) c.sobol_total = true;
   }
   return c;
 }
@@ -163,7 +170,7 @@ export function toConfig(state) {
 /** The paper's method's config of an (adaptive) config: the same study without the adaptive keys,
  *  as toConfig writes a state with adaptive off. */
 export function paperConfig(config) {
-  const { adaptive, target_error, max_runs, ...paper } = config;
+  const { adaptive, target_error, max_runs, sobol_total, ...paper } = config;
   return paper;
 }
 
@@ -193,7 +200,7 @@ export function fromConfig(config, presets) {
     );
     if (!config.preset) p.preset = '';
   }
-  for (const k of ['order', 'points', 'scheme', 'seed', 'bins', 'samples', 'range', 'output', 'adaptive', 'target_error', 'max_runs']) if (k in config) p[k] = config[k];
+  for (const k of ['order', 'points', 'scheme', 'seed', 'bins', 'samples', 'range', 'output', 'adaptive', 'target_error', 'max_runs', 'sobol_total']) if (k in config) p[k] = config[k];
   if (config.fft) p.fft = { ...config.fft };
   if (config.set && typeof config.set === 'object') p.set = { ...config.set };
   return p;

@@ -17,7 +17,7 @@ const moduleGiven = new Promise((resolve) => (resolveModule = resolve)).then((m)
 const ready = moduleGiven.then((module) => init(module ? { module_or_path: module } : undefined));
 let engine = null; // the instance's exports (its memory), once instantiated
 ready.then((e) => (engine = e), () => {});
-const WHAT = { det: 'the nominal run', point: 'a simulation', fresh: 'a simulation', mc: 'a Monte Carlo run', pdf: "the PDF's block of times" };
+const WHAT = { det: 'the nominal run', point: 'a simulation', fresh: 'a simulation', sobol: 'a simulation', mc: 'a Monte Carlo run', pdf: "the PDF's block of times" };
 let cached = { key: null, study: null };
 
 function studyFor(config) {
@@ -50,6 +50,7 @@ self.onmessage = async (ev) => {
       if (task.kind === 'det') flat = study.runDeterministic();
       else if (task.kind === 'point') flat = study.runPoint(task.i);
       else if (task.kind === 'fresh') flat = study.runFreshAt(task.i, task.atol); // an adaptive study's fresh point at its batch's atol (null: the plan's), its output only
+      else if (task.kind === 'sobol') flat = study.runSobol(task.i, task.rows); // point i of an adaptive study's pick-freeze design of `rows` rows, its output only
       else if (task.kind === 'mc') flat = study.runMonteCarloSeries(task.i); // only the checked output
       else if (task.kind === 'pdf') flat = study.pdfPart(task.coef, task.rows, task.lo, task.hi); // a block of times of a fit's PDF
       else throw new Error(`task: unknown kind ${task.kind}`);

@@ -55,6 +55,9 @@ pub struct ViewState {
     pub adaptive: bool,
     pub target_error: f64,
     pub max_runs: usize,
+    /// The adaptive study's total Sobol indices from a pick-freeze design
+    /// within `max_runs` (the page's box, the CLI's `--sobol-total`).
+    pub sobol_total: bool,
     pub embed: bool,
 }
 
@@ -91,13 +94,14 @@ impl Default for ViewState {
             adaptive: true,
             target_error: 0.05,
             max_runs: 1000,
+            sobol_total: false,
             embed: false,
         }
     }
 }
 
 /// The URL's keys that carry a view (state.js's `fromQuery`); `embed` alone does not.
-const VIEW_KEYS: [&str; 18] = [
+const VIEW_KEYS: [&str; 19] = [
     "preset",
     "u",
     "order",
@@ -116,6 +120,7 @@ const VIEW_KEYS: [&str; 18] = [
     "adaptive",
     "target_error",
     "max_runs",
+    "sobol_total",
 ];
 
 impl ViewState {
@@ -180,6 +185,7 @@ impl ViewState {
             adaptive: flag(&mut f, "adaptive")?.unwrap_or(d.adaptive),
             target_error: f.f64("target_error")?.unwrap_or(d.target_error),
             max_runs: f.usize("max_runs")?.unwrap_or(d.max_runs),
+            sobol_total: flag(&mut f, "sobol_total")?.unwrap_or(d.sobol_total),
             embed: flag(&mut f, "embed")?.unwrap_or(d.embed),
             preset,
         };
@@ -233,6 +239,9 @@ impl ViewState {
             }
             if self.max_runs != d.max_runs {
                 q.push(("max_runs", self.max_runs.to_string()));
+            }
+            if self.sobol_total {
+                q.push(("sobol_total", "1".into()));
             }
         } else {
             q.push(("adaptive", "0".into()));
@@ -291,6 +300,9 @@ impl ViewState {
             m.insert("adaptive".into(), json!(true));
             m.insert("target_error".into(), json!(self.target_error));
             m.insert("max_runs".into(), json!(self.max_runs));
+            if self.sobol_total {
+                m.insert("sobol_total".into(), json!(true));
+            }
         }
         c
     }
@@ -493,6 +505,9 @@ fn partial_from_query(search: &str) -> Result<Map<String, Value>> {
     }
     if let Some(a) = q.get("adaptive") {
         p.insert("adaptive".into(), json!(a != "0"));
+    }
+    if let Some(a) = q.get("sobol_total") {
+        p.insert("sobol_total".into(), json!(a != "0"));
     }
     Ok(p)
 }
@@ -809,6 +824,36 @@ mod tests {
         // A study file without the field is adaptive, as in the page.
         assert!(ViewState::from_json(json!({"preset": "marr"})).unwrap().adaptive);
         assert!(ViewState::from_json(json!({"adaptive": null})).unwrap().adaptive);
+    }
+
+    #[test]
+    fn the_sobol_total_box_is_carried_with_the_adaptive_study_only() {
+        let boxed = ViewState {
+            sobol_total: true,
+            ..ViewState::default()
+        };
+        assert!(boxed.to_query().ends_with("&window=hann&sobol_total=1"));
+        assert_eq!(ViewState::from_url(&boxed.to_query()).unwrap(), boxed);
+        assert!(boxed.to_config().unwrap().sobol_total);
+        // old links (no key) leave it off; the paper's method carries none
+        assert!(!ViewState::from_url("?preset=marr").unwrap().sobol_total);
+        assert!(
+            !ViewState::from_url("?preset=marr&sobol_total=0")
+                .unwrap()
+                .sobol_total
+        );
+        let paper = ViewState {
+            adaptive: false,
+            ..boxed
+        };
+        assert!(!paper.to_query().contains("sobol_total"));
+        assert!(!paper.to_config().unwrap().sobol_total);
+        assert_eq!(
+            ViewState::from_json(json!({"sobol_total": "yes"}))
+                .unwrap_err()
+                .field,
+            "sobol_total"
+        );
     }
 
     #[test]

@@ -14,6 +14,7 @@ use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
 use super::charts::ChartData;
+use super::sobol_design::SobolRuns;
 use super::{js_err, to_js, JsResult, Study};
 use crate::error::Error;
 use crate::model::Output;
@@ -22,7 +23,7 @@ use crate::uq::refine::Refiner;
 
 /// The fit worker's side of a refinement.
 pub struct Refining {
-    refiner: Refiner,
+    pub(super) refiner: Refiner,
     output: Output,
     /// The design's runs of `output` (Q × T), the loop's first data.
     design_y: DMatrix<f64>,
@@ -32,6 +33,8 @@ pub struct Refining {
     rows: Vec<Option<Vec<f64>>>,
     /// The design's runs (Q), for the count of every simulation.
     design_runs: usize,
+    /// The pick-freeze design's runs, once `sobolDesign` named one.
+    pub(super) sobol: Option<SobolRuns>,
 }
 
 /// The finished (or stopped) refinement: the report and what its charts draw.
@@ -76,6 +79,14 @@ struct AdaptiveSummary {
     notes: Vec<String>,
     /// Whether the loop ended by itself (false: cancelled, the best so far).
     complete: bool,
+    /// The pick-freeze design's runs (`sobol_total`), counted in `runs`.
+    sobol_runs: usize,
+    /// Its estimates clipped to [0, 1], to S1 ≤ ST or to ΣS1 ≤ 1.
+    sobol_clipped: usize,
+    /// Per estimator of the Sobol indices (`sobol_source`), its count of times.
+    sobol_sources: std::collections::BTreeMap<&'static str, usize>,
+    /// Times where some total index is null (the Sobol chart shades them).
+    sobol_total_missing: usize,
 }
 
 impl Refining {
@@ -124,7 +135,7 @@ impl Refining {
 }
 
 /// `[T, t_0..t_{T-1}, y_0..y_{T-1}]` of `runFresh`: the output's values.
-fn decode_series(flat: &[f64]) -> Result<Vec<f64>, Error> {
+pub(super) fn decode_series(flat: &[f64]) -> Result<Vec<f64>, Error> {
     let n = flat.first().copied().unwrap_or(0.0);
     if !(n.is_finite() && n >= 1.0 && n.fract() == 0.0 && flat.len() == 1 + 2 * n as usize) {
         return Err(Error::new(
@@ -186,6 +197,7 @@ impl Study {
             batch: None,
             rows: Vec::new(),
             design_runs: self.plan.n_points(),
+            sobol: None,
         };
         let progress = refining.progress(&self.config);
         self.refining = Some(refining);
@@ -278,8 +290,17 @@ impl Study {
             ))
         })?;
         let refined = r.refiner.finish();
-        let report = study::adaptive_report(&self.plan, &self.config, det, &r.design_y, &refined, r.output)
-            .map_err(js_err)?;
+        let pick = r.sobol.as_ref().and_then(|s| s.matrix(r.design_y.ncols()));
+        let report = study::adaptive_report_with(
+            &self.plan,
+            &self.config,
+            det,
+            &r.design_y,
+            &refined,
+            r.output,
+            pick.as_ref(),
+        )
+        .map_err(js_err)?;
         let fitted = self.fitted()?;
         let charts = ChartData::from_adaptive(r.output, &report, &fitted.fft);
         let summary = summary(&report, complete);
@@ -321,5 +342,18 @@ fn summary(r: &AdaptiveReport, complete: bool) -> AdaptiveSummary {
         rounds: r.rounds.clone(),
         notes: r.notes.clone(),
         complete,
+        sobol_runs: r.sobol_runs,
+        sobol_clipped: r.sobol_clipped,
+        sobol_sources: r.sobol_source.iter().fold(Default::default(), |mut m, &s| {
+            *m.entry(s).or_default() += 1;
+            m
+        }),
+        sobol_total_missing: (0..r.t.len())
+            .filter(|&k| {
+                r.sobol_total
+                    .values()
+                    .any(|v| v.get(k).copied().flatten().is_none())
+            })
+            .count(),
     }
 }

@@ -23,6 +23,7 @@ mod data;
 mod gallery;
 pub mod lesson;
 pub mod preview;
+mod sobol_design;
 
 use js_sys::Float64Array;
 use plotters::prelude::*;
