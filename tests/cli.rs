@@ -219,3 +219,27 @@ fn a_reader_that_stops_early_is_not_an_error() {
         out.status
     );
 }
+
+/// `--sobol-total` is for the adaptive study (`pce`, `plot`); where it would
+/// do nothing it is refused by name rather than ignored.
+#[test]
+fn sobol_total_is_refused_where_it_does_nothing() {
+    for args in [
+        &["mc", "--preset", "marr", "--sobol-total"][..],
+        &["fft", "--preset", "marr", "--sobol-total"],
+        &["fft", "--sobol-total"],
+        &["pce", "--preset", "marr", "--sobol-total"],
+        &[
+            "plot",
+            "--chart",
+            "sobol",
+            "--preset",
+            "marr",
+            "--sobol-total",
+            "--out",
+            "/tmp/sobol-total-refused.svg",
+        ],
+    ] {
+        refused(args, "sobol_total");
+    }
+}

@@ -361,6 +361,95 @@ fn mc_and_fft_csv_hold_their_json() {
     refused(&with(&stochastic, &["--pdf-csv", "x.csv"]), "pdf-csv");
 }
 
+/// The adaptive table's intervals, sources and Q² are the JSON's, the
+/// total indices' intervals of a pick-freeze design (`--sobol-total`)
+/// included; the estimator's name is the one text column.
+#[test]
+fn the_adaptive_csv_holds_the_total_indices_intervals_and_sources() {
+    let args = [
+        "pce",
+        "--preset",
+        "all",
+        "--adaptive",
+        "--set",
+        "t_end=0.2",
+        "--target-error",
+        "0.13",
+        "--max-runs",
+        "1300",
+        "--sobol-total",
+        "--samples",
+        "1000",
+    ];
+    let report = json_of(&args);
+    let text = text_of(&with(&args, &["--format", "csv"]));
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert!(rows.iter().all(|r| r.len() == header.len()));
+    let cells = |name: &str| -> Vec<&str> {
+        let j = header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name}"));
+        rows.iter().map(|r| r[j]).collect()
+    };
+    let as_numbers = |c: Vec<&str>| -> Vec<f64> {
+        c.iter()
+            .map(|x| {
+                if x.is_empty() {
+                    f64::NAN
+                } else {
+                    x.parse().unwrap()
+                }
+            })
+            .collect()
+    };
+    let ends = |key: &str, id: &str, e: usize| -> Vec<f64> {
+        report[key][id]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x[e].as_f64().unwrap_or(f64::NAN))
+            .collect()
+    };
+    let ids: Vec<&str> = report["collocation"]["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(ids.len(), 8);
+    for id in ids {
+        for (col, key, e) in [
+            ("sobol_first_lo", "sobol_first_interval", 0),
+            ("sobol_first_hi", "sobol_first_interval", 1),
+            ("sobol_total_lo", "sobol_total_ci", 0),
+            ("sobol_total_hi", "sobol_total_ci", 1),
+        ] {
+            let name = format!("{col}:{id}");
+            assert_same(&as_numbers(cells(&name)), &ends(key, id, e), &name);
+        }
+        let total = as_numbers(cells(&format!("sobol_total:{id}")));
+        assert_same(&total, &numbers(&report["sobol_total"][id]), "sobol_total");
+    }
+    let sources: Vec<&str> = report["sobol_source"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(cells("sobol_source"), sources);
+    assert_same(
+        &as_numbers(cells("sobol_q2")),
+        &numbers(&report["sobol_q2"]),
+        "sobol_q2",
+    );
+    // every time has its total index and interval here, some from the design
+    assert!(sources.contains(&"pick_freeze"), "{sources:?}");
+    assert!(cells("sobol_total_lo:marr").iter().all(|c| !c.is_empty()));
+}
+
 // ------------------------------------------------------------------ study files
 
 /// What the page's `wheelrail.getState()` returns for its default view

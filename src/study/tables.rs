@@ -5,8 +5,8 @@
 //! writer (`write_…`, the CLI's file) or, for the page, into a `String`.
 //!
 //! Written by hand rather than with a CSV crate: every cell is a number or
-//! an id (ids have no commas, quotes or line breaks), so there is nothing to
-//! quote. Numbers are printed as the shortest text that reads back as the
+//! an id (ids and the adaptive table's estimator names have no commas,
+//! quotes or line breaks), so there is nothing to quote. Numbers are printed as the shortest text that reads back as the
 //! same double (Rust's `{:?}`, exponent form for very small and large
 //! values), so a table holds exactly the report's values; a non-finite value
 //! is an empty cell, as JSON's `null` is.
@@ -18,9 +18,31 @@ use super::spectrum::FftReport;
 use std::collections::BTreeMap;
 use std::io::{self, Write};
 
+/// A column's cells: numbers, or ids (no commas, quotes or line breaks).
+enum Cells<'a> {
+    Numbers(&'a [f64]),
+    Ids(&'a [&'a str]),
+}
+
+impl Cells<'_> {
+    fn len(&self) -> usize {
+        match self {
+            Cells::Numbers(v) => v.len(),
+            Cells::Ids(v) => v.len(),
+        }
+    }
+
+    fn write(&self, w: &mut dyn Write, k: usize) -> io::Result<()> {
+        match self {
+            Cells::Numbers(v) => v.get(k).map_or(Ok(()), |&x| write_number(w, x)),
+            Cells::Ids(v) => v.get(k).map_or(Ok(()), |s| w.write_all(s.as_bytes())),
+        }
+    }
+}
+
 /// Named columns of equal length, written as CSV.
 struct Table<'a> {
-    columns: Vec<(String, &'a [f64])>,
+    columns: Vec<(String, Cells<'a>)>,
 }
 
 impl<'a> Table<'a> {
@@ -29,7 +51,12 @@ impl<'a> Table<'a> {
     }
 
     fn column(mut self, name: impl Into<String>, values: &'a [f64]) -> Self {
-        self.columns.push((name.into(), values));
+        self.columns.push((name.into(), Cells::Numbers(values)));
+        self
+    }
+
+    fn ids(mut self, name: impl Into<String>, values: &'a [&'a str]) -> Self {
+        self.columns.push((name.into(), Cells::Ids(values)));
         self
     }
 
@@ -49,7 +76,8 @@ impl<'a> Table<'a> {
         by_id: impl IntoIterator<Item = (&'a String, &'a Vec<f64>)>,
     ) -> Self {
         for (id, values) in by_id {
-            self.columns.push((format!("{prefix}:{id}"), values));
+            self.columns
+                .push((format!("{prefix}:{id}"), Cells::Numbers(values)));
         }
         self
     }
@@ -63,9 +91,7 @@ impl<'a> Table<'a> {
                 if j > 0 {
                     w.write_all(b",")?;
                 }
-                if let Some(&x) = values.get(k) {
-                    write_number(w, x)?;
-                }
+                values.write(w, k)?;
             }
             w.write_all(b"\n")?;
         }
@@ -115,8 +141,11 @@ pub fn write_pce_stats_csv(r: &PceReport, w: &mut dyn Write) -> io::Result<()> {
 /// The adaptive study's statistics over time: the columns of
 /// [`pce_stats_csv`] with `pdf_error` after the quantiles, then
 /// `sobol_first_lo:ID` and `sobol_first_hi:ID`, the interval of a
-/// first-order index estimated from direct runs; a value that is not
+/// first-order index estimated from direct runs, then `sobol_total_lo:ID`
+/// and `sobol_total_hi:ID` (`sobol_total_ci`), and `sobol_source` (the
+/// estimator's name) and `sobol_q2` per time; a value that is not
 /// available at a time is an empty cell, as it is `null` in the JSON.
+/// (`sobol_note`, free text, is in the JSON only.)
 pub fn adaptive_stats_csv(r: &AdaptiveReport) -> String {
     to_string(|w| write_adaptive_stats_csv(r, w))
 }
@@ -130,13 +159,17 @@ pub fn write_adaptive_stats_csv(r: &AdaptiveReport, w: &mut dyn Write) -> io::Re
             .collect()
     };
     let (first, total) = (nulls_empty(&r.sobol_first), nulls_empty(&r.sobol_total));
-    let end = |e: usize| -> BTreeMap<String, Vec<Option<f64>>> {
-        r.sobol_first_interval
-            .iter()
-            .map(|(id, v)| (id.clone(), v.iter().map(|x| x.map(|i| i[e])).collect()))
-            .collect()
-    };
-    let (lo, hi) = (nulls_empty(&end(0)), nulls_empty(&end(1)));
+    let end =
+        |by_id: &BTreeMap<String, Vec<Option<[f64; 2]>>>, e: usize| -> BTreeMap<String, Vec<Option<f64>>> {
+            by_id
+                .iter()
+                .map(|(id, v)| (id.clone(), v.iter().map(|x| x.map(|i| i[e])).collect()))
+                .collect()
+        };
+    let ends = |by_id| (nulls_empty(&end(by_id, 0)), nulls_empty(&end(by_id, 1)));
+    let (lo, hi) = ends(&r.sobol_first_interval);
+    let (total_lo, total_hi) = ends(&r.sobol_total_ci);
+    let q2: Vec<f64> = r.sobol_q2.iter().map(|x| x.unwrap_or(f64::NAN)).collect();
     Table::new()
         .column("t", &r.t)
         .column("deterministic", &r.deterministic)
@@ -147,6 +180,10 @@ pub fn write_adaptive_stats_csv(r: &AdaptiveReport, w: &mut dyn Write) -> io::Re
         .per_parameter("sobol_total", &total)
         .per_parameter("sobol_first_lo", &lo)
         .per_parameter("sobol_first_hi", &hi)
+        .per_parameter("sobol_total_lo", &total_lo)
+        .per_parameter("sobol_total_hi", &total_hi)
+        .ids("sobol_source", &r.sobol_source)
+        .column("sobol_q2", &q2)
         .write_csv(w)
 }
 
