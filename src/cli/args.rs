@@ -174,9 +174,10 @@ pub struct UqArgs {
     /// Adaptive: the budget, every simulation counted (default 1000).
     #[arg(long)]
     pub max_runs: Option<usize>,
-    /// Adaptive (pce only): where no validated surrogate gives the Sobol
-    /// indices, run a pick-freeze design for first-order and total indices
-    /// with the runs the budget (--max-runs) has left.
+    /// Adaptive (pce and plot; mc and fft refuse it): where no validated
+    /// surrogate gives the Sobol indices, run a pick-freeze design for
+    /// first-order and total indices with the runs the budget (--max-runs)
+    /// has left (a study file's "sobol_total", the page's box).
     #[arg(long)]
     pub sobol_total: bool,
 }
