@@ -71,16 +71,18 @@ pub fn jacobian(
 ) -> u64 {
     let excitation = Excitation::at(model, t);
     let contact = evaluate_under(model, &excitation, x, Normal::Dynamic);
-    jacobian_under(model, &excitation, &contact, t, x, f0, jac, f_t) + 1
+    let dr = roughness_rate(model.params.marr, model.derived.roughness_frequency, t);
+    jacobian_under(model, (&excitation, dr), &contact, t, x, f0, jac, f_t) + 1
 }
 
-/// [`jacobian`] with the excitation at t and the contact at (t, x) given
-/// (the integrator has just evaluated it for f0); returns the right-hand
-/// sides spent besides that contact (0; 2 where y and ψ take differences).
+/// [`jacobian`] with the excitation at t and its roughness rate dr/dt,
+/// and the contact at (t, x), given (the integrator has just evaluated
+/// them); returns the right-hand sides spent besides that contact (0; 2
+/// where y and ψ take differences).
 #[allow(clippy::too_many_arguments)]
 pub fn jacobian_under(
     model: &Model,
-    excitation: &Excitation,
+    (excitation, dr): (&Excitation, f64),
     contact: &Contact,
     t: f64,
     x: &State,
@@ -134,7 +136,6 @@ pub fn jacobian_under(
         jac[(i, 4)] = -jac[(i, 2)];
     }
     // ∂f/∂t: the roughness moves h_o, the track support varies under the wheel.
-    let dr = roughness_rate(p.marr, d.roughness_frequency, t);
     let support_rate = d.track.support_rate(t);
     for i in 0..DIM {
         f_t[i] = jac[(i, 2)] * dr;

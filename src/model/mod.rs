@@ -22,6 +22,7 @@ pub mod creep;
 pub mod cube_root;
 pub mod equations;
 pub mod excitation;
+mod excitation_cache;
 pub mod friction;
 pub mod geometry;
 pub mod hertz;

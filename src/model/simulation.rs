@@ -5,7 +5,7 @@ use nalgebra::SMatrix;
 
 use super::contact::{evaluate, evaluate_under, Contact, Excitation, Normal};
 use super::equations::{accelerations, derivatives, derivatives_under, jacobian_under};
-use super::excitation::roughness_rate;
+use super::excitation_cache::ExcitationCache;
 use super::friction::{coefficient_of_friction, CofInputs};
 use super::integrator::{integrate_dopri5_with_events, Events, Failure, Method, SolverStats, Tolerances};
 use super::outputs::{Output, Sample};
@@ -325,20 +325,16 @@ fn approach(x: &State, roughness: f64) -> f64 {
 }
 
 /// The equations of motion as Rodas5P sees them: the right-hand side and
-/// its Jacobian (`equations::jacobian`), with the excitation of the last
-/// instant asked for. A step evaluates f at t + c_i·h, and its last three
-/// stages, the next step's first f and its Jacobian (3 evaluations) are all
-/// at t + h: 5 excitations per step attempt instead of 11 (each a sine
-/// and a cosine), the same values. The contact of a step's f0 is kept
-/// too: the step's Jacobian is at the same (t, x) and takes it from there,
-/// one contact evaluation of the nine per step fewer, the same values
-/// (only there: kept on every right-hand side, the copies cost more than
-/// the evaluation saved).
+/// its Jacobian (`equations::jacobian`), with the excitation of the
+/// instants a step asks for kept (`ExcitationCache`: 5 excitations per
+/// step attempt, each a sine and a cosine, the same values). The contact
+/// of a step's f0 is kept too: the step's Jacobian is at the same (t, x)
+/// and takes it from there, one contact evaluation of the nine per step
+/// fewer, the same values (only there: kept on every right-hand side, the
+/// copies cost more than the evaluation saved).
 struct Equations<'a> {
     model: &'a Model,
-    /// The instant (its bits) of `excitation`.
-    instant: u64,
-    excitation: Excitation,
+    excitation: ExcitationCache<'a>,
     /// The instant (its bits) and the state of `contact`, f0's.
     contact_at: (u64, [f64; DIM]),
     contact: Contact,
@@ -362,8 +358,7 @@ impl<'a> Equations<'a> {
     fn new(model: &'a Model) -> Self {
         Equations {
             model,
-            instant: f64::NAN.to_bits(),
-            excitation: Excitation::at(model, f64::NAN),
+            excitation: ExcitationCache::new(model),
             contact_at: (f64::NAN.to_bits(), [f64::NAN; DIM]),
             contact: Contact::default(),
             switches: Vec::new(),
@@ -375,14 +370,6 @@ impl<'a> Equations<'a> {
     fn kept_contact_is_at(&self, t: f64, x: &[f64; DIM]) -> bool {
         let (instant, state) = &self.contact_at;
         *instant == t.to_bits() && state.iter().zip(x).all(|(a, b)| a.to_bits() == b.to_bits())
-    }
-
-    fn excitation(&mut self, t: f64) -> Excitation {
-        if t.to_bits() != self.instant {
-            self.instant = t.to_bits();
-            self.excitation = Excitation::at(self.model, t);
-        }
-        self.excitation
     }
 }
 
@@ -402,12 +389,12 @@ impl Problem<DIM> for Equations<'_> {
     const ATOL_SCALE: [f64; DIM] = [1.0, 10.0, 1.0, 10.0, 1.0, 10.0, 1.0, 10.0, 1.0, 10.0];
 
     fn rhs(&mut self, t: f64, y: &[f64; DIM], dy: &mut [f64; DIM]) {
-        let excitation = self.excitation(t);
+        let excitation = self.excitation.at(t);
         derivatives_under(self.model, &excitation, &State(*y), dy);
     }
 
     fn rhs_at_step_start(&mut self, t: f64, y: &[f64; DIM], dy: &mut [f64; DIM]) {
-        let excitation = self.excitation(t);
+        let excitation = self.excitation.at(t);
         self.contact = evaluate_under(self.model, &excitation, &State(*y), Normal::Dynamic);
         self.contact_at = (t.to_bits(), *y);
         accelerations(self.model, &State(*y), &self.contact, dy);
@@ -415,14 +402,13 @@ impl Problem<DIM> for Equations<'_> {
 
     /// The approach h_o: in contact when > 0; Hertz's force has a kink at 0.
     fn switch(&mut self, t: f64, y: &[f64; DIM]) -> f64 {
-        approach(&State(*y), self.excitation(t).roughness)
+        approach(&State(*y), self.excitation.at(t).roughness)
     }
 
     /// dh_o/dt = ż_w − ż_r + ṙ.
     fn switch_rate(&mut self, t: f64, y: &[f64; DIM]) -> f64 {
         let x = State(*y);
-        let p = &self.model.params;
-        x.dz_w() - x.dz_r() + roughness_rate(p.marr, self.model.derived.roughness_frequency, t)
+        x.dz_w() - x.dz_r() + self.excitation.roughness_rate(t)
     }
 
     fn switched(&mut self, t: f64, in_contact: bool) {
@@ -441,13 +427,25 @@ impl Problem<DIM> for Equations<'_> {
         jac: &mut SMatrix<f64, DIM, DIM>,
         f_t: &mut [f64; DIM],
     ) -> u64 {
-        let excitation = self.excitation(t);
+        // Every step starts with its Jacobian: keep t's excitation.
+        self.excitation.start_step_at(t);
+        let excitation = self.excitation.at(t);
+        let dr = self.excitation.roughness_rate(t);
         if !self.kept_contact_is_at(t, y) {
             self.contact = evaluate_under(self.model, &excitation, &State(*y), Normal::Dynamic);
             self.contact_at = (t.to_bits(), *y);
         }
         let contact = self.contact;
-        jacobian_under(self.model, &excitation, &contact, t, &State(*y), f0, jac, f_t)
+        jacobian_under(
+            self.model,
+            (&excitation, dr),
+            &contact,
+            t,
+            &State(*y),
+            f0,
+            jac,
+            f_t,
+        )
     }
 }
 
