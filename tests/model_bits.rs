@@ -78,8 +78,10 @@ fn cases() -> Vec<(String, Model, SolverOptions)> {
         at_zeta("marr", 1.0),
         adaptive_atol,
     ));
-    let mut short = Params::default();
-    short.t_end = 0.5;
+    let short = Params {
+        t_end: 0.5,
+        ..Params::default()
+    };
     cases.push((
         "dopri5, 0.5 s".to_string(),
         Model::new(short, ContactFactors::default()).unwrap(),
