@@ -70,6 +70,7 @@ pub fn evaluate(model: &Model, t: f64, x: &State, normal: Normal) -> Contact {
 }
 
 /// [`evaluate`] at the instant whose excitation is `excitation`.
+#[inline(always)]
 pub fn evaluate_under(model: &Model, excitation: &Excitation, x: &State, normal: Normal) -> Contact {
     let (p, d, f) = (&model.params, &model.derived, &model.factors);
     let r = excitation.roughness;
