@@ -84,8 +84,9 @@ pub fn gamma_half(cos_theta: f64) -> f64 {
         return last.1;
     }
     // The last knot at or below x: segment i runs from knot i to i + 1.
-    // x·CELLS is exact and below CELLS (x < 0.999 here).
-    let mut i = usize::from(SEGMENT_AT_CELL[(x * CELLS as f64) as usize]);
+    // x·CELLS is exact and below CELLS (x < 0.999 here); through u32, one
+    // conversion (to u64 it takes x86-64 a dozen instructions).
+    let mut i = usize::from(SEGMENT_AT_CELL[(x * CELLS as f64) as u32 as usize]);
     if i + 1 < SLOPES.len() && GAMMA_HALF[i + 1].0 <= x {
         i += 1;
     }
@@ -101,7 +102,7 @@ pub fn gamma_half_rate(cos_theta: f64) -> f64 {
     if x <= GAMMA_HALF[0].0 || x >= GAMMA_HALF[GAMMA_HALF.len() - 1].0 {
         return 0.0;
     }
-    let mut i = usize::from(SEGMENT_AT_CELL[(x * CELLS as f64) as usize]);
+    let mut i = usize::from(SEGMENT_AT_CELL[(x * CELLS as f64) as u32 as usize]);
     if i + 1 < SLOPES.len() && GAMMA_HALF[i + 1].0 <= x {
         i += 1;
     }

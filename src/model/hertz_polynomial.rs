@@ -54,7 +54,8 @@ pub fn hertz_coefficients_of_cosine(c: f64) -> Option<(f64, f64)> {
     }
     // c − 1/2 is exact (Sterbenz) and so is the scaling; u − i too.
     let u = (c - LOW) * PER_UNIT;
-    let i = (u as usize).min(PIECES - 1);
+    // Through u32: one conversion (to u64 it takes x86-64 a dozen instructions).
+    let i = (u as u32 as usize).min(PIECES - 1);
     let x = 2.0 * (u - i as f64) - 1.0;
     let p = &TABLE[i];
     let (mut m, mut n) = (p.m[DEGREE], p.n[DEGREE]);
@@ -72,7 +73,8 @@ pub fn hertz_coefficients_of_cosine(c: f64) -> Option<(f64, f64)> {
 pub fn hertz_coefficients_and_rates(c: f64) -> Option<((f64, f64), (f64, f64))> {
     let mn = hertz_coefficients_of_cosine(c)?;
     let u = (c - LOW) * PER_UNIT;
-    let i = (u as usize).min(PIECES - 1);
+    // Through u32: one conversion (to u64 it takes x86-64 a dozen instructions).
+    let i = (u as u32 as usize).min(PIECES - 1);
     let x = 2.0 * (u - i as f64) - 1.0;
     let p = &TABLE[i];
     let (mut dm, mut dn) = (DEGREE as f64 * p.m[DEGREE], DEGREE as f64 * p.n[DEGREE]);

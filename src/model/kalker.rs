@@ -181,9 +181,11 @@ fn lerp_rows(p: &KalkerCoefficients, q: &KalkerCoefficients, w: f64) -> KalkerCo
 /// Linear in g between the rows g = 0.1 … 1.0. **Decision**, docs/MODEL.md §7: for
 /// g < 0.1 clamp to the 0.1 row.
 fn in_half(rows: &[KalkerCoefficients; 10], g: f64) -> KalkerCoefficients {
-    let x = (g.clamp(0.1, 1.0) - 0.1) * 10.0; // 0 … 9 over the rows
-                                              // x ≥ 0, so the cast (towards zero) is the floor, without a libm call.
-    let i = (x as usize).min(8);
+    // 0 … 9 over the rows; x ≥ 0, so the cast (towards zero) is the floor,
+    // without a libm call; through u32, one conversion (to u64 it takes
+    // x86-64 a dozen instructions).
+    let x = (g.clamp(0.1, 1.0) - 0.1) * 10.0;
+    let i = (x as u32 as usize).min(8);
     lerp_rows(&rows[i], &rows[i + 1], x - i as f64)
 }
 
@@ -195,7 +197,7 @@ fn rate_in_half(rows: &[KalkerCoefficients; 10], g: f64, dg: f64) -> KalkerCoeff
         return KalkerCoefficients::default();
     }
     let x = (g - 0.1) * 10.0;
-    let i = (x as usize).min(8);
+    let i = (x as u32 as usize).min(8);
     let (p, q) = (&rows[i], &rows[i + 1]);
     let w = 10.0 * dg;
     KalkerCoefficients {
