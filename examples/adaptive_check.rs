@@ -43,7 +43,13 @@ fn main() {
             args.get(1).map_or("sleeper_distance", String::as_str),
             args.get(2).and_then(|s| s.parse().ok()).unwrap_or(7),
         ),
-        _ => eprintln!("usage: adaptive_check ks PRESET [N] | tol PRESET [ATOL] | grid PRESET [LEVEL]"),
+        Some("dump") => dump(
+            args.get(1).map_or("sleeper_distance", String::as_str),
+            args.get(2).and_then(|s| s.parse().ok()).unwrap_or(6),
+            args.get(3).and_then(|s| s.parse().ok()),
+            args.get(4).map_or("/tmp/grid.bin", String::as_str),
+        ),
+        _ => eprintln!("usage: adaptive_check ks PRESET [N] | tol PRESET [ATOL] | grid PRESET [LEVEL] | dump PRESET LEVEL [ATOL] [FILE]"),
     }
 }
 
@@ -208,4 +214,36 @@ fn grid(name: &str, top: u32) {
             turns[turns.len() - 1]
         );
     }
+}
+
+/// The model on the grid of 3^`top` runs, in u order, at `atol` (the
+/// study's by default), written to `file` as little-endian f64: n, T, the
+/// times, ζ per run, then the output run by run.
+fn dump(name: &str, top: u32, atol: Option<f64>, file: &str) {
+    use rayon::prelude::*;
+    use wheelrail::uq::grid_bound::{grid_order, grid_u};
+    let mut cfg = json!({"preset": name, "adaptive": true});
+    if let Some(a) = atol {
+        cfg["atol"] = json!(a);
+    }
+    let config = StudyConfig::from_json(cfg).unwrap();
+    let plan = adaptive_plan(&config).unwrap();
+    let dims = plan.basis().dims().to_vec();
+    let output = plan.output();
+    let order = grid_order(top);
+    let zeta: Vec<f64> = order.iter().map(|&k| dims[0].inverse_cdf(grid_u(k))).collect();
+    let runs: Vec<Vec<f64>> = zeta
+        .par_iter()
+        .map(|&z| run_at(&plan, &[z]).unwrap().get(output).to_vec())
+        .collect();
+    let t = run_at(&plan, &[zeta[0]]).unwrap().t;
+    let mut out: Vec<f64> = vec![runs.len() as f64, t.len() as f64];
+    out.extend(&t);
+    out.extend(&zeta);
+    for r in &runs {
+        out.extend(r);
+    }
+    let bytes: Vec<u8> = out.iter().flat_map(|v| v.to_le_bytes()).collect();
+    std::fs::write(file, bytes).unwrap();
+    println!("{name}: {} runs × {} times to {file}", runs.len(), t.len());
 }

@@ -15,26 +15,30 @@ fn config(v: Value) -> StudyConfig {
 }
 
 #[test]
-/// marr's surrogate validates in the first batch at every time but the
-/// instant the largest roughnesses lift the wheel (t ≈ 0.356 s, where μ
-/// turns steeply with ζ and its LOO jumps from 1e-7 to 4e-4). With one
-/// input the surrogate's samples lie on a grid and its bound has room for
-/// that edge (docs/adaptive.md, "marr's one edge": 39 of 40 seeds take one
-/// batch): the issue's "at most 150 runs" at the default seed, far below
-/// the 738 direct runs of a sampled picture.
-fn marr_stays_with_its_surrogate_and_certifies_it_with_one_batch() {
+/// marr's μ is monotone in its ζ at every time, so the loop's first
+/// batch, the grid of the input's quantiles, certifies every time at once:
+/// 97 runs in all, against 145 with the surrogate validated by 129 fresh
+/// runs, and the 738 of a sampled picture.
+fn marr_is_certified_by_its_grid_with_one_batch() {
+    // μ is monotone in marr's ζ at every time: the grid of 81 runs states
+    // 3/162 = 0.019 everywhere (docs/adaptive.md, "One input: the direct
+    // runs on a grid")
     let r = adaptive_study(&config(json!({"preset": "marr", "adaptive": true})), &Silent).unwrap();
-    assert_eq!(r.rounds.len(), 1, "rounds {:?}", r.rounds);
+    assert_eq!(r.rounds, vec![81], "rounds {:?}", r.rounds);
     assert!(
         r.runs <= 150 && r.runs < sampling_runs(0.05) / 2,
         "{} runs",
         r.runs
     );
     assert_eq!(r.runs, 1 + 15 + r.rounds.iter().sum::<usize>());
-    assert!(r.pdf_method.iter().all(|m| *m == "surrogate"));
+    assert!(r.pdf_method.iter().all(|m| *m == "grid"));
     let worst = r.pdf_error.iter().copied().fold(0.0, f64::max);
-    assert!(worst <= 0.05, "largest stated error {worst}");
-    assert!(r.notes.is_empty(), "{:?}", r.notes);
+    assert!(worst <= 3.0 / 162.0, "largest stated error {worst}");
+    assert_eq!(r.notes.len(), 1, "{:?}", r.notes);
+    assert!(r.notes[0].contains("81 direct runs on the grid"), "{:?}", r.notes);
+    assert!(r.sobol_first["marr"]
+        .iter()
+        .all(|s| s == &Some(1.0) || s == &Some(0.0)));
     let t = r.t.len();
     for v in [
         &r.mean,
@@ -256,7 +260,9 @@ fn the_cli_adds_runs_pdf_error_and_pdf_method_and_says_what_is_shown() {
                 m
             });
     assert!(
-        methods.keys().all(|k| k == "surrogate" || k == "sampling"),
+        methods
+            .keys()
+            .all(|k| k == "surrogate" || k == "sampling" || k == "grid"),
         "{methods:?}"
     );
     let err = String::from_utf8_lossy(&out.stderr);
@@ -274,7 +280,8 @@ fn the_cli_adds_runs_pdf_error_and_pdf_method_and_says_what_is_shown() {
             &v["sobol_total"]["sleeper_distance"][k],
         );
         let interval = &v["sobol_first_interval"]["sleeper_distance"][k];
-        if m == "sampling" && v["std"][k].as_f64().unwrap() > 0.0 {
+        let (std, mean) = (v["std"][k].as_f64().unwrap(), v["mean"][k].as_f64().unwrap());
+        if (m == "sampling" || m == "grid") && std > 1e-9 * mean.abs() {
             assert_eq!(
                 (s1, st, interval),
                 (&json!(1.0), &json!(1.0), &json!([1.0, 1.0])),

@@ -35,6 +35,7 @@ fn study(f: &dyn Fn(f64, f64) -> f64, budget: usize) -> (Jacobi, Refined, usize)
         samples: 5000,
         seed: 1,
         order: 4,
+        grid: false,
     };
     let mut run = |pts: &[Vec<f64>], _: BatchInfo| -> wheelrail::error::Result<DMatrix<f64>> {
         Ok(DMatrix::from_fn(pts.len(), TIMES, |i, k| f(pts[i][0], time(k))))

@@ -17,11 +17,10 @@ use super::progress::Progress;
 use super::sobol_report::SobolParts;
 use crate::error::{Error, Result};
 use crate::model::{Output, SolverOptions, Trajectory};
-use crate::uq::fresh_points::FreshPoints;
 use crate::uq::multi_index::basis_size;
 use crate::uq::pdf::{empirical_pdf, surrogate_pdf, PdfOptions, PdfOverTime};
 use crate::uq::pick_freeze::{ab_points, b_points, pick_freeze_indices, rows_for_budget, MIN_ROWS};
-use crate::uq::refine::{refine, BatchInfo, RefineOptions, Refined, Source};
+use crate::uq::refine::{fresh_sequence, refine, BatchInfo, RefineOptions, Refined, Source};
 use crate::uq::sobol_sampling::{first_order_given_data, MIN_RUNS};
 use crate::uq::statistics::loo_error;
 use nalgebra::DMatrix;
@@ -245,7 +244,7 @@ pub fn adaptive_study_with(
     let mut report = assemble(&plan, config, &det, &design_y, &refined, output, sobol)?;
     report.runs += sobol_runs;
     report.sobol_runs = sobol_runs;
-    report.notes = notes(&report, refined.fresh_runs(), plan.solver_options().atol);
+    report.notes = notes(&report, refined.direct_runs(), plan.solver_options().atol);
     if short {
         report.notes.push(format!(
             "--sobol-total: the budget leaves {left} runs, a pick-freeze design needs at least {} ({MIN_ROWS} rows of {} runs): raise --max-runs",
@@ -265,12 +264,14 @@ pub fn refine_options(config: &StudyConfig, plan: &StudyPlan) -> RefineOptions {
         samples: config.samples,
         seed: config.seed,
         order: config.order,
+        grid: true,
     }
 }
 
-/// Runs fresh point `k` of the loop (the Halton sequence continued past
-/// the design, `uq::fresh_points`): any worker computes the same point from
-/// the seed, so a batch can be shared out by index.
+/// Runs fresh point `k` of the loop (with one input the quantile grid
+/// first, then the Halton sequence continued past the design,
+/// `uq::refine::fresh_sequence`): any worker computes the same point from
+/// the config, so a batch can be shared out by index.
 pub fn run_fresh(plan: &StudyPlan, k: usize) -> Result<Trajectory> {
     run_fresh_at(plan, k, None)
 }
@@ -279,8 +280,11 @@ pub fn run_fresh(plan: &StudyPlan, k: usize) -> Result<Trajectory> {
 /// the plan's), the one [`fresh_atol`] gives the batch of point `k`.
 pub fn run_fresh_at(plan: &StudyPlan, k: usize, atol: Option<f64>) -> Result<Trajectory> {
     let dims = plan.basis().dims();
-    let fresh = FreshPoints::new(dims, plan.n_points(), plan.config().seed);
-    let point = fresh.take(k, 1).pop().unwrap_or_default();
+    let opts = refine_options(plan.config(), plan);
+    let point = fresh_sequence(dims, plan.n_points(), &opts)
+        .take(k, 1)
+        .pop()
+        .unwrap_or_default();
     plan.simulate(&plan.model_at(&point)?, &batch_solver(plan, atol)?)
 }
 
@@ -406,12 +410,18 @@ fn assemble(
         place(&times, surrogate_pdf(&s.basis, &coef, &opts)?);
         moments(&coef, &times, &mut mean, &mut std);
     }
-    let sampled: Vec<usize> = (0..t_len).filter(|&t| r.source[t] == Source::Sampling).collect();
-    if !sampled.is_empty() {
-        let direct = r.fresh.select_columns(&sampled);
-        place(&sampled, empirical_pdf(&direct, &opts)?);
+    // the direct runs: the grid's where it certifies, else those after it
+    let halton = r.fresh.rows(r.grid, r.direct_runs()).into_owned();
+    let grid = r.fresh.rows(0, r.grid).into_owned();
+    for (source, runs) in [(Source::Sampling, &halton), (Source::Grid, &grid)] {
+        let times: Vec<usize> = (0..t_len).filter(|&t| r.source[t] == source).collect();
+        if times.is_empty() {
+            continue;
+        }
+        let direct = runs.select_columns(&times);
+        place(&times, empirical_pdf(&direct, &opts)?);
         let n = direct.nrows() as f64;
-        for (c, &t) in sampled.iter().enumerate() {
+        for (c, &t) in times.iter().enumerate() {
             let col = direct.column(c);
             let m = col.mean();
             mean[t] = m;
@@ -430,6 +440,7 @@ fn assemble(
         .iter()
         .map(|s| match s {
             Source::Sampling => "sampling",
+            Source::Grid => "grid",
             Source::Surrogate(_) => "surrogate",
         })
         .collect();
@@ -497,7 +508,7 @@ fn assemble(
         sobol_clipped: sobol.clipped,
         notes: Vec::new(),
     };
-    report.notes = notes(&report, r.fresh_runs(), plan.solver_options().atol);
+    report.notes = notes(&report, r.direct_runs(), plan.solver_options().atol);
     Ok(report)
 }
 
@@ -546,6 +557,15 @@ pub fn notes(report: &AdaptiveReport, fresh_runs: usize, design_atol: f64) -> Ve
         out.push(format!(
             "the PDF {} comes from {fresh_runs} direct runs (error ≤ {worst:.3}{looser})",
             span(t, &sampled, a, b)
+        ));
+    }
+    let gridded: Vec<usize> = (0..t.len()).filter(|&k| report.pdf_method[k] == "grid").collect();
+    if let (Some(&a), Some(&b)) = (gridded.first(), gridded.last()) {
+        let worst = gridded.iter().map(|&k| report.pdf_error[k]).fold(0.0, f64::max);
+        out.push(format!(
+            "the PDF {} comes from the {} direct runs on the grid of the input's quantiles (error ≤ {worst:.3}, certain where the grid resolves the response)",
+            span(t, &gridded, a, b),
+            report.rounds.first().copied().unwrap_or(0)
         ));
     }
     let span_of = |times: &[usize]| span(t, times, times[0], times[times.len() - 1]);

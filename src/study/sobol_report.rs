@@ -122,8 +122,8 @@ impl SobolParts {
                 self.exact(t, f[0][c], "surrogate");
             }
         }
-        for t in (0..r.source.len()).filter(|&t| r.source[t] == Source::Sampling) {
-            let col = r.fresh.column(t);
+        for t in (0..r.source.len()).filter(|&t| matches!(r.source[t], Source::Sampling | Source::Grid)) {
+            let col = nalgebra::DVector::from_vec(r.reported_values(t));
             let (n, m) = (col.len() as f64, col.mean());
             let var = col.iter().map(|x| (x - m) * (x - m)).sum::<f64>();
             let s = if var <= 1e-24 * (m * m * n + var) {

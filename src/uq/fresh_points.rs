@@ -7,8 +7,14 @@
 //! is uniform on (0, 1)^n before the inverse Beta CDF (the shift makes it
 //! so), which is what the error bounds of `ks_bound` need of a single point;
 //! the points are more evenly spread than independent ones.
+//!
+//! With one input the sequence may begin with a level of the nested grid
+//! of the input's quantiles (`grid_bound`, [`FreshPoints::with_grid`]):
+//! point k is then grid point k below the grid's size, and Halton point
+//! k − size after it, so k still names one point whatever the caller.
 
 use super::design::{first_primes, radical_inverse};
+use super::grid_bound::grid_u;
 use super::jacobi::Jacobi;
 use rand::{RngCore, SeedableRng};
 use rand_pcg::Pcg64;
@@ -20,6 +26,8 @@ pub struct FreshPoints {
     bases: Vec<u64>,
     shift: Vec<f64>,
     start: u64,
+    /// Points of the one input's quantile grid before the Halton points.
+    grid: usize,
 }
 
 impl FreshPoints {
@@ -37,7 +45,21 @@ impl FreshPoints {
             bases: first_primes(dims.len()),
             shift,
             start: start as u64,
+            grid: 0,
         }
+    }
+
+    /// The same sequence after the first `grid` points of the one input's
+    /// nested quantile grid (`grid_bound::grid_u`); no grid with several
+    /// inputs.
+    pub fn with_grid(self, grid: usize) -> FreshPoints {
+        let grid = if self.dims.len() == 1 { grid } else { 0 };
+        FreshPoints { grid, ..self }
+    }
+
+    /// The grid points at the start of the sequence.
+    pub fn grid(&self) -> usize {
+        self.grid
     }
 
     /// Points `from..from + count` of the sequence.
@@ -46,7 +68,10 @@ impl FreshPoints {
     }
 
     fn point(&self, i: usize) -> Vec<f64> {
-        let index = self.start + i as u64 + 1;
+        if i < self.grid {
+            return vec![self.dims[0].inverse_cdf(grid_u(i))];
+        }
+        let index = self.start + (i - self.grid) as u64 + 1;
         self.dims
             .iter()
             .zip(&self.bases)
@@ -67,6 +92,19 @@ mod tests {
     use super::*;
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn a_grid_comes_first_and_the_halton_points_follow_unchanged() {
+        let dims = vec![Jacobi::new(1.0, 2.0).unwrap()];
+        let plain = FreshPoints::new(&dims, 15, 4);
+        let f = FreshPoints::new(&dims, 15, 4).with_grid(27);
+        let pts = f.take(0, 60);
+        for (k, p) in pts[..27].iter().enumerate() {
+            assert_eq!(p[0], dims[0].inverse_cdf(grid_u(k)), "grid point {k}");
+        }
+        assert_eq!(pts[27..].to_vec(), plain.take(0, 33));
+        assert_eq!(f.take(20, 15), pts[20..35].to_vec());
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
     fn nested_seeded_and_evenly_spread() {
         let dims = vec![Jacobi::uniform(); 2];
         let f = FreshPoints::new(&dims, 30, 5);
@@ -75,6 +113,8 @@ mod tests {
         assert_eq!(f.take(50, 10), long[50..60].to_vec());
         assert_eq!(FreshPoints::new(&dims, 30, 5).take(0, 200), long);
         assert_ne!(FreshPoints::new(&dims, 30, 6).take(0, 5), long[..5].to_vec());
+        // no grid with two inputs
+        assert_eq!(FreshPoints::new(&dims, 30, 5).with_grid(9).take(0, 200), long);
         // Uniform ζ: every quarter of each axis holds close to a quarter of the points.
         for k in 0..2 {
             for q in 0..4 {

@@ -21,10 +21,18 @@
 //! It stops when every time is within the target or the budget is spent.
 //! The batch that brings the direct runs to what the target needs by
 //! themselves ([`sampling_runs`]) is cut to that many: it ends the loop.
+//!
+//! With one input (and [`RefineOptions::grid`]) the first batch is a level
+//! of the nested grid of the input's quantiles instead ([`grid_runs`]): the
+//! times its crossing count certifies (`grid_bound::grid_error`) show the
+//! grid's runs; the others go on as above, the surrogates validated and
+//! the direct runs' DKW counted on the Halton runs after the grid only
+//! (the grid's are no random sample; docs/adaptive.md).
 
 use super::basis::PceBasis;
 use super::fit::Collocation;
 use super::fresh_points::FreshPoints;
+use super::grid_bound::{grid_error, level_of};
 use super::jacobi::Jacobi;
 use super::ks_bound::{clopper_pearson_none, dkw, sampling_error, RISK};
 use super::multi_index::basis_size;
@@ -69,6 +77,9 @@ pub struct RefineOptions {
     pub seed: u64,
     /// The first surrogate's total degree p.
     pub order: usize,
+    /// With one input, whether the first batch is a level of the quantile
+    /// grid ([`grid_runs`]).
+    pub grid: bool,
 }
 
 /// Where a time's reported distribution comes from.
@@ -76,8 +87,12 @@ pub struct RefineOptions {
 pub enum Source {
     /// Surrogate `k` of [`Refined::surrogates`].
     Surrogate(usize),
-    /// The empirical distribution of the fresh direct runs.
+    /// The empirical distribution of the fresh direct runs after the grid
+    /// (the Halton points).
     Sampling,
+    /// The empirical distribution of the one input's grid runs (the first
+    /// [`Refined::grid`] fresh runs), certified by their crossing count.
+    Grid,
 }
 
 /// The loop's result.
@@ -97,6 +112,8 @@ pub struct Refined {
     /// Whether the loop's runs were settled before each round's batch
     /// ([`Refiner::settled`]).
     pub settled: Vec<bool>,
+    /// The first fresh runs that are the one input's grid (0: none).
+    pub grid: usize,
 }
 
 impl Refined {
@@ -104,7 +121,8 @@ impl Refined {
     /// N samples or the direct runs.
     pub fn reported_values(&self, t: usize) -> Vec<f64> {
         match self.source[t] {
-            Source::Sampling => self.fresh.column(t).iter().copied().collect(),
+            Source::Sampling => self.fresh.column(t).iter().skip(self.grid).copied().collect(),
+            Source::Grid => self.fresh.column(t).iter().take(self.grid).copied().collect(),
             Source::Surrogate(k) => {
                 let s = &self.surrogates[k];
                 let psi = s.basis.matrix(&self.sample_points);
@@ -116,6 +134,39 @@ impl Refined {
     pub fn fresh_runs(&self) -> usize {
         self.fresh_points.len()
     }
+
+    /// The direct runs whose DKW bound a sampled time states: the fresh runs
+    /// after the grid.
+    pub fn direct_runs(&self) -> usize {
+        self.fresh_points.len().saturating_sub(self.grid)
+    }
+}
+
+/// The one input's first batch: the grid level of 3^j runs, the smallest
+/// whose bound for a monotone response, 3/(2·3^j), is within the target
+/// (81 runs for 0.05, 243 for 0.01); 0 (no grid) with several inputs,
+/// without [`RefineOptions::grid`], or when the budget is smaller. A
+/// function of the options alone, so that fresh point k is one point for
+/// every caller (the page's workers).
+pub fn grid_runs(inputs: usize, opts: &RefineOptions) -> usize {
+    if inputs != 1 || !opts.grid {
+        return 0;
+    }
+    let n = (1..20u32)
+        .map(|j| 3usize.pow(j))
+        .find(|&n| 3.0 / (2.0 * n as f64) <= opts.target)
+        .unwrap_or(usize::MAX);
+    if n <= opts.budget {
+        n
+    } else {
+        0
+    }
+}
+
+/// The loop's fresh points: the grid of [`grid_runs`], then the Halton
+/// sequence continued past the design's `design_len` points.
+pub fn fresh_sequence(dims: &[Jacobi], design_len: usize, opts: &RefineOptions) -> FreshPoints {
+    FreshPoints::new(dims, design_len, opts.seed).with_grid(grid_runs(dims.len(), opts))
 }
 
 /// Fresh runs per round: enough that the validation's share p takes 65 %
@@ -157,9 +208,9 @@ pub fn sampling_runs(target: f64) -> usize {
 /// themselves ([`sampling_runs`]). That batch ends the loop either way
 /// (every time is then within the target from its direct runs), so the
 /// runs a whole batch would add past it buy nothing the target asks for.
-fn batch_count(m: usize, done: usize, budget: usize, target: f64) -> usize {
+fn batch_count(m: usize, done: usize, budget: usize, target: f64, grid: usize) -> usize {
     let count = m.min(budget - done);
-    match sampling_runs(target).checked_sub(done) {
+    match sampling_runs(target).checked_sub(done - grid) {
         Some(left) if left > 0 => count.min(left),
         _ => count,
     }
@@ -224,6 +275,8 @@ pub struct Refiner {
     fresh: DMatrix<f64>,
     rounds: Vec<usize>,
     settled: Vec<bool>,
+    /// The first fresh runs that are the one input's grid (0: none).
+    grid: usize,
     /// Times not yet within the target.
     pending: Vec<usize>,
     /// A round was fed and the loop goes on: the next batch checks a richer surrogate.
@@ -265,10 +318,12 @@ impl Refiner {
             sample_points,
             current: (0..surrogates.len()).collect(),
             surrogates,
-            fresh_seq: FreshPoints::new(dims, design.len(), opts.seed),
+            fresh_seq: fresh_sequence(dims, design.len(), opts),
+            grid: grid_runs(dims.len(), opts),
             m: batch_size(opts.target, samples),
             best_err: vec![f64::INFINITY; t_len],
-            source: vec![Source::Sampling; t_len],
+            // what a time shows until a batch states an error for it
+            source: vec![Source::Surrogate(0); t_len],
             hopeless: vec![0u8; t_len],
             fresh_points: Vec::new(),
             fresh: DMatrix::<f64>::zeros(0, t_len),
@@ -287,13 +342,16 @@ impl Refiner {
         if self.pending.is_empty() || done >= self.opts.budget {
             return Ok(None);
         }
+        if done < self.grid {
+            return Ok(Some((done, self.grid - done)));
+        }
         if self.refit_due {
             self.refit_due = false;
             self.refit()?;
         }
         Ok(Some((
             done,
-            batch_count(self.m, done, self.opts.budget, self.opts.target),
+            batch_count(self.m, done, self.opts.budget, self.opts.target, self.grid),
         )))
     }
 
@@ -356,6 +414,9 @@ impl Refiner {
         }
         let pts = self.points(start, batch);
         let settled = self.settled();
+        if start < self.grid {
+            return self.feed_grid(y, pts, settled);
+        }
         let mut round_best = vec![f64::INFINITY; t_len];
         for &k in &self.current {
             let errs = surrogate_errors(&self.surrogates[k], &self.sample_points, &pts, y, &self.pending);
@@ -368,7 +429,7 @@ impl Refiner {
             }
         }
         if !self.current.is_empty() {
-            let hopeless = hopeless_from(sampling_error(start + batch));
+            let hopeless = hopeless_from(sampling_error(start + batch - self.grid));
             for &t in &self.pending {
                 self.hopeless[t] = if round_best[t] >= hopeless {
                     self.hopeless[t] + 1
@@ -377,22 +438,54 @@ impl Refiner {
                 };
             }
         }
-        self.settled.push(settled);
-        self.fresh = stack(&self.fresh, y);
-        self.fresh_points.extend(pts);
-        self.rounds.push(batch);
-        let e_samp = sampling_error(self.fresh_points.len());
+        self.record(y, pts, settled);
+        let e_samp = sampling_error(self.fresh_points.len() - self.grid);
         for t in 0..t_len {
             if e_samp < self.best_err[t] {
                 self.best_err[t] = e_samp;
                 self.source[t] = Source::Sampling;
             }
         }
+        self.retain_pending();
+        self.refit_due = !self.pending.is_empty() && self.fresh_points.len() < self.opts.budget;
+        Ok(())
+    }
+
+    /// A batch of the grid (the whole grid, or its first runs if the batch
+    /// was cut short): once complete, every pending time it certifies shows
+    /// it. It validates no surrogate (its points are no random sample), so
+    /// the first batch of Halton points checks the first surrogates.
+    fn feed_grid(&mut self, y: &DMatrix<f64>, pts: Vec<Vec<f64>>, settled: bool) -> Result<()> {
+        self.record(y, pts, settled);
+        let n = self.fresh_points.len();
+        if n < self.grid {
+            return Ok(());
+        }
+        let level = level_of(self.grid).unwrap_or(0);
+        for &t in &self.pending {
+            let h: Vec<f64> = self.fresh.column(t).iter().take(self.grid).copied().collect();
+            let e = grid_error(&h, level);
+            if e < self.best_err[t] {
+                self.best_err[t] = e;
+                self.source[t] = Source::Grid;
+            }
+        }
+        self.retain_pending();
+        Ok(())
+    }
+
+    /// Keeps a fed batch's runs.
+    fn record(&mut self, y: &DMatrix<f64>, pts: Vec<Vec<f64>>, settled: bool) {
+        self.settled.push(settled);
+        self.fresh = stack(&self.fresh, y);
+        self.rounds.push(pts.len());
+        self.fresh_points.extend(pts);
+    }
+
+    fn retain_pending(&mut self) {
         let target = self.opts.target;
         let best = &self.best_err;
         self.pending.retain(|&t| best[t] > target);
-        self.refit_due = !self.pending.is_empty() && self.fresh_points.len() < self.opts.budget;
-        Ok(())
     }
 
     /// Where some time still misses the target: a richer sparse surrogate
@@ -440,6 +533,7 @@ impl Refiner {
             sample_points: self.sample_points.clone(),
             rounds: self.rounds.clone(),
             settled: self.settled.clone(),
+            grid: self.grid,
         }
     }
 
@@ -457,6 +551,7 @@ impl Refiner {
             sample_points: self.sample_points,
             rounds: self.rounds,
             settled: self.settled,
+            grid: self.grid,
         }
     }
 }
@@ -655,6 +750,7 @@ mod tests {
             sample_points,
             rounds,
             settled,
+            grid: 0,
         })
     }
 
@@ -675,6 +771,7 @@ mod tests {
             samples: 5000,
             seed: 3,
             order: 4,
+            grid: false,
         };
         (dims, design, y, opts)
     }
@@ -877,5 +974,138 @@ mod tests {
             "{:?}",
             loose.best_err
         );
+    }
+
+    /// One input under Beta(2, 2), a design of 15 Hammersley points and the
+    /// grid on: `f(ζ, k)` at 21 times.
+    fn grid_loop(f: fn(f64, usize) -> f64, budget: usize) -> (Jacobi, Refined) {
+        let dims = vec![Jacobi::new(1.0, 1.0).unwrap()];
+        let design = collocation_points(Scheme::Hammersley, &dims, 15, 4, 0).unwrap();
+        let y = DMatrix::from_fn(15, TIMES, |i, k| f(design[i][0], k));
+        let opts = RefineOptions {
+            target: 0.05,
+            budget,
+            samples: 5000,
+            seed: 3,
+            order: 4,
+            grid: true,
+        };
+        let mut run =
+            |pts: &[Vec<f64>], _: BatchInfo| Ok(DMatrix::from_fn(pts.len(), TIMES, |i, k| f(pts[i][0], k)));
+        (dims[0], refine(&dims, &design, &y, &opts, &mut run).unwrap())
+    }
+
+    #[test]
+    fn a_smooth_response_of_one_input_is_certified_by_the_grid_in_fewer_runs_than_dkw() {
+        // y = ζ + c_k: monotone at every time, its distribution the input's
+        // own law shifted, F(y) = F_ζ(y − c_k), a closed form
+        let f = |z: f64, k: usize| z + 0.1 * k as f64;
+        let (dim, r) = grid_loop(f, 1000);
+        assert_eq!(r.rounds, vec![81], "one batch: the grid of 81 runs");
+        assert_eq!(r.grid, 81);
+        assert!(r.fresh_runs() < sampling_runs(0.05) / 9);
+        assert!(r.source.iter().all(|s| *s == Source::Grid), "{:?}", r.source);
+        for k in 0..TIMES {
+            let stated = r.pdf_error[k];
+            // a monotone response: one crossing and the two ends
+            assert_eq!(stated, 3.0 / 162.0, "time {k}");
+            let shown = r.reported_values(k);
+            let true_ks = crate::uq::test_support::ks_to(&shown, &|y: f64| {
+                dim.cdf((y - 0.1 * k as f64).clamp(-1.0, 1.0))
+            });
+            assert!(
+                stated >= true_ks,
+                "time {k}: stated {stated} below the true {true_ks}"
+            );
+        }
+    }
+
+    #[test]
+    fn an_aliased_response_falls_back_to_the_halton_runs_honestly() {
+        // sin(300ζ): ≈ 95 periods, aliased on 81 points; no polynomial of
+        // the refinements' orders follows it either
+        let f = |z: f64, k: usize| (300.0 * z + k as f64).sin();
+        let (_, r) = grid_loop(f, 1000);
+        assert_eq!(r.rounds[0], 81);
+        assert!(!r.source.contains(&Source::Grid), "{:?}", r.source);
+        assert!(r.source.iter().all(|s| *s == Source::Sampling), "{:?}", r.source);
+        // the direct runs' DKW counts the Halton runs only, up to the target's
+        assert_eq!(r.direct_runs(), sampling_runs(0.05));
+        assert_eq!(r.fresh_runs(), 81 + sampling_runs(0.05));
+        assert!(r
+            .pdf_error
+            .iter()
+            .all(|&e| e == sampling_error(sampling_runs(0.05))));
+        assert_eq!(r.reported_values(0).len(), sampling_runs(0.05));
+    }
+
+    #[test]
+    fn the_grid_is_a_function_of_the_options_and_comes_first() {
+        let (dims, design, _, opts) = setup(1000);
+        let on = RefineOptions {
+            grid: true,
+            ..opts.clone()
+        };
+        assert_eq!(grid_runs(1, &opts), 0);
+        assert_eq!(grid_runs(1, &on), 81);
+        assert_eq!(grid_runs(2, &on), 0);
+        assert_eq!(
+            grid_runs(
+                1,
+                &RefineOptions {
+                    target: 0.01,
+                    ..on.clone()
+                }
+            ),
+            243
+        );
+        assert_eq!(
+            grid_runs(
+                1,
+                &RefineOptions {
+                    target: 0.1,
+                    ..on.clone()
+                }
+            ),
+            27
+        );
+        assert_eq!(
+            grid_runs(
+                1,
+                &RefineOptions {
+                    budget: 80,
+                    ..on.clone()
+                }
+            ),
+            0
+        );
+        let seq = fresh_sequence(&dims, design.len(), &on);
+        let halton = fresh_sequence(&dims, design.len(), &opts);
+        assert_eq!(seq.take(81, 40), halton.take(0, 40));
+        let pts = seq.take(0, 81);
+        assert_eq!(pts[0][0], dims[0].inverse_cdf(0.5));
+    }
+
+    #[test]
+    fn a_grid_batch_cut_short_states_nothing_and_the_rest_completes_it() {
+        let (dims, design, y, opts) = setup(1000);
+        let opts = RefineOptions { grid: true, ..opts };
+        let mut r = Refiner::new(&dims, &design, &y, &opts).unwrap();
+        let mut run = runner();
+        assert_eq!(r.next_batch().unwrap(), Some((0, 81)));
+        r.feed(&run(&r.points(0, 40), info(&r, 40)).unwrap()).unwrap();
+        let snap = r.snapshot();
+        assert!(snap.pdf_error.iter().all(|&e| e == 1.0));
+        assert!(snap.source.iter().all(|s| *s == Source::Surrogate(0)));
+        assert_eq!(r.next_batch().unwrap(), Some((40, 41)));
+        r.feed(&run(&r.points(40, 41), info(&r, 81)).unwrap()).unwrap();
+        // sin(ω t (1 + ζ/2)) at its early times is smooth: the grid certifies those
+        let snap = r.snapshot();
+        assert!(
+            snap.source[..3].iter().all(|s| *s == Source::Grid),
+            "{:?}",
+            snap.source
+        );
+        assert!(snap.pdf_error[..3].iter().all(|&e| e <= 0.05));
     }
 }

@@ -317,7 +317,7 @@ fn summary(r: &AdaptiveReport, complete: bool) -> AdaptiveSummary {
         pdf_error_max: max,
         pdf_error_max_t: r.t.get(at).copied().unwrap_or(0.0),
         over_target: r.pdf_error.iter().filter(|&&e| e > r.target_error).count(),
-        sampled: r.pdf_method.iter().filter(|m| **m == "sampling").count(),
+        sampled: r.pdf_method.iter().filter(|m| **m != "surrogate").count(),
         rounds: r.rounds.clone(),
         notes: r.notes.clone(),
         complete,
