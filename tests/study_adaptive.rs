@@ -17,14 +17,14 @@ fn config(v: Value) -> StudyConfig {
 #[test]
 /// marr's μ is monotone in its ζ at every time, so the loop's first
 /// batch, the grid of the input's quantiles, certifies every time at once:
-/// 97 runs in all, against 145 with the surrogate validated by 129 fresh
+/// 46 runs in all, against 145 with the surrogate validated by 129 fresh
 /// runs, and the 738 of a sampled picture.
 fn marr_is_certified_by_its_grid_with_one_batch() {
-    // μ is monotone in marr's ζ at every time: the grid of 81 runs states
-    // 3/162 = 0.019 everywhere (docs/adaptive.md, "One input: the direct
-    // runs on a grid")
+    // μ is monotone in marr's ζ at every time: the design's 15 midpoints
+    // refined to 45 by 30 fresh runs state 3/90 = 0.033 everywhere
+    // (docs/adaptive.md, "One input: the direct runs on a grid")
     let r = adaptive_study(&config(json!({"preset": "marr", "adaptive": true})), &Silent).unwrap();
-    assert_eq!(r.rounds, vec![81], "rounds {:?}", r.rounds);
+    assert_eq!(r.rounds, vec![30], "rounds {:?}", r.rounds);
     assert!(
         r.runs <= 150 && r.runs < sampling_runs(0.05) / 2,
         "{} runs",
@@ -33,9 +33,9 @@ fn marr_is_certified_by_its_grid_with_one_batch() {
     assert_eq!(r.runs, 1 + 15 + r.rounds.iter().sum::<usize>());
     assert!(r.pdf_method.iter().all(|m| *m == "grid"));
     let worst = r.pdf_error.iter().copied().fold(0.0, f64::max);
-    assert!(worst <= 3.0 / 162.0, "largest stated error {worst}");
+    assert!(worst <= 3.0 / 90.0, "largest stated error {worst}");
     assert_eq!(r.notes.len(), 1, "{:?}", r.notes);
-    assert!(r.notes[0].contains("81 direct runs on the grid"), "{:?}", r.notes);
+    assert!(r.notes[0].contains("45 direct runs on a grid"), "{:?}", r.notes);
     assert!(r.sobol_first["marr"]
         .iter()
         .all(|s| s == &Some(1.0) || s == &Some(0.0)));
@@ -330,7 +330,7 @@ fn the_loop_driven_point_by_point_gives_the_studys_report() {
     use wheelrail::uq::refine::Refiner;
     // the sleeper passing: more than one round, sampled times, null Sobol indices
     let cfg = config(
-        json!({"preset": "sleeper_distance", "adaptive": true, "max_runs": 400, "set": {"t_end": 0.5}}),
+        json!({"preset": "sleeper_distance", "adaptive": true, "max_runs": 560, "set": {"t_end": 0.5}}),
     );
     let want = adaptive_study(&cfg, &Silent).unwrap();
     let plan = adaptive_plan(&cfg).unwrap();

@@ -244,7 +244,12 @@ pub fn adaptive_study_with(
     let mut report = assemble(&plan, config, &det, &design_y, &refined, output, sobol)?;
     report.runs += sobol_runs;
     report.sobol_runs = sobol_runs;
-    report.notes = notes(&report, refined.direct_runs(), plan.solver_options().atol);
+    report.notes = notes(
+        &report,
+        refined.direct_runs(),
+        refined.grid_y.nrows(),
+        plan.solver_options().atol,
+    );
     if short {
         report.notes.push(format!(
             "--sobol-total: the budget leaves {left} runs, a pick-freeze design needs at least {} ({MIN_ROWS} rows of {} runs): raise --max-runs",
@@ -281,7 +286,7 @@ pub fn run_fresh(plan: &StudyPlan, k: usize) -> Result<Trajectory> {
 pub fn run_fresh_at(plan: &StudyPlan, k: usize, atol: Option<f64>) -> Result<Trajectory> {
     let dims = plan.basis().dims();
     let opts = refine_options(plan.config(), plan);
-    let point = fresh_sequence(dims, plan.n_points(), &opts)
+    let point = fresh_sequence(dims, plan.points(), &opts)
         .take(k, 1)
         .pop()
         .unwrap_or_default();
@@ -412,8 +417,7 @@ fn assemble(
     }
     // the direct runs: the grid's where it certifies, else those after it
     let halton = r.fresh.rows(r.grid, r.direct_runs()).into_owned();
-    let grid = r.fresh.rows(0, r.grid).into_owned();
-    for (source, runs) in [(Source::Sampling, &halton), (Source::Grid, &grid)] {
+    for (source, runs) in [(Source::Sampling, &halton), (Source::Grid, &r.grid_y)] {
         let times: Vec<usize> = (0..t_len).filter(|&t| r.source[t] == source).collect();
         if times.is_empty() {
             continue;
@@ -508,7 +512,12 @@ fn assemble(
         sobol_clipped: sobol.clipped,
         notes: Vec::new(),
     };
-    report.notes = notes(&report, r.direct_runs(), plan.solver_options().atol);
+    report.notes = notes(
+        &report,
+        r.direct_runs(),
+        r.grid_y.nrows(),
+        plan.solver_options().atol,
+    );
     Ok(report)
 }
 
@@ -532,7 +541,7 @@ fn stack(a: &DMatrix<f64>, b: &DMatrix<f64>) -> DMatrix<f64> {
 /// What is shown, in words: which times come from direct runs (and how
 /// many of those ran at another tolerance than the design's, `design_atol`),
 /// and which miss the target.
-pub fn notes(report: &AdaptiveReport, fresh_runs: usize, design_atol: f64) -> Vec<String> {
+pub fn notes(report: &AdaptiveReport, fresh_runs: usize, grid_runs: usize, design_atol: f64) -> Vec<String> {
     let t = &report.t;
     let mut out = Vec::new();
     let sampled: Vec<usize> = (0..t.len())
@@ -563,9 +572,8 @@ pub fn notes(report: &AdaptiveReport, fresh_runs: usize, design_atol: f64) -> Ve
     if let (Some(&a), Some(&b)) = (gridded.first(), gridded.last()) {
         let worst = gridded.iter().map(|&k| report.pdf_error[k]).fold(0.0, f64::max);
         out.push(format!(
-            "the PDF {} comes from the {} direct runs on the grid of the input's quantiles (error ≤ {worst:.3}, certain where the grid resolves the response)",
+            "the PDF {} comes from {grid_runs} direct runs on a grid of the input's quantiles (error ≤ {worst:.3}, certain where the grid resolves the response)",
             span(t, &gridded, a, b),
-            report.rounds.first().copied().unwrap_or(0)
         ));
     }
     let span_of = |times: &[usize]| span(t, times, times[0], times[times.len() - 1]);

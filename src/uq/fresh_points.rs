@@ -14,7 +14,7 @@
 //! k − size after it, so k still names one point whatever the caller.
 
 use super::design::{first_primes, radical_inverse};
-use super::grid_bound::grid_u;
+use super::grid_bound::nested_u;
 use super::jacobi::Jacobi;
 use rand::{RngCore, SeedableRng};
 use rand_pcg::Pcg64;
@@ -28,6 +28,10 @@ pub struct FreshPoints {
     start: u64,
     /// Points of the one input's quantile grid before the Halton points.
     grid: usize,
+    /// That grid's base (its level 0's midpoints) and the runs of it to
+    /// skip (those already made: the design's).
+    grid_base: usize,
+    grid_skip: usize,
 }
 
 impl FreshPoints {
@@ -46,15 +50,22 @@ impl FreshPoints {
             shift,
             start: start as u64,
             grid: 0,
+            grid_base: 1,
+            grid_skip: 0,
         }
     }
 
-    /// The same sequence after the first `grid` points of the one input's
-    /// nested quantile grid (`grid_bound::grid_u`); no grid with several
-    /// inputs.
-    pub fn with_grid(self, grid: usize) -> FreshPoints {
-        let grid = if self.dims.len() == 1 { grid } else { 0 };
-        FreshPoints { grid, ..self }
+    /// The same sequence after `count` points of the one input's nested
+    /// quantile grid on `base` midpoints (`grid_bound::nested_u`), its first
+    /// `skip` runs left out (made already); no grid with several inputs.
+    pub fn with_grid(self, base: usize, skip: usize, count: usize) -> FreshPoints {
+        let grid = if self.dims.len() == 1 { count } else { 0 };
+        FreshPoints {
+            grid,
+            grid_base: base.max(1),
+            grid_skip: skip,
+            ..self
+        }
     }
 
     /// The grid points at the start of the sequence.
@@ -69,7 +80,7 @@ impl FreshPoints {
 
     fn point(&self, i: usize) -> Vec<f64> {
         if i < self.grid {
-            return vec![self.dims[0].inverse_cdf(grid_u(i))];
+            return vec![self.dims[0].inverse_cdf(nested_u(self.grid_base, self.grid_skip + i))];
         }
         let index = self.start + (i - self.grid) as u64 + 1;
         self.dims
@@ -95,11 +106,14 @@ mod tests {
     fn a_grid_comes_first_and_the_halton_points_follow_unchanged() {
         let dims = vec![Jacobi::new(1.0, 2.0).unwrap()];
         let plain = FreshPoints::new(&dims, 15, 4);
-        let f = FreshPoints::new(&dims, 15, 4).with_grid(27);
+        let f = FreshPoints::new(&dims, 15, 4).with_grid(1, 0, 27);
         let pts = f.take(0, 60);
         for (k, p) in pts[..27].iter().enumerate() {
-            assert_eq!(p[0], dims[0].inverse_cdf(grid_u(k)), "grid point {k}");
+            assert_eq!(p[0], dims[0].inverse_cdf(nested_u(1, k)), "grid point {k}");
         }
+        let on15 = FreshPoints::new(&dims, 15, 4).with_grid(15, 15, 30);
+        assert_eq!(on15.take(0, 1)[0][0], dims[0].inverse_cdf(0.5 / 45.0));
+        assert_eq!(on15.take(30, 5), plain.take(0, 5));
         assert_eq!(pts[27..].to_vec(), plain.take(0, 33));
         assert_eq!(f.take(20, 15), pts[20..35].to_vec());
     }
@@ -114,7 +128,10 @@ mod tests {
         assert_eq!(FreshPoints::new(&dims, 30, 5).take(0, 200), long);
         assert_ne!(FreshPoints::new(&dims, 30, 6).take(0, 5), long[..5].to_vec());
         // no grid with two inputs
-        assert_eq!(FreshPoints::new(&dims, 30, 5).with_grid(9).take(0, 200), long);
+        assert_eq!(
+            FreshPoints::new(&dims, 30, 5).with_grid(1, 0, 9).take(0, 200),
+            long
+        );
         // Uniform ζ: every quarter of each axis holds close to a quarter of the points.
         for k in 0..2 {
             for q in 0..4 {

@@ -39,22 +39,30 @@
 
 /// Fresh run `k`'s position on the input's probability scale.
 pub fn grid_u(k: usize) -> f64 {
-    let (level, i) = new_point(k);
-    let n = 3usize.pow(level);
+    nested_u(1, k)
+}
+
+/// Run `k`'s position on the probability scale of the nested grid whose
+/// level 0 is the `base` midpoints (i + ½)/base (runs 0..base, in i
+/// order) and whose level j has base·3^j points: the first base·3^j runs.
+/// `nested_u(1, k)` is [`grid_u`].
+pub fn nested_u(base: usize, k: usize) -> f64 {
+    let (level, i) = new_point(base, k);
+    let n = base * 3usize.pow(level);
     (i as f64 + 0.5) / n as f64
 }
 
-/// Level `j` (the first 3^j runs) and the index, in u order on its grid, of
-/// the point that first appears at it.
-fn new_point(k: usize) -> (u32, usize) {
-    if k == 0 {
-        return (0, 0);
+/// Level `j` (the first base·3^j runs) and the index, in u order on its
+/// grid, of the point that first appears at it.
+fn new_point(base: usize, k: usize) -> (u32, usize) {
+    if k < base {
+        return (0, k);
     }
     let mut level = 1u32;
-    while 3usize.pow(level) <= k {
+    while base * 3usize.pow(level) <= k {
         level += 1;
     }
-    let p = k - 3usize.pow(level - 1);
+    let p = k - base * 3usize.pow(level - 1);
     // the old points sit at positions 3i + 1; the new ones at 3i and 3i + 2
     (level, 3 * (p / 2) + if p % 2 == 0 { 0 } else { 2 })
 }
@@ -66,10 +74,15 @@ pub fn level_of(runs: usize) -> Option<u32> {
 
 /// The first 3^`level` runs' indices in u order.
 pub fn grid_order(level: u32) -> Vec<usize> {
-    let n = 3usize.pow(level);
+    nested_order(1, level)
+}
+
+/// The first base·3^`level` runs' indices in u order ([`nested_u`]).
+pub fn nested_order(base: usize, level: u32) -> Vec<usize> {
+    let n = base * 3usize.pow(level);
     let mut order = vec![0; n];
     for k in 0..n {
-        let (j, i) = new_point(k);
+        let (j, i) = new_point(base, k);
         let s = 3usize.pow(level - j);
         order[i * s + (s - 1) / 2] = k;
     }
@@ -146,11 +159,17 @@ pub fn resolved(coarse: &[f64], fine: &[f64]) -> bool {
 /// index, at least that many) are its picture: the crossing bound if the
 /// grid one level coarser is resolved by it, else 1 (not certified).
 pub fn grid_error(h: &[f64], level: u32) -> f64 {
-    if level == 0 || h.len() < 3usize.pow(level) {
+    nested_error(h, 1, level)
+}
+
+/// [`grid_error`] of the nested grid of [`nested_u`] with level 0 the
+/// `base` midpoints.
+pub fn nested_error(h: &[f64], base: usize, level: u32) -> f64 {
+    if level == 0 || base == 0 || h.len() < base * 3usize.pow(level) {
         return 1.0;
     }
-    let fine: Vec<f64> = grid_order(level).iter().map(|&k| h[k]).collect();
-    let coarse: Vec<f64> = grid_order(level - 1).iter().map(|&k| h[k]).collect();
+    let fine: Vec<f64> = nested_order(base, level).iter().map(|&k| h[k]).collect();
+    let coarse: Vec<f64> = nested_order(base, level - 1).iter().map(|&k| h[k]).collect();
     if resolved(&coarse, &fine) {
         crossing_bound(&fine)
     } else {
@@ -190,6 +209,35 @@ mod tests {
             assert_eq!(level_of(n), Some(level));
         }
         assert_eq!(level_of(10), None);
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn a_grid_on_fifteen_midpoints_nests_the_same_way() {
+        for level in 0..4u32 {
+            let n = 15 * 3usize.pow(level);
+            let order = nested_order(15, level);
+            for (i, &k) in order.iter().enumerate() {
+                let want = (i as f64 + 0.5) / n as f64;
+                assert!((nested_u(15, k) - want).abs() < 1e-15, "level {level} point {i}");
+            }
+            if level > 0 {
+                let coarse = nested_order(15, level - 1);
+                for (i, &k) in coarse.iter().enumerate() {
+                    assert_eq!(order[3 * i + 1], k);
+                }
+            }
+        }
+        // level 0 is the midpoints in i order
+        assert_eq!(nested_u(15, 4), 4.5 / 15.0);
+        // ζ² under the uniform law: stated at least the true KS distance
+        let uni = Jacobi::uniform();
+        let h: Vec<f64> = (0..135)
+            .map(|k| uni.inverse_cdf(nested_u(15, k)).powi(2))
+            .collect();
+        let fine: Vec<f64> = nested_order(15, 2).iter().map(|&k| h[k]).collect();
+        let ks = ks_to(&fine, &|x: f64| if x < 0.0 { 0.0 } else { x.sqrt().min(1.0) });
+        let stated = nested_error(&h, 15, 2);
+        assert!(stated < 1.0 && stated >= ks, "stated {stated}, true {ks}");
     }
 
     type Case = (

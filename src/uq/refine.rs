@@ -32,7 +32,7 @@
 use super::basis::PceBasis;
 use super::fit::Collocation;
 use super::fresh_points::FreshPoints;
-use super::grid_bound::{grid_error, level_of};
+use super::grid_bound::nested_error;
 use super::jacobi::Jacobi;
 use super::ks_bound::{clopper_pearson_none, dkw, sampling_error, RISK};
 use super::multi_index::basis_size;
@@ -114,6 +114,9 @@ pub struct Refined {
     pub settled: Vec<bool>,
     /// The first fresh runs that are the one input's grid (0: none).
     pub grid: usize,
+    /// The grid's runs (its level's base·3^j, the design's among them where
+    /// the design is its level 0) × T: what a [`Source::Grid`] time shows.
+    pub grid_y: DMatrix<f64>,
 }
 
 impl Refined {
@@ -122,7 +125,7 @@ impl Refined {
     pub fn reported_values(&self, t: usize) -> Vec<f64> {
         match self.source[t] {
             Source::Sampling => self.fresh.column(t).iter().skip(self.grid).copied().collect(),
-            Source::Grid => self.fresh.column(t).iter().take(self.grid).copied().collect(),
+            Source::Grid => self.grid_y.column(t).iter().copied().collect(),
             Source::Surrogate(k) => {
                 let s = &self.surrogates[k];
                 let psi = s.basis.matrix(&self.sample_points);
@@ -142,31 +145,69 @@ impl Refined {
     }
 }
 
-/// The one input's first batch: the grid level of 3^j runs, the smallest
-/// whose bound for a monotone response, 3/(2·3^j), is within the target
-/// (81 runs for 0.05, 243 for 0.01); 0 (no grid) with several inputs,
-/// without [`RefineOptions::grid`], or when the budget is smaller. A
-/// function of the options alone, so that fresh point k is one point for
-/// every caller (the page's workers).
-pub fn grid_runs(inputs: usize, opts: &RefineOptions) -> usize {
-    if inputs != 1 || !opts.grid {
-        return 0;
-    }
-    let n = (1..20u32)
-        .map(|j| 3usize.pow(j))
-        .find(|&n| 3.0 / (2.0 * n as f64) <= opts.target)
-        .unwrap_or(usize::MAX);
-    if n <= opts.budget {
-        n
-    } else {
-        0
-    }
+/// The one input's grid ([`grid_plan`]): level 0 is `base` midpoints of
+/// the probability scale, the first `in_design` of its runs are the
+/// design's (0, or `base` where the design is that midpoint grid), and the
+/// loop's first batch is the `runs` fresh runs that complete level `level`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GridPlan {
+    pub base: usize,
+    pub in_design: usize,
+    pub level: u32,
+    pub runs: usize,
 }
 
-/// The loop's fresh points: the grid of [`grid_runs`], then the Halton
-/// sequence continued past the design's `design_len` points.
-pub fn fresh_sequence(dims: &[Jacobi], design_len: usize, opts: &RefineOptions) -> FreshPoints {
-    FreshPoints::new(dims, design_len, opts.seed).with_grid(grid_runs(dims.len(), opts))
+/// The one input's first batch: the cheaper of two nested grids whose
+/// bound for a monotone response, 3/(2n), is within the target: the
+/// grid of 3^j runs (81 for 0.05, 243 for 0.01), or, where the design is
+/// the midpoint grid of Q points (one input, Hammersley), the refinement
+/// of the design to Q·3^j (30 fresh runs to 45 for 0.05 at Q = 15). None
+/// with several inputs, without [`RefineOptions::grid`], or when the budget
+/// is smaller. A function of the options and the design alone, so that
+/// fresh point k is one point for every caller (the page's workers).
+pub fn grid_plan(dims: &[Jacobi], design: &[Vec<f64>], opts: &RefineOptions) -> Option<GridPlan> {
+    if dims.len() != 1 || !opts.grid {
+        return None;
+    }
+    let level_for =
+        |base: usize| (1..20u32).find(|&j| 3.0 / (2.0 * (base * 3usize.pow(j)) as f64) <= opts.target);
+    let mut plans = Vec::new();
+    if let Some(j) = level_for(1) {
+        plans.push(GridPlan {
+            base: 1,
+            in_design: 0,
+            level: j,
+            runs: 3usize.pow(j),
+        });
+    }
+    let q = design.len();
+    let midpoints = q >= 2
+        && design
+            .iter()
+            .enumerate()
+            .all(|(i, z)| z[0] == dims[0].inverse_cdf((i as f64 + 0.5) / q as f64));
+    if let (true, Some(j)) = (midpoints, level_for(q)) {
+        plans.push(GridPlan {
+            base: q,
+            in_design: q,
+            level: j,
+            runs: q * 3usize.pow(j) - q,
+        });
+    }
+    plans
+        .into_iter()
+        .filter(|g| g.runs <= opts.budget)
+        .min_by_key(|g| g.runs)
+}
+
+/// The loop's fresh points: the grid of [`grid_plan`], then the Halton
+/// sequence continued past the design.
+pub fn fresh_sequence(dims: &[Jacobi], design: &[Vec<f64>], opts: &RefineOptions) -> FreshPoints {
+    let fresh = FreshPoints::new(dims, design.len(), opts.seed);
+    match grid_plan(dims, design, opts) {
+        Some(g) => fresh.with_grid(g.base, g.in_design, g.runs),
+        None => fresh,
+    }
 }
 
 /// Fresh runs per round: enough that the validation's share p takes 65 %
@@ -277,6 +318,8 @@ pub struct Refiner {
     settled: Vec<bool>,
     /// The first fresh runs that are the one input's grid (0: none).
     grid: usize,
+    grid_plan: Option<GridPlan>,
+    grid_y: DMatrix<f64>,
     /// Times not yet within the target.
     pending: Vec<usize>,
     /// A round was fed and the loop goes on: the next batch checks a richer surrogate.
@@ -318,8 +361,10 @@ impl Refiner {
             sample_points,
             current: (0..surrogates.len()).collect(),
             surrogates,
-            fresh_seq: fresh_sequence(dims, design.len(), opts),
-            grid: grid_runs(dims.len(), opts),
+            fresh_seq: fresh_sequence(dims, design, opts),
+            grid: grid_plan(dims, design, opts).map_or(0, |g| g.runs),
+            grid_plan: grid_plan(dims, design, opts),
+            grid_y: DMatrix::zeros(0, t_len),
             m: batch_size(opts.target, samples),
             best_err: vec![f64::INFINITY; t_len],
             // what a time shows until a batch states an error for it
@@ -461,11 +506,16 @@ impl Refiner {
         if n < self.grid {
             return Ok(());
         }
-        let level = level_of(self.grid).unwrap_or(0);
+        let Some(g) = self.grid_plan else {
+            return Ok(());
+        };
+        let design = self.design_y.rows(0, g.in_design);
+        self.grid_y = stack(&design.into_owned(), &self.fresh.rows(0, g.runs).into_owned());
         for &t in &self.pending {
-            let h: Vec<f64> = self.fresh.column(t).iter().take(self.grid).copied().collect();
-            let e = grid_error(&h, level);
-            if e < self.best_err[t] {
+            let h: Vec<f64> = self.grid_y.column(t).iter().copied().collect();
+            let e = nested_error(&h, g.base, g.level);
+            // 1: the grid states nothing there (not resolved)
+            if e < 1.0 && e < self.best_err[t] {
                 self.best_err[t] = e;
                 self.source[t] = Source::Grid;
             }
@@ -534,6 +584,7 @@ impl Refiner {
             rounds: self.rounds.clone(),
             settled: self.settled.clone(),
             grid: self.grid,
+            grid_y: self.grid_y.clone(),
         }
     }
 
@@ -552,6 +603,7 @@ impl Refiner {
             rounds: self.rounds,
             settled: self.settled,
             grid: self.grid,
+            grid_y: self.grid_y,
         }
     }
 }
@@ -751,6 +803,7 @@ mod tests {
             rounds,
             settled,
             grid: 0,
+            grid_y: DMatrix::zeros(0, t_len),
         })
     }
 
@@ -1001,15 +1054,17 @@ mod tests {
         // own law shifted, F(y) = F_ζ(y − c_k), a closed form
         let f = |z: f64, k: usize| z + 0.1 * k as f64;
         let (dim, r) = grid_loop(f, 1000);
-        assert_eq!(r.rounds, vec![81], "one batch: the grid of 81 runs");
-        assert_eq!(r.grid, 81);
+        // the design is the midpoint grid of 15: 30 fresh runs refine it to 45
+        assert_eq!(r.rounds, vec![30], "one batch: the grid's 30 new runs");
+        assert_eq!(r.grid, 30);
         assert!(r.fresh_runs() < sampling_runs(0.05) / 9);
         assert!(r.source.iter().all(|s| *s == Source::Grid), "{:?}", r.source);
         for k in 0..TIMES {
             let stated = r.pdf_error[k];
             // a monotone response: one crossing and the two ends
-            assert_eq!(stated, 3.0 / 162.0, "time {k}");
+            assert_eq!(stated, 3.0 / 90.0, "time {k}");
             let shown = r.reported_values(k);
+            assert_eq!(shown.len(), 45);
             let true_ks = crate::uq::test_support::ks_to(&shown, &|y: f64| {
                 dim.cdf((y - 0.1 * k as f64).clamp(-1.0, 1.0))
             });
@@ -1022,16 +1077,16 @@ mod tests {
 
     #[test]
     fn an_aliased_response_falls_back_to_the_halton_runs_honestly() {
-        // sin(300ζ): ≈ 95 periods, aliased on 81 points; no polynomial of
+        // sin(300ζ): ≈ 95 periods, aliased on 45 points; no polynomial of
         // the refinements' orders follows it either
         let f = |z: f64, k: usize| (300.0 * z + k as f64).sin();
         let (_, r) = grid_loop(f, 1000);
-        assert_eq!(r.rounds[0], 81);
+        assert_eq!(r.rounds[0], 30);
         assert!(!r.source.contains(&Source::Grid), "{:?}", r.source);
         assert!(r.source.iter().all(|s| *s == Source::Sampling), "{:?}", r.source);
         // the direct runs' DKW counts the Halton runs only, up to the target's
         assert_eq!(r.direct_runs(), sampling_runs(0.05));
-        assert_eq!(r.fresh_runs(), 81 + sampling_runs(0.05));
+        assert_eq!(r.fresh_runs(), 30 + sampling_runs(0.05));
         assert!(r
             .pdf_error
             .iter()
@@ -1046,44 +1101,59 @@ mod tests {
             grid: true,
             ..opts.clone()
         };
-        assert_eq!(grid_runs(1, &opts), 0);
-        assert_eq!(grid_runs(1, &on), 81);
-        assert_eq!(grid_runs(2, &on), 0);
+        let runs = |o: &RefineOptions, design: &[Vec<f64>]| grid_plan(&dims, design, o).map(|g| g.runs);
+        assert_eq!(runs(&opts, &design), None);
+        // on the design's 15 midpoints: 45 for 0.05 (30 fresh runs)
+        assert_eq!(runs(&on, &design), Some(30));
+        // cheaper from one point: 243 for 0.01 (not 405 − 15), 27 for 0.1 (not 45 − 15)
         assert_eq!(
-            grid_runs(
-                1,
+            runs(
                 &RefineOptions {
                     target: 0.01,
                     ..on.clone()
-                }
+                },
+                &design
             ),
-            243
+            Some(243)
         );
         assert_eq!(
-            grid_runs(
-                1,
+            runs(
                 &RefineOptions {
                     target: 0.1,
                     ..on.clone()
-                }
+                },
+                &design
             ),
-            27
+            Some(27)
         );
         assert_eq!(
-            grid_runs(
-                1,
+            runs(
                 &RefineOptions {
-                    budget: 80,
+                    budget: 29,
                     ..on.clone()
-                }
+                },
+                &design
             ),
-            0
+            None
         );
-        let seq = fresh_sequence(&dims, design.len(), &on);
-        let halton = fresh_sequence(&dims, design.len(), &opts);
-        assert_eq!(seq.take(81, 40), halton.take(0, 40));
-        let pts = seq.take(0, 81);
-        assert_eq!(pts[0][0], dims[0].inverse_cdf(0.5));
+        assert_eq!(
+            runs(
+                &RefineOptions {
+                    budget: 20,
+                    ..on.clone()
+                },
+                &design
+            ),
+            None
+        );
+        // a design that is no midpoint grid: the grid from one point
+        let moved: Vec<Vec<f64>> = design.iter().map(|z| vec![z[0] * 0.99]).collect();
+        assert_eq!(runs(&on, &moved), Some(81));
+        assert_eq!(grid_plan(&[dims[0], dims[0]], &design, &on), None);
+        let seq = fresh_sequence(&dims, &design, &on);
+        let halton = fresh_sequence(&dims, &design, &opts);
+        assert_eq!(seq.take(30, 40), halton.take(0, 40));
+        assert_eq!(seq.take(0, 1)[0][0], dims[0].inverse_cdf(0.5 / 45.0));
     }
 
     #[test]
@@ -1092,20 +1162,24 @@ mod tests {
         let opts = RefineOptions { grid: true, ..opts };
         let mut r = Refiner::new(&dims, &design, &y, &opts).unwrap();
         let mut run = runner();
-        assert_eq!(r.next_batch().unwrap(), Some((0, 81)));
-        r.feed(&run(&r.points(0, 40), info(&r, 40)).unwrap()).unwrap();
+        assert_eq!(r.next_batch().unwrap(), Some((0, 30)));
+        r.feed(&run(&r.points(0, 13), info(&r, 13)).unwrap()).unwrap();
         let snap = r.snapshot();
         assert!(snap.pdf_error.iter().all(|&e| e == 1.0));
         assert!(snap.source.iter().all(|s| *s == Source::Surrogate(0)));
-        assert_eq!(r.next_batch().unwrap(), Some((40, 41)));
-        r.feed(&run(&r.points(40, 41), info(&r, 81)).unwrap()).unwrap();
-        // sin(ω t (1 + ζ/2)) at its early times is smooth: the grid certifies those
+        assert_eq!(r.next_batch().unwrap(), Some((13, 17)));
+        r.feed(&run(&r.points(13, 17), info(&r, 30)).unwrap()).unwrap();
+        // sin(ω t (1 + ζ/2)) is 0 at t = 0 and turns less early than late:
+        // the grid states an error at some times, the first among them; the
+        // others still show the first surrogate, unvalidated
         let snap = r.snapshot();
-        assert!(
-            snap.source[..3].iter().all(|s| *s == Source::Grid),
-            "{:?}",
-            snap.source
-        );
-        assert!(snap.pdf_error[..3].iter().all(|&e| e <= 0.05));
+        assert_eq!(snap.source[0], Source::Grid, "{:?}", snap.source);
+        for t in 0..TIMES {
+            if snap.source[t] == Source::Grid {
+                assert!(snap.pdf_error[t] < 1.0, "time {t}");
+            } else {
+                assert_eq!(snap.pdf_error[t], 1.0, "time {t}");
+            }
+        }
     }
 }
