@@ -4,7 +4,10 @@
 //! `cargo run --release --example adaptive_check -- ks PRESET [N]`: the
 //! adaptive study against N (default 2000) direct runs at independent
 //! random points, the PDF binned on the same 32 edges, binned KS per time
-//! (t ≥ 1.5 s), and how often the stated error is below it.
+//! (t ≥ 1.5 s), and how often the stated error is below it. With `grid`
+//! after N (one input) the reference is the quantile grid of the largest
+//! 3^j ≤ N runs instead, whose own error is at most 3/(2·3^j) where the
+//! response is monotone (marr), far below a random sample's.
 //!
 //! `cargo run --release --example adaptive_check -- tol PRESET [ATOL]`:
 //! the study's direct sample (its fresh points up to the DKW count, 738
@@ -13,6 +16,12 @@
 //! between them, and between the sample with its settled rounds' runs at
 //! ATOL (what the study shows, at the default) and the one all at the
 //! design's.
+//!
+//! `cargo run --release --example adaptive_check -- phases PRESET`: the
+//! study's wall time split at its batches, from when each run ended: the
+//! runs of each batch (its first run's end to its last's, plus the runs'
+//! own start-up), the gaps between batches (the feeds and refits) and the
+//! report after the last run.
 //!
 //! `cargo run --release --example adaptive_check -- grid PRESET [LEVEL]`
 //! (one input): the model on the nested grid of the input's quantiles up to
@@ -34,6 +43,7 @@ fn main() {
         Some("ks") => ks(
             args.get(1).map_or("marr", String::as_str),
             args.get(2).and_then(|s| s.parse().ok()).unwrap_or(2000),
+            args.get(3).is_some_and(|s| s == "grid"),
         ),
         Some("tol") => tol(
             args.get(1).map_or("sleeper_distance", String::as_str),
@@ -49,11 +59,12 @@ fn main() {
             args.get(3).and_then(|s| s.parse().ok()),
             args.get(4).map_or("/tmp/grid.bin", String::as_str),
         ),
-        _ => eprintln!("usage: adaptive_check ks PRESET [N] | tol PRESET [ATOL] | grid PRESET [LEVEL] | dump PRESET LEVEL [ATOL] [FILE]"),
+        Some("phases") => phases(args.get(1).map_or("all", String::as_str)),
+        _ => eprintln!("usage: adaptive_check ks PRESET [N] | tol PRESET [ATOL] | grid PRESET [LEVEL] | dump PRESET LEVEL [ATOL] [FILE] | phases PRESET"),
     }
 }
 
-fn ks(name: &str, n: usize) {
+fn ks(name: &str, n: usize, on_grid: bool) {
     let config = StudyConfig::from_json(json!({"preset": name, "adaptive": true, "bins": 32})).unwrap();
     let start = Instant::now();
     let r = adaptive_study(&config, &Silent).unwrap();
@@ -63,7 +74,18 @@ fn ks(name: &str, n: usize) {
         start.elapsed().as_secs_f64()
     );
     let plan = adaptive_plan(&config).unwrap();
-    let points = mc_points(&plan, n).unwrap();
+    let (n, points) = if on_grid {
+        use wheelrail::uq::grid_bound::{grid_order, grid_u};
+        let level = (1..20u32).take_while(|&j| 3usize.pow(j) <= n).last().unwrap_or(1);
+        let dim = plan.basis().dims()[0];
+        let pts: Vec<Vec<f64>> = grid_order(level)
+            .iter()
+            .map(|&k| vec![dim.inverse_cdf(grid_u(k))])
+            .collect();
+        (pts.len(), pts)
+    } else {
+        (n, mc_points(&plan, n).unwrap())
+    };
     let output = plan.output();
     use rayon::prelude::*;
     let runs: Vec<Vec<f64>> = points
@@ -246,4 +268,37 @@ fn dump(name: &str, top: u32, atol: Option<f64>, file: &str) {
     let bytes: Vec<u8> = out.iter().flat_map(|v| v.to_le_bytes()).collect();
     std::fs::write(file, bytes).unwrap();
     println!("{name}: {} runs × {} times to {file}", runs.len(), t.len());
+}
+
+/// A progress that notes when each run ended and the batch's planned total.
+struct Clock(std::sync::Mutex<Vec<(f64, usize)>>, Instant);
+
+impl wheelrail::study::Progress for Clock {
+    fn runs(&self, _done: usize, total: usize) {
+        let t = self.1.elapsed().as_secs_f64();
+        self.0.lock().unwrap().push((t, total));
+    }
+}
+
+fn phases(name: &str) {
+    let config = StudyConfig::from_json(json!({"preset": name, "adaptive": true})).unwrap();
+    let clock = Clock(std::sync::Mutex::new(Vec::new()), Instant::now());
+    let r = adaptive_study(&config, &clock).unwrap();
+    let end = clock.1.elapsed().as_secs_f64();
+    let marks = clock.0.into_inner().unwrap();
+    let (mut runs, mut gaps) = (marks[0].0, Vec::new());
+    for w in marks.windows(2) {
+        if w[1].1 != w[0].1 {
+            gaps.push(w[1].0 - w[0].0);
+        } else {
+            runs += w[1].0 - w[0].0;
+        }
+    }
+    let report = end - marks[marks.len() - 1].0;
+    println!(
+        "{name}: {} runs, {end:.2} s wall: runs {runs:.2} s, between batches {:.2} s ({}), after the last run {report:.2} s",
+        r.runs,
+        gaps.iter().sum::<f64>(),
+        gaps.iter().map(|g| format!("{g:.2}")).collect::<Vec<_>>().join(" + ")
+    );
 }
