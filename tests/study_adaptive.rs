@@ -395,3 +395,37 @@ fn the_loop_driven_point_by_point_gives_the_studys_report() {
         charts.draw_heatmap_cells(&area, 1.0, false).unwrap();
     }
 }
+
+/// Cancel during the one input's grid batch (the page feeds the runs that
+/// arrived): the report of that snapshot states nothing and shows the
+/// paper's surrogate, unvalidated; it once panicked, slicing the direct
+/// runs after a grid that was not all there.
+#[test]
+fn a_report_after_a_grid_batch_cut_short_states_nothing() {
+    use wheelrail::study::{adaptive_plan, adaptive_report, refine_options, response_matrix, run_fresh};
+    use wheelrail::uq::refine::Refiner;
+    let cfg =
+        config(json!({"preset": "marr", "adaptive": true, "target_error": 0.01, "set": {"t_end": 0.1}}));
+    let plan = adaptive_plan(&cfg).unwrap();
+    let output = wheelrail::model::Output::from_id(&cfg.output).unwrap();
+    let det = plan.run_deterministic().unwrap();
+    let design_y = response_matrix(&run_all(&plan).unwrap(), output).unwrap();
+    let dims = plan.basis().dims().to_vec();
+    let mut r = Refiner::new(&dims, plan.points(), &design_y, &refine_options(&cfg, &plan)).unwrap();
+    assert_eq!(
+        r.next_batch().unwrap(),
+        Some((0, 243)),
+        "the grid of 243 for 0.01"
+    );
+    let rows: Vec<Vec<f64>> = (0..10)
+        .map(|k| run_fresh(&plan, k).unwrap().get(output).to_vec())
+        .collect();
+    r.feed(&nalgebra::DMatrix::from_fn(10, design_y.ncols(), |i, t| {
+        rows[i][t]
+    }))
+    .unwrap();
+    let got = adaptive_report(&plan, &cfg, &det, &design_y, &r.snapshot(), output).unwrap();
+    assert_eq!(got.runs, 1 + 15 + 10);
+    assert!(got.pdf_error.iter().all(|&e| e == 1.0));
+    assert!(got.pdf_method.iter().all(|m| *m == "surrogate"));
+}

@@ -416,7 +416,9 @@ fn assemble(
         moments(&coef, &times, &mut mean, &mut std);
     }
     // the direct runs: the grid's where it certifies, else those after it
-    let halton = r.fresh.rows(r.grid, r.direct_runs()).into_owned();
+    // (a grid batch cut short leaves fewer runs than the grid's)
+    let from = r.grid.min(r.fresh.nrows());
+    let halton = r.fresh.rows(from, r.fresh.nrows() - from).into_owned();
     for (source, runs) in [(Source::Sampling, &halton), (Source::Grid, &r.grid_y)] {
         let times: Vec<usize> = (0..t_len).filter(|&t| r.source[t] == source).collect();
         if times.is_empty() {

@@ -23,8 +23,8 @@
 //! themselves ([`sampling_runs`]) is cut to that many: it ends the loop.
 //!
 //! With one input (and [`RefineOptions::grid`]) the first batch is a level
-//! of the nested grid of the input's quantiles instead ([`grid_runs`]): the
-//! times its crossing count certifies (`grid_bound::grid_error`) show the
+//! of the nested grid of the input's quantiles instead ([`grid_plan`]): the
+//! times its crossing count certifies (`grid_bound::nested_error`) show the
 //! grid's runs; the others go on as above, the surrogates validated and
 //! the direct runs' DKW counted on the Halton runs after the grid only
 //! (the grid's are no random sample; docs/adaptive.md).
@@ -78,7 +78,7 @@ pub struct RefineOptions {
     /// The first surrogate's total degree p.
     pub order: usize,
     /// With one input, whether the first batch is a level of the quantile
-    /// grid ([`grid_runs`]).
+    /// grid ([`grid_plan`]).
     pub grid: bool,
 }
 

@@ -168,15 +168,16 @@ async function sameAsCli(page, fx) {
 test('runs ahead over several rounds give the CLI report', { timeout: 240000 }, async () => {
   // 50 000 surrogate samples (the one-input grid's default is 10 000): feeds long enough that
   // points run ahead during them, as the test was written against
-  const args = ['--preset', 'sleeper_distance', '--set', 't_end=0.5', '--max-runs', '400', '--samples', '50000'];
+  const args = ['--preset', 'sleeper_distance', '--set', 't_end=0.5', '--max-runs', '520', '--samples', '50000'];
   const fx = cliReport(args);
-  assert.ok(fx.rounds.length >= 3 && fx.runs === 400, `a case with several rounds, the last cut: ${fx.rounds}`);
-  // from the third round on the loop's runs are settled and run at the integrator's default
-  // tolerance: the runs ahead of the second feed, at the design's, must be dropped, never mixed in
-  assert.ok(fx.rounds_atol.slice(2).every((a) => a > fx.rounds_atol[0]), `rounds_atol ${fx.rounds_atol}`);
+  assert.ok(fx.rounds.length >= 3 && fx.runs === 520, `a case with several rounds, the last cut: ${fx.rounds}`);
+  // the first batch is the one input's grid (30 runs); from the fifth round on the loop's runs
+  // are settled and run at the integrator's default tolerance: the runs ahead of the fourth
+  // feed, at the design's, must be dropped, never mixed in
+  assert.ok(fx.rounds_atol.slice(4).every((a) => a > fx.rounds_atol[0]), `rounds_atol ${fx.rounds_atol}`);
   const page = await openPage(env.context, env.url);
   await ready(page);
-  const summary = await page.evaluate((c) => window.wheelrail.run(c), { preset: 'sleeper_distance', adaptive: true, set: { t_end: 0.5 }, max_runs: 400, samples: 50000 });
+  const summary = await page.evaluate((c) => window.wheelrail.run(c), { preset: 'sleeper_distance', adaptive: true, set: { t_end: 0.5 }, max_runs: 520, samples: 50000 });
   assert.equal(summary.runs, fx.runs);
   assert.deepEqual(summary.rounds, fx.rounds);
   assert.ok(summary.ahead_used > 0, `batches took runs run ahead (${summary.ahead_used} of ${summary.ahead_runs})`);
@@ -187,30 +188,30 @@ test('runs ahead over several rounds give the CLI report', { timeout: 240000 }, 
 });
 
 test('Cancel while the feed runs and points run ahead keeps exactly the batches fed', { timeout: 240000 }, async () => {
-  // sleeper_distance to 0.5 s: batches of 129; Cancel during the second feed, while the pool runs
-  // the third batch ahead, must leave the report of two batches: the CLI's with the budget ending there.
+  // sleeper_distance to 0.5 s: the grid's 30 runs, then batches of 129; Cancel during the third
+  // feed, while the pool runs the next batch ahead, must leave the report of three batches: the
+  // CLI's with the budget ending there.
   // 50 000 surrogate samples, not the one-input grid's default 10 000: a feed five times as long, so
   // that the click can land in it (at 10 000 the feed's status came and went between two frames)
   const slow = ['--samples', '50000'];
-  const fx = cliReport(['--preset', 'sleeper_distance', '--set', 't_end=0.5', '--max-runs', '274', ...slow]);
-  assert.deepEqual(fx.rounds, [129, 129]);
+  const fx = cliReport(['--preset', 'sleeper_distance', '--set', 't_end=0.5', '--max-runs', '304', ...slow]);
+  assert.deepEqual(fx.rounds, [30, 129, 129]);
   const page = await openPage(env.context, env.url);
   await ready(page);
   const run = page.evaluate((c) => window.wheelrail.run(c), { preset: 'sleeper_distance', adaptive: true, set: { t_end: 0.5 }, max_runs: 5000, samples: 50000 });
-  // every run of the second batch is in and the fit worker is checking (feeding) it
-  await page.waitForFunction(() => /^refining: 274 of ≤ 5000 runs, error .*; checking the batch$/.test(document.getElementById('status').textContent), null, { timeout: 120000, polling: 'raf' });
+  // every run of the third batch is in and the fit worker is checking (feeding) it
+  await page.waitForFunction(() => /^refining: 304 of ≤ 5000 runs, error .*; checking the batch$/.test(document.getElementById('status').textContent), null, { timeout: 120000, polling: 'raf' });
   await page.click('#cancel');
   const summary = await run;
   assert.equal(summary.complete, false, 'stopped, not finished');
-  // The click lands during the second feed, or, when that feed ends first (a race the test cannot
-  // close), early in the third batch, whose leading runs are then fed as a batch cut short. Either
+  // The click lands during the third feed, or, when that feed ends first (a race the test cannot
+  // close), early in the fourth batch, whose leading runs are then fed as a batch cut short. Either
   // way exactly the batches fed are counted, none of the runs ahead beyond them, and the report
   // is the CLI's with the budget ending there.
-  assert.deepEqual(summary.rounds.slice(0, 2), [129, 129]);
-  // (the third batch runs at the integrator's default tolerance, the loop's runs being settled:
-  // it is quick, so a late click may even land in the fourth)
-  assert.ok(summary.rounds.length <= 4, `rounds ${summary.rounds}`);
-  const extra = summary.rounds.slice(2).reduce((a, b) => a + b, 0);
+  assert.deepEqual(summary.rounds.slice(0, 3), [30, 129, 129]);
+  // (a late click may even land in the fifth)
+  assert.ok(summary.rounds.length <= 5, `rounds ${summary.rounds}`);
+  const extra = summary.rounds.slice(3).reduce((a, b) => a + b, 0);
   assert.equal(summary.runs, fx.runs + extra, 'the runs run ahead are not counted');
   assert.ok(summary.ahead_runs > 0, 'points ran ahead');
   assert.match(await page.textContent('#status'), /^Cancelled while refining/);
