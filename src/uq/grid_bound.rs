@@ -235,7 +235,7 @@ mod tests {
             .map(|k| uni.inverse_cdf(nested_u(15, k)).powi(2))
             .collect();
         let fine: Vec<f64> = nested_order(15, 2).iter().map(|&k| h[k]).collect();
-        let ks = ks_to(&fine, &|x: f64| if x < 0.0 { 0.0 } else { x.sqrt().min(1.0) });
+        let ks = ks_to(&fine, |x: f64| if x < 0.0 { 0.0 } else { x.sqrt().min(1.0) });
         let stated = nested_error(&h, 15, 2);
         assert!(stated < 1.0 && stated >= ks, "stated {stated}, true {ks}");
     }

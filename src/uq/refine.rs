@@ -1065,7 +1065,7 @@ mod tests {
             assert_eq!(stated, 3.0 / 90.0, "time {k}");
             let shown = r.reported_values(k);
             assert_eq!(shown.len(), 45);
-            let true_ks = crate::uq::test_support::ks_to(&shown, &|y: f64| {
+            let true_ks = crate::uq::test_support::ks_to(&shown, |y: f64| {
                 dim.cdf((y - 0.1 * k as f64).clamp(-1.0, 1.0))
             });
             assert!(
