@@ -21,10 +21,18 @@
 //! It stops when every time is within the target or the budget is spent.
 //! The batch that brings the direct runs to what the target needs by
 //! themselves ([`sampling_runs`]) is cut to that many: it ends the loop.
+//!
+//! With one input (and [`RefineOptions::grid`]) the first batch is a level
+//! of the nested grid of the input's quantiles instead ([`grid_plan`]): the
+//! times its crossing count certifies (`grid_bound::nested_error`) show the
+//! grid's runs; the others go on as above, the surrogates validated and
+//! the direct runs' DKW counted on the Halton runs after the grid only
+//! (the grid's are no random sample; docs/adaptive.md).
 
 use super::basis::PceBasis;
 use super::fit::Collocation;
 use super::fresh_points::FreshPoints;
+use super::grid_bound::nested_error;
 use super::jacobi::Jacobi;
 use super::ks_bound::{clopper_pearson_none, dkw, sampling_error, RISK};
 use super::multi_index::basis_size;
@@ -69,6 +77,9 @@ pub struct RefineOptions {
     pub seed: u64,
     /// The first surrogate's total degree p.
     pub order: usize,
+    /// With one input, whether the first batch is a level of the quantile
+    /// grid ([`grid_plan`]).
+    pub grid: bool,
 }
 
 /// Where a time's reported distribution comes from.
@@ -76,8 +87,12 @@ pub struct RefineOptions {
 pub enum Source {
     /// Surrogate `k` of [`Refined::surrogates`].
     Surrogate(usize),
-    /// The empirical distribution of the fresh direct runs.
+    /// The empirical distribution of the fresh direct runs after the grid
+    /// (the Halton points).
     Sampling,
+    /// The empirical distribution of the one input's grid runs (the first
+    /// [`Refined::grid`] fresh runs), certified by their crossing count.
+    Grid,
 }
 
 /// The loop's result.
@@ -97,6 +112,11 @@ pub struct Refined {
     /// Whether the loop's runs were settled before each round's batch
     /// ([`Refiner::settled`]).
     pub settled: Vec<bool>,
+    /// The first fresh runs that are the one input's grid (0: none).
+    pub grid: usize,
+    /// The grid's runs (its level's base·3^j, the design's among them where
+    /// the design is its level 0) × T: what a [`Source::Grid`] time shows.
+    pub grid_y: DMatrix<f64>,
 }
 
 impl Refined {
@@ -104,7 +124,8 @@ impl Refined {
     /// N samples or the direct runs.
     pub fn reported_values(&self, t: usize) -> Vec<f64> {
         match self.source[t] {
-            Source::Sampling => self.fresh.column(t).iter().copied().collect(),
+            Source::Sampling => self.fresh.column(t).iter().skip(self.grid).copied().collect(),
+            Source::Grid => self.grid_y.column(t).iter().copied().collect(),
             Source::Surrogate(k) => {
                 let s = &self.surrogates[k];
                 let psi = s.basis.matrix(&self.sample_points);
@@ -115,6 +136,77 @@ impl Refined {
 
     pub fn fresh_runs(&self) -> usize {
         self.fresh_points.len()
+    }
+
+    /// The direct runs whose DKW bound a sampled time states: the fresh runs
+    /// after the grid.
+    pub fn direct_runs(&self) -> usize {
+        self.fresh_points.len().saturating_sub(self.grid)
+    }
+}
+
+/// The one input's grid ([`grid_plan`]): level 0 is `base` midpoints of
+/// the probability scale, the first `in_design` of its runs are the
+/// design's (0, or `base` where the design is that midpoint grid), and the
+/// loop's first batch is the `runs` fresh runs that complete level `level`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GridPlan {
+    pub base: usize,
+    pub in_design: usize,
+    pub level: u32,
+    pub runs: usize,
+}
+
+/// The one input's first batch: the cheaper of two nested grids whose
+/// bound for a monotone response, 3/(2n), is within the target: the
+/// grid of 3^j runs (81 for 0.05, 243 for 0.01), or, where the design is
+/// the midpoint grid of Q points (one input, Hammersley), the refinement
+/// of the design to Q·3^j (30 fresh runs to 45 for 0.05 at Q = 15). None
+/// with several inputs, without [`RefineOptions::grid`], or when the budget
+/// is smaller. A function of the options and the design alone, so that
+/// fresh point k is one point for every caller (the page's workers).
+pub fn grid_plan(dims: &[Jacobi], design: &[Vec<f64>], opts: &RefineOptions) -> Option<GridPlan> {
+    if dims.len() != 1 || !opts.grid {
+        return None;
+    }
+    let level_for =
+        |base: usize| (1..20u32).find(|&j| 3.0 / (2.0 * (base * 3usize.pow(j)) as f64) <= opts.target);
+    let mut plans = Vec::new();
+    if let Some(j) = level_for(1) {
+        plans.push(GridPlan {
+            base: 1,
+            in_design: 0,
+            level: j,
+            runs: 3usize.pow(j),
+        });
+    }
+    let q = design.len();
+    let midpoints = q >= 2
+        && design
+            .iter()
+            .enumerate()
+            .all(|(i, z)| z[0] == dims[0].inverse_cdf((i as f64 + 0.5) / q as f64));
+    if let (true, Some(j)) = (midpoints, level_for(q)) {
+        plans.push(GridPlan {
+            base: q,
+            in_design: q,
+            level: j,
+            runs: q * 3usize.pow(j) - q,
+        });
+    }
+    plans
+        .into_iter()
+        .filter(|g| g.runs <= opts.budget)
+        .min_by_key(|g| g.runs)
+}
+
+/// The loop's fresh points: the grid of [`grid_plan`], then the Halton
+/// sequence continued past the design.
+pub fn fresh_sequence(dims: &[Jacobi], design: &[Vec<f64>], opts: &RefineOptions) -> FreshPoints {
+    let fresh = FreshPoints::new(dims, design.len(), opts.seed);
+    match grid_plan(dims, design, opts) {
+        Some(g) => fresh.with_grid(g.base, g.in_design, g.runs),
+        None => fresh,
     }
 }
 
@@ -157,9 +249,9 @@ pub fn sampling_runs(target: f64) -> usize {
 /// themselves ([`sampling_runs`]). That batch ends the loop either way
 /// (every time is then within the target from its direct runs), so the
 /// runs a whole batch would add past it buy nothing the target asks for.
-fn batch_count(m: usize, done: usize, budget: usize, target: f64) -> usize {
+fn batch_count(m: usize, done: usize, budget: usize, target: f64, grid: usize) -> usize {
     let count = m.min(budget - done);
-    match sampling_runs(target).checked_sub(done) {
+    match sampling_runs(target).checked_sub(done - grid) {
         Some(left) if left > 0 => count.min(left),
         _ => count,
     }
@@ -224,6 +316,10 @@ pub struct Refiner {
     fresh: DMatrix<f64>,
     rounds: Vec<usize>,
     settled: Vec<bool>,
+    /// The first fresh runs that are the one input's grid (0: none).
+    grid: usize,
+    grid_plan: Option<GridPlan>,
+    grid_y: DMatrix<f64>,
     /// Times not yet within the target.
     pending: Vec<usize>,
     /// A round was fed and the loop goes on: the next batch checks a richer surrogate.
@@ -265,10 +361,14 @@ impl Refiner {
             sample_points,
             current: (0..surrogates.len()).collect(),
             surrogates,
-            fresh_seq: FreshPoints::new(dims, design.len(), opts.seed),
+            fresh_seq: fresh_sequence(dims, design, opts),
+            grid: grid_plan(dims, design, opts).map_or(0, |g| g.runs),
+            grid_plan: grid_plan(dims, design, opts),
+            grid_y: DMatrix::zeros(0, t_len),
             m: batch_size(opts.target, samples),
             best_err: vec![f64::INFINITY; t_len],
-            source: vec![Source::Sampling; t_len],
+            // what a time shows until a batch states an error for it
+            source: vec![Source::Surrogate(0); t_len],
             hopeless: vec![0u8; t_len],
             fresh_points: Vec::new(),
             fresh: DMatrix::<f64>::zeros(0, t_len),
@@ -287,13 +387,16 @@ impl Refiner {
         if self.pending.is_empty() || done >= self.opts.budget {
             return Ok(None);
         }
+        if done < self.grid {
+            return Ok(Some((done, self.grid - done)));
+        }
         if self.refit_due {
             self.refit_due = false;
             self.refit()?;
         }
         Ok(Some((
             done,
-            batch_count(self.m, done, self.opts.budget, self.opts.target),
+            batch_count(self.m, done, self.opts.budget, self.opts.target, self.grid),
         )))
     }
 
@@ -356,6 +459,9 @@ impl Refiner {
         }
         let pts = self.points(start, batch);
         let settled = self.settled();
+        if start < self.grid {
+            return self.feed_grid(y, pts, settled);
+        }
         let mut round_best = vec![f64::INFINITY; t_len];
         for &k in &self.current {
             let errs = surrogate_errors(&self.surrogates[k], &self.sample_points, &pts, y, &self.pending);
@@ -368,7 +474,7 @@ impl Refiner {
             }
         }
         if !self.current.is_empty() {
-            let hopeless = hopeless_from(sampling_error(start + batch));
+            let hopeless = hopeless_from(sampling_error(start + batch - self.grid));
             for &t in &self.pending {
                 self.hopeless[t] = if round_best[t] >= hopeless {
                     self.hopeless[t] + 1
@@ -377,22 +483,59 @@ impl Refiner {
                 };
             }
         }
-        self.settled.push(settled);
-        self.fresh = stack(&self.fresh, y);
-        self.fresh_points.extend(pts);
-        self.rounds.push(batch);
-        let e_samp = sampling_error(self.fresh_points.len());
+        self.record(y, pts, settled);
+        let e_samp = sampling_error(self.fresh_points.len() - self.grid);
         for t in 0..t_len {
             if e_samp < self.best_err[t] {
                 self.best_err[t] = e_samp;
                 self.source[t] = Source::Sampling;
             }
         }
+        self.retain_pending();
+        self.refit_due = !self.pending.is_empty() && self.fresh_points.len() < self.opts.budget;
+        Ok(())
+    }
+
+    /// A batch of the grid (the whole grid, or its first runs if the batch
+    /// was cut short): once complete, every pending time it certifies shows
+    /// it. It validates no surrogate (its points are no random sample), so
+    /// the first batch of Halton points checks the first surrogates.
+    fn feed_grid(&mut self, y: &DMatrix<f64>, pts: Vec<Vec<f64>>, settled: bool) -> Result<()> {
+        self.record(y, pts, settled);
+        let n = self.fresh_points.len();
+        if n < self.grid {
+            return Ok(());
+        }
+        let Some(g) = self.grid_plan else {
+            return Ok(());
+        };
+        let design = self.design_y.rows(0, g.in_design);
+        self.grid_y = stack(&design.into_owned(), &self.fresh.rows(0, g.runs).into_owned());
+        for &t in &self.pending {
+            let h: Vec<f64> = self.grid_y.column(t).iter().copied().collect();
+            let e = nested_error(&h, g.base, g.level);
+            // 1: the grid states nothing there (not resolved)
+            if e < 1.0 && e < self.best_err[t] {
+                self.best_err[t] = e;
+                self.source[t] = Source::Grid;
+            }
+        }
+        self.retain_pending();
+        Ok(())
+    }
+
+    /// Keeps a fed batch's runs.
+    fn record(&mut self, y: &DMatrix<f64>, pts: Vec<Vec<f64>>, settled: bool) {
+        self.settled.push(settled);
+        self.fresh = stack(&self.fresh, y);
+        self.rounds.push(pts.len());
+        self.fresh_points.extend(pts);
+    }
+
+    fn retain_pending(&mut self) {
         let target = self.opts.target;
         let best = &self.best_err;
         self.pending.retain(|&t| best[t] > target);
-        self.refit_due = !self.pending.is_empty() && self.fresh_points.len() < self.opts.budget;
-        Ok(())
     }
 
     /// Where some time still misses the target: a richer sparse surrogate
@@ -440,6 +583,8 @@ impl Refiner {
             sample_points: self.sample_points.clone(),
             rounds: self.rounds.clone(),
             settled: self.settled.clone(),
+            grid: self.grid,
+            grid_y: self.grid_y.clone(),
         }
     }
 
@@ -457,6 +602,8 @@ impl Refiner {
             sample_points: self.sample_points,
             rounds: self.rounds,
             settled: self.settled,
+            grid: self.grid,
+            grid_y: self.grid_y,
         }
     }
 }
@@ -655,6 +802,8 @@ mod tests {
             sample_points,
             rounds,
             settled,
+            grid: 0,
+            grid_y: DMatrix::zeros(0, t_len),
         })
     }
 
@@ -675,6 +824,7 @@ mod tests {
             samples: 5000,
             seed: 3,
             order: 4,
+            grid: false,
         };
         (dims, design, y, opts)
     }
@@ -877,5 +1027,159 @@ mod tests {
             "{:?}",
             loose.best_err
         );
+    }
+
+    /// One input under Beta(2, 2), a design of 15 Hammersley points and the
+    /// grid on: `f(ζ, k)` at 21 times.
+    fn grid_loop(f: fn(f64, usize) -> f64, budget: usize) -> (Jacobi, Refined) {
+        let dims = vec![Jacobi::new(1.0, 1.0).unwrap()];
+        let design = collocation_points(Scheme::Hammersley, &dims, 15, 4, 0).unwrap();
+        let y = DMatrix::from_fn(15, TIMES, |i, k| f(design[i][0], k));
+        let opts = RefineOptions {
+            target: 0.05,
+            budget,
+            samples: 5000,
+            seed: 3,
+            order: 4,
+            grid: true,
+        };
+        let mut run =
+            |pts: &[Vec<f64>], _: BatchInfo| Ok(DMatrix::from_fn(pts.len(), TIMES, |i, k| f(pts[i][0], k)));
+        (dims[0], refine(&dims, &design, &y, &opts, &mut run).unwrap())
+    }
+
+    #[test]
+    fn a_smooth_response_of_one_input_is_certified_by_the_grid_in_fewer_runs_than_dkw() {
+        // y = ζ + c_k: monotone at every time, its distribution the input's
+        // own law shifted, F(y) = F_ζ(y − c_k), a closed form
+        let f = |z: f64, k: usize| z + 0.1 * k as f64;
+        let (dim, r) = grid_loop(f, 1000);
+        // the design is the midpoint grid of 15: 30 fresh runs refine it to 45
+        assert_eq!(r.rounds, vec![30], "one batch: the grid's 30 new runs");
+        assert_eq!(r.grid, 30);
+        assert!(r.fresh_runs() < sampling_runs(0.05) / 9);
+        assert!(r.source.iter().all(|s| *s == Source::Grid), "{:?}", r.source);
+        for k in 0..TIMES {
+            let stated = r.pdf_error[k];
+            // a monotone response: one crossing and the two ends
+            assert_eq!(stated, 3.0 / 90.0, "time {k}");
+            let shown = r.reported_values(k);
+            assert_eq!(shown.len(), 45);
+            let true_ks = crate::uq::test_support::ks_to(&shown, |y: f64| {
+                dim.cdf((y - 0.1 * k as f64).clamp(-1.0, 1.0))
+            });
+            assert!(
+                stated >= true_ks,
+                "time {k}: stated {stated} below the true {true_ks}"
+            );
+        }
+    }
+
+    #[test]
+    fn an_aliased_response_falls_back_to_the_halton_runs_honestly() {
+        // sin(300ζ): ≈ 95 periods, aliased on 45 points; no polynomial of
+        // the refinements' orders follows it either
+        let f = |z: f64, k: usize| (300.0 * z + k as f64).sin();
+        let (_, r) = grid_loop(f, 1000);
+        assert_eq!(r.rounds[0], 30);
+        assert!(!r.source.contains(&Source::Grid), "{:?}", r.source);
+        assert!(r.source.iter().all(|s| *s == Source::Sampling), "{:?}", r.source);
+        // the direct runs' DKW counts the Halton runs only, up to the target's
+        assert_eq!(r.direct_runs(), sampling_runs(0.05));
+        assert_eq!(r.fresh_runs(), 30 + sampling_runs(0.05));
+        assert!(r
+            .pdf_error
+            .iter()
+            .all(|&e| e == sampling_error(sampling_runs(0.05))));
+        assert_eq!(r.reported_values(0).len(), sampling_runs(0.05));
+    }
+
+    #[test]
+    fn the_grid_is_a_function_of_the_options_and_comes_first() {
+        let (dims, design, _, opts) = setup(1000);
+        let on = RefineOptions {
+            grid: true,
+            ..opts.clone()
+        };
+        let runs = |o: &RefineOptions, design: &[Vec<f64>]| grid_plan(&dims, design, o).map(|g| g.runs);
+        assert_eq!(runs(&opts, &design), None);
+        // on the design's 15 midpoints: 45 for 0.05 (30 fresh runs)
+        assert_eq!(runs(&on, &design), Some(30));
+        // cheaper from one point: 243 for 0.01 (not 405 − 15), 27 for 0.1 (not 45 − 15)
+        assert_eq!(
+            runs(
+                &RefineOptions {
+                    target: 0.01,
+                    ..on.clone()
+                },
+                &design
+            ),
+            Some(243)
+        );
+        assert_eq!(
+            runs(
+                &RefineOptions {
+                    target: 0.1,
+                    ..on.clone()
+                },
+                &design
+            ),
+            Some(27)
+        );
+        assert_eq!(
+            runs(
+                &RefineOptions {
+                    budget: 29,
+                    ..on.clone()
+                },
+                &design
+            ),
+            None
+        );
+        assert_eq!(
+            runs(
+                &RefineOptions {
+                    budget: 20,
+                    ..on.clone()
+                },
+                &design
+            ),
+            None
+        );
+        // a design that is no midpoint grid: the grid from one point
+        let moved: Vec<Vec<f64>> = design.iter().map(|z| vec![z[0] * 0.99]).collect();
+        assert_eq!(runs(&on, &moved), Some(81));
+        assert_eq!(grid_plan(&[dims[0], dims[0]], &design, &on), None);
+        let seq = fresh_sequence(&dims, &design, &on);
+        let halton = fresh_sequence(&dims, &design, &opts);
+        assert_eq!(seq.take(30, 40), halton.take(0, 40));
+        assert_eq!(seq.take(0, 1)[0][0], dims[0].inverse_cdf(0.5 / 45.0));
+    }
+
+    #[test]
+    fn a_grid_batch_cut_short_states_nothing_and_the_rest_completes_it() {
+        let (dims, design, y, opts) = setup(1000);
+        let opts = RefineOptions { grid: true, ..opts };
+        let mut r = Refiner::new(&dims, &design, &y, &opts).unwrap();
+        let mut run = runner();
+        assert_eq!(r.next_batch().unwrap(), Some((0, 30)));
+        r.feed(&run(&r.points(0, 13), info(&r, 13)).unwrap()).unwrap();
+        let snap = r.snapshot();
+        assert!(snap.pdf_error.iter().all(|&e| e == 1.0));
+        assert!(snap.source.iter().all(|s| *s == Source::Surrogate(0)));
+        assert_eq!(r.next_batch().unwrap(), Some((13, 17)));
+        r.feed(&run(&r.points(13, 17), info(&r, 30)).unwrap()).unwrap();
+        // sin(ω t (1 + ζ/2)) is 0 at t = 0 and turns less early than late:
+        // the grid states an error at some times, the first among them; the
+        // others still show the first surrogate, unvalidated
+        let snap = r.snapshot();
+        assert_eq!(snap.source[0], Source::Grid, "{:?}", snap.source);
+        for t in 0..TIMES {
+            if snap.source[t] == Source::Grid {
+                assert!(snap.pdf_error[t] < 1.0, "time {t}");
+            } else {
+                assert_eq!(snap.pdf_error[t], 1.0, "time {t}");
+            }
+        }
     }
 }
