@@ -157,7 +157,7 @@ mod tests {
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     fn a_point_by_index_is_the_whole_designs() {
         let config = StudyConfig::from_json(json!({"preset": "a+b+lateral", "adaptive": true})).unwrap();
-        let plan = super::super::adaptive::adaptive_plan(&config).unwrap();
+        let plan = crate::study::adaptive_plan(&config).unwrap();
         let dims = plan.basis().dims();
         let rows = 7;
         let a = FreshPoints::new(dims, plan.n_points(), config.seed).take(0, rows);

@@ -14,6 +14,7 @@ use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
 use super::charts::ChartData;
+use super::fresh_run::decode_series;
 use super::sobol_design::SobolRuns;
 use super::{js_err, to_js, JsResult, Study};
 use crate::error::Error;
@@ -132,18 +133,6 @@ impl Refining {
         }
         Ok(Some(DMatrix::from_fn(n, t_len, |i, k| rows[i][k])))
     }
-}
-
-/// `[T, t_0..t_{T-1}, y_0..y_{T-1}]` of `runFresh`: the output's values.
-pub(super) fn decode_series(flat: &[f64]) -> Result<Vec<f64>, Error> {
-    let n = flat.first().copied().unwrap_or(0.0);
-    if !(n.is_finite() && n >= 1.0 && n.fract() == 0.0 && flat.len() == 1 + 2 * n as usize) {
-        return Err(Error::new(
-            "runs",
-            "not a fresh run from Study.runFresh (wrong length or header)",
-        ));
-    }
-    Ok(flat[1 + n as usize..].to_vec())
 }
 
 #[wasm_bindgen]

@@ -20,6 +20,7 @@ mod canvas;
 pub mod charts;
 mod config;
 mod data;
+mod fresh_run;
 mod gallery;
 pub mod lesson;
 pub mod preview;

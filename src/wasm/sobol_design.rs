@@ -10,6 +10,7 @@ use js_sys::Float64Array;
 use nalgebra::DMatrix;
 use wasm_bindgen::prelude::*;
 
+use super::fresh_run::decode_series;
 use super::{js_err, JsResult, Study};
 use crate::error::Error;
 use crate::study;
@@ -85,7 +86,7 @@ impl Study {
                 format!("{j} is not a point of the pick-freeze design 0..{count}"),
             ))
         })?;
-        *slot = Some(super::adaptive::decode_series(flat).map_err(js_err)?);
+        *slot = Some(decode_series(flat).map_err(js_err)?);
         Ok(())
     }
 }
