@@ -460,7 +460,7 @@ fn page_default_state() -> Value {
         "preset": "marr", "uncertain": [{"id": "marr", "delta": 0.5, "alpha": 1}], "order": 4, "points": null,
         "scheme": "hammersley", "seed": 1, "bins": 10, "samples": 5000, "range": null, "output": "mu_total",
         "fft": {"series": "z_r", "t0": 1.7, "t1": 4, "window": "hann"}, "set": {}, "adaptive": false,
-        "target_error": 0.05, "max_runs": 1000, "embed": false
+        "target_error": 0.05, "max_runs": 1000, "sobol_total": false, "embed": false
     })
 }
 
