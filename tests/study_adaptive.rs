@@ -16,9 +16,8 @@ fn config(v: Value) -> StudyConfig {
 
 #[test]
 /// marr's μ is monotone in its ζ at every time, so the loop's first
-/// batch, the grid of the input's quantiles, certifies every time at once:
-/// 46 runs in all, against 145 with the surrogate validated by 129 fresh
-/// runs, and the 738 of a sampled picture.
+/// batch, the grid of the input's quantiles, certifies every time at once,
+/// in fewer runs than a sampled picture needs (docs/adaptive.md).
 fn marr_is_certified_by_its_grid_with_one_batch() {
     // μ is monotone in marr's ζ at every time: the design's 15 midpoints
     // refined to 45 by 30 fresh runs state 3/90 = 0.033 everywhere

@@ -5,12 +5,12 @@
 //! times the design gave the indices, the two total indices agree within
 //! 1.96 of their combined standard deviation (from the two intervals).
 //!
-//! Measured: 106 of 144 (73.6 %), not the 95 % the intervals claim. The
-//! design's times are the first 0.04 s, where no surrogate explains the
-//! variance: μ_total is spiky there (std up to 5× its mean), and a design
-//! of 110 rows is ruled by its few largest runs, which its bootstrap
-//! cannot see beyond (estimates of 0 against 1 at a few times). This test
-//! guards that figure (≥ 70 %) and says so; docs/adaptive.md states it.
+//! They agree less often than the 95 % the intervals claim: the design's
+//! times are the first instants, where no surrogate explains the variance
+//! and μ_total is spiky, so a small design is ruled by its few largest
+//! runs, which its bootstrap cannot see beyond. This test guards the share
+//! measured (docs/adaptive.md, "Total Sobol indices", gives it and why)
+//! from falling below 70 %.
 
 use nalgebra::DMatrix;
 use serde_json::json;

@@ -113,9 +113,9 @@ fn check(
 }
 
 /// At least 90 % of all the intervals over the seeds hold the closed form,
-/// and each index's at ≥ 80 % of the seeds (16 of 20): the bootstrap's
-/// intervals of a small total index are narrower than its spread over the
-/// seeds (the g-function's ST of a = 4.5 at N = 1000 holds at 16 of 20).
+/// and each index's at ≥ 80 % of the seeds: the bootstrap's intervals of a
+/// small total index are narrower than its spread over the seeds
+/// (docs/adaptive.md, "How it is checked").
 fn coverage(name: &str, seeds_held: impl Iterator<Item = Vec<bool>>) {
     let runs: Vec<Vec<bool>> = seeds_held.collect();
     let (n, per) = (runs.len(), runs[0].len());

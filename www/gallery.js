@@ -217,8 +217,8 @@ function enqueue(work) {
 // Once a case's paper picture is drawn and the pool has been idle for IDLE_MS, the case's adaptive
 // study runs in the background, one output after another (the one its first card showed first,
 // then every other output its PDF figures show: the loop refines one output); the cards then
-// draw each refined output from it and say its stated error ("μ_total: stated error ≤ 0.033
-// (46 runs)"). Any card that needs the pool stops it (it starts again later): the paper's
+// draw each refined output from it and say its stated error ("μ_total: stated error ≤ E
+// (N runs)"). Any card that needs the pool stops it (it starts again later): the paper's
 // pictures come first.
 const IDLE_MS = 1500;
 let busy = 0; // pool work queued or running (enqueue)
@@ -286,7 +286,7 @@ function statedText(preset) {
 }
 
 /** What a PDF card says of its outputs' adaptive studies, e.g. "Adaptive study: total CoF
- *  μ_total: stated error ≤ 0.033 (46 runs); stick CoF μ_stick: refining…." */
+ *  μ_total: stated error ≤ E (N runs); stick CoF μ_stick: refining…." */
 function statedOf(f) {
   const parts = [...new Set(f.outputs)].map((o) => {
     const r = refinedCases.get(refineKey(f.preset, o));
