@@ -10,6 +10,7 @@ use plotters_backend::{BackendColor, BackendCoord, BackendStyle, BackendTextStyl
 use wheelrail::charts::{heatmap, loo, series, sobol, spectrum};
 use wheelrail::charts::{Heatmap, LooChart, SeriesChart, SobolChart, SpectrumChart, Style};
 use wheelrail::signal::{amplitude_spectrum, band, find_peaks, Window};
+use wheelrail::study::chart_svg::canvas_font_sizes;
 
 const W: u32 = 900;
 const H: u32 = 420;
@@ -89,24 +90,6 @@ where
         std::fs::write(format!("{dir}/{name}.svg"), canvas_font_sizes(&svg)).unwrap();
     }
     result.map(|_| svg)
-}
-
-/// plotters' SVG backend writes `font-size` as size / 1.24 while its canvas
-/// backend uses the size itself: previews get the canvas' text size so they
-/// show what the page will.
-fn canvas_font_sizes(svg: &str) -> String {
-    let mut out = String::with_capacity(svg.len());
-    let mut rest = svg;
-    while let Some(i) = rest.find("font-size=\"") {
-        let (head, tail) = rest.split_at(i + 11);
-        out.push_str(head);
-        let end = tail.find('"').unwrap();
-        let size: f64 = tail[..end].parse().unwrap();
-        out.push_str(&format!("{:.2}", size * 1.24));
-        rest = &tail[end..];
-    }
-    out.push_str(rest);
-    out
 }
 
 /// The text contents of the SVG (plotters writes each on its own line).

@@ -124,7 +124,7 @@ fn with_text_alternative(svg: &str, title: &str, desc: &str) -> String {
 /// plotters' SVG backend writes `font-size` as the size / 1.24 while its
 /// canvas backend uses the size itself; the SVG gets the canvas' size, so
 /// it shows the text as the page does.
-fn canvas_font_sizes(svg: &str) -> String {
+pub fn canvas_font_sizes(svg: &str) -> String {
     let mut out = String::with_capacity(svg.len());
     let mut rest = svg;
     while let Some(i) = rest.find("font-size=\"") {
