@@ -57,7 +57,7 @@ test-native:
 
 bench:
 	$(CARGO) run --release -- bench
-	$(CARGO) bench --bench engine
+	$(CARGO) bench -p wheelrail-bench --bench engine
 
 lint:
-	$(CARGO) clippy --all-targets -- -D warnings
+	$(CARGO) clippy --workspace --all-targets -- -D warnings

@@ -3,7 +3,7 @@
 //! `cargo run --release --example accuracy_draw -- [SEED] [SETTINGS] [WORST]`
 //! (defaults: the test's seed 20, 200 settings, the 12 worst printed).
 
-#[path = "../tests/accuracy_support/mod.rs"]
+#[path = "../tests/integration/accuracy_support.rs"]
 mod accuracy_support;
 
 use accuracy_support::{draw, judge_all, line, CRITERION};

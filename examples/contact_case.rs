@@ -1,6 +1,6 @@
 //! One drawn setting of `accuracy_draw` around its worst sample:
 //! `cargo run --release --example contact_case -- SEED INDEX [RTOL ATOL]`.
-#[path = "../tests/accuracy_support/mod.rs"]
+#[path = "../tests/integration/accuracy_support.rs"]
 mod accuracy_support;
 use accuracy_support::{draw, REFERENCE};
 use wheelrail::model::{simulate, Output, SolverOptions};

@@ -3,7 +3,7 @@
 //! pick-freeze design of independent random points: at every time the
 //! study's design gave the indices, does its 95 % interval agree with the
 //! reference (|ST − ST_ref| within 1.96 of the two estimates' combined
-//! standard deviation)? Slow; `tests/study_sobol_check.rs` is its cheap
+//! standard deviation)? Slow; `tests/integration/study_sobol_check.rs` is its cheap
 //! version in CI.
 //!
 //! `cargo run --release --example sobol_total_check -- [T_END] [MAX_RUNS] [N_REF] [TARGET]`

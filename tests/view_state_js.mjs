@@ -1,4 +1,4 @@
-// For tests/cli_view_state.rs: what www/state.js makes of view states.
+// For tests/integration/cli_view_state.rs: what www/state.js makes of view states.
 // Reads a JSON array of states (argv[2]) and prints, for each,
 // {query: toQuery(s), config: toConfig(s), back: normalize(fromQuery(toQuery(s)).partial)}.
 import { readFileSync } from 'node:fs';

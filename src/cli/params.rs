@@ -32,7 +32,7 @@ fn text_table() -> String {
 }
 
 /// The table of docs/MODEL.md §2, pasted there between marker comments
-/// (tests/docs.rs fails when the two differ).
+/// (tests/integration/docs.rs fails when the two differ).
 fn markdown_table() -> String {
     let mut s =
         String::from("| id | symbol | unit | default | range | meaning |\n|---|---|---|---|---|---|\n");

@@ -28,7 +28,7 @@ pub struct SolverOptions {
 impl SolverOptions {
     /// The default method at its default tolerances, chosen by
     /// measurement against Dormand–Prince at rtol 1e-10 (docs/integrator.md,
-    /// "Tolerances"; `tests/model_accuracy.rs` checks the criterion on a
+    /// "Tolerances"; `tests/integration/model_accuracy.rs` checks the criterion on a
     /// random draw of 200 settings). The displacements' atol is the one that
     /// matters: μ follows the approach h_o ~ 1e-5 m, so rtol and the
     /// velocities' atol (ten times the displacements',
@@ -43,7 +43,7 @@ impl SolverOptions {
     };
 
     /// Dormand–Prince at the tolerances chosen for it by measurement
-    /// (`tests/model_paper.rs` checked them while it was the default):
+    /// (`tests/integration/model_paper.rs` checked them while it was the default):
     /// halving both changes μ_total by at most 1.0e-4 at any sample of the
     /// default run and of every paper quantity pushed to ±50 %, ten times
     /// inside the 1e-3 asked for. Looser settings save few steps (3e-4

@@ -778,7 +778,7 @@ mod tests {
 
     #[test]
     fn a_seed_near_2_pow_53_survives_the_url() {
-        // Found by tests/cli_view_state.rs: read as a double it was refused as a count.
+        // Found by tests/integration/cli_view_state.rs: read as a double it was refused as a count.
         let s = ViewState {
             seed: 9_000_266_212_780_385,
             ..ViewState::default()

@@ -543,7 +543,7 @@ mod tests {
     #[cfg_attr(not(target_arch = "wasm32"), test)]
     fn quantiles_next_to_an_end_are_bracketed_by_the_cdf() {
         // cases where statrs's quantile was off by up to 1 % in u (found by
-        // a stress of the property test below in tests/uq_proptest.rs)
+        // a stress of the property test below in tests/integration/uq_proptest.rs)
         for (al, be, u) in [
             (-0.899445509839262, 0.0, 0.9904758453610798),
             (42.87235003358239, -0.8850041736053436, 0.0336124927963799),

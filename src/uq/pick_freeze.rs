@@ -28,7 +28,7 @@ use rand_pcg::Pcg64;
 /// Bootstrap resamples behind each interval.
 pub const BOOTSTRAP: usize = 200;
 /// The fewest rows N an estimate is made from: the bootstrap's coverage
-/// is checked from here on (tests/uq_sobol_total.rs), not below.
+/// is checked from here on (tests/integration/uq_sobol_total.rs), not below.
 pub const MIN_ROWS: usize = 100;
 
 /// Indices per input and time, `[dim][t]`, with their 95 % intervals.

@@ -12,7 +12,7 @@ import path from 'node:path';
 import { spawnSync } from 'node:child_process';
 import { start, openPage, inkedPixels, here } from './lib.mjs';
 
-// the study of tests/study_adaptive.rs's pick-freeze case: some times no surrogate covers
+// the study of tests/integration/study_adaptive.rs's pick-freeze case: some times no surrogate covers
 const QUERY = '?preset=all&set=t_end:0.2&t0=0&t1=0.2&target_error=0.13&max_runs=1300&samples=1000';
 const CLI_ARGS = ['--preset', 'all', '--set', 't_end=0.2', '--target-error', '0.13', '--max-runs', '1300', '--samples', '1000'];
 

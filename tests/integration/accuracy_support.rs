@@ -1,6 +1,6 @@
 //! The accuracy criterion of the default integrator on a seeded random
 //! draw of settings (docs/integrator.md, "The accuracy criterion"),
-//! shared by `tests/model_accuracy.rs` (a fixed seed in CI) and
+//! shared by `tests/integration/model_accuracy.rs` (a fixed seed in CI) and
 //! `examples/accuracy_draw.rs` (the full draw, its worst cases printed).
 //!
 //! A setting takes one to four parameters from [`POOL`], each scaled by

@@ -8,7 +8,7 @@
 //! (printed, so a failure can be replayed with WHEELRAIL_ACCURACY_SEED).
 //! `examples/accuracy_draw.rs` runs any draw and prints its worst cases.
 
-mod accuracy_support;
+use crate::accuracy_support;
 
 use accuracy_support::{draw, judge, judge_all, line, Setting, CRITERION};
 use wheelrail::model::{simulate, Model, SolverOptions};

@@ -1,6 +1,6 @@
 //! Release-mode timing of the paper's largest case (n = 3, p = 4: S = 35,
 //! Q = 70, T = 2101, N = 5000). Prints, asserts nothing about time:
-//! `cargo test --release --test uq_timing -- --ignored --nocapture`.
+//! `cargo test --release --test integration uq_timing:: -- --ignored --nocapture`.
 //! Reports the best wall time and, on Linux, the mean CPU time of this
 //! thread per repetition (robust when other builds share the cores).
 

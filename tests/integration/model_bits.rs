@@ -10,7 +10,7 @@
 //! `WHEELRAIL_PRINT_BITS=1` prints every case's hash in the form of the
 //! table below instead of asserting.
 
-mod accuracy_support;
+use crate::accuracy_support;
 
 use accuracy_support::draw;
 use wheelrail::model::{simulate, ContactFactors, Method, Model, Params, SolverOptions, Trajectory};
