@@ -41,7 +41,7 @@ test:
 	@if [ -f mk/web.mk ]; then \
 	  bash scripts/phase.sh "install what is missing (make web-tools)" && \
 	  $(MAKE) --no-print-directory web-tools && \
-	  $(MAKE) --no-print-directory web-test WEB_CLI=$(TEST_CLI); fi
+	  $(MAKE) --no-print-directory web-test-ci WEB_CLI=$(TEST_CLI); fi
 	@bash scripts/phase.sh end
 
 # The native CLI's fixtures before the tests run: tests/wasm/engine.rs also

@@ -8,6 +8,7 @@
 #   make single      dist/wheelrail-offline.html: the site as one file that runs from file://, offline
 #   make web-serve   build, then serve www/ on http://127.0.0.1:$(PORT)/ (PORT=8080 by default)
 #   make web-test    wasm-bindgen tests on node (against native fixtures) + browser end-to-end tests (on dist/)
+#   make web-test-ci the same, as make test runs it: the wasm tests beside the site's build, then the browsers
 #   make web-test-firefox  the Firefox smoke suite alone (web-test-e2e runs it with the others)
 #   make web-measure print the page's speed and size figures (headless chromium)
 #   make web-compare OLD=dir [NEW=www]   the page's speed of two builds side by side, as ratios
@@ -42,7 +43,7 @@ WEB_VENDORED  := $(WEB_NODE_MODULES)/marked/lib/marked.esm.js:marked.esm.js \
                  $(WEB_NODE_MODULES)/temml/dist/Temml.woff2:Temml.woff2
 DIST          ?= dist
 
-.PHONY: web-tools web-build web-model web-lessons web-serve web-test web-test-wasm web-test-e2e web-fixtures web-measure web-compare dist single
+.PHONY: web-tools web-build web-model web-lessons web-serve web-test web-test-wasm web-test-e2e web-test-browsers web-test-ci web-fixtures web-measure web-compare dist single
 
 web-tools:
 	bash scripts/install-web-tools.sh
@@ -126,6 +127,10 @@ web-test-wasm: web-fixtures
 
 # The browser tests run on dist/, the site as published, served by a plain static server.
 web-test-e2e: dist single web-fixtures
+	@$(MAKE) --no-print-directory web-test-browsers
+
+# The browser tests alone, on a dist/ already built.
+web-test-browsers:
 	@bash scripts/phase.sh "browsers: the page's end-to-end tests"
 	cd tests/e2e && WHEELRAIL_WWW=$(abspath $(DIST)) WHEELRAIL_CLI="$(WEB_CLI)" $(WEB_NODE) --test --test-concurrency=1 *.test.mjs
 
@@ -136,6 +141,13 @@ web-test-firefox: dist web-fixtures
 	cd tests/e2e && WHEELRAIL_WWW=$(abspath $(DIST)) $(WEB_NODE) --test --test-concurrency=1 firefox.test.mjs
 
 web-test: web-test-wasm web-test-e2e
+
+# make test's order: the wasm tests on node while the site is built, two jobs at once (each
+# mostly one core: the test binary's LTO link and node; wasm-bindgen and wasm-opt), their
+# output kept whole a target; then the browser tests with the machine to themselves.
+web-test-ci:
+	$(MAKE) --no-print-directory -j2 --output-sync=target web-test-wasm single
+	@$(MAKE) --no-print-directory web-test-browsers
 
 web-measure: web-build
 	$(WEB_NODE) tests/e2e/measure.mjs
