@@ -198,11 +198,19 @@ test('Cancel while the feed runs and points run ahead keeps exactly the batches 
   assert.deepEqual(fx.rounds, [30, 129, 129]);
   const page = await openPage(env.context, env.url);
   await ready(page);
-  const run = page.evaluate((c) => window.wheelrail.run(c), { preset: 'sleeper_distance', adaptive: true, set: { t_end: 0.5 }, max_runs: 5000, samples: 50000 });
-  // every run of the third batch is in and the fit worker is checking (feeding) it
-  await page.waitForFunction(() => /^refining: 304 of ≤ 5000 runs, error .*; checking the batch$/.test(document.getElementById('status').textContent), null, { timeout: 120000, polling: 'raf' });
-  await page.click('#cancel');
-  const summary = await run;
+  // Once every run of the third batch is in and the fit worker is checking (feeding) it, the page
+  // itself clicks Cancel, in the status change's own task: a click from here, a round trip later,
+  // could land batches afterwards on a loaded machine (it once landed after the study had ended).
+  await page.evaluate(() => {
+    const status = document.getElementById('status');
+    const feeding = /^refining: 304 of ≤ 5000 runs, error .*; checking the batch$/;
+    new MutationObserver((_, observer) => {
+      if (!feeding.test(status.textContent)) return;
+      observer.disconnect();
+      document.getElementById('cancel').click();
+    }).observe(status, { childList: true, characterData: true, subtree: true });
+  });
+  const summary = await page.evaluate((c) => window.wheelrail.run(c), { preset: 'sleeper_distance', adaptive: true, set: { t_end: 0.5 }, max_runs: 5000, samples: 50000 });
   assert.equal(summary.complete, false, 'stopped, not finished');
   // The click lands during the third feed, or, when that feed ends first (a race the test cannot
   // close), early in the fourth batch, whose leading runs are then fed as a batch cut short. Either

@@ -115,7 +115,9 @@ test('a card’s link opens its case and output in the simulator', async () => {
   const href = await page.getAttribute('[data-figure="4.53"] a.open', 'href');
   assert.match(href, /^index\.html\?/);
   await page.goto(new URL(href, env.url + 'gallery.html').href);
-  await page.waitForFunction(() => window.wheelrail && /^Done/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
+  // the case's first picture is drawn (its refinement, two inputs, may go on: not this test's)
+  await page.waitForFunction(() => window.wheelrail && window.wheelrail.firstRun);
+  await page.evaluate(() => window.wheelrail.firstRun);
   const st = await page.evaluate(() => window.wheelrail.getState());
   assert.equal(st.preset, 'a+b');
   assert.deepEqual(st.uncertain.map((u) => [u.id, u.delta, u.alpha]), [['a', 0.5, 1], ['b', 0.5, 1]]);

@@ -25,7 +25,8 @@ async function tabTo(page, id, max = 120) {
 }
 
 test('a whole study can be done from the keyboard', async () => {
-  const page = await openPage(env.context, env.url);
+  // the paper's method alone (adaptive=0): the keys are this test's subject, not a two-input refinement
+  const page = await openPage(env.context, env.url + '?adaptive=0');
   await page.waitForFunction(() => window.wheelrail && window.wheelrail.ready);
   await page.waitForFunction(() => /^Done/.test(document.getElementById('status').textContent), null, { timeout: 60000 });
   // the first stop is the skip link, the next the preset

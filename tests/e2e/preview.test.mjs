@@ -44,7 +44,8 @@ const colourCount = (page, [r, g, b]) =>
 const GREY = [0x9a, 0x9a, 0x9a]; // src/charts/series.rs REFERENCE
 
 test('every parameter has a slider beside its number field; preview redraws the time series and marks the study stale', async () => {
-  const page = await openPage(env.context, env.url);
+  // the paper's method alone (adaptive=0): the rerun from the notice need not refine
+  const page = await openPage(env.context, env.url + '?adaptive=0');
   await loaded(page);
   const missing = await page.evaluate(() => {
     const ids = [...document.querySelectorAll('.uparam')].map((r) => r.dataset.param);
