@@ -1,8 +1,9 @@
 # Web page: the engine compiled to wasm, served from www/ (included by the Makefile).
 #   make web-tools   install the wasm target, wasm-bindgen-cli (= Cargo.lock), chromium, e2e node packages
 #   make web-build   cargo build the cdylib for wasm32 + wasm-bindgen (+ wasm-opt) into www/pkg (settings:
-#                    wasm-pack.toml); copies what the model page needs into www/ (web-model) and
-#                    the lessons into www/lessons/ (web-lessons)
+#                    wasm-pack.toml); the default view's first picture computed by that engine into
+#                    www/first-picture.bin (scripts/first-picture.mjs); copies what the model page
+#                    needs into www/ (web-model) and the lessons into www/lessons/ (web-lessons)
 #   make dist        the built page as static files in dist/ (every top-level www/ file, pkg/, vendor/,
 #                    lessons/)
 #   make single      dist/wheelrail-offline.html: the site as one file that runs from file://, offline
@@ -54,6 +55,7 @@ web-build:
 ifeq ($(WEB_OPT),true)
 	$(WEB_WASM_OPT) $(WEB_OPT_FLAGS) -o $(WEB_OUT_DIR)/wheelrail_bg.wasm $(WEB_OUT_DIR)/wheelrail_bg.wasm
 endif
+	$(WEB_NODE) scripts/first-picture.mjs www
 	@$(MAKE) --no-print-directory web-model
 	@$(MAKE) --no-print-directory web-lessons
 	@echo "web-build: $(WEB_OUT_DIR)/wheelrail_bg.wasm $$(wc -c < $(WEB_OUT_DIR)/wheelrail_bg.wasm) bytes, $$(gzip -9c $(WEB_OUT_DIR)/wheelrail_bg.wasm | wc -c) gzipped"

@@ -16,7 +16,8 @@ import { chartsOf, drawSimulator, drawChart, SIMULATOR_CANVASES } from './charts
 import { download, setDownloads } from './exports.js';
 import { DEFAULTS, clone, normalize, toQuery, fromQuery, toConfig, fromConfig } from './state.js';
 import { embedChart, embedRefusal, embedRuns, nominalOnly, drawNominal, tell, tellRunState, embedQuery } from './embed.js';
-import { describeCharts } from './chart-text.js';
+import { describeCharts, describeHeatmap } from './chart-text.js';
+import { FirstPicture } from './first-picture.js';
 
 let LOO_WARN = 0.05; // replaced by the engine's study::LOO_WARNING
 
@@ -27,6 +28,7 @@ let state = normalize(DEFAULTS);
 let lastRun = null; // { job, charts, config, summary, mc } of the last finished run (its data lives in the fit worker)
 let running = null; // { cancel } while a run (simulations and fit) or a Monte Carlo check is in flight
 let previewer = null; // the preview worker (preview.js), started by startPreviewer()
+let prepaint = null; // the load's first picture (first-picture.js): the build-time one, checked
 let startPreviewer = () => null;
 // The preview's picture: the run the time-series chart shows ({run, set, output}), the pinned one,
 // and whether the chart shows the preview or the study.
@@ -56,6 +58,11 @@ async function main() {
   compiling.then(() => performance.mark('wheelrail-compiled'));
   ({ pool, fitter } = startWorkers(compiling));
   const loaded = await loadEngine(compiling);
+  // the default view's picture computed at build time by this engine, drawn at once if its file
+  // is in (else when it comes), checked against the study computed below (first-picture.js)
+  prepaint = new FirstPicture($('pdf-heatmap'));
+  window.wheelrail.firstPicture = prepaint.promise;
+  prepaint.show(showBuildPicture);
   presets = loaded.presets;
   if (Number.isFinite(loaded.info.loo_warning)) LOO_WARN = loaded.info.loo_warning;
   buildControls(loaded.info);
@@ -75,7 +82,7 @@ async function main() {
   wireEvents();
   window.wheelrail.startup_ms = performance.now() - t0;
   window.wheelrail.interactive_at_ms = performance.now(); // since navigation start
-  setStatus('Ready.');
+  setStatus(prepaint.state === 'shown' ? `Ready. ${BUILD_PICTURE}; the page computes it now to check it.` : 'Ready.');
   api.resolve();
   // A first picture (or the view the link describes) without a click; its summary is
   // wheelrail.firstRun (null if something newer took over), its span marked for traces. With the
@@ -87,6 +94,7 @@ async function main() {
   const firstShown = new Promise((resolve) => (shown = resolve));
   const first = refused ? Promise.reject(new Error(refused)) : firstPicture(shown, loaded.info.outputs.map((o) => o.id));
   first.then(shown, () => shown(null)); // the paper's method alone: its end is its first picture
+  first.finally(stopBuildPicture).catch(() => {});
   window.wheelrail.firstRun = firstShown.then((s) => (s && performance.mark('wheelrail-first-run-end'), s));
   window.wheelrail.firstRefined = first.then(
     (s) => (s.picture === 'adaptive' || s.cancelled ? s : null),
@@ -110,7 +118,25 @@ function firstPicture(onFirst, outputIds) {
         throw err;
       },
     );
-  return embedRuns(nominalOnly ? nominal : () => runState(state, { onFirst }), () => (nominalOnly ? pool.cancel() : cancel()));
+  return embedRuns(nominalOnly ? nominal : () => runState(state, { onFirst, prepaint }), () => (nominalOnly ? pool.cancel() : cancel()));
+}
+
+const BUILD_PICTURE = 'The picture shown was computed at build time by this engine';
+
+/** The build-time picture is drawn (first-picture.js): what the page says of it until it is checked. */
+function showBuildPicture() {
+  $('heatmap-note').textContent = "the paper's surrogate, computed at build time by this engine; the page is computing it to check it…";
+  $('heatmap-note').className = 'note build';
+  describeHeatmap(prepaint.charts, 'Computed at build time by this engine, not yet checked against the page’s own computation: ');
+  setStatus(`${BUILD_PICTURE}; checking it…`);
+}
+
+/** The load's study is over (or stopped): a build-time picture never checked says so. */
+function stopBuildPicture() {
+  prepaint.stop();
+  if (prepaint.state !== 'stopped' || running) return;
+  $('heatmap-note').textContent = "the paper's surrogate, computed at build time by this engine; not checked: the study was stopped";
+  $('heatmap-note').className = 'note';
 }
 
 /** The page cannot show its link: the error, and (in an embed) the parent is told. */
@@ -248,8 +274,8 @@ function wireButtons() {
 
 // ---------------------------------------------------------------- charts
 /** A finished study's charts; the time series becomes the study's again. */
-function drawAll(charts, { keepPreview = false } = {}) {
-  const skip = keepPreview && preview.owner === 'preview' ? ['series'] : [];
+function drawAll(charts, { keepPreview = false, heatmap = true } = {}) {
+  const skip = (keepPreview && preview.owner === 'preview' ? ['series'] : []).concat(heatmap ? [] : ['heatmap']);
   if (!skip.length) {
     preview.owner = 'study';
     const note = 'deterministic, mean ± std';
@@ -263,6 +289,7 @@ function redraw() {
   try {
     const charts = running && running.shown ? running.shown : lastRun && !running ? lastRun.charts : null;
     if (charts) drawSimulator(charts, LOO_WARN, { mc: !running && !$('mc-plot').hidden, skip: preview.owner === 'preview' ? ['series'] : [] });
+    else if (prepaint) prepaint.redraw(); // the build-time picture, before the computed one
     if (preview.owner === 'preview' && preview.shown) drawShown();
   } catch (err) {
     showError(err.message);
@@ -384,24 +411,25 @@ async function setState(partial) {
   return runState(next);
 }
 
-async function runState(s, { onFirst = null } = {}) {
+async function runState(s, { onFirst = null, prepaint = null } = {}) {
   const st = normalize(s);
-  return runConfig(toConfig(st), { viewState: st, onFirst });
+  return runConfig(toConfig(st), { viewState: st, onFirst, prepaint });
 }
 
 /** Runs one study (a StudyRun, www/run.js) and shows it; resolves to the summary of the page's
  *  interface or rejects with the engine's Error. An adaptive study's first picture's summary goes
  *  to `onFirst`. */
-async function runConfig(config, { fromApi = false, viewState = null, onFirst = null } = {}) {
+async function runConfig(config, { fromApi = false, viewState = null, onFirst = null, prepaint = null } = {}) {
   if (running) running.abort ? running.abort() : running.cancel(); // a newer run: the older stops at once
   clearError();
-  const run = new StudyRun({ pool, fitter, config, heatmap: $('pdf-heatmap') });
+  // no provisional heatmap over a build-time picture (the load's run, `prepaint`)
+  const run = new StudyRun({ pool, fitter, config, heatmap: prepaint && prepaint.expected ? null : $('pdf-heatmap') });
   run.on('state', (d) => onRunState(run, d, { config, fromApi, viewState }));
   run.on('state', (d) => tellRunState(run, d, pool.size));
   run.on('error', ({ error }) => tell('wheelrail:error', { error: error.message }));
-  run.on('progress', showProgress);
-  run.on('picture', showRunPicture);
-  run.on('summary', (d) => showRunSummary(d, onFirst));
+  run.on('progress', (d) => showProgress(d, prepaint));
+  run.on('picture', (d) => showRunPicture(d, prepaint));
+  run.on('summary', (d) => showRunSummary(d, onFirst, prepaint));
   run.on('error', showRunError);
   return run.start();
 }
@@ -449,21 +477,24 @@ function showRunStart({ S, Q, cond, adaptive }) {
   $('quality').className = 'quality';
 }
 
-function showProgress({ value, max, status }) {
+function showProgress({ value, max, status }, prepaint) {
   if (max !== undefined) $('progress').max = max;
   if (value !== undefined) $('progress').value = value;
-  if (status !== undefined) setStatus(status);
+  if (status !== undefined) setStatus(prepaint && prepaint.state === 'shown' ? `${status} (checking the picture computed at build time)` : status);
 }
 
 /** A run's picture: the provisional heatmap's note, the paper's first picture, or the final one,
- *  which becomes the page's last run (its data held by the fit worker's `job`). */
-function showRunPicture(d) {
+ *  which becomes the page's last run (its data held by the fit worker's `job`). The load's first
+ *  computed picture is checked against a build-time one on screen (`prepaint`), whose heatmap is
+ *  not drawn again when it is the same bits. */
+function showRunPicture(d, prepaint) {
   if (d.kind === 'provisional') {
     $('heatmap-note').textContent = `provisional: histogram of ${d.note} of ${d.total} runs so far`;
     $('heatmap-note').className = 'note provisional';
     return;
   }
-  if (d.kind === 'paper') return drawAll(d.charts);
+  const heatmap = !prepaint || !d.charts || prepaint.check(d.charts).redraw;
+  if (d.kind === 'paper') return (drawAll(d.charts, { heatmap }), prepaint && prepaint.drawn());
   if (lastRun) lastRun.charts.free();
   lastRun = { job: d.job, gen: d.generation, charts: d.charts, config: d.config, summary: null };
   fitter.call('keep', { job: d.job }).catch(() => {});
@@ -471,7 +502,8 @@ function showRunPicture(d) {
   // a layout), and only where they change something
   try {
     // a refinement stopped by a drag leaves the time series to the preview being dragged
-    if (d.draw) drawAll(d.charts, { keepPreview: d.stoppedBy === 'preview' });
+    if (d.draw) drawAll(d.charts, { keepPreview: d.stoppedBy === 'preview', heatmap });
+    if (d.draw && prepaint) prepaint.drawn();
   } finally {
     $('cancel').disabled = true;
     if (!$('mc-plot').hidden) $('mc-plot').hidden = true;
@@ -479,18 +511,30 @@ function showRunPicture(d) {
   }
 }
 
-function showRunSummary({ summary, first, status }, onFirst) {
+function showRunSummary({ summary, first, status }, onFirst, prepaint) {
+  if (prepaint && prepaint.verdict) summary.first_picture = prepaint.verdict;
   if (first) {
     showSummary(summary);
+    showVerdict(summary);
     if (onFirst) onFirst(summary);
     return;
   }
   lastRun.summary = summary;
   showSummary(summary);
+  showVerdict(summary);
   showStale();
   setStatus(status);
   $('mc-run').disabled = false;
   setDownloads(true);
+}
+
+/** What the check of a build-time picture found (the summary's first_picture), beside the heatmap
+ *  and in the status; the console has a mismatch's first differing number (first-picture.js). */
+function showVerdict(s) {
+  if (!s.first_picture || s.first_picture === 'engine' || s.picture === 'adaptive') return;
+  const same = s.first_picture === 'build, verified';
+  $('heatmap-note').textContent += same ? '; the picture computed at build time is this one, bit for bit' : '; the picture computed at build time differed from this one: redrawn (see the console)';
+  setStatus(`${same ? 'Checked: the picture computed at build time is the page’s own, bit for bit.' : 'The picture computed at build time differed from the page’s own: redrawn from it.'} ${$('status').textContent}`);
 }
 
 function showRunError({ error, status, during }) {

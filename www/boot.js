@@ -28,7 +28,8 @@ export function workersAsked(q) {
  *  runs before, so neither does the boot job below. */
 export const LAZY = query.get('lazy') === '1';
 /** An embed of a deterministic chart shows the nominal run alone (embed.js), not the study. */
-const NOMINAL_ONLY = query.has('embed') && query.get('embed') !== '0' && ['time-series', 'fft-plot'].includes(query.get('chart'));
+const EMBED = query.has('embed') && query.get('embed') !== '0';
+const NOMINAL_ONLY = EMBED && ['time-series', 'fft-plot'].includes(query.get('chart'));
 
 /** Compiles the engine; resolves to the WebAssembly.Module. */
 export async function compileEngine() {
@@ -88,14 +89,30 @@ if (bootStudy) {
   }, () => {});
 }
 
-function firstConfig() {
+function firstConfig(search = location.search) {
   try {
     // an adaptive study whose first picture is the paper's method's runs that one first (run.js)
-    const s = normalize(fromQuery(location.search).partial);
+    const s = normalize(fromQuery(search).partial);
     return paperFirst(s) ? paperConfig(toConfig(s)) : toConfig(s);
   } catch {
     return null; // the page will say what is wrong with the link
   }
+}
+
+/** The default view's first picture, computed at build time by this engine
+ *  (scripts/first-picture.mjs): on the simulator, outside an embed, when the study the link
+ *  describes is the default view's (no view state, or one equal to the defaults), its file is
+ *  fetched here, beside the engine; `promise` resolves to its bytes (an ArrayBuffer, also kept
+ *  in `bytes` once in) or to null when the site has none. null on any other visit.
+ *  first-picture.js reads, draws and checks it. */
+export const buildPicture = bootStudy && !EMBED && JSON.stringify(bootStudy) === JSON.stringify(firstConfig('')) ? fetchPicture() : null;
+
+function fetchPicture() {
+  const picture = { bytes: null, promise: null };
+  // the inline script's fetch (index.html), started as the page is parsed, if it made one
+  const fetched = inline && inline.picture ? inline.picture : fetch(new URL('./first-picture.bin', import.meta.url)).then((r) => (r.ok ? r.arrayBuffer() : null));
+  picture.promise = fetched.then((bytes) => (picture.bytes = bytes), () => null);
+  return picture;
 }
 
 /** The worker `name` running `script`: the one started here if it is still untaken (early), else a

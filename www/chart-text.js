@@ -41,6 +41,20 @@ export function describeCharts(charts, looThreshold) {
   lastHeatmap = texts['pdf-heatmap'] || '';
 }
 
+/** The heatmap's text alone, after `prefix`: the build-time first picture's (first-picture.js),
+ *  whose other charts are not drawn yet. */
+export function describeHeatmap(charts, prefix = '') {
+  let text;
+  try {
+    text = charts.describe(NaN)['pdf-heatmap'];
+  } catch {
+    return;
+  }
+  if (typeof text !== 'string') return;
+  lastHeatmap = prefix + text;
+  put('pdf-heatmap', lastHeatmap);
+}
+
 function followProvisionalHeatmap() {
   const note = document.getElementById('heatmap-note');
   if (!note) return;

@@ -24,6 +24,8 @@ use crate::charts;
 use crate::error::{Error, Result};
 use crate::model::Output;
 
+mod heatmap;
+
 /// Upper end of the spectrum's axis: the paper's lines (6.9, 33.3, 40 Hz) lie below 50 Hz.
 const F_MAX_HZ: f64 = 100.0;
 

@@ -723,6 +723,9 @@ fn decode_mc(output: Output, recorded: &[Output], flat: &[f64]) -> Result<Trajec
 pub struct Charts {
     data: ChartData,
     mc: Option<McChart>,
+    /// Built from the heatmap's numbers alone (`fromHeatmap`): only the
+    /// heatmap draws.
+    heatmap_only: bool,
 }
 
 #[wasm_bindgen]
@@ -732,7 +735,39 @@ impl Charts {
         Ok(Charts {
             data: ChartData::unpack(meta, data).map_err(js_err)?,
             mc: None,
+            heatmap_only: false,
         })
+    }
+    /// Charts of the heatmap alone, from `heatmapData()`'s numbers (the
+    /// page's build-time first picture): only `drawHeatmap` draws them.
+    #[wasm_bindgen(js_name = fromHeatmap)]
+    pub fn from_heatmap(meta: &str, data: &[f64]) -> JsResult<Charts> {
+        Ok(Charts {
+            data: ChartData::unpack_heatmap(meta, data).map_err(js_err)?,
+            mc: None,
+            heatmap_only: true,
+        })
+    }
+    /// The heatmap's numbers, `{meta, data}`: two studies' are equal, bit
+    /// for bit, exactly when their heatmaps draw the same.
+    #[wasm_bindgen(js_name = heatmapData)]
+    pub fn heatmap_data(&self) -> JsResult<JsValue> {
+        let (meta, data) = self.data.pack_heatmap();
+        packed(&meta, &data)
+    }
+    #[wasm_bindgen(getter, js_name = heatmapOnly)]
+    pub fn is_heatmap_only(&self) -> bool {
+        self.heatmap_only
+    }
+    /// The whole chart data, or the refusal of a heatmap-only `Charts`.
+    fn whole(&self, chart: &str) -> JsResult<&ChartData> {
+        if self.heatmap_only {
+            return Err(js_err(Error::new(
+                chart,
+                "these charts hold the heatmap's numbers alone",
+            )));
+        }
+        Ok(&self.data)
     }
     /// The Monte Carlo chart's numbers (`mcChartData()`), or clears them with null/undefined.
     #[wasm_bindgen(js_name = setMonteCarlo)]
@@ -764,25 +799,25 @@ impl Charts {
     }
     #[wasm_bindgen(js_name = drawSeries)]
     pub fn draw_series(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
-        self.data
+        self.whole("time-series")?
             .draw_series(&canvas_area(canvas).map_err(js_err)?, dpr)
             .map_err(js_err)
     }
     #[wasm_bindgen(js_name = drawFft)]
     pub fn draw_fft(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
-        self.data
+        self.whole("fft-plot")?
             .draw_fft(&canvas_area(canvas).map_err(js_err)?, dpr)
             .map_err(js_err)
     }
     #[wasm_bindgen(js_name = drawSobol)]
     pub fn draw_sobol(&self, canvas: HtmlCanvasElement, dpr: f64) -> JsResult<()> {
-        self.data
+        self.whole("sobol-plot")?
             .draw_sobol(&canvas_area(canvas).map_err(js_err)?, dpr)
             .map_err(js_err)
     }
     #[wasm_bindgen(js_name = drawLoo)]
     pub fn draw_loo(&self, canvas: HtmlCanvasElement, dpr: f64, threshold: f64) -> JsResult<()> {
-        self.data
+        self.whole("loo-plot")?
             .draw_loo(&canvas_area(canvas).map_err(js_err)?, dpr, threshold)
             .map_err(js_err)
     }
@@ -794,7 +829,7 @@ impl Charts {
             chart_svg::size("width", width).map_err(js_err)?,
             chart_svg::size("height", height).map_err(js_err)?,
         );
-        chart_svg::svg(&self.data, chart, size).map_err(js_err)
+        chart_svg::svg(self.whole("svg")?, chart, size).map_err(js_err)
     }
     /// Each chart's text alternative (what it shows and its key numbers),
     /// `{"pdf-heatmap": "…", "time-series": "…", …}`, written from the same
