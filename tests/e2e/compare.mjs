@@ -10,8 +10,11 @@
 // `make web-build` at the commit to compare against).
 //   FIRST=1 node tests/e2e/compare.mjs OLD NEW   the load's own first run instead: alternating loads
 // of `?preset=marr&u=marr:0.5:1`, each in a fresh browser context (empty caches: a first visit),
-// timing the first picture (wheelrail.firstRun: with the adaptive default, the paper's picture
-// before the refinement) and navigation start -> its end (the mark wheelrail-first-run-end).
+// timing the first computed study (wheelrail.firstRun: with the adaptive default, the paper's
+// picture before the refinement), navigation start -> its end (done_ms, the mark
+// wheelrail-first-run-end), and beside it the first heatmap drawn (picture_ms:
+// wheelrail.firstPicture, the build-time picture where the page draws one; a build without it:
+// its first computed study).
 //   THROTTLE=4 FIRST=1 node tests/e2e/compare.mjs OLD NEW   the same with Chromium's CPU throttling
 // (CDP Emulation.setCPUThrottlingRate, set on each page before its goto): a slow laptop's main thread.
 // FIRST also gives cpu_ms, the CPU the browser (every process of it, from /proc) spent from the
@@ -124,7 +127,9 @@ async function compareFirstRuns() {
         await page.waitForFunction(() => window.wheelrail && window.wheelrail.firstRun, null, { timeout: 60000, polling: 50 });
         const load = await page.evaluate(async () => {
           const s = await window.wheelrail.firstRun;
-          return { done_ms: performance.getEntriesByName('wheelrail-first-run-end')[0].startTime, ready_ms: window.wheelrail.interactive_at_ms, elapsed_ms: s.elapsed_ms };
+          const done_ms = performance.getEntriesByName('wheelrail-first-run-end')[0].startTime;
+          const p = window.wheelrail.firstPicture ? await window.wheelrail.firstPicture : null;
+          return { done_ms, picture_ms: p ? p.ms : done_ms, source: p ? p.source : 'engine', ready_ms: window.wheelrail.interactive_at_ms, elapsed_ms: s.elapsed_ms };
         });
         const cpu_ms = cpuSince(cpu0);
         const m = Object.fromEntries((await cdp.send('Performance.getMetrics')).metrics.map((x) => [x.name, x.value]));
@@ -134,11 +139,12 @@ async function compareFirstRuns() {
       }
     }
     console.log(`the load's first run (marr), ${rounds} alternating first visits per build${throttle > 1 ? `, CPU throttled ${throttle}×` : ''} (medians; load average ${os.loadavg().map((x) => x.toFixed(2)).join(' ')})`);
-    for (const f of ['elapsed_ms', 'ready_ms', 'done_ms', 'cpu_ms', 'main_cpu_ms', 'layout_ms', 'script_ms']) {
+    for (const f of ['elapsed_ms', 'ready_ms', 'picture_ms', 'done_ms', 'cpu_ms', 'main_cpu_ms', 'layout_ms', 'script_ms']) {
       const [a, b] = loads.map((l) => median(l.map((x) => x[f])));
       console.log(`  ${f.padEnd(15)} ${a.toFixed(0).padStart(8)} -> ${b.toFixed(0).padStart(8)}   (× ${(b / a).toFixed(3)})`);
     }
-    loads.forEach((l, i) => console.log(`  ${i ? 'new' : 'old'} ${roots[i]}: ready ${l.map((x) => x.ready_ms.toFixed(0)).join(' ')}; drawn ${l.map((x) => x.done_ms.toFixed(0)).join(' ')}`));
+    loads.forEach((l, i) => console.log(`  ${i ? 'new' : 'old'} ${roots[i]}: ready ${l.map((x) => x.ready_ms.toFixed(0)).join(' ')}; first picture ${l.map((x) => `${x.picture_ms.toFixed(0)}${x.source === 'build' ? 'b' : ''}`).join(' ')}; computed study ${l.map((x) => x.done_ms.toFixed(0)).join(' ')}`));
+    console.log('  (picture_ms: the first heatmap, b where it was the build-time picture; done_ms: the first computed study drawn)');
   } finally {
     await browser.close();
     for (const s of servers) await s.close();
