@@ -58,11 +58,8 @@ async function main() {
   compiling.then(() => performance.mark('wheelrail-compiled'));
   ({ pool, fitter } = startWorkers(compiling));
   const loaded = await loadEngine(compiling);
-  // the default view's picture computed at build time by this engine, drawn at once if its file
-  // is in (else when it comes), checked against the study computed below (first-picture.js)
   prepaint = new FirstPicture($('pdf-heatmap'));
   window.wheelrail.firstPicture = prepaint.promise;
-  prepaint.show(showBuildPicture);
   presets = loaded.presets;
   if (Number.isFinite(loaded.info.loo_warning)) LOO_WARN = loaded.info.loo_warning;
   buildControls(loaded.info);
@@ -82,8 +79,12 @@ async function main() {
   wireEvents();
   window.wheelrail.startup_ms = performance.now() - t0;
   window.wheelrail.interactive_at_ms = performance.now(); // since navigation start
-  setStatus(prepaint.state === 'shown' ? `Ready. ${BUILD_PICTURE}; the page computes it now to check it.` : 'Ready.');
+  setStatus('Ready.');
   api.resolve();
+  // the default view's picture computed at build time by this engine, drawn now if its file is
+  // in (else when it comes), checked against the study computed below (first-picture.js): after
+  // the controls, whose layout its canvas's size then includes, before the run's start
+  prepaint.show(showBuildPicture);
   // A first picture (or the view the link describes) without a click; its summary is
   // wheelrail.firstRun (null if something newer took over), its span marked for traces. With the
   // adaptive study (the default) that picture is the paper's surrogate, and the refinement that
