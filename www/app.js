@@ -60,6 +60,7 @@ async function main() {
   const loaded = await loadEngine(compiling);
   prepaint = new FirstPicture($('pdf-heatmap'));
   window.wheelrail.firstPicture = prepaint.promise;
+  await prepaint.arrival(PICTURE_WAIT_MS);
   presets = loaded.presets;
   if (Number.isFinite(loaded.info.loo_warning)) LOO_WARN = loaded.info.loo_warning;
   buildControls(loaded.info);
@@ -123,6 +124,10 @@ function firstPicture(onFirst, outputIds) {
 }
 
 const BUILD_PICTURE = 'The picture shown was computed at build time by this engine';
+// How long the load waits, once its engine is up, for the build-time picture's file (fetched as
+// the page was parsed, so it is normally in by then) before it goes on without: then it is drawn
+// when it comes, unless the computed picture came first.
+const PICTURE_WAIT_MS = 200;
 
 /** The build-time picture is drawn (first-picture.js): what the page says of it until it is checked. */
 function showBuildPicture() {

@@ -111,7 +111,7 @@ function fetchPicture() {
   const picture = { bytes: null, promise: null };
   // the inline script's fetch (index.html), started as the page is parsed, if it made one
   const fetched = inline && inline.picture ? inline.picture : fetch(new URL('./first-picture.bin', import.meta.url)).then((r) => (r.ok ? r.arrayBuffer() : null));
-  picture.promise = fetched.then((bytes) => (picture.bytes = bytes), () => null);
+  picture.promise = fetched.then((bytes) => (performance.mark('wheelrail-first-picture-fetched'), (picture.bytes = bytes)), () => null);
   return picture;
 }
 

@@ -55,6 +55,14 @@ export class FirstPicture {
     this.promise = new Promise((resolve) => (this.resolve = resolve));
   }
 
+  /** Resolves once the build-time picture's file is in (its bytes reach this thread in tasks of
+   *  their own, which a busy thread may run late), or after `ms` (then show() draws it when it
+   *  comes); at once when none is coming or it is in. */
+  arrival(ms) {
+    if (this.state !== 'waiting' || buildPicture.bytes) return Promise.resolve();
+    return Promise.race([buildPicture.promise, new Promise((resolve) => setTimeout(resolve, ms))]);
+  }
+
   /** Whether a build-time picture is, or may soon be, on screen (the run draws no provisional one). */
   get expected() {
     return this.state === 'waiting' || this.state === 'shown';
