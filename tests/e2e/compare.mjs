@@ -17,6 +17,8 @@
 // its first computed study).
 //   THROTTLE=4 FIRST=1 node tests/e2e/compare.mjs OLD NEW   the same with Chromium's CPU throttling
 // (CDP Emulation.setCPUThrottlingRate, set on each page before its goto): a slow laptop's main thread.
+//   QUERY='?preset=marr&seed=2' FIRST=1 node tests/e2e/compare.mjs OLD NEW   another link's first visit
+// (a view other than the default's: no build-time picture).
 // FIRST also gives cpu_ms, the CPU the browser (every process of it, from /proc) spent from the
 // goto to the first picture: the work itself, which moves less with the machine's load than the wall
 // clock; main_cpu_ms the page's main thread's CPU until then (CDP Performance.getMetrics' ThreadTime),
@@ -123,7 +125,7 @@ async function compareFirstRuns() {
         if (throttle > 1) await cdp.send('Emulation.setCPUThrottlingRate', { rate: throttle });
         await cdp.send('Performance.enable');
         const cpu0 = browserCpu();
-        await page.goto(servers[i].url + '?preset=marr&u=marr:0.5:1');
+        await page.goto(servers[i].url + (process.env.QUERY ?? '?preset=marr&u=marr:0.5:1'));
         await page.waitForFunction(() => window.wheelrail && window.wheelrail.firstRun, null, { timeout: 60000, polling: 50 });
         const load = await page.evaluate(async () => {
           const s = await window.wheelrail.firstRun;
