@@ -540,7 +540,7 @@ function showVerdict(s) {
   if (!s.first_picture || s.first_picture === 'engine' || s.picture === 'adaptive') return;
   const same = s.first_picture === 'build, verified';
   $('heatmap-note').textContent += same ? '; the picture computed at build time is this one, bit for bit' : '; the picture computed at build time differed from this one: redrawn (see the console)';
-  setStatus(`${same ? 'Checked: the picture computed at build time is the page’s own, bit for bit.' : 'The picture computed at build time differed from the page’s own: redrawn from it.'} ${$('status').textContent}`);
+  setStatus(`${$('status').textContent} (${same ? 'checked: the picture computed at build time is the page’s own, bit for bit' : 'the picture computed at build time differed from the page’s own: redrawn from it'})`);
 }
 
 function showRunError({ error, status, during }) {
