@@ -230,6 +230,33 @@ mod js_only {
         assert!(message(Charts::new(&meta, &[1e300]).err().unwrap()).starts_with("charts"));
     }
 
+    /// The build-time first picture's path (www/first-picture.js): the heatmap's numbers of a
+    /// study read back into a `Charts` of the heatmap alone, which gives the same numbers again
+    /// and refuses the other charts by name; a cut file is refused.
+    #[wasm_bindgen_test]
+    fn the_heatmaps_numbers_make_charts_of_the_heatmap_alone() {
+        use wheelrail::wasm::Charts;
+        let packed = |o: &JsValue| {
+            let data = js_sys::Float64Array::from(get(o, "data")).to_vec();
+            (get(o, "meta").as_string().expect("meta"), data)
+        };
+        let (meta, data) = packed(&marr_fitted().chart_data().expect("chart data"));
+        let whole = Charts::new(&meta, &data).expect("charts");
+        let (hm, hd) = packed(&whole.heatmap_data().expect("heatmap data"));
+        assert!(hd.len() < data.len(), "{} of {} numbers", hd.len(), data.len());
+        let alone = Charts::from_heatmap(&hm, &hd).expect("reads back");
+        assert!(alone.is_heatmap_only() && !whole.is_heatmap_only());
+        assert_eq!(packed(&alone.heatmap_data().unwrap()), (hm.clone(), hd.clone()));
+        let e = message(alone.svg("series", 640.0, 360.0).err().unwrap());
+        assert!(
+            e.starts_with("svg: these charts hold the heatmap's numbers alone"),
+            "{e}"
+        );
+        assert!(whole.svg("series", 640.0, 360.0).is_ok());
+        let cut = &hd[..hd.len() - 1];
+        assert!(message(Charts::from_heatmap(&hm, cut).err().unwrap()).starts_with("charts"));
+    }
+
     /// The page's fit: pdfInputs in the fit worker, pdfPart in other
     /// workers' Studies of the same config, finishFit; the same report and
     /// chart data as `fit` in one piece. Broken parts are refused by name.
