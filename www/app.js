@@ -60,7 +60,6 @@ async function main() {
   const loaded = await loadEngine(compiling);
   prepaint = new FirstPicture($('pdf-heatmap'));
   window.wheelrail.firstPicture = prepaint.promise;
-  await prepaint.arrival(PICTURE_WAIT_MS);
   presets = loaded.presets;
   if (Number.isFinite(loaded.info.loo_warning)) LOO_WARN = loaded.info.loo_warning;
   buildControls(loaded.info);
@@ -82,9 +81,11 @@ async function main() {
   window.wheelrail.interactive_at_ms = performance.now(); // since navigation start
   setStatus('Ready.');
   api.resolve();
-  // the default view's picture computed at build time by this engine, drawn now if its file is
-  // in (else when it comes), checked against the study computed below (first-picture.js): after
-  // the controls, whose layout its canvas's size then includes, before the run's start
+  // the default view's picture computed at build time by this engine, checked against the study
+  // computed below (first-picture.js): after the controls, whose layout its canvas's size then
+  // includes, before the run's start, which waits for its file at most PICTURE_WAIT_MS (the
+  // workers are simulating the boot job meanwhile); a file later than that is drawn when it comes
+  await prepaint.arrival(PICTURE_WAIT_MS);
   prepaint.show(showBuildPicture);
   // A first picture (or the view the link describes) without a click; its summary is
   // wheelrail.firstRun (null if something newer took over), its span marked for traces. With the
@@ -124,9 +125,9 @@ function firstPicture(onFirst, outputIds) {
 }
 
 const BUILD_PICTURE = 'The picture shown was computed at build time by this engine';
-// How long the load waits, once its engine is up, for the build-time picture's file (fetched as
-// the page was parsed, so it is normally in by then) before it goes on without: then it is drawn
-// when it comes, unless the computed picture came first.
+// How long the load's run waits, once the page is ready, for the build-time picture's file
+// (fetched as the page was parsed, its bytes reach this thread in tasks of their own) before it
+// starts without: the picture is then drawn when it comes, unless the computed one came first.
 const PICTURE_WAIT_MS = 200;
 
 /** The build-time picture is drawn (first-picture.js): what the page says of it until it is checked. */
