@@ -98,9 +98,12 @@ export class FirstPicture {
     else buildPicture.promise.then(draw).catch(() => (this.state = 'none'));
   }
 
-  /** The heatmap again at the canvas's new size (a resize before the computed picture is in). */
+  /** The heatmap again if the canvas's size changed (a resize before the computed picture is
+   *  in; the page's first resize callback comes with no change). */
   redraw() {
-    if (this.state === 'shown') this.charts.drawHeatmap(this.canvas, fitCanvas(this.canvas));
+    if (this.state !== 'shown') return;
+    const box = canvasBox(this.canvas);
+    if (this.canvas.width !== box.w || this.canvas.height !== box.h) this.charts.drawHeatmap(this.canvas, fitCanvas(this.canvas, box));
   }
 
   /** The computed picture `charts` (engine.Charts) is in, about to be drawn: the first time,
