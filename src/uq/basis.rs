@@ -155,21 +155,46 @@ impl PceBasis {
     }
 
     /// The matrix with row i = Ψ(ζ_i), for points already checked to have n
-    /// coordinates each.
+    /// coordinates each. A block of rows at a time: the 1-D polynomials of
+    /// the block's points first, then each term as a run of its column,
+    /// multiplied in the order of [`BasisEvaluator::eval`] (the same bits)
+    /// but over the block's points together rather than point by point.
     pub(crate) fn matrix(&self, points: &[Vec<f64>]) -> DMatrix<f64> {
-        let s = self.size();
-        let mut m = DMatrix::<f64>::zeros(points.len(), s);
-        let mut ev = self.evaluator();
-        let mut row = vec![0.0; s];
-        for (i, z) in points.iter().enumerate() {
-            ev.eval(z, &mut row);
-            for (j, v) in row.iter().enumerate() {
-                m[(i, j)] = *v;
+        let (n, s, dims) = (points.len(), self.size(), self.n_dims());
+        let stride = self.order + 1;
+        // zeroed by the allocator: its pages are written once, below
+        let mut m = DMatrix::from_vec(n, s, vec![0.0; n * s]);
+        let mut table = vec![0.0; dims * stride * ROW_BLOCK];
+        let mut one = vec![0.0; stride];
+        for start in (0..n).step_by(ROW_BLOCK) {
+            let rows = ROW_BLOCK.min(n - start);
+            // table[(k·(p+1) + d)·rows + r] = ψ^{(k)}_d(ζ_k) at point start + r
+            for (r, z) in points[start..start + rows].iter().enumerate() {
+                for (k, (rec, &zk)) in self.recurrences.iter().zip(z).enumerate() {
+                    rec.eval(zk, &mut one);
+                    for (d, &v) in one.iter().enumerate() {
+                        table[(k * stride + d) * rows + r] = v;
+                    }
+                }
+            }
+            for (j, alpha) in self.flat.chunks_exact(dims).enumerate() {
+                let col = &mut m.as_mut_slice()[j * n + start..j * n + start + rows];
+                col.fill(1.0);
+                for (k, &d) in alpha.iter().enumerate() {
+                    let psi = &table[(k * stride + d) * rows..(k * stride + d + 1) * rows];
+                    for (v, &t) in col.iter_mut().zip(psi) {
+                        *v *= t;
+                    }
+                }
             }
         }
         m
     }
 }
+
+/// Points per block of [`PceBasis::matrix`]: the block's 1-D polynomials
+/// and a column's run stay in cache.
+const ROW_BLOCK: usize = 256;
 
 pub(crate) struct BasisEvaluator<'a> {
     basis: &'a PceBasis,
@@ -218,6 +243,39 @@ mod tests {
             assert!((v - p1[idx[0]] * p2[idx[1]]).abs() < 1e-14);
         }
         assert_eq!(out[0], 1.0);
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn the_matrix_rows_are_the_points_evaluations_bit_for_bit() {
+        // Enough points for several row blocks and a last one shorter: every
+        // row must be `eval` at its point, bit for bit.
+        let dims = vec![
+            Jacobi::new(1.0, 1.0).unwrap(),
+            Jacobi::new(2.0, 0.5).unwrap(),
+            Jacobi::uniform(),
+        ];
+        let b = PceBasis::new(dims, 4).unwrap();
+        let n = 1000;
+        let pts: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                let u = (i as f64 + 0.5) / n as f64;
+                vec![
+                    2.0 * u - 1.0,
+                    1.0 - 2.0 * (u * 7.0).fract(),
+                    (u * 13.0).fract() * 2.0 - 1.0,
+                ]
+            })
+            .collect();
+        let m = b.matrix(&pts);
+        let mut row = vec![0.0; b.size()];
+        for (i, z) in pts.iter().enumerate() {
+            b.eval(z, &mut row).unwrap();
+            for (j, v) in row.iter().enumerate() {
+                assert_eq!(m[(i, j)].to_bits(), v.to_bits(), "point {i}, term {j}");
+            }
+        }
+        assert_eq!(b.matrix(&pts[..3]).nrows(), 3);
+        assert_eq!(b.matrix(&[]).nrows(), 0);
     }
 
     #[cfg_attr(not(target_arch = "wasm32"), test)]

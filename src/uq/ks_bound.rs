@@ -155,11 +155,7 @@ pub fn widest_band(samples: &[f64], eps: f64) -> f64 {
     const MAX_BUCKETS: usize = 1 << 16;
     let buckets = (((hi - lo) / eps * PER_EPS).ceil() as usize).clamp(1, MAX_BUCKETS);
     let w = (hi - lo) / buckets as f64;
-    let mut counts = vec![0u32; buckets];
-    for &v in samples {
-        let b = (((v - lo) / w) as usize).min(buckets - 1);
-        counts[b] += 1;
-    }
+    let counts = bucket_counts(samples, lo, w, buckets);
     let span = ((eps / w).floor() as usize + 2).min(buckets);
     let mut window: u64 = counts[..span].iter().map(|&c| u64::from(c)).sum();
     let mut widest = window;
@@ -168,6 +164,29 @@ pub fn widest_band(samples: &[f64], eps: f64) -> f64 {
         widest = widest.max(window);
     }
     widest as f64 / n as f64
+}
+
+/// How many of `samples` fall in each of `buckets` buckets of width `w`
+/// from `lo` (a value's bucket ⌊(v − lo)/w⌋, the last one from there on,
+/// the first for NaN). The buckets are computed a run of samples at a time
+/// and counted after, so that the divisions are not held up by the counts.
+fn bucket_counts(samples: &[f64], lo: f64, w: f64, buckets: usize) -> Vec<u32> {
+    const RUN: usize = 256;
+    let last = buckets - 1;
+    let last_f = last as f64;
+    let mut counts = vec![0u32; buckets];
+    let mut bucket = [0u32; RUN];
+    for run in samples.chunks(RUN) {
+        for (b, &v) in bucket.iter_mut().zip(run) {
+            let q = (v - lo) / w;
+            // `q as u32` is ⌊q⌋ for 0 ≤ q < 2^16 and 0 for NaN
+            *b = if q >= last_f { last as u32 } else { q as u32 };
+        }
+        for &b in &bucket[..run.len()] {
+            counts[b as usize] += 1;
+        }
+    }
+    counts
 }
 
 /// W(ε) of samples spanning [lo, hi] where it needs no counting: 0 for one
@@ -243,5 +262,27 @@ mod tests {
             }
         }
         assert_eq!(widest_band(&v, 2.0), 1.0);
+    }
+
+    #[cfg_attr(not(target_arch = "wasm32"), test)]
+    fn the_buckets_are_the_floor_of_the_scaled_distance_capped_at_the_last() {
+        // The plain formula, one sample at a time, against the counting by
+        // runs: the same counts, with a NaN (bucket 0), values at the top
+        // edge (the last bucket) and runs not a multiple of the run length.
+        let mut v: Vec<f64> = lcg(1000, 5).into_iter().map(|u| (3.0 * u).exp()).collect();
+        v[17] = f64::NAN;
+        v[400] = 1.0;
+        v[401] = 3f64.exp();
+        for buckets in [1, 7, 16, 1000, 1 << 16] {
+            for len in [0, 1, 255, 256, 257, 1000] {
+                let (lo, hi) = (1.0, 3f64.exp());
+                let w = (hi - lo) / buckets as f64;
+                let mut want = vec![0u32; buckets];
+                for &x in &v[..len] {
+                    want[(((x - lo) / w) as usize).min(buckets - 1)] += 1;
+                }
+                assert_eq!(bucket_counts(&v[..len], lo, w, buckets), want, "{buckets} {len}");
+            }
+        }
     }
 }

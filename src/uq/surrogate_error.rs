@@ -10,7 +10,7 @@ use super::jacobi::Jacobi;
 use super::ks_bound::{resolution, surrogate_error, surrogate_error_constant, SurrogateSamples};
 use super::surrogate::Surrogate;
 use crate::error::Result;
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DMatrixView, DMatrixViewMut};
 
 /// Surrogate samples per time behind a surrogate's stated error: their DKW
 /// term is then 0.0066, leaving room for the validation's share in 0.05.
@@ -69,7 +69,7 @@ pub(super) fn surrogate_errors(
     let reach = sample_reach(&s.basis, &psi_s);
     let kind = samples_kind(&s.basis);
     let m = pts.len();
-    let block = |chunk: &[usize]| -> Vec<f64> {
+    let block = |scratch: &mut Scratch, chunk: &[usize]| -> Vec<f64> {
         let coef = s.coef.select_columns(chunk);
         let pred = product(&psi_b, &coef);
         let eps: Vec<f64> = chunk
@@ -88,7 +88,7 @@ pub(super) fn surrogate_errors(
             .collect();
         let mut errs = vec![1.0; chunk.len()];
         if !counted.is_empty() {
-            let vals = product(&psi_s, &coef.select_columns(&counted));
+            let vals = scratch.product(&psi_s, &coef.select_columns(&counted));
             for (k, &c) in counted.iter().enumerate() {
                 errs[c] = surrogate_error(vals.column(k).as_slice(), eps[c], m, kind);
             }
@@ -113,10 +113,17 @@ pub(super) fn surrogate_errors(
     #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
     let errs: Vec<f64> = {
         use rayon::prelude::*;
-        chunks.par_iter().flat_map_iter(|c| block(c)).collect()
+        chunks
+            .par_iter()
+            .map_init(Scratch::default, |scratch, c| block(scratch, c))
+            .flatten_iter()
+            .collect()
     };
     #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
-    let errs: Vec<f64> = chunks.iter().flat_map(|c| block(c)).collect();
+    let errs: Vec<f64> = {
+        let mut scratch = Scratch::default();
+        chunks.iter().flat_map(|c| block(&mut scratch, c)).collect()
+    };
     let mut errs = fitted.iter().zip(errs).peekable();
     times
         .iter()
@@ -133,14 +140,57 @@ pub(super) fn surrogate_errors(
 /// about 50 of 180). The terms left out are zero in every column, so the
 /// product is the same sums without their zero terms.
 fn product(psi: &DMatrix<f64>, coef: &DMatrix<f64>) -> DMatrix<f64> {
-    let terms: Vec<usize> = (0..coef.nrows())
-        .filter(|&j| coef.row(j).iter().any(|&c| c != 0.0))
-        .collect();
+    let terms = used_terms(coef);
     if terms.len() == coef.nrows() {
         psi * coef
     } else {
         psi.select_columns(&terms) * coef.select_rows(&terms)
     }
+}
+
+/// A worker's memory for the N × S products of its blocks of times, kept
+/// from one block to the next: the basis columns a block uses and the
+/// block's values (tens of MB for 50 000 samples, which fresh allocations
+/// would map and zero again for every block).
+#[derive(Default)]
+struct Scratch {
+    terms: Vec<f64>,
+    values: Vec<f64>,
+}
+
+impl Scratch {
+    /// [`product`] into this memory: the same products, the same sums.
+    fn product(&mut self, psi: &DMatrix<f64>, coef: &DMatrix<f64>) -> DMatrixView<'_, f64> {
+        let (n, b) = (psi.nrows(), coef.ncols());
+        let terms = used_terms(coef);
+        grow(&mut self.values, n * b);
+        let mut out = DMatrixViewMut::from_slice(&mut self.values[..n * b], n, b);
+        if terms.len() == coef.nrows() {
+            out.gemm(1.0, psi, coef, 0.0);
+        } else {
+            let k = terms.len();
+            grow(&mut self.terms, n * k);
+            for (c, &j) in terms.iter().enumerate() {
+                self.terms[c * n..(c + 1) * n].copy_from_slice(&psi.as_slice()[j * n..(j + 1) * n]);
+            }
+            let a = DMatrixView::from_slice(&self.terms[..n * k], n, k);
+            out.gemm(1.0, &a, &coef.select_rows(&terms), 0.0);
+        }
+        DMatrixView::from_slice(&self.values[..n * b], n, b)
+    }
+}
+
+fn grow(buf: &mut Vec<f64>, len: usize) {
+    if buf.len() < len {
+        buf.resize(len, 0.0);
+    }
+}
+
+/// The rows of `coef` not zero in every column.
+fn used_terms(coef: &DMatrix<f64>) -> Vec<usize> {
+    (0..coef.nrows())
+        .filter(|&j| coef.row(j).iter().any(|&c| c != 0.0))
+        .collect()
 }
 
 /// How far each basis term reaches over the surrogate's samples: max |ψ_j|
