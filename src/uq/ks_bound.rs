@@ -106,8 +106,14 @@ impl SurrogateSamples {
 /// (its N values there, any order, placed as `kind` says) when the largest
 /// validation residual among `m` fresh runs is `eps`.
 pub fn surrogate_error(samples: &[f64], eps: f64, m: usize, kind: SurrogateSamples) -> f64 {
-    let (p, d) = kind.terms(m, samples.len());
-    (widest_band(samples, eps) + p + d).min(1.0)
+    surrogate_error_of_band(widest_band(samples, eps), samples.len(), m, kind)
+}
+
+/// [`surrogate_error`] from the band W(ε) of `n_samples` samples (or a
+/// lower bound on it, which gives a lower bound on the error).
+pub fn surrogate_error_of_band(band: f64, n_samples: usize, m: usize, kind: SurrogateSamples) -> f64 {
+    let (p, d) = kind.terms(m, n_samples);
+    (band + p + d).min(1.0)
 }
 
 /// [`surrogate_error`] of a surrogate that is `value` at each of its
@@ -161,6 +167,46 @@ pub fn widest_band(samples: &[f64], eps: f64) -> f64 {
     let mut widest = window;
     for i in span..buckets {
         window = window + u64::from(counts[i]) - u64::from(counts[i - span]);
+        widest = widest.max(window);
+    }
+    widest as f64 / n as f64
+}
+
+/// A lower bound on [`widest_band`] of any `n` samples among which are
+/// `part` (all finite values of their spread bounded by `resolution(scale)`
+/// counting as one, as there): the largest number of `part` in 15 buckets
+/// of width ε/16, an interval shorter than ε even with the buckets'
+/// rounding, over n. 0 where it cannot tell (`part` within round-off of
+/// one value, or too many buckets).
+pub fn band_at_least(part: &[f64], eps: f64, n: usize, scale: f64) -> f64 {
+    let (lo, hi) = part
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (if v < l { v } else { l }, if v > h { v } else { h })
+        });
+    // where every sample may be one value to round-off, W may be 0
+    let round_off = resolution(scale.abs() * (1.0 + 1e-12));
+    if n == 0 || !(lo.is_finite() && hi.is_finite() && eps > 0.0 && eps.is_finite()) || hi - lo <= round_off {
+        return 0.0;
+    }
+    const RUN: usize = 15;
+    let w = eps / 16.0;
+    let span = (hi - lo) / w;
+    if !(span < (1 << 16) as f64) {
+        return 0.0;
+    }
+    let buckets = span as usize + 1;
+    let mut counts = vec![0u32; buckets];
+    for &v in part {
+        let q = (v - lo) / w;
+        if q >= 0.0 {
+            counts[(q as usize).min(buckets - 1)] += 1;
+        }
+    }
+    let mut window: u64 = counts.iter().take(RUN).map(|&c| u64::from(c)).sum();
+    let mut widest = window;
+    for i in RUN..buckets {
+        window = window + u64::from(counts[i]) - u64::from(counts[i - RUN]);
         widest = widest.max(window);
     }
     widest as f64 / n as f64

@@ -462,9 +462,26 @@ impl Refiner {
         if start < self.grid {
             return self.feed_grid(y, pts, settled);
         }
+        let e_after = sampling_error(start + batch - self.grid);
+        let hopeless = hopeless_from(e_after);
+        // A surrogate's error of at least `hopeless` counts as hopeless and
+        // loses to the direct runs' e_after after this batch whatever it
+        // is, so there a lower bound serves as well.
+        let decided = if hopeless > e_after {
+            hopeless
+        } else {
+            f64::INFINITY
+        };
         let mut round_best = vec![f64::INFINITY; t_len];
         for &k in &self.current {
-            let errs = surrogate_errors(&self.surrogates[k], &self.sample_points, &pts, y, &self.pending);
+            let errs = surrogate_errors(
+                &self.surrogates[k],
+                &self.sample_points,
+                &pts,
+                y,
+                &self.pending,
+                decided,
+            );
             for (&t, e) in self.pending.iter().zip(errs) {
                 if e < self.best_err[t] {
                     self.best_err[t] = e;
@@ -474,7 +491,6 @@ impl Refiner {
             }
         }
         if !self.current.is_empty() {
-            let hopeless = hopeless_from(sampling_error(start + batch - self.grid));
             for &t in &self.pending {
                 self.hopeless[t] = if round_best[t] >= hopeless {
                     self.hopeless[t] + 1

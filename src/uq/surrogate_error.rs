@@ -7,7 +7,10 @@
 use super::basis::PceBasis;
 use super::design::{collocation_points, midpoint_grid, Scheme};
 use super::jacobi::Jacobi;
-use super::ks_bound::{resolution, surrogate_error, surrogate_error_constant, SurrogateSamples};
+use super::ks_bound::{
+    band_at_least, resolution, surrogate_error, surrogate_error_constant, surrogate_error_of_band,
+    SurrogateSamples,
+};
 use super::surrogate::Surrogate;
 use crate::error::Result;
 use nalgebra::{DMatrix, DMatrixView, DMatrixViewMut};
@@ -56,13 +59,17 @@ pub(super) fn samples_kind(basis: &PceBasis) -> SurrogateSamples {
 }
 
 /// The stated error of surrogate `s` at each of `times`, from the batch
-/// (points `pts`, responses `y`) it has not seen.
+/// (points `pts`, responses `y`) it has not seen. Where it is surely at
+/// least `decided` (∞: nowhere), a lower bound on it, itself at least
+/// `decided`, may stand in its place: the caller needs no more there
+/// ([`Scratch::errors`]).
 pub(super) fn surrogate_errors(
     s: &Surrogate,
     sample_points: &[Vec<f64>],
     pts: &[Vec<f64>],
     y: &DMatrix<f64>,
     times: &[usize],
+    decided: f64,
 ) -> Vec<f64> {
     let psi_b = s.basis.matrix(pts);
     let psi_s = s.basis.matrix(sample_points);
@@ -88,9 +95,12 @@ pub(super) fn surrogate_errors(
             .collect();
         let mut errs = vec![1.0; chunk.len()];
         if !counted.is_empty() {
-            let vals = scratch.product(&psi_s, &coef.select_columns(&counted));
-            for (k, &c) in counted.iter().enumerate() {
-                errs[c] = surrogate_error(vals.column(k).as_slice(), eps[c], m, kind);
+            let sub = coef.select_columns(&counted);
+            let eps: Vec<f64> = counted.iter().map(|&c| eps[c]).collect();
+            let scale: Vec<f64> = sub.column_iter().map(|c| reach.scale(c.as_slice())).collect();
+            let found = scratch.errors(&psi_s, &sub, &eps, &scale, m, kind, decided);
+            for (&c, e) in counted.iter().zip(found) {
+                errs[c] = e;
             }
         }
         errs
@@ -156,29 +166,115 @@ fn product(psi: &DMatrix<f64>, coef: &DMatrix<f64>) -> DMatrix<f64> {
 struct Scratch {
     terms: Vec<f64>,
     values: Vec<f64>,
+    /// The first half's values while the second half is computed.
+    first: Vec<f64>,
+    column: Vec<f64>,
 }
 
 impl Scratch {
-    /// [`product`] into this memory: the same products, the same sums.
-    fn product(&mut self, psi: &DMatrix<f64>, coef: &DMatrix<f64>) -> DMatrixView<'_, f64> {
+    /// The stated errors of the columns of `coef` (residuals `eps`, sample
+    /// scales `scale` as [`SampleReach::scale`]) from their N samples
+    /// `psi` × `coef`. With `decided` ≤ 1, the samples' first half comes
+    /// first: where the band of that half alone ([`band_at_least`]) makes
+    /// the error at least `decided`, that lower bound is the answer and the
+    /// second half is not computed. The rest get the whole computation, and
+    /// every value is the sum [`product`] gives (the same terms in the same
+    /// order, and at least [`SPLIT_COLUMNS`] columns in each product, as
+    /// in one product of all of them), so their errors are the same bits.
+    #[allow(clippy::too_many_arguments)]
+    fn errors(
+        &mut self,
+        psi: &DMatrix<f64>,
+        coef: &DMatrix<f64>,
+        eps: &[f64],
+        scale: &[f64],
+        m: usize,
+        kind: SurrogateSamples,
+        decided: f64,
+    ) -> Vec<f64> {
         let (n, b) = (psi.nrows(), coef.ncols());
         let terms = used_terms(coef);
-        grow(&mut self.values, n * b);
-        let mut out = DMatrixViewMut::from_slice(&mut self.values[..n * b], n, b);
-        if terms.len() == coef.nrows() {
-            out.gemm(1.0, psi, coef, 0.0);
-        } else {
-            let k = terms.len();
-            grow(&mut self.terms, n * k);
-            for (c, &j) in terms.iter().enumerate() {
-                self.terms[c * n..(c + 1) * n].copy_from_slice(&psi.as_slice()[j * n..(j + 1) * n]);
-            }
-            let a = DMatrixView::from_slice(&self.terms[..n * k], n, k);
-            out.gemm(1.0, &a, &coef.select_rows(&terms), 0.0);
+        let coef = coef.select_rows(&terms);
+        let all_terms = terms.len() == psi.ncols();
+        if !(decided <= 1.0) || b <= SPLIT_COLUMNS || n < SPLIT_SAMPLES {
+            self.product(psi, &coef, &terms, all_terms, 0, n);
+            return (0..b)
+                .map(|k| surrogate_error(&self.values[k * n..(k + 1) * n], eps[k], m, kind))
+                .collect();
         }
-        DMatrixView::from_slice(&self.values[..n * b], n, b)
+        let half = n / 2;
+        self.product(psi, &coef, &terms, all_terms, 0, half);
+        let mut errs = vec![1.0; b];
+        let mut open = Vec::new();
+        for k in 0..b {
+            let band = band_at_least(&self.values[k * half..(k + 1) * half], eps[k], n, scale[k]);
+            let e = surrogate_error_of_band(band, n, m, kind);
+            if e >= decided {
+                errs[k] = e;
+            } else {
+                open.push(k);
+            }
+        }
+        if open.is_empty() {
+            return errs;
+        }
+        // the open columns, and decided ones up to SPLIT_COLUMNS
+        let mut cols = open.clone();
+        cols.extend(
+            (0..b)
+                .filter(|k| !open.contains(k))
+                .take((SPLIT_COLUMNS + 1).saturating_sub(open.len())),
+        );
+        cols.sort_unstable();
+        std::mem::swap(&mut self.first, &mut self.values);
+        self.product(psi, &coef.select_columns(&cols), &terms, all_terms, half, n);
+        let rest = n - half;
+        grow(&mut self.column, n);
+        for (c, &k) in cols.iter().enumerate() {
+            if !open.contains(&k) {
+                continue;
+            }
+            self.column[..half].copy_from_slice(&self.first[k * half..(k + 1) * half]);
+            self.column[half..n].copy_from_slice(&self.values[c * rest..(c + 1) * rest]);
+            errs[k] = surrogate_error(&self.column[..n], eps[k], m, kind);
+        }
+        errs
+    }
+
+    /// Rows `from..to` of `psi` at `terms` (`all_terms`: every column of
+    /// `psi`, in order) × `coef` (one row per term) into `values`, column by
+    /// column: [`product`]'s sums, row for row.
+    fn product(
+        &mut self,
+        psi: &DMatrix<f64>,
+        coef: &DMatrix<f64>,
+        terms: &[usize],
+        all_terms: bool,
+        from: usize,
+        to: usize,
+    ) {
+        let (n, rows, b, k) = (psi.nrows(), to - from, coef.ncols(), terms.len());
+        grow(&mut self.values, rows * b);
+        let mut out = DMatrixViewMut::from_slice(&mut self.values[..rows * b], rows, b);
+        if all_terms {
+            out.gemm(1.0, &psi.rows(from, rows), coef, 0.0);
+        } else {
+            grow(&mut self.terms, rows * k);
+            for (c, &j) in terms.iter().enumerate() {
+                self.terms[c * rows..(c + 1) * rows]
+                    .copy_from_slice(&psi.as_slice()[j * n + from..j * n + to]);
+            }
+            let a = DMatrixView::from_slice(&self.terms[..rows * k], rows, k);
+            out.gemm(1.0, &a, coef, 0.0);
+        }
     }
 }
+
+/// Columns a split product keeps at least (nalgebra multiplies through
+/// matrixmultiply above 5 of them, term by term otherwise: other roundings).
+const SPLIT_COLUMNS: usize = 8;
+/// Samples from which [`Scratch::errors`] looks at the first half first.
+const SPLIT_SAMPLES: usize = 2048;
 
 fn grow(buf: &mut Vec<f64>, len: usize) {
     if buf.len() < len {
@@ -215,6 +311,11 @@ fn sample_reach(basis: &PceBasis, psi: &DMatrix<f64>) -> SampleReach {
 }
 
 impl SampleReach {
+    /// A bound on |value| of every sample of the surrogate with coefficients `coef`.
+    fn scale(&self, coef: &[f64]) -> f64 {
+        coef.iter().zip(&self.reach).map(|(c, r)| (c * r).abs()).sum()
+    }
+
     /// Whether a residual `eps` is surely at least the span of the samples
     /// of the surrogate with coefficients `coef`, so that their widest band
     /// of width ε holds them all (`ks_bound::widest_band` = 1) and the
@@ -320,7 +421,7 @@ mod tests {
             g + [1e-6, 0.05, 3.0, 100.0][(t / 4) % 4] * (u[10 * t_len + i * t_len + t] - 0.5)
         });
         let times: Vec<usize> = (0..t_len).collect();
-        let got = surrogate_errors(&s, &samples, &pts, &y, &times);
+        let got = surrogate_errors(&s, &samples, &pts, &y, &times, f64::INFINITY);
         let reach = sample_reach(&basis, &psi_s);
         let (mut short, mut counted) = (0, 0);
         for t in 0..t_len {
@@ -338,5 +439,26 @@ mod tests {
             }
         }
         assert!(short > 10 && counted > 10, "{short} shortcut, {counted} counted");
+        // Above a threshold a lower bound may stand in: never above the
+        // error, never below the threshold; below it the same bits.
+        let decided = 0.3;
+        let fast = surrogate_errors(&s, &samples, &pts, &y, &times, decided);
+        let mut bounded = 0;
+        for t in 0..t_len {
+            if fast[t] != got[t] {
+                assert!(
+                    fast[t] >= decided && fast[t] < got[t],
+                    "time {t}: {} vs {}",
+                    fast[t],
+                    got[t]
+                );
+                bounded += 1;
+            }
+        }
+        let below = got.iter().filter(|&&e| e < decided).count();
+        assert!(
+            bounded > 5 && below > 5,
+            "{bounded} bounded, {below} below the threshold"
+        );
     }
 }

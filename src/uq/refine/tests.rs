@@ -68,7 +68,7 @@ fn reference_refine(
         }
         let mut round_best = vec![f64::INFINITY; t_len];
         for &k in &current {
-            let errs = surrogate_errors(&surrogates[k], &sample_points, &pts, &y, &pending);
+            let errs = surrogate_errors(&surrogates[k], &sample_points, &pts, &y, &pending, f64::INFINITY);
             for (&t, e) in pending.iter().zip(errs) {
                 if e < best_err[t] {
                     best_err[t] = e;
