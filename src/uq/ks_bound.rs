@@ -192,7 +192,7 @@ pub fn band_at_least(part: &[f64], eps: f64, n: usize, scale: f64) -> f64 {
     const RUN: usize = 15;
     let w = eps / 16.0;
     let span = (hi - lo) / w;
-    if !(span < (1 << 16) as f64) {
+    if span.is_nan() || span >= (1 << 16) as f64 {
         return 0.0;
     }
     let buckets = span as usize + 1;

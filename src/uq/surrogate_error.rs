@@ -196,7 +196,7 @@ impl Scratch {
         let terms = used_terms(coef);
         let coef = coef.select_rows(&terms);
         let all_terms = terms.len() == psi.ncols();
-        if !(decided <= 1.0) || b <= SPLIT_COLUMNS || n < SPLIT_SAMPLES {
+        if decided.is_nan() || decided > 1.0 || b <= SPLIT_COLUMNS || n < SPLIT_SAMPLES {
             self.product(psi, &coef, &terms, all_terms, 0, n);
             return (0..b)
                 .map(|k| surrogate_error(&self.values[k * n..(k + 1) * n], eps[k], m, kind))
