@@ -296,24 +296,34 @@ test('Cancel during the fit stops at once; refit on another output works after i
   await page.click('#run');
   await page.waitForFunction(() => /^Fitting/.test(document.getElementById('status').textContent), null, { timeout: 30000 });
   assert.equal(await page.isDisabled('#cancel'), false, 'Cancel is live during the fit');
-  let t = Date.now();
-  await page.click('#cancel');
-  await page.waitForFunction(() => /^Cancelled/.test(document.getElementById('status').textContent), null, { timeout: 30000 });
-  const cancelMs = Date.now() - t;
+  // Cancel pressed in the page, its time to the status's "Cancelled" read there too (a round trip
+  // from here would be most of it)
+  const cancelMs = await page.evaluate(
+    () =>
+      new Promise((resolve) => {
+        const status = document.getElementById('status');
+        const t0 = performance.now();
+        const observer = new MutationObserver(() => {
+          if (!/^Cancelled/.test(status.textContent)) return;
+          observer.disconnect();
+          resolve(performance.now() - t0);
+        });
+        observer.observe(status, { childList: true, characterData: true, subtree: true });
+        document.getElementById('cancel').click();
+      }),
+  );
   assert.match(await page.textContent('#status'), /during the fit/);
-  // the previous run is still the page's: refit it for another output, the same number of samples
-  t = Date.now();
+  // the previous run is still the page's: refit it for another output
   await page.selectOption('#output', 'F_n');
   await page.waitForFunction(() => /^Done: refitted for F_n/.test(document.getElementById('status').textContent), null, { timeout: 30000 });
-  // at once: the Cancel took less than a whole fit on the same machine at the same moment (a
-  // ratio, not a clock: a loaded machine slows both)
-  assert.ok(cancelMs < Date.now() - t, `Cancel took ${cancelMs} ms, a fit ${Date.now() - t} ms`);
   assert.equal((await page.evaluate(() => window.wheelrail.getState())).output, 'F_n');
   assert.match(page.url(), /output=F_n/);
   await assertChartsDrawn(page, CHART_IDS.concat(['loo-plot']));
-  await page.fill('#samples', '5000');
+  // a whole run at the same 100 000 samples: at once means the Cancel took less than its fit did
+  // (a ratio on the same machine at the same moment, not a clock: a loaded machine slows both)
   const s = await page.evaluate(() => window.wheelrail.run({ preset: 'marr', output: 'mu_slip', adaptive: false }));
   assert.equal(s.output, 'mu_slip');
+  assert.ok(cancelMs < s.fit_ms, `Cancel took ${cancelMs.toFixed(1)} ms, a fit ${s.fit_ms} ms`);
   noErrors(page);
   await page.close();
 });
