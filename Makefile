@@ -11,7 +11,7 @@ CARGO ?= cargo
 # The web page's build, serve and test targets (web-tools, web-build, web-serve, web-test).
 -include mk/web.mk
 
-.PHONY: run test test-native bench lint cli-default
+.PHONY: run test test-native test-native-build test-native-run bench lint cli-default
 
 # On a fresh machine the page's build tools (wasm target, wasm-bindgen CLI,
 # wasm-opt from npm) are installed first; the browser is only for tests.
@@ -35,23 +35,31 @@ TEST_CLI := $(abspath target/debug/wheelrail)
 # wasm tests on node and the browser tests (mk/web.mk), after installing
 # whatever is missing (idempotent). Each phase is announced with the clock and
 # the time since the start (scripts/phase.sh).
+# The native tests run beside the wasm build (mk/web.mk web-test-ci): that build is long
+# stretches of one core (the engine's one codegen unit, its LTO link, wasm-opt), which the tests fill.
 test:
 	@bash scripts/phase.sh begin
-	@$(MAKE) --no-print-directory test-native WEB_CLI=$(TEST_CLI)
+	@$(MAKE) --no-print-directory test-native-build WEB_CLI=$(TEST_CLI)
 	@if [ -f mk/web.mk ]; then \
 	  bash scripts/phase.sh "install what is missing (make web-tools)" && \
 	  $(MAKE) --no-print-directory web-tools && \
-	  $(MAKE) --no-print-directory web-test-ci WEB_CLI=$(TEST_CLI); fi
+	  $(MAKE) --no-print-directory web-test-ci WEB_CLI=$(TEST_CLI) EXTRA_JOBS=test-native-run; \
+	else $(MAKE) --no-print-directory test-native-run; fi
 	@bash scripts/phase.sh end
 
 # The native CLI's fixtures before the tests run: tests/wasm/engine.rs also
 # runs natively and reads them when present, so ones left by an older engine
 # would fail it.
-test-native:
+test-native: test-native-build
+	@$(MAKE) --no-print-directory test-native-run
+
+test-native-build:
 	@bash scripts/phase.sh "native: build every target's tests"
 	$(CARGO) test --all-targets --no-run
 	@if [ -f mk/web.mk ]; then bash scripts/phase.sh "native: the CLI's fixtures" && \
 	  $(MAKE) --no-print-directory web-fixtures; fi
+
+test-native-run:
 	@bash scripts/phase.sh "native: run the tests"
 	$(CARGO) test --all-targets
 

@@ -28,7 +28,11 @@ WEB_CARGO_ARGS:= $(call web_toml,cargo-args)
 WEB_OPT       := $(call web_toml,enabled)
 WEB_OPT_FLAGS := $(call web_toml,flags)
 
-WEB_WASM_DIR  := target/wasm32-unknown-unknown/$(WEB_PROFILE)
+# The wasm builds have a target directory of their own: cargo locks a target directory for a
+# build, and make test runs the native tests while the wasm is built (nothing is shared between
+# the two builds anyway: other targets, other profiles).
+WEB_TARGET_DIR:= target/wasm
+WEB_WASM_DIR  := $(WEB_TARGET_DIR)/wasm32-unknown-unknown/$(WEB_PROFILE)
 WEB_WASM      := $(WEB_WASM_DIR)/wheelrail.wasm
 WEB_WASM_OPT  := tests/e2e/node_modules/.bin/wasm-opt
 WEB_FIXTURES  := target/web-fixtures
@@ -51,7 +55,7 @@ web-tools:
 
 web-build:
 	@bash scripts/phase.sh "wasm: build the page's engine"
-	$(WEB_CARGO) build --lib --profile $(WEB_PROFILE) --target wasm32-unknown-unknown $(WEB_CARGO_ARGS)
+	$(WEB_CARGO) build --lib --profile $(WEB_PROFILE) --target wasm32-unknown-unknown --target-dir $(WEB_TARGET_DIR) $(WEB_CARGO_ARGS)
 	wasm-bindgen --target $(WEB_TARGET) --out-dir $(WEB_OUT_DIR) --no-typescript $(WEB_WASM)
 ifeq ($(WEB_OPT),true)
 	$(WEB_WASM_OPT) $(WEB_OPT_FLAGS) -o $(WEB_OUT_DIR)/wheelrail_bg.wasm $(WEB_OUT_DIR)/wheelrail_bg.wasm
@@ -125,16 +129,19 @@ web-fixtures:
 web-test-wasm: web-fixtures
 	@bash scripts/phase.sh "wasm: the engine's tests on node"
 	CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
-	  $(WEB_CARGO) test --release --target wasm32-unknown-unknown $(WEB_CARGO_ARGS) $(WEB_WASM_TESTS)
+	  $(WEB_CARGO) test --release --target wasm32-unknown-unknown --target-dir $(WEB_TARGET_DIR) $(WEB_CARGO_ARGS) $(WEB_WASM_TESTS)
 
 # The browser tests run on dist/, the site as published, served by a plain static server.
 web-test-e2e: dist single web-fixtures
 	@$(MAKE) --no-print-directory web-test-browsers
 
-# The browser tests alone, on a dist/ already built.
+# The browser tests alone, on a dist/ already built: E2E_JOBS test files at once (each file its own
+# browser and server). Two on two cores: a browser test waits much of its time (a launch, a
+# poll, the CLI it compares with), and no test bounds a wall-clock time.
+E2E_JOBS ?= 2
 web-test-browsers:
-	@bash scripts/phase.sh "browsers: the page's end-to-end tests"
-	cd tests/e2e && WHEELRAIL_WWW=$(abspath $(DIST)) WHEELRAIL_CLI="$(WEB_CLI)" $(WEB_NODE) --test --test-concurrency=1 *.test.mjs
+	@bash scripts/phase.sh "browsers: the page's end-to-end tests ($(E2E_JOBS) files at once)"
+	cd tests/e2e && WHEELRAIL_WWW=$(abspath $(DIST)) WHEELRAIL_CLI="$(WEB_CLI)" $(WEB_NODE) --test --test-concurrency=$(E2E_JOBS) *.test.mjs
 
 # Firefox: tests/e2e/firefox.test.mjs drives Debian's firefox-esr over WebDriver BiDi
 # (puppeteer-core). It is one of the *.test.mjs above; this target runs it alone.
@@ -146,9 +153,11 @@ web-test: web-test-wasm web-test-e2e
 
 # make test's order: the wasm tests on node while the site is built, two jobs at once (each
 # mostly one core: the test binary's LTO link and node; wasm-bindgen and wasm-opt), their
-# output kept whole a target; then the browser tests with the machine to themselves.
+# output kept whole a target, and EXTRA_JOBS beside them (make test: the native tests); then the
+# browser tests.
+EXTRA_JOBS ?=
 web-test-ci:
-	$(MAKE) --no-print-directory -j2 --output-sync=target web-test-wasm single
+	$(MAKE) --no-print-directory -j3 --output-sync=target web-test-wasm single $(EXTRA_JOBS)
 	@$(MAKE) --no-print-directory web-test-browsers
 
 web-measure: web-build
