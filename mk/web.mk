@@ -137,11 +137,12 @@ web-test-e2e: dist single web-fixtures
 
 # The browser tests alone, on a dist/ already built: E2E_JOBS test files at once (each file its own
 # browser and server). Two on two cores: a browser test waits much of its time (a launch, a
-# poll, the CLI it compares with), and no test bounds a wall-clock time.
+# poll, the CLI it compares with), and no test bounds a wall-clock time; a file that fails beside
+# another runs once more alone (scripts/e2e.sh says why).
 E2E_JOBS ?= 2
 web-test-browsers:
 	@bash scripts/phase.sh "browsers: the page's end-to-end tests ($(E2E_JOBS) files at once)"
-	cd tests/e2e && WHEELRAIL_WWW=$(abspath $(DIST)) WHEELRAIL_CLI="$(WEB_CLI)" $(WEB_NODE) --test --test-concurrency=$(E2E_JOBS) *.test.mjs
+	cd tests/e2e && WHEELRAIL_WWW=$(abspath $(DIST)) WHEELRAIL_CLI="$(WEB_CLI)" bash ../../scripts/e2e.sh $(E2E_JOBS)
 
 # Firefox: tests/e2e/firefox.test.mjs drives Debian's firefox-esr over WebDriver BiDi
 # (puppeteer-core). It is one of the *.test.mjs above; this target runs it alone.

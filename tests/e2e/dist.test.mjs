@@ -60,6 +60,8 @@ test('the page, the model page and the lessons load from dist/ without a failed 
   await page.goto(env.url + 'model.html#s9');
   await page.waitForFunction(() => document.body.dataset.model === 'shown');
   assert.ok((await page.locator('#model math').count()) > 20);
+  // its math font loaded (on a loaded machine the next page's load would abort it, a failed request)
+  await page.evaluate(() => document.fonts.ready);
   // the lessons: the index, every lesson file, the engine and the lessons' worker
   await page.goto(env.url + 'lessons.html');
   await page.evaluate(() => window.wheelrailLessons.ready);
