@@ -203,11 +203,49 @@ pub fn grid_plan(dims: &[Jacobi], design: &[Vec<f64>], opts: &RefineOptions) -> 
 /// The loop's fresh points: the grid of [`grid_plan`], then the Halton
 /// sequence continued past the design.
 pub fn fresh_sequence(dims: &[Jacobi], design: &[Vec<f64>], opts: &RefineOptions) -> FreshPoints {
+    sequence_after(dims, design, opts, grid_plan(dims, design, opts).as_ref())
+}
+
+/// [`fresh_sequence`] with its grid plan already made.
+fn sequence_after(
+    dims: &[Jacobi],
+    design: &[Vec<f64>],
+    opts: &RefineOptions,
+    plan: Option<&GridPlan>,
+) -> FreshPoints {
     let fresh = FreshPoints::new(dims, design.len(), opts.seed);
-    match grid_plan(dims, design, opts) {
+    match plan {
         Some(g) => fresh.with_grid(g.base, g.in_design, g.runs),
         None => fresh,
     }
+}
+
+/// What every loop starts from: the target checked, the surrogate's
+/// samples drawn, and the first surrogates fitted on the design (the
+/// paper's and, beside it, a richer sparse one from the same design,
+/// checked by the same first batch: where the paper's misses a few times, a
+/// sharp feature, it often holds without a second round).
+fn first_surrogates(
+    dims: &[Jacobi],
+    design: &[Vec<f64>],
+    design_y: &DMatrix<f64>,
+    opts: &RefineOptions,
+) -> Result<(Vec<Vec<f64>>, Vec<Surrogate>)> {
+    if !(opts.target > 0.0 && opts.target < 1.0) {
+        return Err(Error::new(
+            "target_error",
+            format!("{} is outside the allowed range (0, 1)", opts.target),
+        ));
+    }
+    let samples = surrogate_samples(dims.len(), opts.samples);
+    let sample_points = surrogate_sample_points(dims, samples, opts.seed)?;
+    let mut surrogates = vec![first_surrogate(dims, opts.order, design, design_y)?];
+    let richer = richer_order(dims.len(), opts.order, 2, design.len());
+    if richer > opts.order {
+        let all_times: Vec<usize> = (0..design_y.ncols()).collect();
+        surrogates.push(sparse_surrogate(dims, richer, design, design_y, &all_times)?);
+    }
+    Ok((sample_points, surrogates))
 }
 
 /// Fresh runs per round: enough that the validation's share p takes 65 %
@@ -334,25 +372,10 @@ impl Refiner {
         design_y: &DMatrix<f64>,
         opts: &RefineOptions,
     ) -> Result<Refiner> {
-        if !(opts.target > 0.0 && opts.target < 1.0) {
-            return Err(Error::new(
-                "target_error",
-                format!("{} is outside the allowed range (0, 1)", opts.target),
-            ));
-        }
+        let (sample_points, surrogates) = first_surrogates(dims, design, design_y, opts)?;
         let t_len = design_y.ncols();
         let samples = surrogate_samples(dims.len(), opts.samples);
-        let sample_points = surrogate_sample_points(dims, samples, opts.seed)?;
-        let all_times: Vec<usize> = (0..t_len).collect();
-        let first = first_surrogate(dims, opts.order, design, design_y)?;
-        let mut surrogates = vec![first];
-        // Beside the paper's, a richer sparse one from the same design, checked
-        // by the same first batch: where the paper's misses a few times (a
-        // sharp feature), it often holds without a second round.
-        let richer = richer_order(dims.len(), opts.order, 2, design.len());
-        if richer > opts.order {
-            surrogates.push(sparse_surrogate(dims, richer, design, design_y, &all_times)?);
-        }
+        let plan = grid_plan(dims, design, opts);
         Ok(Refiner {
             dims: dims.to_vec(),
             design: design.to_vec(),
@@ -361,9 +384,9 @@ impl Refiner {
             sample_points,
             current: (0..surrogates.len()).collect(),
             surrogates,
-            fresh_seq: fresh_sequence(dims, design, opts),
-            grid: grid_plan(dims, design, opts).map_or(0, |g| g.runs),
-            grid_plan: grid_plan(dims, design, opts),
+            fresh_seq: sequence_after(dims, design, opts, plan.as_ref()),
+            grid: plan.as_ref().map_or(0, |g| g.runs),
+            grid_plan: plan,
             grid_y: DMatrix::zeros(0, t_len),
             m: batch_size(opts.target, samples),
             best_err: vec![f64::INFINITY; t_len],
@@ -374,7 +397,7 @@ impl Refiner {
             fresh: DMatrix::<f64>::zeros(0, t_len),
             rounds: Vec::new(),
             settled: Vec::new(),
-            pending: all_times,
+            pending: (0..t_len).collect(),
             refit_due: false,
         })
     }

@@ -16,25 +16,10 @@ fn reference_refine(
     opts: &RefineOptions,
     run: &mut RunBatch<'_>,
 ) -> Result<Refined> {
-    if !(opts.target > 0.0 && opts.target < 1.0) {
-        return Err(Error::new(
-            "target_error",
-            format!("{} is outside the allowed range (0, 1)", opts.target),
-        ));
-    }
+    let (sample_points, mut surrogates) = first_surrogates(dims, design, design_y, opts)?;
     let t_len = design_y.ncols();
     let samples = surrogate_samples(dims.len(), opts.samples);
-    let sample_points = surrogate_sample_points(dims, samples, opts.seed)?;
     let all_times: Vec<usize> = (0..t_len).collect();
-    let first = first_surrogate(dims, opts.order, design, design_y)?;
-    let mut surrogates = vec![first];
-    // Beside the paper's, a richer sparse one from the same design, checked
-    // by the same first batch: where the paper's misses a few times (a
-    // sharp feature), it often holds without a second round.
-    let richer = richer_order(dims.len(), opts.order, 2, design.len());
-    if richer > opts.order {
-        surrogates.push(sparse_surrogate(dims, richer, design, design_y, &all_times)?);
-    }
     let mut current: Vec<usize> = (0..surrogates.len()).collect();
     let fresh_seq = FreshPoints::new(dims, design.len(), opts.seed);
     let m = batch_size(opts.target, samples);
